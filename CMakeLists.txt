@@ -1,0 +1,86 @@
+cmake_minimum_required(VERSION 3.25)
+project(demcal VERSION 0.1.0 LANGUAGES C CXX
+        DESCRIPTION "Parameter studies and calibration of a DEM model of metal cutting")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(DEMCAL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(DEMCAL_WERROR "Treat compiler warnings as errors" OFF)
+option(DEMCAL_OPENMP "Use OpenMP threads inside the solver when available" ON)
+option(DEMCAL_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(DEMCAL_BUILD_BENCH "Build the benchmarks in bench/" ON)
+
+# Every project target gets the same warnings; third-party headers come in as SYSTEM
+# through their imported targets, so -Wpedantic stays about our own code.
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  # GCC 12 at -O3 reports a false -Wrestrict inside libstdc++ for `"text" + std::string`
+  # (GCC bug 105651, fixed in 13); it says nothing about our code.
+  add_compile_options(-Wno-restrict)
+endif()
+if(DEMCAL_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(DEMCAL_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(CMAKE_BUILD_TYPE STREQUAL "Release")
+  # -O3 lets GCC vectorise the structure-of-arrays loops of the solver; no -ffast-math:
+  # results must be reproducible and NaN checks must work.
+  add_compile_options(-O3)
+endif()
+
+# ---- dependencies: Debian 12 packages only (scripts/install-deps.sh) -------------------
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.11 REQUIRED)
+find_package(SQLite3 3.40 REQUIRED)
+find_package(HDF5 1.10 REQUIRED COMPONENTS C)
+find_package(CLI11 2.0 REQUIRED CONFIG)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt_cxx>=2.7)
+find_package(Threads REQUIRED)
+if(DEMCAL_OPENMP)
+  find_package(OpenMP COMPONENTS CXX)
+endif()
+
+# HDF5's FindHDF5 gives variables, not a target in CMake 3.25 for every layout: wrap them.
+add_library(demcal_hdf5 INTERFACE)
+target_include_directories(demcal_hdf5 SYSTEM INTERFACE ${HDF5_C_INCLUDE_DIRS})
+target_link_libraries(demcal_hdf5 INTERFACE ${HDF5_C_LIBRARIES})
+target_compile_definitions(demcal_hdf5 INTERFACE ${HDF5_C_DEFINITIONS})
+
+# ---- version and commit, refreshed at every build (not only at configure) -------------
+set(DEMCAL_GENERATED_DIR ${CMAKE_BINARY_DIR}/generated)
+add_custom_target(demcal_version_header
+  COMMAND ${CMAKE_COMMAND}
+          -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+          -DOUTPUT=${DEMCAL_GENERATED_DIR}/demcal_version.h
+          -DVERSION=${PROJECT_VERSION}
+          -P ${CMAKE_SOURCE_DIR}/scripts/git-version.cmake
+  BYPRODUCTS ${DEMCAL_GENERATED_DIR}/demcal_version.h
+  COMMENT "Recording version and git commit")
+
+# ---- layering: solver/ must not see JSON, SQLite, HDF5, NLopt or MPI -----------------
+add_custom_target(demcal_check_layering ALL
+  COMMAND ${CMAKE_SOURCE_DIR}/scripts/check-layering.sh ${CMAKE_SOURCE_DIR}
+  COMMENT "Checking that solver/, studies/ and db/ include only what they may")
+
+add_subdirectory(solver)
+add_subdirectory(studies)
+add_subdirectory(db)
+add_subdirectory(runner)
+
+if(DEMCAL_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(DEMCAL_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

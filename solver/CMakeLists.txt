@@ -1,0 +1,11 @@
+# demcal_solver: the DEM physics. Eigen (and OpenMP when found) only: no JSON, SQLite,
+# HDF5 or NLopt here (scripts/check-layering.sh enforces it at every build).
+file(GLOB DEMCAL_SOLVER_SOURCES CONFIGURE_DEPENDS
+     ${CMAKE_CURRENT_SOURCE_DIR}/*.cc ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/*.cc)
+add_library(demcal_solver STATIC ${DEMCAL_SOLVER_SOURCES})
+target_include_directories(demcal_solver PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(demcal_solver PUBLIC Eigen3::Eigen)
+if(OpenMP_CXX_FOUND)
+  target_link_libraries(demcal_solver PUBLIC OpenMP::OpenMP_CXX)
+  target_compile_definitions(demcal_solver PUBLIC DEMCAL_HAVE_OPENMP=1)
+endif()

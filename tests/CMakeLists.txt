@@ -1,0 +1,38 @@
+# One GoogleTest executable per test file: tests/<library>/<unit>_test.cc becomes
+# test_<library>_<unit>, linked to that library only (runner/ and cli/ tests get the runner),
+# so a test cannot lean on a library its unit may not use.
+include(GoogleTest)
+find_package(GTest REQUIRED)
+
+function(demcal_add_test_folder folder library)
+  file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cc)
+  foreach(source IN LISTS test_sources)
+    get_filename_component(unit ${source} NAME_WE)
+    set(target test_${folder}_${unit})
+    add_executable(${target} ${source})
+    target_link_libraries(${target} PRIVATE ${library} GTest::gtest GTest::gtest_main)
+    target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_compile_definitions(${target} PRIVATE
+      DEMCAL_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+      DEMCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+      DEMCAL_BINARY="$<TARGET_FILE:demcal>")
+    add_dependencies(${target} demcal)  # command-line tests run the built binary
+    # Files named *_long_test.cc hold validations that run for minutes: they get the ctest
+    # label 'long', which the default run leaves out (scripts/test.sh runs ctest -LE long).
+    if(unit MATCHES "_long_test$")
+      gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 3600 LABELS long)
+    else()
+      gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+    endif()
+  endforeach()
+endfunction()
+
+demcal_add_test_folder(solver demcal_solver)
+demcal_add_test_folder(studies demcal_studies)
+demcal_add_test_folder(db demcal_db)
+demcal_add_test_folder(runner demcal_runner)
+demcal_add_test_folder(cli demcal_runner)
+
+# The layering rule as a test too, so a violation shows in ctest's summary.
+add_test(NAME layering.solver_studies_db_include_only_what_they_may
+         COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-layering.sh ${PROJECT_SOURCE_DIR})

@@ -1,0 +1,30 @@
+#pragma once
+// Runs the built demcal binary (DEMCAL_BINARY, set by tests/CMakeLists.txt) and captures
+// its exit status and its stdout+stderr, for tests that pin what a user sees.
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <string>
+
+namespace demcal::testing {
+
+struct CommandOutput {
+  int exit_status = -1;
+  std::string output;  // stdout and stderr together
+};
+
+inline CommandOutput run_demcal(const std::string& args) {
+  const std::string command = std::string(DEMCAL_BINARY) + " " + args + " 2>&1";
+  CommandOutput result;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) return result;
+  std::array<char, 4096> buffer{};
+  std::size_t n = 0;
+  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) result.output.append(buffer.data(), n);
+  const int status = pclose(pipe);
+  result.exit_status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return result;
+}
+
+}  // namespace demcal::testing

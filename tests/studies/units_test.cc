@@ -1,0 +1,53 @@
+#include "studies/units.h"
+
+#include <gtest/gtest.h>
+
+namespace demcal::studies {
+namespace {
+
+double si(const char* text) {
+  std::string error;
+  auto v = parse_unit_value(text, &error);
+  EXPECT_TRUE(v.has_value()) << text << ": " << error;
+  return v ? v->value : 0.0;
+}
+
+TEST(Units, ConvertsTheBriefsExamplesToSi) {
+  EXPECT_DOUBLE_EQ(si("0.2 mm"), 2e-4);
+  EXPECT_DOUBLE_EQ(si("8 deg"), 8.0);
+  EXPECT_DOUBLE_EQ(si("53.1 GPa"), 53.1e9);
+  EXPECT_DOUBLE_EQ(si("100 m/min"), 100.0 / 60.0);
+}
+
+TEST(Units, BareNumberHasNoDimension) {
+  auto v = parse_unit_value("4e-4");
+  ASSERT_TRUE(v);
+  EXPECT_DOUBLE_EQ(v->value, 4e-4);
+  EXPECT_EQ(v->dimension, "");
+}
+
+TEST(Units, RadiansBecomeDegrees) { EXPECT_NEAR(si("3.141592653589793 rad"), 180.0, 1e-12); }
+
+TEST(Units, WhitespaceAndPlusSignAreAccepted) { EXPECT_DOUBLE_EQ(si("  +5 m/s "), 5.0); }
+
+TEST(Units, UnknownUnitIsRefusedWithTheKnownOnesListed) {
+  std::string error;
+  EXPECT_FALSE(parse_unit_value("3 furlongs", &error));
+  EXPECT_NE(error.find("unknown unit 'furlongs'"), std::string::npos) << error;
+  EXPECT_NE(error.find("mm"), std::string::npos) << error;
+}
+
+TEST(Units, TextWithoutANumberIsRefused) {
+  std::string error;
+  EXPECT_FALSE(parse_unit_value("mm", &error));
+  EXPECT_NE(error.find("does not start with a number"), std::string::npos) << error;
+  EXPECT_FALSE(parse_unit_value("", &error));
+}
+
+TEST(Units, NonFiniteNumbersAreRefused) {
+  EXPECT_FALSE(parse_unit_value("inf m"));
+  EXPECT_FALSE(parse_unit_value("nan"));
+}
+
+}  // namespace
+}  // namespace demcal::studies
