@@ -1,0 +1,46 @@
+#pragma once
+// Per-point HDF5 series files. Layout (docs/schema.md): one group per series at the file's
+// root, named after the series (sanitised); in it one 1-D double dataset per column, all of
+// the same length, each with a string attribute `unit`; the group's attribute `columns`
+// lists the column names in order (the first is the abscissa, normally `time` in s).
+//
+// write_series_file writes to a temporary name beside `path`, fsyncs it and renames it
+// over `path` only when complete, so a reader sees the old file, the new one, or none.
+// Readers turn every HDF5 failure (truncated, corrupt, missing) into a DbError (kind corrupt
+// or io); HDF5's own printing to stderr is silenced.
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "db/result.h"
+
+namespace demcal::db {
+
+struct SeriesColumn {
+  std::string name;            // e.g. "time", "force_x"
+  std::string unit;            // SI unit symbol, e.g. "s", "N"
+  std::vector<double> values;
+};
+
+struct Series {
+  std::string name;                  // e.g. "cutting_force"
+  std::vector<SeriesColumn> columns; // columns[0] is the abscissa (time); equal lengths
+};
+
+// Writes all series into one file at `path` (replacing it atomically). Refuses (nothing
+// written) an empty or duplicate series/column name after sanitising, or columns of unequal
+// length.
+Status write_series_file(const std::string& path, const std::vector<Series>& series);
+
+// Names of the series in the file, in the order they were written.
+Result<std::vector<std::string>> list_series(const std::string& path);
+
+// One series with its columns and units. `name` is sanitised the same way as on writing.
+Result<Series> read_series(const std::string& path, const std::string& name);
+
+// The name as it may appear in a file or group name: letters, digits, '_', '-', '.' kept,
+// every other byte becomes '_', no leading '.', at most 128 bytes; "" stays "" (refused by
+// the writers). Never contains '/' or "..": it cannot leave a folder.
+std::string sanitize_name(std::string_view name);
+
+}  // namespace demcal::db
