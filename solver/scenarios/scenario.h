@@ -1,0 +1,88 @@
+#pragma once
+// The contract every virtual experiment keeps (issue 4): it declares its parameters once,
+// takes a flat, fully resolved parameter set, builds its specimen and fixtures, runs the
+// solver and returns named scalars with units, named time series and a provenance record.
+// No JSON, SQLite or HDF5 here: the runner translates.
+#include <atomic>
+#include <functional>
+#include <map>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "solver/parameter_error.h"
+#include "solver/scenarios/param_spec.h"
+
+namespace demcal::solver {
+
+using ParameterSet = std::map<std::string, ParamValue>;
+
+struct ScalarResult {
+  std::string name;  // "absorbed_energy"
+  double value = 0.0;
+  std::string unit;  // "J"
+};
+
+// A time series: column 0 is the abscissa (usually time), the others share its length.
+struct SeriesResult {
+  std::string name;                  // "striker_force"
+  std::vector<std::string> columns;  // {"time", "force"}
+  std::vector<std::string> units;    // {"s", "N"}
+  std::vector<std::vector<double>> values;  // values[column][row]
+};
+
+struct ScenarioProvenance {
+  long long particles = 0;
+  long long rods = 0;
+  double time_step = 0.0;       // [s]
+  long long steps = 0;
+  double simulated_time = 0.0;  // [s]
+  double wall_time = 0.0;       // [s]
+  double energy_balance_error = 0.0;  // |E_now - (E_0 + W_ext)| / max(E scale), see EnergyBook
+  std::string stop_reason;      // "end_time", "stop_condition: specimen broken and striker clear", ...
+  int threads = 1;
+};
+
+struct ScenarioOutput {
+  std::vector<ScalarResult> scalars;
+  std::vector<SeriesResult> series;
+  ScenarioProvenance provenance;
+};
+
+// Why a run gave no result: refused parameters (before the run) or a failed run (divergence).
+struct ScenarioError {
+  enum class Kind { kRefusedParameters, kDiverged, kCancelled, kInternal } kind = Kind::kInternal;
+  std::vector<std::string> parameters;  // the parameters involved, for kRefusedParameters
+  std::string message;                  // names the parameters and the rule, or step/time/reason
+};
+
+using ScenarioResult = std::variant<ScenarioOutput, ScenarioError>;
+
+// What the caller lends a run: progress reports (simulated time against end time), a way to ask
+// it to stop, and the threads it may use.
+struct RunContext {
+  int threads = 1;
+  std::function<void(double simulated_time, double end_time)> progress;  // may be empty
+  const std::atomic<bool>* cancel = nullptr;  // when set and true, the run stops with kCancelled
+};
+
+class Scenario {
+ public:
+  virtual ~Scenario() = default;
+  // Parameters with their defaults; presets override some defaults ("quick", "paper").
+  [[nodiscard]] virtual const std::vector<ParamSpec>& parameters() const = 0;
+  // Names of the presets and the values they set, applied before the study's own parameters.
+  [[nodiscard]] virtual const std::map<std::string, ParameterSet>& presets() const = 0;
+  // Result quantities it produces: name and unit (for validation of calibration targets).
+  [[nodiscard]] virtual const std::vector<std::pair<std::string, std::string>>& results() const = 0;
+  // Runs with a complete set (every declared parameter present and in range; see
+  // resolve_parameters). Never throws.
+  virtual ScenarioResult run(const ParameterSet& parameters, const RunContext& context) const = 0;
+};
+
+// Defaults, then the preset's values, then `given`: a complete set, or the error naming an
+// unknown parameter, an unknown preset, a wrong type or a value outside its range.
+std::variant<ParameterSet, ScenarioError> resolve_parameters(const Scenario& scenario, const std::string& preset,
+                                                             const ParameterSet& given);
+
+}  // namespace demcal::solver
