@@ -1,0 +1,34 @@
+#pragma once
+// From a validated Study to its Points (sweeps) or to one evaluation's experiments
+// (calibrations). Deterministic: the same study gives the same points in the same order on
+// every machine (no std:: distributions, whose output the standard leaves open).
+#include <cstddef>
+#include <vector>
+
+#include "studies/point.h"
+#include "studies/study.h"
+
+namespace demcal::studies {
+
+// Points a sweep study expands to, saturating at SIZE_MAX; 0 for a calibration.
+std::size_t count_points(const Study& study);
+
+// Every point of a sweep study, index 0..n-1: the product of the sweep blocks (first block
+// slowest), each point then repeated with every seed of repeat_seeds (innermost). A study
+// without sweep gives the one point `parameters`. A calibration gives no points.
+// Precondition: `study` came from parse_study (which checked the limit).
+std::vector<Point> expand(const Study& study);
+
+// One experiment of a calibration evaluation and the indices of the targets it measures.
+struct Experiment {
+  Point point;                       // index = position in the returned list
+  std::vector<std::size_t> targets;  // indices into calibrate->targets
+};
+
+// The experiments one objective evaluation runs at `free_values` (one per FreeParameter, in
+// calibrate->free order, declared unit): targets with the same scenario, preset and
+// parameters share one experiment. Precondition: study.calibrate is set and
+// free_values.size() == calibrate->free.size().
+std::vector<Experiment> calibration_experiments(const Study& study, const std::vector<double>& free_values);
+
+}  // namespace demcal::studies

@@ -1,0 +1,139 @@
+#pragma once
+// A validated study: what a study file says, resolved to SI numbers and checked against a
+// Catalog. parse_study (study_parser.h) is the only way to make one that expand() may trust.
+// docs/study-format.md describes the file format key by key.
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "studies/param_value.h"
+
+namespace demcal::studies {
+
+enum class Scale { Linear, Log };
+
+// One swept parameter and its values, in file order (grid from/to/steps already expanded).
+struct Axis {
+  std::string name;
+  std::vector<ParamValue> values;
+};
+
+// Cartesian product of the axes; the last axis varies fastest.
+struct GridBlock {
+  std::vector<Axis> axes;
+};
+
+// Axes of equal length taken together: point i takes values[i] of every axis.
+struct ZipBlock {
+  std::vector<Axis> axes;
+};
+
+// A sampled parameter: [low, high] in the declared unit, sampled uniformly in the value
+// (Linear) or in its logarithm (Log). Integer parameters are rounded to the nearest integer.
+struct SampleRange {
+  std::string name;
+  double low = 0.0;
+  double high = 0.0;
+  Scale scale = Scale::Linear;
+  bool integer = false;
+};
+
+// Latin hypercube: `samples` points, one per stratum in every dimension (sweep_lhs.h).
+struct LhsBlock {
+  std::size_t samples = 0;
+  std::uint64_t seed = 0;
+  std::vector<SampleRange> ranges;
+};
+
+// Sobol' sequence with Joe-Kuo direction numbers, from its first point (the origin) on;
+// `scramble` applies a random digital shift drawn from `seed` (sweep_sobol.h).
+struct SobolBlock {
+  std::size_t samples = 0;
+  std::uint64_t seed = 0;
+  bool scramble = false;
+  std::vector<SampleRange> ranges;
+};
+
+// Dakota's centred parameter study: the base point, then each parameter of `vary` alone at
+// its values (base excluded), the others held at base. `base` holds a value for every name
+// in `vary` (from the block's "base" or else the study's "parameters").
+struct OneAtATimeBlock {
+  ParamMap base;
+  std::vector<Axis> vary;
+};
+
+using SweepBlock = std::variant<GridBlock, ZipBlock, LhsBlock, SobolBlock, OneAtATimeBlock>;
+
+// ---- calibrate (issue 6) ----------------------------------------------------------------
+
+// A parameter the optimizer moves, in its declared unit. The optimizer works on the scaled
+// variable: (x - min) / (max - min) for Linear, log(x / min) / log(max / min) for Log.
+struct FreeParameter {
+  std::string name;
+  double min = 0.0;
+  double max = 0.0;
+  double start = 0.0;  // min <= start <= max
+  Scale scale = Scale::Linear;
+};
+
+// One measured quantity. Its experiment is `scenario` (default: the study's) at `preset`
+// (default: the study's) with the study's parameters, then `parameters` over them, then the
+// free parameters over all.
+struct Target {
+  std::string quantity;  // a result the scenario declares: "absorbed_energy"
+  std::string unit;      // that result's declared unit (value and sigma are in it)
+  double value = 0.0;
+  std::optional<double> sigma;   // exactly one of sigma and weight is set; sigma > 0
+  std::optional<double> weight;  // weight > 0
+  std::string scenario;
+  std::optional<std::string> preset;
+  ParamMap parameters;
+
+  // The factor of this target's squared residual in the objective: 1/sigma^2 or weight.
+  [[nodiscard]] double residual_weight() const;
+};
+
+// The optimizer's settings; field names and meanings follow NLopt's (runner/ maps them).
+struct Calibration {
+  std::vector<FreeParameter> free;  // file order = the optimizer's variable order
+  std::vector<Target> targets;      // file order
+  std::string algorithm;            // an NLopt name, "LN_BOBYQA" (nlopt_algorithms.h)
+  std::optional<std::string> local_algorithm;  // for G_MLSL*, *AUGLAG*: a local LN_* name
+  int max_evaluations = 100;              // nlopt set_maxeval; default 100
+  std::optional<double> max_time;         // seconds, nlopt set_maxtime
+  std::optional<double> f_tolerance;      // relative, nlopt set_ftol_rel
+  std::optional<double> x_tolerance;      // relative on the scaled variables, set_xtol_rel
+  std::optional<double> stop_value;       // nlopt set_stopval (objective <= it stops)
+  std::optional<int> population;          // nlopt set_population (CRS2, ISRES, ESCH, MLSL)
+  std::uint64_t seed = 1;                 // nlopt::srand; default 1 so reruns repeat
+};
+
+// ---- the study --------------------------------------------------------------------------
+
+struct Limits {
+  std::size_t max_points = 100000;  // a sweep expanding to more points is refused
+};
+
+struct Study {
+  std::string file;         // the name messages use (as given to parse_study)
+  std::string name;
+  std::string description;  // optional free text
+  std::string scenario;
+  std::optional<std::string> preset;  // one of the scenario's presets; parameters override it
+  ParamMap parameters;                // fixed values, declared unit
+
+  // Sweep blocks, combined as their Cartesian product (the first block varies slowest).
+  // Empty with no calibrate: the study is the single point `parameters`.
+  std::vector<SweepBlock> sweep;
+  // Seeds each swept point runs with (the `seed` parameter), innermost; empty: no repeat.
+  std::vector<std::int64_t> repeat_seeds;
+  std::optional<Calibration> calibrate;  // set: no sweep, no repeat
+  Limits limits;
+
+  std::size_t point_count = 0;  // what expand() produces; 0 for a calibration
+};
+
+}  // namespace demcal::studies
