@@ -1,0 +1,49 @@
+#pragma once
+// Where points run. The job runner hands a PointJob to an Executor and collects
+// PointCompletions; it never knows whether the point ran inline (tests), in a child process
+// (the default: a crash of one point cannot take the others down) or on an MPI rank.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "solver/scenarios/scenario.h"
+
+namespace demcal::runner {
+
+struct PointJob {
+  std::int64_t point_id = 0;
+  std::string scenario;
+  solver::ParameterSet parameters;  // complete: resolve_parameters has run
+  double timeout_s = 0.0;           // wall-clock limit of the run; 0: none
+  int threads = 1;                  // OpenMP threads the solver may use
+};
+
+struct PointCompletion {
+  std::int64_t point_id = 0;
+  // The scenario's output or error; a crash, a timeout or a lost worker arrive as
+  // ScenarioError{kInternal} with a message that says which ("killed by signal 11 (SIGSEGV)").
+  solver::ScenarioResult result;
+  double wall_time_s = 0.0;
+};
+
+struct PointProgress {
+  std::int64_t point_id = 0;
+  double simulated_time = 0.0, end_time = 0.0;
+};
+
+class Executor {
+ public:
+  virtual ~Executor() = default;
+  [[nodiscard]] virtual int capacity() const = 0;
+  [[nodiscard]] virtual int running() const = 0;
+  // Starts the job; requires running() < capacity().
+  virtual void start(PointJob job) = 0;
+  // Waits up to timeout_s for at least one completion and returns all that are complete;
+  // appends the latest progress of running points to *progress when given.
+  virtual std::vector<PointCompletion> poll(double timeout_s, std::vector<PointProgress>* progress) = 0;
+  // Stops every running point at once (second Ctrl-C); their completions are not reported.
+  // Returns the ids of the points that were stopped.
+  virtual std::vector<std::int64_t> kill_all() = 0;
+};
+
+}  // namespace demcal::runner
