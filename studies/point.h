@@ -23,7 +23,8 @@ struct Point {
 };
 
 // Shortest text that reads back to exactly `x` (std::to_chars), -0 written as 0;
-// e.g. 0.08 -> "0.08", 53100000000 -> "53100000000", 2e-4 -> "0.0002", 1e-7 -> "1e-07".
+// whichever of fixed and scientific is shorter: 0.08 -> "0.08", 5.31e10 -> "5.31e+10",
+// 2e-4 -> "2e-04", 1500 -> "1500", 3.0 -> "3".
 // Precondition: x is finite (the parser refuses anything else).
 std::string format_number(double x);
 

@@ -8,7 +8,7 @@
 
 namespace demcal::studies {
 
-inline constexpr std::size_t kSobolMaxDimensions = 21;
+inline constexpr std::size_t kSobolMaxDimensions = 32;
 
 // samples x dims, dims <= kSobolMaxDimensions. With `scramble`, every dimension is XORed
 // with a random 32-bit digital shift drawn from std::mt19937_64(seed) (upper 32 bits of one

@@ -8,9 +8,14 @@
 namespace demcal::studies {
 namespace {
 
+// One unit: SI value = number * 10^exp10 * multiplier / divisor. The power of ten is applied
+// to the decimal text and the divisor by a division, so each conversion rounds at most once
+// where it can ("100 m/min" is 100/60 correctly rounded, not 100 * 0.01666...).
 struct UnitRow {
   std::string_view symbol;
-  double factor;  // SI value of one of this unit
+  int exp10;
+  double multiplier;
+  double divisor;
   std::string_view dimension;
 };
 
@@ -18,35 +23,85 @@ struct UnitRow {
 constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 
 constexpr std::array kUnits{
-    UnitRow{"m", 1.0, "length"},          UnitRow{"cm", 1e-2, "length"},
-    UnitRow{"mm", 1e-3, "length"},        UnitRow{"um", 1e-6, "length"},
-    UnitRow{"µm", 1e-6, "length"},        UnitRow{"nm", 1e-9, "length"},
-    UnitRow{"deg", 1.0, "angle"},         UnitRow{"°", 1.0, "angle"},
-    UnitRow{"rad", kDegPerRad, "angle"},  UnitRow{"Pa", 1.0, "pressure"},
-    UnitRow{"kPa", 1e3, "pressure"},      UnitRow{"MPa", 1e6, "pressure"},
-    UnitRow{"GPa", 1e9, "pressure"},      UnitRow{"N/m^2", 1.0, "pressure"},
-    UnitRow{"N/mm^2", 1e6, "pressure"},   UnitRow{"m/s", 1.0, "velocity"},
-    UnitRow{"mm/s", 1e-3, "velocity"},    UnitRow{"m/min", 1.0 / 60.0, "velocity"},
-    UnitRow{"mm/min", 1e-3 / 60.0, "velocity"}, UnitRow{"s", 1.0, "time"},
-    UnitRow{"ms", 1e-3, "time"},          UnitRow{"us", 1e-6, "time"},
-    UnitRow{"µs", 1e-6, "time"},          UnitRow{"ns", 1e-9, "time"},
-    UnitRow{"min", 60.0, "time"},         UnitRow{"h", 3600.0, "time"},
-    UnitRow{"kg", 1.0, "mass"},           UnitRow{"g", 1e-3, "mass"},
-    UnitRow{"kg/m^3", 1.0, "density"},    UnitRow{"g/cm^3", 1e3, "density"},
-    UnitRow{"J", 1.0, "energy"},          UnitRow{"mJ", 1e-3, "energy"},
-    UnitRow{"kJ", 1e3, "energy"},         UnitRow{"N", 1.0, "force"},
-    UnitRow{"kN", 1e3, "force"},          UnitRow{"N/m", 1.0, "force per length"},
-    UnitRow{"N/mm", 1e3, "force per length"}, UnitRow{"K", 1.0, "temperature difference"},
-    UnitRow{"W/(m K)", 1.0, "thermal conductivity"}, UnitRow{"W/m/K", 1.0, "thermal conductivity"},
-    UnitRow{"J/(kg K)", 1.0, "specific heat capacity"}, UnitRow{"J/kg/K", 1.0, "specific heat capacity"},
-    UnitRow{"1/s", 1.0, "strain rate"},   UnitRow{"Hz", 1.0, "frequency"},
-    UnitRow{"%", 1e-2, "ratio"},          UnitRow{"N m/rad", 1.0, "rotational stiffness"},
+    UnitRow{"m", 0, 1, 1, "length"},
+    UnitRow{"cm", -2, 1, 1, "length"},
+    UnitRow{"mm", -3, 1, 1, "length"},
+    UnitRow{"um", -6, 1, 1, "length"},
+    UnitRow{"µm", -6, 1, 1, "length"},
+    UnitRow{"nm", -9, 1, 1, "length"},
+    UnitRow{"deg", 0, 1, 1, "angle"},
+    UnitRow{"°", 0, 1, 1, "angle"},
+    UnitRow{"rad", 0, kDegPerRad, 1, "angle"},
+    UnitRow{"Pa", 0, 1, 1, "pressure"},
+    UnitRow{"kPa", 3, 1, 1, "pressure"},
+    UnitRow{"MPa", 6, 1, 1, "pressure"},
+    UnitRow{"GPa", 9, 1, 1, "pressure"},
+    UnitRow{"N/m^2", 0, 1, 1, "pressure"},
+    UnitRow{"N/mm^2", 6, 1, 1, "pressure"},
+    UnitRow{"m/s", 0, 1, 1, "velocity"},
+    UnitRow{"mm/s", -3, 1, 1, "velocity"},
+    UnitRow{"m/min", 0, 1, 60, "velocity"},
+    UnitRow{"mm/min", -3, 1, 60, "velocity"},
+    UnitRow{"s", 0, 1, 1, "time"},
+    UnitRow{"ms", -3, 1, 1, "time"},
+    UnitRow{"us", -6, 1, 1, "time"},
+    UnitRow{"µs", -6, 1, 1, "time"},
+    UnitRow{"ns", -9, 1, 1, "time"},
+    UnitRow{"min", 0, 60, 1, "time"},
+    UnitRow{"h", 0, 3600, 1, "time"},
+    UnitRow{"kg", 0, 1, 1, "mass"},
+    UnitRow{"g", -3, 1, 1, "mass"},
+    UnitRow{"kg/m^3", 0, 1, 1, "density"},
+    UnitRow{"g/cm^3", 3, 1, 1, "density"},
+    UnitRow{"J", 0, 1, 1, "energy"},
+    UnitRow{"mJ", -3, 1, 1, "energy"},
+    UnitRow{"kJ", 3, 1, 1, "energy"},
+    UnitRow{"N", 0, 1, 1, "force"},
+    UnitRow{"kN", 3, 1, 1, "force"},
+    UnitRow{"N/m", 0, 1, 1, "force per length"},
+    UnitRow{"N/mm", 3, 1, 1, "force per length"},
+    UnitRow{"K", 0, 1, 1, "temperature difference"},
+    UnitRow{"W/(m K)", 0, 1, 1, "thermal conductivity"},
+    UnitRow{"W/m/K", 0, 1, 1, "thermal conductivity"},
+    UnitRow{"J/(kg K)", 0, 1, 1, "specific heat capacity"},
+    UnitRow{"J/kg/K", 0, 1, 1, "specific heat capacity"},
+    UnitRow{"1/s", 0, 1, 1, "strain rate"},
+    UnitRow{"Hz", 0, 1, 1, "frequency"},
+    UnitRow{"%", -2, 1, 1, "ratio"},
+    UnitRow{"N m/rad", 0, 1, 1, "rotational stiffness"},
+    UnitRow{"N m s/rad", 0, 1, 1, "rotational damping"},
+    UnitRow{"kg m^2", 0, 1, 1, "moment of inertia"},
 };
 
 std::string_view trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
   while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
   return s;
+}
+
+const UnitRow* find_row(std::string_view symbol) {
+  for (const UnitRow& row : kUnits) {
+    if (row.symbol == symbol) return &row;
+  }
+  return nullptr;
+}
+
+// The decimal text `number` (as from_chars read it) times 10^exp10, read again as one
+// correctly rounded double: "0.2" and -3 read "0.2e-3".
+bool shift_decimal(std::string_view number, int exp10, double* out) {
+  std::string_view mantissa = number;
+  long long exponent = 0;
+  const std::size_t e = number.find_first_of("eE");
+  if (e != std::string_view::npos) {
+    mantissa = number.substr(0, e);
+    std::string_view digits = number.substr(e + 1);
+    if (!digits.empty() && digits.front() == '+') digits.remove_prefix(1);
+    const auto [p, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), exponent);
+    if (ec != std::errc() || p != digits.data() + digits.size()) return false;
+  }
+  const std::string text = std::string(mantissa) + "e" + std::to_string(exponent + exp10);
+  const auto [p, ec] = std::from_chars(text.data(), text.data() + text.size(), *out);
+  return ec == std::errc() && p == text.data() + text.size();
 }
 
 }  // namespace
@@ -63,21 +118,47 @@ std::optional<UnitValue> parse_unit_value(std::string_view text, std::string* er
   const char* end = s.data() + s.size();
   if (*begin == '+') ++begin;  // from_chars refuses a leading '+', people write it
   const auto [ptr, ec] = std::from_chars(begin, end, number);
+  if (ec == std::errc::result_out_of_range) {
+    return fail("'" + std::string(text) + "' is out of the range of a double");
+  }
   if (ec != std::errc() || ptr == begin) {
     return fail("'" + std::string(text) + "' does not start with a number");
   }
   if (!std::isfinite(number)) return fail("'" + std::string(text) + "' is not a finite number");
   const std::string_view unit = trim(std::string_view(ptr, static_cast<std::size_t>(end - ptr)));
   if (unit.empty()) return UnitValue{number, ""};
-  for (const UnitRow& row : kUnits) {
-    if (row.symbol == unit) return UnitValue{number * row.factor, std::string(row.dimension)};
+  const UnitRow* row = find_row(unit);
+  if (row == nullptr) {
+    std::string known;
+    for (const UnitRow& r : kUnits) {
+      if (!known.empty()) known += ", ";
+      known += r.symbol;
+    }
+    return fail("unknown unit '" + std::string(unit) + "' in '" + std::string(text) + "' (known: " + known + ")");
   }
-  std::string known;
-  for (const UnitRow& row : kUnits) {
-    if (!known.empty()) known += ", ";
-    known += row.symbol;
+  double value = number;
+  if (row->exp10 != 0) {
+    const std::string_view digits(begin, static_cast<std::size_t>(ptr - begin));
+    if (!shift_decimal(digits, row->exp10, &value) || !std::isfinite(value)) {
+      return fail("'" + std::string(text) + "' is out of the range of a double");
+    }
   }
-  return fail("unknown unit '" + std::string(unit) + "' in '" + std::string(text) + "' (known: " + known + ")");
+  if (row->multiplier != 1.0) value *= row->multiplier;
+  if (row->divisor != 1.0) value /= row->divisor;
+  return UnitValue{value, std::string(row->dimension)};
+}
+
+std::optional<UnitInfo> find_unit(std::string_view symbol) {
+  if (symbol.empty() || symbol == "1") return UnitInfo{"", 1.0};
+  const UnitRow* row = find_row(symbol);
+  if (row == nullptr) return std::nullopt;
+  return UnitInfo{std::string(row->dimension), std::pow(10.0, row->exp10) * row->multiplier / row->divisor};
+}
+
+std::vector<std::string> known_unit_symbols() {
+  std::vector<std::string> symbols;
+  for (const UnitRow& row : kUnits) symbols.emplace_back(row.symbol);
+  return symbols;
 }
 
 }  // namespace demcal::studies

@@ -4,6 +4,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace demcal::studies {
 
@@ -14,6 +15,20 @@ struct UnitValue {
 
 // Parses "<number> [unit]". Returns nullopt and sets *error (if given) to a one-line reason
 // for text that is not a finite number followed by a known unit.
+// Powers of ten are applied to the decimal text ("0.2 mm" reads as 0.2e-3), so a value
+// written with a prefix is the same double as the same value written in SI.
 std::optional<UnitValue> parse_unit_value(std::string_view text, std::string* error = nullptr);
+
+struct UnitInfo {
+  std::string dimension;  // as UnitValue::dimension; "" for "1" and "" (dimensionless)
+  double factor = 1.0;    // SI value of one of this unit
+};
+
+// The dimension and SI factor of a unit symbol as parse_unit_value knows it ("GPa": pressure,
+// 1e9); nullopt for an unknown symbol. "" and "1" mean dimensionless.
+std::optional<UnitInfo> find_unit(std::string_view symbol);
+
+// Every known symbol, in table order (for messages and docs).
+std::vector<std::string> known_unit_symbols();
 
 }  // namespace demcal::studies

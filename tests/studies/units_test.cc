@@ -51,3 +51,43 @@ TEST(Units, NonFiniteNumbersAreRefused) {
 
 }  // namespace
 }  // namespace demcal::studies
+
+namespace demcal::studies {
+namespace {
+
+// "0.9 mm" must be the very double 9e-4 (0.9 * 0.001 is one ulp off it),
+// or the same point written two ways would hash differently.
+TEST(Units, PrefixedValuesAreTheSameDoubleAsTheirSiSpelling) {
+  EXPECT_EQ(si("0.2 mm"), 2e-4);
+  EXPECT_EQ(si("53.1 GPa"), 5.31e10);
+  EXPECT_EQ(si("0.4 mm"), 4e-4);
+  EXPECT_EQ(si("1.5e2 mm"), 0.15);
+  EXPECT_EQ(si("-3 um"), -3e-6);
+  EXPECT_EQ(si("8 %"), 0.08);
+  EXPECT_EQ(si("0.9 mm"), 9e-4);
+  EXPECT_EQ(si("0.07 mm"), 7e-5);
+  EXPECT_NE(0.9 * 1e-3, 9e-4);  // the trap the decimal shift avoids
+}
+
+TEST(Units, DivisorUnitsRoundOnce) { EXPECT_EQ(si("100 m/min"), 100.0 / 60.0); }
+
+TEST(Units, FindUnitGivesDimensionAndFactor) {
+  auto gpa = find_unit("GPa");
+  ASSERT_TRUE(gpa);
+  EXPECT_EQ(gpa->dimension, "pressure");
+  EXPECT_DOUBLE_EQ(gpa->factor, 1e9);
+  ASSERT_TRUE(find_unit(""));
+  EXPECT_EQ(find_unit("")->dimension, "");
+  EXPECT_EQ(find_unit("1")->dimension, "");
+  EXPECT_FALSE(find_unit("furlong"));
+  EXPECT_DOUBLE_EQ(find_unit("m/min")->factor, 1.0 / 60.0);
+}
+
+TEST(Units, OverflowingExponentIsRefused) {
+  std::string error;
+  EXPECT_FALSE(parse_unit_value("1e308 GPa", &error));
+  EXPECT_NE(error.find("out of the range"), std::string::npos) << error;
+}
+
+}  // namespace
+}  // namespace demcal::studies

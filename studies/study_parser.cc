@@ -1,0 +1,823 @@
+#include "studies/study_parser.h"
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <set>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "studies/expansion.h"
+#include "studies/nlopt_algorithms.h"
+#include "studies/point.h"
+#include "studies/sweep_sobol.h"
+#include "studies/units.h"
+
+namespace demcal::studies {
+namespace {
+
+// ordered_json keeps the file's key order: grid axes and free parameters follow it.
+using Json = nlohmann::ordered_json;
+
+// The validator refuses by throwing Refusal, caught in parse_study below: the first broken
+// rule ends validation, and no exception leaves this file.
+struct Refusal {
+  StudyError error;
+};
+
+std::string child(const std::string& path, std::string_view key) {
+  return path.empty() ? std::string(key) : path + "." + std::string(key);
+}
+
+std::string element(const std::string& path, std::size_t i) { return path + "[" + std::to_string(i) + "]"; }
+
+std::string type_name(const Json& j) {
+  switch (j.type()) {
+    case Json::value_t::null: return "null";
+    case Json::value_t::object: return "an object";
+    case Json::value_t::array: return "an array";
+    case Json::value_t::string: return "a string";
+    case Json::value_t::boolean: return "a boolean";
+    default: return "a number";
+  }
+}
+
+std::string join(const std::vector<std::string>& names) {
+  std::string text;
+  for (const std::string& n : names) {
+    if (!text.empty()) text += ", ";
+    text += n;
+  }
+  return text;
+}
+
+std::string suggestion(std::string_view wanted, const std::vector<std::string>& known) {
+  if (auto near = nearest_name(wanted, known)) return " (did you mean '" + *near + "'?)";
+  return "";
+}
+
+bool is_dimensionless(const std::string& unit) { return unit.empty() || unit == "1"; }
+
+// "0.0015 m" or "1.5" (dimensionless).
+std::string with_unit(double x, const std::string& unit) {
+  return is_dimensionless(unit) ? format_number(x) : format_number(x) + " " + unit;
+}
+
+class Parser {
+ public:
+  Parser(std::string file, const Catalog& catalog) : file_(std::move(file)), catalog_(catalog) {}
+
+  Study parse(const Json& root);
+
+ private:
+  [[noreturn]] void refuse(const std::string& path, std::string rule) const {
+    throw Refusal{StudyError{file_, path, std::move(rule), 0, 0}};
+  }
+
+  void check_keys(const Json& object, const std::string& path, const std::vector<std::string>& allowed) const;
+  const Json& require_object(const Json& j, const std::string& path) const;
+  std::int64_t integer(const Json& j, const std::string& path, std::int64_t min) const;
+  double positive_number(const Json& j, const std::string& path, std::string_view dimension) const;
+  const ScenarioSpec& scenario(const Json& j, const std::string& path) const;
+  const ParamSpec& param(const ScenarioSpec& s, std::string_view name, const std::string& path) const;
+  double number_in_unit(const Json& j, const std::string& unit, const std::string& what,
+                        const std::string& path) const;
+  void check_range(const ParamSpec& spec, double x, const std::string& path, const std::string& how = "") const;
+  ParamValue value(const ParamSpec& spec, const Json& j, const std::string& path) const;
+  ParamMap parameters(const ScenarioSpec& s, const Json& j, const std::string& path) const;
+
+  void sweep(Study& study, const ScenarioSpec& s, const Json& j);
+  SweepBlock block(Study& study, const ScenarioSpec& s, std::string_view kind, const Json& j,
+                   const std::string& path);
+  Axis axis(const ScenarioSpec& s, const std::string& name, const Json& j, const std::string& path) const;
+  std::vector<SampleRange> ranges(const ScenarioSpec& s, const Json& j, const std::string& path);
+  OneAtATimeBlock one_at_a_time(Study& study, const ScenarioSpec& s, const Json& j, const std::string& path);
+  void claim(const Study& study, const std::string& name, const std::string& path);
+  void repeat(Study& study, const ScenarioSpec& s, const Json& j);
+  Calibration calibrate(const Study& study, const ScenarioSpec& s, const Json& j);
+
+  std::string file_;
+  const Catalog& catalog_;
+  std::map<std::string, std::string> swept_by_;  // parameter -> path of the block that sweeps it
+};
+
+void Parser::check_keys(const Json& object, const std::string& path, const std::vector<std::string>& allowed) const {
+  for (const auto& [key, value] : object.items()) {
+    if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
+      refuse(child(path, key), "unknown key" + suggestion(key, allowed) + "; known keys: " + join(allowed));
+    }
+  }
+}
+
+const Json& Parser::require_object(const Json& j, const std::string& path) const {
+  if (!j.is_object()) refuse(path, "expected an object, got " + type_name(j));
+  return j;
+}
+
+std::int64_t Parser::integer(const Json& j, const std::string& path, std::int64_t min) const {
+  if (j.is_number_integer()) {
+    if (j.is_number_unsigned() && j.get<std::uint64_t>() > static_cast<std::uint64_t>(INT64_MAX)) {
+      refuse(path, j.dump() + " is too large");
+    }
+    const auto n = j.get<std::int64_t>();
+    if (n < min) refuse(path, std::to_string(n) + " is below the minimum " + std::to_string(min));
+    return n;
+  }
+  if (j.is_number_float()) refuse(path, "expected a whole number, got " + format_number(j.get<double>()));
+  refuse(path, "expected a whole number, got " + type_name(j));
+}
+
+// A number > 0, bare or with a unit of `dimension` ("" for dimensionless).
+double Parser::positive_number(const Json& j, const std::string& path, std::string_view dimension) const {
+  double x = 0.0;
+  if (j.is_number() && !j.is_boolean()) {
+    x = j.get<double>();
+  } else if (j.is_string() && !dimension.empty()) {
+    std::string why;
+    auto v = parse_unit_value(j.get<std::string>(), &why);
+    if (!v) refuse(path, why);
+    if (!v->dimension.empty() && v->dimension != dimension) {
+      refuse(path, "'" + j.get<std::string>() + "' is a " + v->dimension + ", expected a " + std::string(dimension));
+    }
+    x = v->value;
+  } else {
+    refuse(path, std::string("expected a positive number") + (dimension.empty() ? "" : " or a string with a unit") +
+                     ", got " + type_name(j));
+  }
+  if (!(x > 0.0)) refuse(path, format_number(x) + " is not positive");
+  return x;
+}
+
+const ScenarioSpec& Parser::scenario(const Json& j, const std::string& path) const {
+  if (!j.is_string()) refuse(path, "expected a scenario name (a string), got " + type_name(j));
+  const std::string name = j.get<std::string>();
+  if (const ScenarioSpec* s = catalog_.find(name)) return *s;
+  refuse(path, "unknown scenario '" + name + "'" + suggestion(name, catalog_.names()) + "; known scenarios: " +
+                   join(catalog_.names()));
+}
+
+const ParamSpec& Parser::param(const ScenarioSpec& s, std::string_view name, const std::string& path) const {
+  if (const ParamSpec* p = s.find_param(name)) return *p;
+  refuse(path, "unknown parameter of scenario " + s.name + suggestion(name, s.param_names()));
+}
+
+// A number (taken as already in `unit`) or a unit string converted into `unit`; `what`
+// names the thing for messages ("particle_radius", "absorbed_energy").
+double Parser::number_in_unit(const Json& j, const std::string& unit, const std::string& what,
+                              const std::string& path) const {
+  if (j.is_number() && !j.is_boolean()) return j.get<double>();
+  if (!j.is_string()) refuse(path, "expected a number or a string with a unit, got " + type_name(j));
+  const std::string text = j.get<std::string>();
+  std::string why;
+  auto v = parse_unit_value(text, &why);
+  if (!v) refuse(path, why);
+  if (v->dimension.empty()) return v->value;
+  const std::optional<UnitInfo> declared = find_unit(unit);
+  if (!declared) {
+    refuse(path, "'" + text + "': " + what + " is declared in '" + unit + "', which has no conversions; write a bare number");
+  }
+  const bool fits = v->dimension == declared->dimension || (v->dimension == "ratio" && declared->dimension.empty());
+  if (!fits) {
+    const std::string declared_text =
+        declared->dimension.empty() ? "dimensionless" : "a " + declared->dimension + " (" + unit + ")";
+    refuse(path, "'" + text + "' is a " + v->dimension + ", but " + what + " is " + declared_text);
+  }
+  return v->value / declared->factor;
+}
+
+void Parser::check_range(const ParamSpec& spec, double x, const std::string& path, const std::string& how) const {
+  if (spec.kind == ParamSpec::Kind::Integer && x != std::floor(x)) {
+    refuse(path, with_unit(x, spec.unit) + how + " is not a whole number, but " + spec.name + " is an integer");
+  }
+  if (x < spec.min) {
+    refuse(path, with_unit(x, spec.unit) + how + " is below the minimum " + with_unit(spec.min, spec.unit) + " of " +
+                     spec.name);
+  }
+  if (x > spec.max) {
+    refuse(path, with_unit(x, spec.unit) + how + " is above the maximum " + with_unit(spec.max, spec.unit) + " of " +
+                     spec.name);
+  }
+}
+
+ParamValue Parser::value(const ParamSpec& spec, const Json& j, const std::string& path) const {
+  if (spec.kind == ParamSpec::Kind::Choice) {
+    if (!j.is_string()) refuse(path, "expected one of " + join(spec.choices) + " (a string), got " + type_name(j));
+    const std::string choice = j.get<std::string>();
+    if (std::find(spec.choices.begin(), spec.choices.end(), choice) == spec.choices.end()) {
+      refuse(path, "'" + choice + "' is not one of " + join(spec.choices) + suggestion(choice, spec.choices));
+    }
+    return choice;
+  }
+  const double x = number_in_unit(j, spec.unit, spec.name, path);
+  check_range(spec, x, path);
+  return x;
+}
+
+ParamMap Parser::parameters(const ScenarioSpec& s, const Json& j, const std::string& path) const {
+  require_object(j, path);
+  ParamMap map;
+  for (const auto& [name, v] : j.items()) {
+    const std::string p = child(path, name);
+    map[name] = value(param(s, name, p), v, p);
+  }
+  return map;
+}
+
+// ---- sweep ------------------------------------------------------------------------------
+
+const std::vector<std::string> kBlockKinds{"grid", "zip", "lhs", "sobol", "one_at_a_time"};
+
+void Parser::claim(const Study& study, const std::string& name, const std::string& path) {
+  if (study.parameters.count(name) != 0) {
+    refuse(path, name + " is also fixed in parameters; set it in one place");
+  }
+  if (auto it = swept_by_.find(name); it != swept_by_.end()) {
+    refuse(path, name + " is already swept by " + it->second);
+  }
+}
+
+Axis Parser::axis(const ScenarioSpec& s, const std::string& name, const Json& j, const std::string& path) const {
+  const ParamSpec& spec = param(s, name, path);
+  Axis axis{name, {}};
+  if (j.is_array()) {
+    if (j.empty()) refuse(path, "empty list of values");
+    for (std::size_t i = 0; i < j.size(); ++i) axis.values.push_back(value(spec, j[i], element(path, i)));
+    return axis;
+  }
+  if (!j.is_object()) {
+    refuse(path, "expected a list of values or {\"from\", \"to\", \"steps\"}, got " + type_name(j));
+  }
+  if (spec.kind == ParamSpec::Kind::Choice) refuse(path, name + " is a choice parameter: list its values");
+  check_keys(j, path, {"from", "to", "steps", "scale"});
+  for (const char* key : {"from", "to", "steps"}) {
+    if (!j.contains(key)) refuse(child(path, key), "missing required key");
+  }
+  const double from = std::get<double>(value(spec, j["from"], child(path, "from")));
+  const double to = std::get<double>(value(spec, j["to"], child(path, "to")));
+  const std::int64_t steps = integer(j["steps"], child(path, "steps"), 2);
+  if (from == to) refuse(path, "from and to are both " + with_unit(from, spec.unit) + "; give a list for one value");
+  Scale scale = Scale::Linear;
+  if (j.contains("scale")) {
+    const Json& sc = j["scale"];
+    if (!sc.is_string() || (sc != "linear" && sc != "log")) {
+      refuse(child(path, "scale"), "expected \"linear\" or \"log\", got " + (sc.is_string() ? "'" + sc.get<std::string>() + "'" : type_name(sc)));
+    }
+    if (sc == "log") scale = Scale::Log;
+  }
+  if (scale == Scale::Log && (from <= 0.0 || to <= 0.0)) {
+    refuse(child(path, "scale"), "log scale needs from and to above 0, got from " + format_number(from) + " and to " +
+                                     format_number(to));
+  }
+  if (static_cast<std::size_t>(steps) > Limits{}.max_points * 100) refuse(child(path, "steps"), std::to_string(steps) + " steps is more than any study may expand to");
+  const auto n = static_cast<std::size_t>(steps);
+  for (std::size_t i = 0; i < n; ++i) {
+    // The ends are exact (written by the user); interior points by one formula each.
+    const double t = static_cast<double>(i) / static_cast<double>(n - 1);
+    double x = i == 0 ? from : i + 1 == n ? to
+               : scale == Scale::Linear   ? from + t * (to - from)
+                                          : std::exp(std::log(from) + t * (std::log(to) - std::log(from)));
+    if (spec.kind == ParamSpec::Kind::Integer) {
+      if (x != std::floor(x)) {
+        refuse(path, "step " + std::to_string(i) + " gives " + format_number(x) + ", not a whole number, but " + name +
+                         " is an integer");
+      }
+    }
+    axis.values.push_back(x);
+  }
+  return axis;
+}
+
+std::vector<SampleRange> Parser::ranges(const ScenarioSpec& s, const Json& j, const std::string& path) {
+  require_object(j, path);
+  if (j.empty()) refuse(path, "no ranges: give at least one {name: [low, high]}");
+  std::vector<SampleRange> out;
+  for (const auto& [name, r] : j.items()) {
+    const std::string p = child(path, name);
+    const ParamSpec& spec = param(s, name, p);
+    if (spec.kind == ParamSpec::Kind::Choice) refuse(p, name + " is a choice parameter: sweep it with grid or zip");
+    SampleRange range{name, 0.0, 0.0, Scale::Linear, spec.kind == ParamSpec::Kind::Integer};
+    if (r.is_array()) {
+      if (r.size() != 2) refuse(p, "expected [low, high], got " + std::to_string(r.size()) + " values");
+      range.low = std::get<double>(value(spec, r[0], element(p, 0)));
+      range.high = std::get<double>(value(spec, r[1], element(p, 1)));
+    } else if (r.is_object()) {
+      check_keys(r, p, {"low", "high", "scale"});
+      for (const char* key : {"low", "high"}) {
+        if (!r.contains(key)) refuse(child(p, key), "missing required key");
+      }
+      range.low = std::get<double>(value(spec, r["low"], child(p, "low")));
+      range.high = std::get<double>(value(spec, r["high"], child(p, "high")));
+      if (r.contains("scale")) {
+        const Json& sc = r["scale"];
+        if (!sc.is_string() || (sc != "linear" && sc != "log")) {
+          refuse(child(p, "scale"), "expected \"linear\" or \"log\", got " + (sc.is_string() ? "'" + sc.get<std::string>() + "'" : type_name(sc)));
+        }
+        if (sc == "log") range.scale = Scale::Log;
+      }
+    } else {
+      refuse(p, "expected [low, high] or {\"low\", \"high\", \"scale\"}, got " + type_name(r));
+    }
+    if (range.low >= range.high) {
+      refuse(p, "low " + with_unit(range.low, spec.unit) + " is not below high " + with_unit(range.high, spec.unit));
+    }
+    if (range.scale == Scale::Log && range.low <= 0.0) {
+      refuse(child(p, "scale"), "log scale needs low above 0, got low " + format_number(range.low));
+    }
+    out.push_back(range);
+  }
+  return out;
+}
+
+OneAtATimeBlock Parser::one_at_a_time(Study& study, const ScenarioSpec& s, const Json& j, const std::string& path) {
+  require_object(j, path);
+  check_keys(j, path, {"base", "vary"});
+  if (!j.contains("vary")) refuse(child(path, "vary"), "missing required key");
+  const Json& vary = require_object(j["vary"], child(path, "vary"));
+  if (vary.empty()) refuse(child(path, "vary"), "nothing to vary: give at least one parameter");
+  OneAtATimeBlock block;
+  if (j.contains("base")) {
+    const std::string bp = child(path, "base");
+    block.base = parameters(s, j["base"], bp);
+    for (const auto& [name, v] : block.base) {
+      if (!vary.contains(name)) refuse(child(bp, name), name + " is not varied by this block; fix it in parameters");
+      if (study.parameters.count(name) != 0) {
+        refuse(child(bp, name), name + " is also fixed in parameters; set its base in one place");
+      }
+    }
+  }
+  for (const auto& [name, entry] : vary.items()) {
+    const std::string p = child(child(path, "vary"), name);
+    const ParamSpec& spec = param(s, name, p);
+    if (auto it = swept_by_.find(name); it != swept_by_.end()) refuse(p, name + " is already swept by " + it->second);
+    if (block.base.count(name) == 0) {
+      auto fixed = study.parameters.find(name);
+      if (fixed == study.parameters.end()) {
+        refuse(p, "no base value for " + name + ": set it in parameters or in " + child(path, "base"));
+      }
+      block.base[name] = fixed->second;
+    }
+    require_object(entry, p);
+    check_keys(entry, p, {"step", "steps", "offsets", "values"});
+    Axis axis{name, {}};
+    const int forms = int(entry.contains("step")) + int(entry.contains("offsets")) + int(entry.contains("values"));
+    if (forms != 1) refuse(p, "give exactly one of step (with steps), offsets or values");
+    if (entry.contains("values")) {
+      const Json& values = entry["values"];
+      const std::string vp = child(p, "values");
+      if (!values.is_array()) refuse(vp, "expected a list of values, got " + type_name(values));
+      if (values.empty()) refuse(vp, "empty list of values");
+      for (std::size_t i = 0; i < values.size(); ++i) {
+        ParamValue v = value(spec, values[i], element(vp, i));
+        if (v == block.base[name]) refuse(element(vp, i), "equals the base value; the base point is run anyway");
+        axis.values.push_back(std::move(v));
+      }
+    } else {
+      if (spec.kind == ParamSpec::Kind::Choice) refuse(p, name + " is a choice parameter: list its values");
+      const double base = std::get<double>(block.base[name]);
+      std::vector<double> offsets;
+      if (entry.contains("step")) {
+        if (!entry.contains("steps")) refuse(child(p, "steps"), "missing required key");
+        const double step = number_in_unit(entry["step"], spec.unit, name, child(p, "step"));
+        if (!(step > 0.0)) refuse(child(p, "step"), format_number(step) + " is not positive");
+        const std::int64_t steps = integer(entry["steps"], child(p, "steps"), 1);
+        if (steps > 1000) refuse(child(p, "steps"), std::to_string(steps) + " is above the maximum 1000");
+        // Dakota's centred study: base - steps*step ... base - step, base + step ... base + steps*step.
+        for (std::int64_t k = -steps; k <= steps; ++k) {
+          if (k != 0) offsets.push_back(static_cast<double>(k) * step);
+        }
+      } else {
+        if (entry.contains("steps")) refuse(child(p, "steps"), "steps belongs to step, not offsets");
+        const Json& list = entry["offsets"];
+        const std::string op = child(p, "offsets");
+        if (!list.is_array()) refuse(op, "expected a list of offsets, got " + type_name(list));
+        if (list.empty()) refuse(op, "empty list of offsets");
+        for (std::size_t i = 0; i < list.size(); ++i) {
+          const double d = number_in_unit(list[i], spec.unit, name, element(op, i));
+          if (d == 0.0) refuse(element(op, i), "offset 0 is the base point, which is run anyway");
+          offsets.push_back(d);
+        }
+      }
+      for (const double d : offsets) {
+        const double x = base + d;
+        check_range(spec, x, p, " (base " + format_number(base) + (d < 0 ? " - " : " + ") + format_number(std::abs(d)) + ")");
+        axis.values.emplace_back(std::in_place_index<0>, x);
+      }
+    }
+    block.vary.push_back(std::move(axis));
+  }
+  for (const Axis& a : block.vary) swept_by_[a.name] = path;
+  return block;
+}
+
+SweepBlock Parser::block(Study& study, const ScenarioSpec& s, std::string_view kind, const Json& j,
+                         const std::string& path) {
+  if (kind == "grid" || kind == "zip") {
+    require_object(j, path);
+    if (j.empty()) refuse(path, "empty " + std::string(kind) + ": give at least one parameter");
+    std::vector<Axis> axes;
+    for (const auto& [name, v] : j.items()) {
+      const std::string p = child(path, name);
+      param(s, name, p);
+      claim(study, name, p);
+      axes.push_back(axis(s, name, v, p));
+      if (kind == "zip" && axes.back().values.size() != axes.front().values.size()) {
+        refuse(p, std::to_string(axes.back().values.size()) + " values, but " + child(path, axes.front().name) +
+                      " has " + std::to_string(axes.front().values.size()) + "; zip lists must have equal length");
+      }
+    }
+    for (const Axis& a : axes) swept_by_[a.name] = path;
+    if (kind == "grid") return GridBlock{std::move(axes)};
+    return ZipBlock{std::move(axes)};
+  }
+  if (kind == "lhs" || kind == "sobol") {
+    require_object(j, path);
+    if (kind == "lhs") check_keys(j, path, {"samples", "seed", "ranges"});
+    else check_keys(j, path, {"samples", "seed", "scramble", "ranges"});
+    for (const char* key : {"samples", "ranges"}) {
+      if (!j.contains(key)) refuse(child(path, key), "missing required key");
+    }
+    const auto samples = static_cast<std::size_t>(integer(j["samples"], child(path, "samples"), 1));
+    const auto seed = j.contains("seed") ? static_cast<std::uint64_t>(integer(j["seed"], child(path, "seed"), 0)) : 0u;
+    const std::string rp = child(path, "ranges");
+    if (j["ranges"].is_object()) {
+      for (const auto& [name, r] : j["ranges"].items()) {
+        param(s, name, child(rp, name));
+        claim(study, name, child(rp, name));
+      }
+    }
+    std::vector<SampleRange> rs = ranges(s, j["ranges"], rp);
+    for (const SampleRange& r : rs) swept_by_[r.name] = path;
+    if (kind == "lhs") return LhsBlock{samples, seed, std::move(rs)};
+    if (rs.size() > kSobolMaxDimensions) {
+      refuse(rp, std::to_string(rs.size()) + " dimensions, more than the " + std::to_string(kSobolMaxDimensions) +
+                     " this Sobol' sequence has direction numbers for");
+    }
+    bool scramble = false;
+    if (j.contains("scramble")) {
+      if (!j["scramble"].is_boolean()) refuse(child(path, "scramble"), "expected true or false, got " + type_name(j["scramble"]));
+      scramble = j["scramble"].get<bool>();
+    }
+    return SobolBlock{samples, seed, scramble, std::move(rs)};
+  }
+  return one_at_a_time(study, s, j, path);
+}
+
+void Parser::sweep(Study& study, const ScenarioSpec& s, const Json& j) {
+  auto add_blocks = [&](const Json& object, const std::string& path) {
+    if (!object.is_object()) refuse(path, "expected a sweep block {\"grid\": ...}, got " + type_name(object));
+    if (object.empty()) refuse(path, "empty sweep block: give one of " + join(kBlockKinds));
+    check_keys(object, path, kBlockKinds);
+    for (const auto& [kind, body] : object.items()) {
+      study.sweep.push_back(block(study, s, kind, body, child(path, kind)));
+    }
+  };
+  if (j.is_array()) {
+    if (j.empty()) refuse("sweep", "empty sweep: give at least one block (" + join(kBlockKinds) + ")");
+    for (std::size_t i = 0; i < j.size(); ++i) add_blocks(j[i], element("sweep", i));
+  } else if (j.is_object()) {
+    if (j.empty()) refuse("sweep", "empty sweep: give at least one block (" + join(kBlockKinds) + ")");
+    add_blocks(j, "sweep");
+  } else {
+    refuse("sweep", "expected a sweep block or a list of them, got " + type_name(j));
+  }
+}
+
+void Parser::repeat(Study& study, const ScenarioSpec& s, const Json& j) {
+  const ParamSpec* seed = s.find_param("seed");
+  if (seed == nullptr) refuse("repeat", "scenario " + s.name + " has no seed parameter to repeat with");
+  if (auto it = swept_by_.find("seed"); it != swept_by_.end()) {
+    refuse("repeat", "seed is already swept by " + it->second + "; repeat varies it");
+  }
+  if (j.is_object()) {
+    check_keys(j, "repeat", {"seeds"});
+    if (!j.contains("seeds")) refuse("repeat.seeds", "missing required key");
+    const Json& list = j["seeds"];
+    if (!list.is_array()) refuse("repeat.seeds", "expected a list of seeds, got " + type_name(list));
+    if (list.empty()) refuse("repeat.seeds", "empty list of seeds");
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string p = element("repeat.seeds", i);
+      const std::int64_t n = integer(list[i], p, std::numeric_limits<std::int64_t>::min());
+      check_range(*seed, static_cast<double>(n), p);
+      if (std::find(study.repeat_seeds.begin(), study.repeat_seeds.end(), n) != study.repeat_seeds.end()) {
+        refuse(p, "seed " + std::to_string(n) + " is listed twice");
+      }
+      study.repeat_seeds.push_back(n);
+    }
+    return;
+  }
+  const std::int64_t count = integer(j, "repeat", 1);
+  if (static_cast<std::uint64_t>(count) > study.limits.max_points) {
+    refuse("repeat", std::to_string(count) + " repeats, more than the limit " + std::to_string(study.limits.max_points) +
+                         " of points (limits.max_points)");
+  }
+  // Consecutive seeds from the study's own seed, or the scenario's default.
+  double first = seed->default_value;
+  if (auto it = study.parameters.find("seed"); it != study.parameters.end()) first = std::get<double>(it->second);
+  for (std::int64_t k = 0; k < count; ++k) {
+    const double x = first + static_cast<double>(k);
+    check_range(*seed, x, "repeat", " (seed " + format_number(first) + " + " + std::to_string(k) + ")");
+    study.repeat_seeds.push_back(static_cast<std::int64_t>(x));
+  }
+}
+
+// ---- calibrate --------------------------------------------------------------------------
+
+Calibration Parser::calibrate(const Study& study, const ScenarioSpec& s, const Json& j) {
+  const std::string path = "calibrate";
+  require_object(j, path);
+  check_keys(j, path, {"free", "targets", "algorithm", "local_algorithm", "max_evaluations", "max_time",
+                       "f_tolerance", "x_tolerance", "stop_value", "population", "seed"});
+  for (const char* key : {"free", "targets", "algorithm"}) {
+    if (!j.contains(key)) refuse(child(path, key), "missing required key");
+  }
+  Calibration c;
+
+  // free
+  const std::string fp = child(path, "free");
+  const Json& free = require_object(j["free"], fp);
+  if (free.empty()) refuse(fp, "no free parameters: give at least one {name: {min, max, start}}");
+  for (const auto& [name, entry] : free.items()) {
+    const std::string p = child(fp, name);
+    const ParamSpec& spec = param(s, name, p);
+    if (spec.kind != ParamSpec::Kind::Real) {
+      refuse(p, name + " is " + (spec.kind == ParamSpec::Kind::Integer ? "an integer" : "a choice") +
+                    " parameter; only real parameters can be free");
+    }
+    if (study.parameters.count(name) != 0) refuse(p, name + " is also fixed in parameters; set it in one place");
+    require_object(entry, p);
+    check_keys(entry, p, {"min", "max", "start", "scale"});
+    for (const char* key : {"min", "max"}) {
+      if (!entry.contains(key)) refuse(child(p, key), "missing required key");
+    }
+    FreeParameter f{name, 0, 0, 0, Scale::Linear};
+    f.min = std::get<double>(value(spec, entry["min"], child(p, "min")));
+    f.max = std::get<double>(value(spec, entry["max"], child(p, "max")));
+    if (f.min >= f.max) {
+      refuse(p, "min " + with_unit(f.min, spec.unit) + " is not below max " + with_unit(f.max, spec.unit));
+    }
+    if (entry.contains("scale")) {
+      const Json& sc = entry["scale"];
+      if (!sc.is_string() || (sc != "linear" && sc != "log")) {
+        refuse(child(p, "scale"), "expected \"linear\" or \"log\", got " + (sc.is_string() ? "'" + sc.get<std::string>() + "'" : type_name(sc)));
+      }
+      if (sc == "log") f.scale = Scale::Log;
+    }
+    if (f.scale == Scale::Log && f.min <= 0.0) {
+      refuse(child(p, "scale"), "log scale needs min above 0, got min " + with_unit(f.min, spec.unit));
+    }
+    if (entry.contains("start")) {
+      f.start = number_in_unit(entry["start"], spec.unit, name, child(p, "start"));
+      if (f.start < f.min || f.start > f.max) {
+        refuse(child(p, "start"), "start " + with_unit(f.start, spec.unit) + " is outside [" + format_number(f.min) +
+                                      ", " + format_number(f.max) + "]");
+      }
+    } else {
+      // The middle of the optimizer's scaled variable.
+      f.start = f.scale == Scale::Log ? std::sqrt(f.min * f.max) : 0.5 * (f.min + f.max);
+    }
+    c.free.push_back(f);
+  }
+
+  // targets
+  const std::string tp = child(path, "targets");
+  const Json& targets = j["targets"];
+  if (!targets.is_array()) refuse(tp, "expected a list of targets, got " + type_name(targets));
+  if (targets.empty()) refuse(tp, "no targets: give at least one {quantity, value, sigma}");
+  for (std::size_t i = 0; i < targets.size(); ++i) {
+    const std::string p = element(tp, i);
+    const Json& t = require_object(targets[i], p);
+    check_keys(t, p, {"quantity", "value", "sigma", "weight", "scenario", "preset", "parameters", "note"});
+    Target target;
+    const ScenarioSpec& ts = t.contains("scenario") ? scenario(t["scenario"], child(p, "scenario")) : s;
+    target.scenario = ts.name;
+    if (t.contains("preset")) {
+      const Json& pr = t["preset"];
+      if (!pr.is_string()) refuse(child(p, "preset"), "expected a preset name (a string), got " + type_name(pr));
+      target.preset = pr.get<std::string>();
+      if (!ts.has_preset(*target.preset)) {
+        refuse(child(p, "preset"), "scenario " + ts.name + " has no preset '" + *target.preset + "'" +
+                                       suggestion(*target.preset, ts.presets) + "; its presets: " + join(ts.presets));
+      }
+    } else if (study.preset) {
+      if (!ts.has_preset(*study.preset)) {
+        refuse(p, "scenario " + ts.name + " has no preset '" + *study.preset + "' (the study's); set " +
+                      child(p, "preset"));
+      }
+      target.preset = study.preset;
+    }
+    if (ts.name != s.name) {
+      for (const auto& [name, v] : study.parameters) {
+        if (ts.find_param(name) == nullptr) {
+          refuse(child("parameters", name), "scenario " + ts.name + " of " + p + " has no parameter " + name +
+                                                "; move it into the targets that need it");
+        }
+      }
+      for (const FreeParameter& f : c.free) {
+        if (ts.find_param(f.name) == nullptr) {
+          refuse(child(fp, f.name), "scenario " + ts.name + " of " + p + " has no parameter " + f.name);
+        }
+      }
+    }
+    if (t.contains("parameters")) {
+      target.parameters = parameters(ts, t["parameters"], child(p, "parameters"));
+      for (const FreeParameter& f : c.free) {
+        if (target.parameters.count(f.name) != 0) {
+          refuse(child(child(p, "parameters"), f.name), f.name + " is free in " + fp + "; a target cannot fix it");
+        }
+      }
+    }
+    if (!t.contains("quantity")) refuse(child(p, "quantity"), "missing required key");
+    if (!t["quantity"].is_string()) {
+      refuse(child(p, "quantity"), "expected a quantity name (a string), got " + type_name(t["quantity"]));
+    }
+    target.quantity = t["quantity"].get<std::string>();
+    const QuantitySpec* q = ts.find_result(target.quantity);
+    if (q == nullptr) {
+      refuse(child(p, "quantity"), "scenario " + ts.name + " does not produce '" + target.quantity + "'" +
+                                       suggestion(target.quantity, ts.result_names()) +
+                                       "; it produces: " + join(ts.result_names()));
+    }
+    target.unit = q->unit;
+    if (!t.contains("value")) refuse(child(p, "value"), "missing required key");
+    target.value = number_in_unit(t["value"], q->unit, q->name, child(p, "value"));
+    if (t.contains("sigma") && t.contains("weight")) refuse(p, "give sigma or weight, not both");
+    if (t.contains("sigma")) {
+      const double sigma = number_in_unit(t["sigma"], q->unit, q->name, child(p, "sigma"));
+      if (!(sigma > 0.0)) refuse(child(p, "sigma"), format_number(sigma) + " is not positive");
+      target.sigma = sigma;
+    } else if (t.contains("weight")) {
+      target.weight = positive_number(t["weight"], child(p, "weight"), "");
+    } else {
+      refuse(p, "give sigma (the measurement's standard deviation, in " + (is_dimensionless(q->unit) ? std::string("1") : q->unit) +
+                    ") or weight");
+    }
+    if (t.contains("note") && !t["note"].is_string()) refuse(child(p, "note"), "expected a string, got " + type_name(t["note"]));
+    c.targets.push_back(std::move(target));
+  }
+
+  // algorithm
+  const std::vector<std::string> names(nlopt_algorithm_names().begin(), nlopt_algorithm_names().end());
+  auto algorithm = [&](const Json& a, const std::string& p) {
+    if (!a.is_string()) refuse(p, "expected an NLopt algorithm name (a string), got " + type_name(a));
+    std::string name = a.get<std::string>();
+    if (name.starts_with("NLOPT_")) name = name.substr(6);
+    if (!is_nlopt_algorithm(name)) refuse(p, "unknown NLopt algorithm '" + name + "'" + suggestion(name, names));
+    if (nlopt_needs_gradient(name)) {
+      refuse(p, name + " needs the objective's gradient, which a simulation does not give; use an LN_ or GN_ algorithm");
+    }
+    return name;
+  };
+  c.algorithm = algorithm(j["algorithm"], child(path, "algorithm"));
+  if (j.contains("local_algorithm")) {
+    const std::string lp = child(path, "local_algorithm");
+    if (!nlopt_accepts_local(c.algorithm)) refuse(lp, c.algorithm + " takes no local algorithm");
+    c.local_algorithm = algorithm(j["local_algorithm"], lp);
+    if (!c.local_algorithm->starts_with("LN_")) {
+      refuse(lp, *c.local_algorithm + " is not a local derivative-free algorithm (LN_...)");
+    }
+  } else if (nlopt_requires_local(c.algorithm)) {
+    refuse(child(path, "local_algorithm"), c.algorithm + " needs a local algorithm, e.g. \"LN_BOBYQA\"");
+  }
+
+  // stopping criteria
+  if (j.contains("max_evaluations")) {
+    const std::int64_t n = integer(j["max_evaluations"], child(path, "max_evaluations"), 1);
+    if (n > 1000000) refuse(child(path, "max_evaluations"), std::to_string(n) + " is above the maximum 1000000");
+    c.max_evaluations = static_cast<int>(n);
+  }
+  if (j.contains("max_time")) c.max_time = positive_number(j["max_time"], child(path, "max_time"), "time");
+  if (j.contains("f_tolerance")) c.f_tolerance = positive_number(j["f_tolerance"], child(path, "f_tolerance"), "");
+  if (j.contains("x_tolerance")) c.x_tolerance = positive_number(j["x_tolerance"], child(path, "x_tolerance"), "");
+  if (j.contains("stop_value")) {
+    const Json& v = j["stop_value"];
+    if (!v.is_number() || v.is_boolean()) refuse(child(path, "stop_value"), "expected a number, got " + type_name(v));
+    c.stop_value = v.get<double>();
+  }
+  if (j.contains("population")) {
+    const std::int64_t n = integer(j["population"], child(path, "population"), 1);
+    if (n > 100000) refuse(child(path, "population"), std::to_string(n) + " is above the maximum 100000");
+    c.population = static_cast<int>(n);
+  }
+  if (j.contains("seed")) c.seed = static_cast<std::uint64_t>(integer(j["seed"], child(path, "seed"), 0));
+  return c;
+}
+
+// ---- the whole study --------------------------------------------------------------------
+
+const std::vector<std::string> kTopKeys{"$schema", "name", "description", "scenario", "preset", "parameters",
+                                        "sweep", "repeat", "calibrate", "limits"};
+
+Study Parser::parse(const Json& root) {
+  if (!root.is_object()) refuse("", "a study is a JSON object, got " + type_name(root));
+  check_keys(root, "", kTopKeys);
+  Study study;
+  study.file = file_;
+  for (const char* key : {"name", "scenario"}) {
+    if (!root.contains(key)) refuse(key, "missing required key");
+  }
+  const Json& name = root["name"];
+  if (!name.is_string()) refuse("name", "expected a string, got " + type_name(name));
+  study.name = name.get<std::string>();
+  if (study.name.empty()) refuse("name", "empty name");
+  for (const char c : study.name) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '-' ||
+                    c == '_' || c == '.';
+    if (!ok) refuse("name", "'" + study.name + "' may hold only letters, digits, '-', '_' and '.'");
+  }
+  if (root.contains("description")) {
+    if (!root["description"].is_string()) refuse("description", "expected a string, got " + type_name(root["description"]));
+    study.description = root["description"].get<std::string>();
+  }
+  if (root.contains("$schema") && !root["$schema"].is_string()) {
+    refuse("$schema", "expected a string, got " + type_name(root["$schema"]));
+  }
+  const ScenarioSpec& s = scenario(root["scenario"], "scenario");
+  study.scenario = s.name;
+  if (root.contains("preset")) {
+    const Json& p = root["preset"];
+    if (!p.is_string()) refuse("preset", "expected a preset name (a string), got " + type_name(p));
+    const std::string preset = p.get<std::string>();
+    if (!s.has_preset(preset)) {
+      refuse("preset", "scenario " + s.name + " has no preset '" + preset + "'" + suggestion(preset, s.presets) +
+                           "; its presets: " + join(s.presets));
+    }
+    study.preset = preset;
+  }
+  if (root.contains("limits")) {
+    const Json& l = require_object(root["limits"], "limits");
+    check_keys(l, "limits", {"max_points"});
+    if (l.contains("max_points")) {
+      study.limits.max_points = static_cast<std::size_t>(integer(l["max_points"], "limits.max_points", 1));
+    }
+  }
+  if (root.contains("parameters")) study.parameters = parameters(s, root["parameters"], "parameters");
+
+  if (root.contains("calibrate")) {
+    if (root.contains("sweep")) refuse("calibrate", "a study has sweep or calibrate, not both");
+    if (root.contains("repeat")) refuse("repeat", "a calibration does not repeat; give seeds in targets[].parameters");
+    study.calibrate = calibrate(study, s, root["calibrate"]);
+    return study;
+  }
+  if (root.contains("sweep")) sweep(study, s, root["sweep"]);
+  if (root.contains("repeat")) repeat(study, s, root["repeat"]);
+  const std::size_t n = count_points(study);
+  if (n > study.limits.max_points) {
+    const std::string n_text = n == SIZE_MAX ? "more than " + std::to_string(SIZE_MAX) : std::to_string(n);
+    refuse(root.contains("sweep") ? "sweep" : "repeat",
+           "expands to " + n_text + " points, more than the limit " + std::to_string(study.limits.max_points) +
+               " (raise limits.max_points to allow it)");
+  }
+  study.point_count = n;
+  return study;
+}
+
+// nlohmann reports the 1-based byte position of the last character it read.
+StudyError syntax_error(std::string_view text, const std::string& file, const nlohmann::json::parse_error& e) {
+  const std::size_t at = std::min<std::size_t>(e.byte == 0 ? 0 : e.byte - 1, text.size());
+  std::size_t line = 1;
+  std::size_t line_start = 0;
+  for (std::size_t i = 0; i < at; ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      line_start = i + 1;
+    }
+  }
+  std::string what = e.what();
+  const std::size_t syntax = what.find("syntax error");
+  std::string rule = syntax == std::string::npos ? what : what.substr(syntax);
+  return StudyError{file, "", "JSON " + rule, line, at - line_start + 1};
+}
+
+}  // namespace
+
+Result<Study> parse_study(std::string_view text, std::string_view file, const Catalog& catalog) {
+  const std::string file_name(file);
+  Json root;
+  try {
+    root = Json::parse(text.begin(), text.end());
+  } catch (const nlohmann::json::parse_error& e) {
+    return syntax_error(text, file_name, e);
+  } catch (const nlohmann::json::exception& e) {
+    return StudyError{file_name, "", std::string("JSON error: ") + e.what(), 0, 0};
+  }
+  try {
+    return Parser(file_name, catalog).parse(root);
+  } catch (const Refusal& r) {
+    return r.error;
+  } catch (const nlohmann::json::exception& e) {
+    // Not expected (every access is checked first); kept so that no exception escapes.
+    return StudyError{file_name, "", std::string("internal JSON error: ") + e.what(), 0, 0};
+  }
+}
+
+Result<Study> load_study(const std::string& path, const Catalog& catalog) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return StudyError{path, "", "cannot open the file for reading", 0, 0};
+  std::ostringstream content;
+  content << in.rdbuf();
+  if (in.bad()) return StudyError{path, "", "cannot read the file", 0, 0};
+  return parse_study(content.str(), path, catalog);
+}
+
+}  // namespace demcal::studies

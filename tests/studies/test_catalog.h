@@ -1,0 +1,92 @@
+#pragma once
+// A catalog for the studies/ tests: the four scenarios of issue 4 with its parameter names and
+// ranges wide enough for the chapter's values. The real catalog comes from the solver's
+// registry through runner/; these tests pin the study format, not the scenarios' ranges.
+#include <limits>
+
+#include "studies/catalog.h"
+
+namespace demcal::studies::testing {
+
+inline ParamSpec real(std::string name, std::string unit, double def, double min, double max, std::string meaning) {
+  ParamSpec p;
+  p.name = std::move(name);
+  p.unit = std::move(unit);
+  p.default_value = def;
+  p.min = min;
+  p.max = max;
+  p.meaning = std::move(meaning);
+  return p;
+}
+
+inline std::vector<ParamSpec> common_params() {
+  ParamSpec packing;
+  packing.name = "packing";
+  packing.kind = ParamSpec::Kind::Choice;
+  packing.choices = {"fcc", "inflated"};
+  packing.default_choice = "fcc";
+  packing.meaning = "particle packing of the specimen";
+  ParamSpec seed = real("seed", "", 1, 0, 2147483647, "random seed of packing and perturbations");
+  seed.kind = ParamSpec::Kind::Integer;
+  return {
+      real("rod_modulus", "Pa", 5.31e10, 1e8, 1e13, "Young's modulus of the rods (eq. 14.3)"),
+      real("yield_strain", "", 0.00285, 1e-5, 0.1, "rod strain at yield"),
+      real("hardening_ratio", "", 0.01, 0.0, 1.0, "hardening modulus over rod modulus"),
+      real("max_strain", "", 0.08, 0.001, 0.5, "rod strain at break"),
+      real("rod_damping", "", 0.05, 0.0, 10.0, "rod damping ratio"),
+      real("density", "kg/m^3", 2700, 100, 30000, "particle material density"),
+      real("heat_capacity", "J/(kg K)", 900, 1, 1e5, "specific heat capacity"),
+      real("thermal_conductivity", "W/(m K)", 200, 0, 1e4, "thermal conductivity"),
+      real("taylor_quinney", "", 0.9, 0.0, 1.0, "share of plastic work turned into heat"),
+      real("contact_modulus", "Pa", 7e10, 1e6, 1e13, "Hertz contact modulus"),
+      real("friction", "", 0.3, 0.0, 2.0, "Coulomb friction coefficient"),
+      real("particle_radius", "m", 4e-4, 1e-6, 1e-2, "particle radius"),
+      packing,
+      seed,
+      real("time_step_safety", "", 0.2, 0.01, 1.0, "fraction of the critical time step"),
+      real("end_time", "s", 0.01, 1e-7, 10.0, "simulated time"),
+  };
+}
+
+inline std::vector<ParamSpec> cutting_params() {
+  std::vector<ParamSpec> p = common_params();
+  p.push_back(real("rake_angle", "deg", 8, -30, 60, "tool rake angle"));
+  p.push_back(real("clearance_angle", "deg", 4, 0, 30, "tool clearance angle"));
+  p.push_back(real("depth_of_cut", "m", 2e-4, 1e-6, 1e-2, "depth of cut h"));
+  p.push_back(real("cutting_speed", "m/s", 100.0 / 60.0, 0.01, 100, "tool speed"));
+  p.push_back(real("workpiece_length", "m", 4e-3, 1e-4, 1, "workpiece length"));
+  p.push_back(real("workpiece_height", "m", 1e-3, 1e-4, 1, "workpiece height"));
+  p.push_back(real("workpiece_width", "m", 1e-4, 1e-5, 1, "workpiece width"));
+  return p;
+}
+
+inline Catalog test_catalog() {
+  Catalog c;
+  ScenarioSpec tensile{"tensile", "tensile test", common_params(), {}, {"quick", "paper"}};
+  tensile.params.push_back(real("strain_rate", "1/s", 1.0, 1e-3, 1e4, "pulling strain rate"));
+  tensile.results = {{"youngs_modulus", "Pa", ""}, {"yield_stress", "Pa", ""}, {"tensile_strength", "Pa", ""},
+                     {"elongation_at_break", "", ""}};
+  c.add(tensile);
+
+  ScenarioSpec charpy{"charpy", "Charpy impact test", common_params(), {}, {"quick", "paper"}};
+  charpy.params.push_back(real("hammer_velocity", "m/s", 5.24, 0.1, 20, "striker speed at impact"));
+  charpy.params.push_back(real("hammer_mass", "kg", 20, 0.01, 1000, "striker mass"));
+  charpy.results = {{"absorbed_energy", "J", ""}, {"peak_force", "N", ""}, {"broken_rods", "", ""},
+                    {"fractured", "", ""}};
+  c.add(charpy);
+
+  ScenarioSpec cutting{"cutting", "orthogonal cutting", cutting_params(), {}, {"quick", "paper"}};
+  cutting.results = {{"cutting_force", "N/m", "per metre of width"}, {"passive_force", "N/m", ""},
+                     {"chip_thickness", "m", ""}, {"chip_compression", "", ""}, {"max_temperature_rise", "K", ""}};
+  c.add(cutting);
+
+  ScenarioSpec elastic{"cutting_elastic_tool", "cutting with a rotating tool", cutting_params(), cutting.results,
+                       {"quick", "paper"}};
+  elastic.params.push_back(real("w_e", "m", 0.02, 0.0, 1.0, "pivot offset along the feed"));
+  elastic.params.push_back(real("b_e", "m", 0.04, 0.0, 1.0, "pivot offset normal to the feed"));
+  elastic.results.push_back({"tool_tip_drop", "m", ""});
+  c.add(elastic);
+  return c;
+}
+
+}  // namespace demcal::studies::testing
