@@ -1,0 +1,90 @@
+#pragma once
+// Contact between the spheres and the triangle meshes of the rigid bodies (issue 3,
+// "Contact"; chapter section 14.3.2.5: the tool's triangles interact with the spheres by the
+// Hertz law). The same physics as the particle-particle law, with the mesh rigid:
+//
+//   normal   F_n = K delta^(3/2) + D delta^(1/4) d(delta)/dt, clamped at >= 0 (never pulls),
+//            K = (4/3) E* sqrt(R), E* = contact_modulus / (1 - poisson_ratio^2) (a rigid wall:
+//            the wall's compliance term of 1/E* vanishes), R* = R, m* = m of the particle
+//            (the body is taken as infinitely heavier);
+//            D = alpha sqrt(m* K), alpha(e) solved once per restitution from the
+//            dimensionless collision u'' = -u^(3/2) - alpha u^(1/4) u', so the rebound
+//            coefficient is `restitution` at every impact speed;
+//   tangent  spring k_t = 2 (1 - nu)/(2 - nu) * 2 E* sqrt(R delta) (Mindlin, no-slip) on the
+//            accumulated tangential displacement, capped by Coulomb |F_t| <= mu F_n; the slip
+//            dissipates mu F_n |slip|. No tangential dashpot.
+//
+// Which contact: one per (particle, body), at the point of the whole mesh nearest to the
+// centre (closest point on each candidate triangle, Ericson's regions, then the smallest
+// signed distance). For the convex meshes the builders make, that point is unique, so a
+// sphere on a shared edge or vertex, or on the diagonal of a flat face, gets one Hertz
+// force along the edge/vertex (or face) normal and not two. The signed distance is measured
+// along the face normal for a face point and |c - q| for an edge or vertex point on the
+// outer side; a centre may sit behind a face by up to its radius (overlap up to 2R). The
+// tangential history is keyed by (particle, body), so it survives the contact moving from
+// one triangle to the next.
+//
+// Broad phase: per body, the world bounding box of its mesh against each particle (a
+// vectorisable scan of x, y, z), then the mesh's triangle grid in body coordinates. Buffers
+// are kept between calls: a warmed-up step does not allocate.
+//
+// Units: SI throughout.
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "solver/parameter_error.h"
+#include "solver/particles.h"
+#include "solver/rigid_body.h"
+
+namespace demcal::solver {
+
+struct MeshContactLaw {
+  double contact_modulus = 7e10;  // [Pa], the particles' Young's modulus E
+  double poisson_ratio = 0.3;     // [1], of the particles, in (-1, 0.5)
+  double restitution = 1.0;       // [1], in (0, 1]
+  double friction = 0.0;          // [1], Coulomb mu >= 0
+  double friction_heat_fraction = 0.0;  // [1] in [0, 1]: share of slip work added to the particle's heat_rate
+};
+
+// Refuses a law outside the ranges above, naming the field.
+[[nodiscard]] std::optional<ParameterError> validate(const MeshContactLaw& law);
+
+// alpha of the dashpot for restitution e in (0, 1] (e = 1 gives 0): depends on e only.
+[[nodiscard]] double mesh_damping_for_restitution(double restitution);
+
+struct MeshContactStepEnergy {
+  double friction_work = 0;   // [J] dissipated by Coulomb slip this step
+  double damping_work = 0;    // [J] dissipated by the normal dashpot this step
+  double elastic_energy = 0;  // [J] stored in the mesh contacts now (normal + tangential springs)
+  std::size_t contacts = 0;   // active (particle, body) contacts
+};
+
+// The tangential history of one (particle, body) contact: the spring's stretch [m] in world
+// coordinates. Public so a checkpoint can save and restore it.
+struct MeshContactState {
+  std::uint32_t body = 0;
+  std::uint32_t particle = 0;
+  double sx = 0, sy = 0, sz = 0;
+};
+
+class MeshContacts {
+ public:
+  // Adds the contact forces and torques to p.f/p.t (and friction heat to p.heat_rate), and
+  // the reactions to each body's force/torque (about its position()); does not clear either.
+  // dt [s] is the step over which the tangential displacement accumulates. The law must have
+  // passed validate(); it is not checked here.
+  MeshContactStepEnergy accumulate(Particles& p, std::vector<RigidBody>& bodies, const MeshContactLaw& law, double dt);
+
+  // Contacts alive after the last accumulate(), sorted by (body, particle).
+  [[nodiscard]] const std::vector<MeshContactState>& history() const noexcept { return current_; }
+  void restore_history(std::vector<MeshContactState> states) { current_ = std::move(states); }
+
+ private:
+  double alpha_ = 0.0;
+  double alpha_restitution_ = -1.0;  // the restitution alpha_ was solved for
+  std::vector<MeshContactState> current_, previous_;
+  std::vector<int> candidates_;
+};
+
+}  // namespace demcal::solver

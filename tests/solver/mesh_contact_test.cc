@@ -1,0 +1,245 @@
+#include "solver/mesh_contact.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+#include <numbers>
+
+namespace demcal::solver {
+namespace {
+
+using Eigen::Vector3d;
+
+// Steel, the verification.md test vector: R = 1 mm, E = 210 GPa, nu = 0.3, rho = 7850.
+constexpr double kR = 1e-3, kE = 210e9, kNu = 0.3, kRho = 7850;
+
+struct World {
+  Particles p;
+  std::vector<RigidBody> bodies;
+  MeshContacts contacts;
+  MeshContactLaw law{kE, kNu, 1.0, 0.0, 0.0};
+  Vector3d gravity = Vector3d::Zero();
+  bool rotate = true;
+  Vector3d applied = Vector3d::Zero();  // extra force on particle 0 [N]
+  MeshContactStepEnergy last;
+
+  void forces(double dt) {
+    p.clear_forces();
+    for (auto& b : bodies) b.clear_loads();
+    last = contacts.accumulate(p, bodies, law, dt);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      p.fx[i] += p.mass[i] * gravity.x(), p.fy[i] += p.mass[i] * gravity.y(), p.fz[i] += p.mass[i] * gravity.z();
+    }
+    p.fx[0] += applied.x(), p.fy[0] += applied.y(), p.fz[0] += applied.z();
+  }
+  void kick(double h) {
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      p.vx[i] += p.fx[i] / p.mass[i] * h, p.vy[i] += p.fy[i] / p.mass[i] * h, p.vz[i] += p.fz[i] / p.mass[i] * h;
+      if (rotate) {
+        p.wx[i] += p.tx[i] / p.inertia[i] * h, p.wy[i] += p.ty[i] / p.inertia[i] * h;
+        p.wz[i] += p.tz[i] / p.inertia[i] * h;
+      }
+    }
+  }
+  // Velocity Verlet, the test's own integrator.
+  void step(double dt) {
+    kick(0.5 * dt);
+    for (std::size_t i = 0; i < p.size(); ++i) p.x[i] += p.vx[i] * dt, p.y[i] += p.vy[i] * dt, p.z[i] += p.vz[i] * dt;
+    forces(dt);
+    kick(0.5 * dt);
+  }
+};
+
+RigidBody StaticBody(Mesh mesh, const Vector3d& at = Vector3d::Zero(),
+                     const Eigen::Matrix3d& rot = Eigen::Matrix3d::Identity()) {
+  return RigidBody::kinematic(std::move(mesh), at, rot, KinematicMotion{});
+}
+
+double WallEStar() { return kE / (1 - kNu * kNu); }
+
+// Drops the sphere on the plane z = 0 at speed v: returns {contact time, restitution}.
+std::pair<double, double> DropOnPlane(double restitution, Vector3d landing = Vector3d::Zero()) {
+  World w;
+  w.law.restitution = restitution;
+  w.bodies.push_back(StaticBody(make_rectangle(0.01, 0.01)));
+  const double v = 1.0;
+  w.p.add(landing.x(), landing.y(), kR + 1e-9, kR, kRho, 0, 0);
+  w.p.vz[0] = -v;
+  const double m = w.p.mass[0];
+  const double tc = 2.8683 * std::pow(m * m / (kR * WallEStar() * WallEStar() * v), 0.2);
+  const double dt = tc / 4000;
+  w.forces(dt);
+  double t = 0, t_in = -1, t_out = -1;
+  for (int n = 0; n < 20000 && t_out < 0; ++n) {
+    const bool before = w.last.contacts > 0;
+    w.step(dt);
+    t += dt;
+    const bool now = w.last.contacts > 0;
+    if (!before && now) t_in = t;
+    if (before && !now) t_out = t;
+  }
+  EXPECT_GT(t_in, 0);
+  EXPECT_GT(t_out, 0);
+  return {(t_out - t_in) / tc, w.p.vz[0] / v};
+}
+
+TEST(MeshContacts, ElasticDropOnPlaneLastsHertzContactTimeAndRebounds) {
+  const auto [tc_ratio, e] = DropOnPlane(1.0);
+  std::cout.precision(6);
+  std::cout << "[ figure ] elastic drop: t_c/t_Hertz - 1 = " << tc_ratio - 1 << ", restitution - 1 = " << e - 1 << "\n";
+  EXPECT_NEAR(tc_ratio, 1.0, 0.01);
+  EXPECT_NEAR(e, 1.0, 0.01);
+}
+
+TEST(MeshContacts, DampedDropReboundsWithConfiguredRestitution) {
+  for (const double want : {0.5, 0.8}) {
+    const double e = DropOnPlane(want).second;
+    std::cout << "[ figure ] configured e = " << want << ", measured " << e << "\n";
+    EXPECT_NEAR(e / want, 1.0, 0.02);
+  }
+}
+
+TEST(MeshContacts, SphereOnSharedDiagonalIsCountedOnce) {
+  // The rectangle's two triangles share the diagonal through the origin: landing on it must
+  // give the same impact as landing in a face's interior.
+  const auto on_edge = DropOnPlane(1.0, {0.0, 0.0, 0.0});
+  const auto on_face = DropOnPlane(1.0, {0.004, -0.003, 0.0});
+  EXPECT_NEAR(on_edge.first, on_face.first, 1e-9);
+  EXPECT_NEAR(on_edge.second, on_face.second, 1e-9);
+}
+
+// A sphere resting against a box edge (or vertex) at overlap delta: the force is Hertz's
+// K delta^(3/2) along the direction from the edge (vertex) to the centre.
+void ExpectFeatureForce(const Vector3d& direction) {
+  World w;
+  w.bodies.push_back(StaticBody(make_box({0.01, 0.01, 0.01})));
+  const Vector3d corner(0.01, direction.y() != 0 ? 0.01 : 0.0, 0.01);
+  const double delta = 1e-6;
+  const Vector3d c = corner + direction.normalized() * (kR - delta);
+  w.p.add(c.x(), c.y(), c.z(), kR, kRho, 0, 0);
+  w.forces(1e-9);
+  ASSERT_EQ(w.last.contacts, 1u);
+  const Vector3d f(w.p.fx[0], w.p.fy[0], w.p.fz[0]);
+  const double want = 4.0 / 3.0 * WallEStar() * std::sqrt(kR) * std::pow(delta, 1.5);
+  EXPECT_NEAR(f.norm() / want, 1.0, 1e-9);
+  EXPECT_NEAR(f.normalized().dot(direction.normalized()), 1.0, 1e-12);
+}
+
+TEST(MeshContacts, SphereOnAnEdgeIsPushedAlongTheEdgeNormal) { ExpectFeatureForce({1, 0, 1}); }
+TEST(MeshContacts, SphereOnAVertexIsPushedAlongTheVertexNormal) { ExpectFeatureForce({1, 1, 1}); }
+TEST(MeshContacts, SphereOnAnEdgeOffTheBisectorIsStillPushedFromTheEdge) { ExpectFeatureForce({1, 0, 2.5}); }
+
+TEST(MeshContacts, ReactionOnTheBodyIsMinusTheForceOnTheParticles) {
+  World w;
+  w.law.friction = 0.4;
+  const Eigen::Matrix3d rot = Eigen::AngleAxisd(0.3, Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  w.bodies.push_back(StaticBody(make_box({0.01, 0.01, 0.01}), {0.001, 0.002, 0.003}, rot));
+  Mesh cyl;
+  ASSERT_FALSE(make_cylinder(0.005, 0.01, 24, &cyl).has_value());
+  w.bodies.push_back(StaticBody(std::move(cyl), {0.0, 0.0, 0.03}));
+  // Particles sprinkled over the box's surface and the cylinder, moving and spinning.
+  unsigned state = 7;
+  auto u = [&state] { state = state * 1664525u + 1013904223u; return (state >> 8) / double(1 << 24) - 0.5; };
+  for (int k = 0; k < 400; ++k) {
+    const Vector3d x = (k % 2 ? Vector3d(0, 0, 0.03) : Vector3d(0.001, 0.002, 0.003)) +
+                       Vector3d(u(), u(), u()).normalized() * (0.0105 + 0.002 * u());
+    const std::size_t i = w.p.add(x.x(), x.y(), x.z(), kR, kRho, 0, 0);
+    w.p.vx[i] = u(), w.p.vy[i] = u(), w.p.vz[i] = u(), w.p.wz[i] = 100 * u();
+  }
+  w.forces(1e-7);
+  ASSERT_GT(w.last.contacts, 20u);
+  Vector3d f_sum = Vector3d::Zero(), moment = Vector3d::Zero(), body_f = Vector3d::Zero(), body_m = Vector3d::Zero();
+  for (std::size_t i = 0; i < w.p.size(); ++i) {
+    const Vector3d f(w.p.fx[i], w.p.fy[i], w.p.fz[i]), x(w.p.x[i], w.p.y[i], w.p.z[i]);
+    f_sum += f;
+    moment += x.cross(f) + Vector3d(w.p.tx[i], w.p.ty[i], w.p.tz[i]);  // about the world origin
+  }
+  for (const auto& b : w.bodies) body_f += b.force, body_m += b.torque + b.position().cross(b.force);
+  EXPECT_LT((f_sum + body_f).norm(), 1e-12 * f_sum.norm() + 1e-15);
+  EXPECT_LT((moment + body_m).norm(), 1e-12 * moment.norm() + 1e-15);
+}
+
+// Softer spheres for the friction tests, so a resting contact needs few steps.
+World FrictionWorld(double mu) {
+  World w;
+  w.law = {1e8, 0.3, 0.3, mu, 0.0};
+  w.gravity = {0, 0, -9.81};
+  w.bodies.push_back(StaticBody(make_rectangle(1.0, 0.1)));
+  w.p.add(0, 0, kR, kR, kRho, 0, 0);
+  // Start at the static overlap (m g / K)^(2/3) so that the sphere sits still.
+  const double k = 4.0 / 3.0 * 1e8 / (1 - 0.09) * std::sqrt(kR);
+  w.p.z[0] = kR - std::pow(w.p.mass[0] * 9.81 / k, 2.0 / 3.0);
+  return w;
+}
+
+TEST(MeshContacts, SlidingSphereDeceleratesAtMuG) {
+  const double mu = 0.3, v0 = 0.05, dt = 2e-6;
+  World w = FrictionWorld(mu);
+  w.p.vx[0] = v0;
+  w.forces(dt);
+  // Slipping lasts 2 v0/(7 mu g) (then it rolls at 5/7 v0); measure over its middle half.
+  const double t_slip = 2 * v0 / (7 * mu * 9.81);
+  double t = 0, v_a = 0, t_a = 0, v_b = 0, t_b = 0;
+  while (t < 0.75 * t_slip) {
+    w.step(dt);
+    t += dt;
+    if (t_a == 0 && t >= 0.25 * t_slip) t_a = t, v_a = w.p.vx[0];
+  }
+  t_b = t, v_b = w.p.vx[0];
+  const double decel = (v_a - v_b) / (t_b - t_a);
+  std::cout.precision(6);
+  std::cout << "[ figure ] sliding deceleration / (mu g) = " << decel / (mu * 9.81) - 1 << " (ratio - 1)\n";
+  EXPECT_NEAR(decel / (mu * 9.81), 1.0, 0.02);
+  for (int n = 0; n < static_cast<int>(t_slip / dt); ++n) w.step(dt);  // past the end of slip
+  std::cout << "[ figure ] final rolling speed / v0 = " << w.p.vx[0] / v0 << " (5/7 = 0.714)\n";
+  EXPECT_NEAR(w.p.vx[0] / v0, 5.0 / 7.0, 0.02);
+  EXPECT_NEAR(w.p.wy[0] * kR / w.p.vx[0], 1.0, 0.02);  // rolling: w r = v
+}
+
+TEST(MeshContacts, SphereSticksBelowTheCoulombLimitAndSlidesAbove) {
+  const double mu = 0.5, dt = 2e-6;
+  for (const double fraction : {0.4, 1.4}) {
+    World w = FrictionWorld(mu);
+    w.rotate = false;  // a block-like sphere: only sliding can relieve the pull
+    const double weight = w.p.mass[0] * 9.81;
+    w.applied = {fraction * mu * weight, 0, 0};
+    w.forces(dt);
+    const int steps = 10000;
+    double friction_work = 0;
+    for (int n = 0; n < steps; ++n) {
+      w.step(dt);
+      friction_work += w.last.friction_work;
+    }
+    const double t = steps * dt;
+    if (fraction < 1) {
+      // Held by the tangential spring alone: its stretch stays ~ F/k_t (nanometres), no slip.
+      // (The undamped spring overshoots a suddenly applied pull to twice its value, so the
+      // pull stays below half the limit.)
+      const double k_t = 2 * 0.7 / 1.7 * 2 * 1e8 / 0.91 * std::sqrt(kR * (kR - w.p.z[0]));
+      EXPECT_LT(std::abs(w.p.x[0]), 2.5 * fraction * mu * weight / k_t);
+      EXPECT_EQ(friction_work, 0.0);
+    } else {
+      const double a = (fraction - 1) * mu * 9.81;
+      EXPECT_NEAR(w.p.vx[0] / (a * t), 1.0, 0.02);
+      // The slip work is mu m g times the distance slid.
+      EXPECT_NEAR(friction_work / (mu * weight * w.p.x[0]), 1.0, 0.02);
+    }
+  }
+}
+
+TEST(MeshContacts, RefusesLawOutsideItsRanges) {
+  MeshContactLaw law{7e10, 0.3, 0.0, 0.2, 0.0};
+  auto e = validate(law);
+  ASSERT_TRUE(e.has_value());
+  EXPECT_EQ(e->names, std::vector<std::string>{"restitution"});
+  law.restitution = 0.5, law.poisson_ratio = 0.5;
+  e = validate(law);
+  ASSERT_TRUE(e.has_value());
+  EXPECT_EQ(e->names, std::vector<std::string>{"poisson_ratio"});
+  law.poisson_ratio = 0.3;
+  EXPECT_FALSE(validate(law).has_value());
+}
+
+}  // namespace
+}  // namespace demcal::solver
