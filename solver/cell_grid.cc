@@ -1,0 +1,51 @@
+#include "solver/cell_grid.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace demcal::solver {
+
+std::size_t CellGrid::cell_of(double x, double y, double z) const {
+  const auto coord = [&](double v, double origin, long n) {
+    long c = static_cast<long>((v - origin) * inv_edge);
+    return c < 0 ? 0 : (c >= n ? n - 1 : c);
+  };
+  return static_cast<std::size_t>((coord(z, z0, nz) * ny + coord(y, y0, ny)) * nx + coord(x, x0, nx));
+}
+
+void CellGrid::build(const Particles& p, double min_cell) {
+  const std::size_t n = p.size();
+  double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
+  if (n > 0) {
+    lo[0] = hi[0] = p.x[0], lo[1] = hi[1] = p.y[0], lo[2] = hi[2] = p.z[0];
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    lo[0] = std::min(lo[0], p.x[i]), hi[0] = std::max(hi[0], p.x[i]);
+    lo[1] = std::min(lo[1], p.y[i]), hi[1] = std::max(hi[1], p.y[i]);
+    lo[2] = std::min(lo[2], p.z[i]), hi[2] = std::max(hi[2], p.z[i]);
+  }
+  double edge = min_cell;
+  const double max_cells = 2.0 * static_cast<double>(std::max<std::size_t>(n, 1)) + 27.0;
+  for (;;) {
+    const double cx = std::floor((hi[0] - lo[0]) / edge) + 1, cy = std::floor((hi[1] - lo[1]) / edge) + 1,
+                 cz = std::floor((hi[2] - lo[2]) / edge) + 1;
+    if (cx * cy * cz <= max_cells) {
+      nx = static_cast<long>(cx), ny = static_cast<long>(cy), nz = static_cast<long>(cz);
+      break;
+    }
+    edge *= 1.26;  // doubles the volume per cell
+  }
+  x0 = lo[0], y0 = lo[1], z0 = lo[2], inv_edge = 1.0 / edge;
+  const std::size_t cells = static_cast<std::size_t>(nx * ny * nz);
+  cell_start.assign(cells + 1, 0);
+  cell_items.resize(n);
+  for (std::size_t i = 0; i < n; ++i) ++cell_start[cell_of(p.x[i], p.y[i], p.z[i]) + 1];
+  for (std::size_t c = 0; c < cells; ++c) cell_start[c + 1] += cell_start[c];
+  // Fill in ascending particle order, so each cell lists its particles ascending: the pair
+  // lists come out in the same order whatever the thread count.
+  std::vector<std::uint32_t>& fill = scratch_;
+  fill.assign(cell_start.begin(), cell_start.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) cell_items[fill[cell_of(p.x[i], p.y[i], p.z[i])]++] = static_cast<std::uint32_t>(i);
+}
+
+}  // namespace demcal::solver

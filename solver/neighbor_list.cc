@@ -1,0 +1,65 @@
+#include "solver/neighbor_list.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace demcal::solver {
+
+void NeighborList::build(const Particles& p, const Rods& rods, double skin) {
+  const std::size_t n = p.size();
+  skin_ = skin;
+  ++builds_;
+  old_row_start_.swap(row_start), old_second_.swap(second);
+  old_sx_.swap(sx), old_sy_.swap(sy), old_sz_.swap(sz);
+  const bool have_old = old_row_start_.size() == n + 1;
+  row_start.assign(n + 1, 0);
+  second.clear(), sx.clear(), sy.clear(), sz.clear();
+  double r_max = 0;
+  for (double r : p.radius) r_max = std::max(r_max, r);
+  grid_.build(p, 2.0 * r_max + skin);
+  std::size_t row_begin = 0;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    grid_.for_each_candidate_of(i, p, [&](std::uint32_t a, std::uint32_t b) {
+      const double dx = p.x[b] - p.x[a], dy = p.y[b] - p.y[a], dz = p.z[b] - p.z[a];
+      const double cut = p.radius[a] + p.radius[b] + skin;
+      if (dx * dx + dy * dy + dz * dz >= cut * cut) return;
+      const std::size_t r = rods.find(a, b);
+      if (r < rods.size() && rods.broken[r] == 0) return;  // bonded: the rod acts instead
+      second.push_back(b);
+    });
+    // Cells are visited in a fixed order but not sorted by j; sorting makes the list (and
+    // the force summation order) independent of the grid's shape.
+    std::sort(second.begin() + static_cast<std::ptrdiff_t>(row_begin), second.end());
+    for (std::size_t s = row_begin; s < second.size(); ++s) {
+      double hx = 0, hy = 0, hz = 0;
+      if (have_old) {
+        for (std::uint32_t o = old_row_start_[i]; o < old_row_start_[i + 1]; ++o) {
+          if (old_second_[o] == second[s]) {
+            hx = old_sx_[o], hy = old_sy_[o], hz = old_sz_[o];
+            break;
+          }
+        }
+      }
+      sx.push_back(hx), sy.push_back(hy), sz.push_back(hz);
+    }
+    row_begin = second.size();
+    row_start[i + 1] = static_cast<std::uint32_t>(row_begin);
+  }
+  x_built_.assign(p.x.begin(), p.x.end());
+  y_built_.assign(p.y.begin(), p.y.end());
+  z_built_.assign(p.z.begin(), p.z.end());
+}
+
+double NeighborList::max_displacement(const Particles& p) const {
+  const std::size_t n = p.size();
+  if (x_built_.size() != n) return std::numeric_limits<double>::infinity();
+  double worst = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double dx = p.x[i] - x_built_[i], dy = p.y[i] - y_built_[i], dz = p.z[i] - z_built_[i];
+    worst = std::max(worst, dx * dx + dy * dy + dz * dz);
+  }
+  return std::sqrt(worst);
+}
+
+}  // namespace demcal::solver

@@ -1,0 +1,784 @@
+#include "solver/simulation.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <numbers>
+#include <sstream>
+#include <string>
+
+#ifdef DEMCAL_HAVE_OPENMP
+#include <omp.h>
+#endif
+
+namespace demcal::solver {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+std::string num(double v) {
+  std::ostringstream s;
+  s.precision(6);
+  s << v;
+  return s.str();
+}
+
+template <class F>
+void for_each_thread(int threads, F&& f) {
+#ifdef DEMCAL_HAVE_OPENMP
+  if (threads > 1) {
+#pragma omp parallel num_threads(threads)
+    f(omp_get_thread_num());
+    return;
+  }
+#endif
+  for (int t = 0; t < threads; ++t) f(t);
+}
+
+}  // namespace
+
+std::unique_ptr<Simulation> Simulation::create(Particles particles, const SimulationOptions& options,
+                                               ParameterError* error) {
+  std::unique_ptr<Simulation> sim(new Simulation());
+  sim->p_ = std::move(particles);
+  sim->options_ = options;
+  if (auto e = sim->set_up()) {
+    if (error != nullptr) *error = *e;
+    return nullptr;
+  }
+  return sim;
+}
+
+std::optional<ParameterError> Simulation::set_up() {
+  if (auto e = validate(options_)) return e;
+  const SimulationOptions& o = options_;
+  Particles& p = p_;
+  const std::size_t n = p.size();
+  if (n == 0) return ParameterError{{"particles"}, "particles: the run has none"};
+  if (n >= std::numeric_limits<std::uint32_t>::max()) return ParameterError{{"particles"}, "particles: too many"};
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!(p.radius[i] > 0) || !std::isfinite(p.radius[i])) {
+      return ParameterError{{"radius"}, "radius = " + num(p.radius[i]) + " of particle " + std::to_string(i) +
+                                            ": must be positive"};
+    }
+    if (!std::isfinite(p.x[i]) || !std::isfinite(p.y[i]) || !std::isfinite(p.z[i])) {
+      return ParameterError{{"position"}, "position of particle " + std::to_string(i) + ": must be finite"};
+    }
+  }
+  // Material conversion (simulation_options.h).
+  const double particle_density = o.material.density / o.packing_fraction;
+  conductivity_micro_ = o.material.conductivity / o.conductivity_factor;
+  inv_inertia_.assign(n, 0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double r = p.radius[i];
+    const double m = particle_density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+    p.mass[i] = m;
+    p.inertia[i] = 0.4 * m * r * r;
+    p.heat_capacity[i] = m * o.material.specific_heat;
+    p.temperature[i] = o.heat.initial_temperature;
+    const bool held = (p.flags[i] & (kParticleFixed | kParticlePrescribed)) != 0;
+    if (p.flags[i] & kParticleFixed) p.vx[i] = p.vy[i] = p.vz[i] = p.wx[i] = p.wy[i] = p.wz[i] = 0;
+    p.inv_mass[i] = held ? 0.0 : 1.0 / m;
+    inv_inertia_[i] = held ? 0.0 : 1.0 / p.inertia[i];
+    if (p.flags[i] & kParticlePrescribed) prescribed_.push_back(static_cast<std::uint32_t>(i));
+  }
+  rod_law_ = RodLawCoefficients::from(o.rods.rod_modulus, o.rods.yield_strain, o.rods.hardening_ratio, o.rods.max_strain);
+  hertz_ = make_hertz_law(o.contact.contact_modulus, o.contact.poisson_ratio, o.contact.restitution, o.contact.friction);
+  rods_ = connect_touching_particles(p, o.rods.gap_tolerance);
+
+  // Rod dashpots and the stable time step. Per particle, omega^2 <= 2 lambda_max(B_i) / m_i
+  // with B_i = sum_j k_ij n n^T bounded by its largest absolute row sum (Gershgorin):
+  // B = 4k I for an fcc particle gives omega_max^2 = 8 k/m, the lattice's exact value
+  // (verification.md), and a chain's 4 k/m likewise.
+  std::vector<double> row(3 * n, 0.0);  // |B| rows, 3 per particle (set-up only)
+  std::vector<double> conductance(n, 0.0);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    for (std::uint32_t r = rods_.row_start[i]; r < rods_.row_start[i + 1]; ++r) {
+      const std::uint32_t j = rods_.second[r];
+      const double k = o.rods.rod_modulus * rods_.area[r] * rods_.inv_rest_length[r];
+      const double inv_m = p.inv_mass[i] + p.inv_mass[j];
+      const double m_eff = inv_m > 0 ? 1.0 / inv_m : 0.0;
+      rods_.damping[r] = o.rods.rod_damping * 2.0 * std::sqrt(k * m_eff);
+      const double d[3] = {p.x[j] - p.x[i], p.y[j] - p.y[i], p.z[j] - p.z[i]};
+      const double inv_l2 = rods_.inv_rest_length[r] * rods_.inv_rest_length[r];
+      for (int a = 0; a < 3; ++a) {
+        double s = 0;
+        for (int b = 0; b < 3; ++b) s += std::abs(d[a] * d[b]) * inv_l2;
+        row[3 * i + a] += k * s, row[3 * j + a] += k * s;
+      }
+      const double g = conductivity_micro_ * rods_.area[r] * rods_.inv_rest_length[r];
+      conductance[i] += g, conductance[j] += g;
+    }
+  }
+  double r_min = p.radius[0], r_max = p.radius[0];
+  for (double r : p.radius) r_min = std::min(r_min, r), r_max = std::max(r_max, r);
+  double omega2 = 0, heat_rate = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (p.inv_mass[i] == 0) continue;
+    const double b = std::max({row[3 * i], row[3 * i + 1], row[3 * i + 2]});
+    // Hertz at the reference overlap, 12 neighbours: B = 4 k_n I as for the rods; with
+    // friction the tangential springs also turn the spheres, 60 k_t / m for 12 contacts.
+    const double overlap = o.contact_reference_overlap * r_min;
+    const HertzPair c = hertz_.pair(p.radius[i], p.radius[i], p.inv_mass[i], p.inv_mass[i]);
+    const double kn = hertz_normal_stiffness(c, overlap);
+    double contact = 8.0 * kn;
+    if (o.contact.friction > 0) contact += 60.0 * hertz_.tangential_ratio * kn;
+    omega2 = std::max(omega2, (2.0 * b + contact) * p.inv_mass[i]);
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    // Touching contacts conduct through their contact disc pi R* delta; 12 at the reference
+    // overlap are added to the rods' conductance.
+    const double r_eff = 0.5 * p.radius[i];
+    const double g_contact = 12.0 * conductivity_micro_ * std::numbers::pi * r_eff * o.contact_reference_overlap *
+                             r_min / (2.0 * p.radius[i]);
+    if (p.heat_capacity[i] > 0) heat_rate = std::max(heat_rate, (conductance[i] + g_contact) / p.heat_capacity[i]);
+  }
+  // Forward-Euler conduction is stable for dt < 2 / lambda_max, lambda_max <= 2 max sum G / C.
+  const double dt_heat = (o.heat.enabled && heat_rate > 0) ? 1.0 / heat_rate : std::numeric_limits<double>::infinity();
+  if (o.mechanics) {
+    dt_stable_ = omega2 > 0 ? 2.0 / std::sqrt(omega2) : std::numeric_limits<double>::infinity();
+    if (!std::isfinite(dt_stable_)) {
+      // Nothing is free to move (or no stiffness): the step only needs to resolve heat.
+      dt_stable_ = std::isfinite(dt_heat) ? dt_heat : 1e-6;
+    }
+  } else {
+    if (!std::isfinite(dt_heat)) return ParameterError{{"mechanics", "heat.enabled"}, "mechanics = false needs heat.enabled and a conductivity above zero"};
+    dt_stable_ = dt_heat;
+  }
+  if (o.time_step > 0) {
+    if (o.time_step > dt_stable_) {
+      return ParameterError{{"time_step"}, "time_step = " + num(o.time_step) + ": above the stable limit " + num(dt_stable_)};
+    }
+    dt_ = o.time_step;
+  } else {
+    dt_ = (o.mechanics ? o.time_step_safety : o.heat.time_step_safety) * dt_stable_;
+  }
+  if (o.mechanics) {
+    const double steps = std::floor(o.heat.time_step_safety * dt_heat / dt_);
+    heat_interval_ = static_cast<int>(std::clamp(steps, 1.0, static_cast<double>(o.heat.max_interval)));
+  } else {
+    heat_interval_ = 1;
+  }
+
+  threads_ = o.threads;
+#ifndef DEMCAL_HAVE_OPENMP
+  threads_ = 1;
+#endif
+  temperature0_.assign(p.temperature.begin(), p.temperature.end());
+  heat_pending_.assign(n, 0.0);
+  held_temperature_.assign(n, 0);
+  scratch_.resize(static_cast<std::size_t>(threads_));
+  for (auto& s : scratch_) {
+    for (auto* v : {&s.fx, &s.fy, &s.fz, &s.tx, &s.ty, &s.tz, &s.q}) v->assign(n, 0.0);
+  }
+  nl_.build(p, rods_, o.neighbor_skin * r_max);
+  partition_rows();
+  return std::nullopt;
+}
+
+void Simulation::partition_rows() {
+  // Equal shares of rods + listed pairs per thread, as contiguous row blocks.
+  const std::size_t n = p_.size();
+  const auto work = [&](std::size_t i) { return rods_.row_start[i] + nl_.row_start[i]; };
+  const double total = static_cast<double>(work(n));
+  rows_.assign(static_cast<std::size_t>(threads_) + 1, 0);
+  std::size_t i = 0;
+  for (int t = 1; t < threads_; ++t) {
+    const double target = total * t / threads_;
+    while (i < n && static_cast<double>(work(i)) < target) ++i;
+    rows_[static_cast<std::size_t>(t)] = static_cast<std::uint32_t>(i);
+  }
+  rows_[static_cast<std::size_t>(threads_)] = static_cast<std::uint32_t>(n);
+  halo_end_.assign(static_cast<std::size_t>(threads_), 0);
+  for (int t = 0; t < threads_; ++t) {
+    const std::uint32_t end = rows_[static_cast<std::size_t>(t) + 1];
+    std::uint32_t top = end;
+    for (std::uint32_t a = rows_[static_cast<std::size_t>(t)]; a < end; ++a) {
+      for (std::uint32_t r = rods_.row_start[a]; r < rods_.row_start[a + 1]; ++r) top = std::max(top, rods_.second[r] + 1);
+      for (std::uint32_t s = nl_.row_start[a]; s < nl_.row_start[a + 1]; ++s) top = std::max(top, nl_.second[s] + 1);
+    }
+    halo_end_[static_cast<std::size_t>(t)] = top;
+  }
+}
+
+// ---- helpers ------------------------------------------------------------------------------
+
+void Simulation::fix(std::span<const std::uint32_t> group) {
+  for (std::uint32_t i : group) {
+    const double ke = 0.5 * p_.mass[i] * (p_.vx[i] * p_.vx[i] + p_.vy[i] * p_.vy[i] + p_.vz[i] * p_.vz[i]);
+    if (started_) external_ -= ke;  // the clamp takes the particle's kinetic energy out
+    p_.flags[i] = static_cast<std::uint8_t>((p_.flags[i] & ~kParticlePrescribed) | kParticleFixed);
+    p_.vx[i] = p_.vy[i] = p_.vz[i] = p_.wx[i] = p_.wy[i] = p_.wz[i] = 0;
+    p_.inv_mass[i] = 0, inv_inertia_[i] = 0;
+  }
+  std::erase_if(prescribed_, [&](std::uint32_t i) { return (p_.flags[i] & kParticlePrescribed) == 0; });
+  update_external_power();
+}
+
+void Simulation::prescribe_velocity(std::span<const std::uint32_t> group, const Vec3& v) {
+  for (std::uint32_t i : group) {
+    const double before = p_.vx[i] * p_.vx[i] + p_.vy[i] * p_.vy[i] + p_.vz[i] * p_.vz[i];
+    const double after = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+    if (started_) external_ += 0.5 * p_.mass[i] * (after - before);
+    if ((p_.flags[i] & kParticlePrescribed) == 0) prescribed_.push_back(i);
+    p_.flags[i] = static_cast<std::uint8_t>((p_.flags[i] & ~kParticleFixed) | kParticlePrescribed);
+    p_.vx[i] = v[0], p_.vy[i] = v[1], p_.vz[i] = v[2];
+    p_.inv_mass[i] = 0, inv_inertia_[i] = 0;
+  }
+  std::sort(prescribed_.begin(), prescribed_.end());
+  update_external_power();
+}
+
+void Simulation::set_velocity(std::span<const std::uint32_t> group, const Vec3& v) {
+  for (std::uint32_t i : group) {
+    if (p_.flags[i] & (kParticleFixed | kParticlePrescribed)) continue;
+    if (started_) {
+      const double before = p_.vx[i] * p_.vx[i] + p_.vy[i] * p_.vy[i] + p_.vz[i] * p_.vz[i];
+      external_ += 0.5 * p_.mass[i] * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2] - before);
+    }
+    p_.vx[i] = v[0], p_.vy[i] = v[1], p_.vz[i] = v[2];
+  }
+}
+
+void Simulation::hold_temperature(std::span<const std::uint32_t> group, double t) {
+  for (std::uint32_t i : group) {
+    if (started_) heat_through_held_ += p_.heat_capacity[i] * (t - p_.temperature[i]);
+    held_temperature_[i] = 1;
+    p_.temperature[i] = t;
+  }
+}
+
+void Simulation::update_external_power() {
+  double power = 0;
+  for (std::uint32_t i : prescribed_) power -= p_.fx[i] * p_.vx[i] + p_.fy[i] * p_.vy[i] + p_.fz[i] * p_.vz[i] +
+                                               p_.tx[i] * p_.wx[i] + p_.ty[i] * p_.wy[i] + p_.tz[i] * p_.wz[i];
+  external_power_ = power;
+}
+
+void Simulation::start_book() {
+  // The first step fixes E_0: initial conditions set until now belong to it.
+  started_ = true;
+  temperature0_.assign(p_.temperature.begin(), p_.temperature.end());
+  if (options_.mechanics) compute_forces();
+  plastic_ = viscous_ = friction_ = broken_energy_ = external_ = heat_generated_ = heat_through_held_ = 0;
+  for (double& q : heat_pending_) q = 0;
+  for (double& w : rods_.plastic_work) w = 0;
+  initial_energy_ = 0;
+  initial_energy_ = energy().stored();
+  update_external_power();
+}
+
+// ---- the time loop ---------------------------------------------------------------------------
+
+void Simulation::kick(int t) {
+  // Second half kick v(t+dt) = v(t+dt/2) + dt/2 F/m on the thread's rows; held particles have
+  // zero inverse mass and inertia, so the loop needs no branch.
+  const double h = 0.5 * dt_;
+  Particles& p = p_;
+  const std::uint32_t a = rows_[static_cast<std::size_t>(t)], b = rows_[static_cast<std::size_t>(t) + 1];
+  for (std::uint32_t i = a; i < b; ++i) {
+    const double s = h * p.inv_mass[i], u = h * inv_inertia_[i];
+    p.vx[i] += s * p.fx[i], p.vy[i] += s * p.fy[i], p.vz[i] += s * p.fz[i];
+    p.wx[i] += u * p.tx[i], p.wy[i] += u * p.ty[i], p.wz[i] += u * p.tz[i];
+  }
+}
+
+void Simulation::drift_all() {
+  // First half kick and drift; the forces are zeroed on the way for the next evaluation.
+  const double h = 0.5 * dt_, dt = dt_;
+  Particles& p = p_;
+  const std::size_t n = p.size();
+  double* __restrict x = p.x.data();
+  double* __restrict y = p.y.data();
+  double* __restrict z = p.z.data();
+  double* __restrict vx = p.vx.data();
+  double* __restrict vy = p.vy.data();
+  double* __restrict vz = p.vz.data();
+  double* __restrict fx = p.fx.data();
+  double* __restrict fy = p.fy.data();
+  double* __restrict fz = p.fz.data();
+  const double* __restrict im = p.inv_mass.data();
+  double v2max = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double s = h * im[i];
+    vx[i] += s * fx[i], vy[i] += s * fy[i], vz[i] += s * fz[i];
+    x[i] += dt * vx[i], y[i] += dt * vy[i], z[i] += dt * vz[i];
+    fx[i] = 0, fy[i] = 0, fz[i] = 0;
+    const double v2 = vx[i] * vx[i] + vy[i] * vy[i] + vz[i] * vz[i];
+    v2max = v2 > v2max ? v2 : v2max;
+  }
+  double* __restrict wx = p.wx.data();
+  double* __restrict wy = p.wy.data();
+  double* __restrict wz = p.wz.data();
+  double* __restrict tx = p.tx.data();
+  double* __restrict ty = p.ty.data();
+  double* __restrict tz = p.tz.data();
+  const double* __restrict ii = inv_inertia_.data();
+  for (std::size_t i = 0; i < n; ++i) {
+    const double u = h * ii[i];
+    wx[i] += u * tx[i], wy[i] += u * ty[i], wz[i] += u * tz[i];
+    tx[i] = 0, ty[i] = 0, tz[i] = 0;
+  }
+  displacement_bound_ += std::sqrt(v2max) * dt;
+}
+
+void Simulation::force_pass(int t) {
+  ThreadScratch& s = scratch_[static_cast<std::size_t>(t)];
+  const std::uint32_t a = rows_[static_cast<std::size_t>(t)], b = rows_[static_cast<std::size_t>(t) + 1];
+  const std::uint32_t halo_end = halo_end_[static_cast<std::size_t>(t)];
+  Particles& p = p_;
+  double* const fx = p.fx.data();
+  double* const fy = p.fy.data();
+  double* const fz = p.fz.data();
+  double* const hfx = s.fx.data();
+  double* const hfy = s.fy.data();
+  double* const hfz = s.fz.data();
+  double* const hq = s.q.data();
+  for (std::uint32_t k = b; k < halo_end; ++k) {
+    s.fx[k] = s.fy[k] = s.fz[k] = s.tx[k] = s.ty[k] = s.tz[k] = s.q[k] = 0;
+  }
+  const double* const x = p.x.data();
+  const double* const y = p.y.data();
+  const double* const z = p.z.data();
+  const double* const vx = p.vx.data();
+  const double* const vy = p.vy.data();
+  const double* const vz = p.vz.data();
+  const RodLawCoefficients law = rod_law_;
+  const double beta_half = options_.heat.enabled ? 0.5 * options_.heat.taylor_quinney : 0.0;
+  double plastic = 0, viscous_power = 0, broken = 0, heat = 0;
+  std::size_t broken_count = 0;
+
+  // Rods (eq. 3-5): row i's force is summed in registers and written once; only j scatters.
+  const auto clock0 = Clock::now();
+  for (std::uint32_t i = a; i < b; ++i) {
+    const double xi = x[i], yi = y[i], zi = z[i], vxi = vx[i], vyi = vy[i], vzi = vz[i];
+    double fxi = 0, fyi = 0, fzi = 0;
+    for (std::uint32_t r = rods_.row_start[i]; r < rods_.row_start[i + 1]; ++r) {
+      if (rods_.broken[r]) continue;
+      const std::uint32_t j = rods_.second[r];
+      const double dx = x[j] - xi, dy = y[j] - yi, dz = z[j] - zi;
+      const double d = std::sqrt(dx * dx + dy * dy + dz * dz);
+      const double inv_l0 = rods_.inv_rest_length[r];
+      const double strain = d * inv_l0 - 1.0;
+      const double area = rods_.area[r];
+      const double ep = rods_.plastic_strain[r];
+      if (rod_breaks(law, strain)) {
+        rods_.broken[r] = 1;
+        ++broken_count;
+        broken += rod_elastic_energy_density(law, strain, ep) * area / inv_l0;
+        continue;
+      }
+      const RodStressUpdate u = solver::rod_stress(law, strain, ep);
+      if (u.plastic_work != 0.0) {
+        rods_.plastic_strain[r] = u.plastic_strain;
+        const double w = u.plastic_work * area / inv_l0;
+        rods_.plastic_work[r] += w;
+        plastic += w;
+        const double q = beta_half * w;
+        heat += 2.0 * q;
+        heat_pending_[i] += q;
+        if (j < b) heat_pending_[j] += q; else hq[j] += q;
+      }
+      const double inv_d = 1.0 / d;
+      const double c = rods_.damping[r];
+      const double vn = ((vx[j] - vxi) * dx + (vy[j] - vyi) * dy + (vz[j] - vzi) * dz) * inv_d;
+      viscous_power += c * vn * vn;
+      const double f = (u.stress * area + c * vn) * inv_d;
+      const double gx = f * dx, gy = f * dy, gz = f * dz;
+      fxi += gx, fyi += gy, fzi += gz;
+      if (j < b) {
+        fx[j] -= gx, fy[j] -= gy, fz[j] -= gz;
+      } else {
+        hfx[j] -= gx, hfy[j] -= gy, hfz[j] -= gz;
+      }
+    }
+    fx[i] += fxi, fy[i] += fyi, fz[i] += fzi;
+  }
+  if (t == 0) phases_.rods += seconds_since(clock0);
+
+  // Hertz contacts between listed, non-bonded pairs.
+  const auto clock1 = Clock::now();
+  double friction = 0, contact_viscous = 0;
+  if (nl_.row_start[b] > nl_.row_start[a]) {
+    double* const tx = p.tx.data();
+    double* const ty = p.ty.data();
+    double* const tz = p.tz.data();
+    double* const htx = s.tx.data();
+    double* const hty = s.ty.data();
+    double* const htz = s.tz.data();
+    const double mu = hertz_.friction;
+    const double dt = dt_;
+    const double friction_heat_half = options_.heat.enabled ? 0.5 * options_.heat.friction_heat_share : 0.0;
+    for (std::uint32_t i = a; i < b; ++i) {
+      for (std::uint32_t k = nl_.row_start[i]; k < nl_.row_start[i + 1]; ++k) {
+        const std::uint32_t j = nl_.second[k];
+        const double dx = x[j] - x[i], dy = y[j] - y[i], dz = z[j] - z[i];
+        const double d2 = dx * dx + dy * dy + dz * dz;
+        const double sum = p.radius[i] + p.radius[j];
+        if (d2 >= sum * sum) {
+          nl_.sx[k] = nl_.sy[k] = nl_.sz[k] = 0;
+          continue;
+        }
+        const double d = std::sqrt(d2);
+        const double inv_d = 1.0 / d;
+        const double nx = dx * inv_d, ny = dy * inv_d, nz = dz * inv_d;  // from i to j
+        const double overlap = sum - d;
+        const HertzPair c = hertz_.pair(p.radius[i], p.radius[j], p.inv_mass[i], p.inv_mass[j]);
+        const double dvx = vx[j] - vx[i], dvy = vy[j] - vy[i], dvz = vz[j] - vz[i];
+        const double overlap_rate = -(dvx * nx + dvy * ny + dvz * nz);
+        const double fn = hertz_normal_force(c, overlap, overlap_rate);
+        const double f_elastic = c.stiffness * overlap * std::sqrt(overlap);
+        contact_viscous += (fn - f_elastic) * overlap_rate * dt;
+        double gx = -fn * nx, gy = -fn * ny, gz = -fn * nz;  // force on i
+        double qx = 0, qy = 0, qz = 0;                        // torque on i
+        double qjx = 0, qjy = 0, qjz = 0;                     // torque on j
+        if (mu > 0) {
+          // Relative velocity of j's surface point with respect to i's at the contact.
+          const double ri = p.radius[i] - 0.5 * overlap, rj = p.radius[j] - 0.5 * overlap;
+          const double wsx = ri * p.wx[i] + rj * p.wx[j], wsy = ri * p.wy[i] + rj * p.wy[j],
+                       wsz = ri * p.wz[i] + rj * p.wz[j];
+          // v_j + w_j x (-rj n) - v_i - w_i x (ri n) = dv - (ri w_i + rj w_j) x n
+          double ux = dvx - (wsy * nz - wsz * ny), uy = dvy - (wsz * nx - wsx * nz), uz = dvz - (wsx * ny - wsy * nx);
+          const double un = ux * nx + uy * ny + uz * nz;
+          ux -= un * nx, uy -= un * ny, uz -= un * nz;
+          double sx = nl_.sx[k], sy = nl_.sy[k], sz = nl_.sz[k];
+          const double old = std::sqrt(sx * sx + sy * sy + sz * sz);
+          const double sn = sx * nx + sy * ny + sz * nz;
+          sx -= sn * nx, sy -= sn * ny, sz -= sn * nz;  // into the current tangent plane
+          const double now = std::sqrt(sx * sx + sy * sy + sz * sz);
+          if (now > 0) {
+            const double keep = old / now;
+            sx *= keep, sy *= keep, sz *= keep;
+          }
+          sx += ux * dt, sy += uy * dt, sz += uz * dt;
+          const double kt = hertz_.tangential_ratio * hertz_normal_stiffness(c, overlap);
+          const TangentialUpdate tu = coulomb_tangential(kt, mu, fn, sx, sy, sz);
+          nl_.sx[k] = sx, nl_.sy[k] = sy, nl_.sz[k] = sz;
+          friction += tu.slip_work;
+          const double qh = friction_heat_half * tu.slip_work;
+          heat += 2.0 * qh;
+          heat_pending_[i] += qh;
+          if (j < b) heat_pending_[j] += qh; else hq[j] += qh;
+          gx += tu.fx, gy += tu.fy, gz += tu.fz;
+          // torque on i: (ri n) x F_t; on j: (-rj n) x (-F_t) = rj n x F_t
+          const double cx = ny * tu.fz - nz * tu.fy, cy = nz * tu.fx - nx * tu.fz, cz = nx * tu.fy - ny * tu.fx;
+          qx = ri * cx, qy = ri * cy, qz = ri * cz;
+          qjx = rj * cx, qjy = rj * cy, qjz = rj * cz;
+        }
+        fx[i] += gx, fy[i] += gy, fz[i] += gz;
+        tx[i] += qx, ty[i] += qy, tz[i] += qz;
+        if (j < b) {
+          fx[j] -= gx, fy[j] -= gy, fz[j] -= gz;
+          tx[j] += qjx, ty[j] += qjy, tz[j] += qjz;
+        } else {
+          hfx[j] -= gx, hfy[j] -= gy, hfz[j] -= gz;
+          htx[j] += qjx, hty[j] += qjy, htz[j] += qjz;
+        }
+      }
+    }
+  }
+  if (t == 0) phases_.contacts += seconds_since(clock1);
+  s.plastic = plastic;
+  s.viscous = viscous_power * dt_ + contact_viscous;
+  s.friction = friction;
+  s.broken = broken;
+  s.broken_count = broken_count;
+  s.heat = heat;
+}
+
+void Simulation::reduce_halo(int t) {
+  // Thread t adds, in thread order, what the lower threads scattered into its rows.
+  const std::uint32_t a = rows_[static_cast<std::size_t>(t)], b = rows_[static_cast<std::size_t>(t) + 1];
+  Particles& p = p_;
+  for (int u = 0; u < t; ++u) {
+    const ThreadScratch& s = scratch_[static_cast<std::size_t>(u)];
+    const std::uint32_t lo = std::max(a, rows_[static_cast<std::size_t>(u) + 1]);
+    const std::uint32_t hi = std::min(b, halo_end_[static_cast<std::size_t>(u)]);
+    for (std::uint32_t k = lo; k < hi; ++k) {
+      p.fx[k] += s.fx[k], p.fy[k] += s.fy[k], p.fz[k] += s.fz[k];
+      p.tx[k] += s.tx[k], p.ty[k] += s.ty[k], p.tz[k] += s.tz[k];
+      heat_pending_[k] += s.q[k];
+    }
+  }
+}
+
+void Simulation::compute_forces() {
+  for_each_thread(threads_, [&](int t) {
+    force_pass(t);
+#ifdef DEMCAL_HAVE_OPENMP
+    if (threads_ > 1) {
+#pragma omp barrier
+    }
+#endif
+    reduce_halo(t);
+  });
+  for (const ThreadScratch& s : scratch_) {
+    plastic_ += s.plastic, viscous_ += s.viscous, friction_ += s.friction, broken_energy_ += s.broken;
+    heat_generated_ += s.heat;
+    if (s.broken_count > 0) {
+      rods_.broken_count += s.broken_count;
+      rebuild_requested_ = true;  // the broken pairs must enter the contact search
+    }
+  }
+}
+
+void Simulation::heat_pass() {
+  // Eq. (7) over intact rods (G = lambda A / L0) and touching contacts (G = lambda pi R* delta / d),
+  // forward Euler over heat_interval steps; then eq. (6) with the pending plastic and friction heat.
+  const double h = dt_ * heat_interval_;
+  const double lambda = conductivity_micro_;
+  Particles& p = p_;
+  const std::size_t n = p.size();
+  std::fill(p.heat_rate.begin(), p.heat_rate.end(), 0.0);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    double qi = 0;
+    const double ti = p.temperature[i];
+    for (std::uint32_t r = rods_.row_start[i]; r < rods_.row_start[i + 1]; ++r) {
+      if (rods_.broken[r]) continue;
+      const std::uint32_t j = rods_.second[r];
+      const double q = lambda * rods_.area[r] * rods_.inv_rest_length[r] * (p.temperature[j] - ti);
+      qi += q, p.heat_rate[j] -= q;
+    }
+    for (std::uint32_t k = nl_.row_start[i]; k < nl_.row_start[i + 1]; ++k) {
+      const std::uint32_t j = nl_.second[k];
+      const double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i], dz = p.z[j] - p.z[i];
+      const double d = std::sqrt(dx * dx + dy * dy + dz * dz);
+      const double overlap = p.radius[i] + p.radius[j] - d;
+      if (overlap <= 0) continue;
+      const double r_eff = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
+      const double q = lambda * std::numbers::pi * r_eff * overlap / d * (p.temperature[j] - ti);
+      qi += q, p.heat_rate[j] -= q;
+    }
+    p.heat_rate[i] += qi;
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const double energy = h * p.heat_rate[i] + heat_pending_[i];
+    heat_pending_[i] = 0;
+    if (held_temperature_[i]) {
+      heat_through_held_ += energy;
+    } else if (p.heat_capacity[i] > 0) {
+      p.temperature[i] += energy / p.heat_capacity[i];
+    }
+  }
+}
+
+void Simulation::step() {
+  if (!started_) start_book();
+  if (options_.mechanics) {
+    auto t0 = Clock::now();
+    drift_all();
+    phases_.integration += seconds_since(t0);
+
+    t0 = Clock::now();
+    const double half_skin = 0.5 * nl_.skin();
+    if (rebuild_requested_ || displacement_bound_ > half_skin) {
+      if (rebuild_requested_ || nl_.needs_rebuild(p_)) {
+        nl_.build(p_, rods_, nl_.skin());
+        partition_rows();
+        displacement_bound_ = 0;
+        rebuild_requested_ = false;
+      } else {
+        // Less than half the skin so far: the bound restarts from the measured largest move.
+        displacement_bound_ = nl_.max_displacement(p_);
+      }
+    }
+    phases_.neighbor += seconds_since(t0);
+
+    const double power_before = external_power_;
+    compute_forces();
+
+    t0 = Clock::now();
+    for_each_thread(threads_, [&](int t) { kick(t); });
+    update_external_power();
+    external_ += 0.5 * dt_ * (power_before + external_power_);
+    phases_.integration += seconds_since(t0);
+  }
+  time_ += dt_;
+  ++step_;
+  if (options_.heat.enabled && step_ % static_cast<std::uint64_t>(heat_interval_) == 0) {
+    const auto t0 = Clock::now();
+    heat_pass();
+    phases_.heat += seconds_since(t0);
+  }
+}
+
+RunReport Simulation::run(const RunControl& control) {
+  const auto wall0 = Clock::now();
+  RunReport report;
+  const std::uint64_t first = step_;
+  const std::uint64_t interval = std::max<std::uint64_t>(control.check_interval, 1);
+  report.reason = StopReason::kMaxSteps;
+  if (control.end_time <= 0 && control.max_steps == 0) {
+    report.message = "no end_time and no max_steps: nothing to run";
+  }
+  while (control.end_time > 0 || control.max_steps > 0) {
+    if (control.end_time > 0 && time_ >= control.end_time * (1.0 - 1e-12)) {
+      report.reason = StopReason::kEndTime;
+      break;
+    }
+    if (control.max_steps > 0 && step_ - first >= control.max_steps) {
+      report.reason = StopReason::kMaxSteps;
+      break;
+    }
+    step();
+    if ((step_ - first) % interval == 0) {
+      const EnergyBook book = energy();
+      const double total = book.stored() + book.dissipated() + book.external_work;
+      if (!std::isfinite(total)) {
+        report.reason = StopReason::kDivergedNonFinite;
+        break;
+      }
+      if (std::abs(book.balance_error()) > options_.divergence_tolerance) {
+        report.reason = StopReason::kDivergedEnergy;
+        break;
+      }
+      if (control.stop_when && control.stop_when(*this)) {
+        report.reason = StopReason::kStopCondition;
+        break;
+      }
+    }
+  }
+  report.step = step_;
+  report.time = time_;
+  report.steps_run = step_ - first;
+  report.particles = p_.size();
+  report.rods = rods_.size();
+  report.broken_rods = rods_.broken_count;
+  report.time_step = dt_;
+  report.stable_time_step = dt_stable_;
+  report.heat_interval = heat_interval_;
+  report.threads = threads_;
+  report.neighbor_builds = nl_.builds();
+  report.energy = energy();
+  report.energy_balance_error = report.energy.balance_error();
+  report.phases = phases_;
+  report.wall_seconds = seconds_since(wall0);
+  if (report.message.empty()) {
+    char line[200];
+    std::snprintf(line, sizeof line, "%s at step %llu, t = %.6e s", std::string(to_string(report.reason)).c_str(),
+                  static_cast<unsigned long long>(report.step), report.time);
+    report.message = line;
+    if (report.reason == StopReason::kDivergedEnergy) {
+      report.message += ", energy balance error " + num(report.energy_balance_error);
+    }
+  }
+  return report;
+}
+
+// ---- probes -----------------------------------------------------------------------------------
+
+EnergyBook Simulation::energy() const {
+  EnergyBook b;
+  const Particles& p = p_;
+  const std::size_t n = p.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    b.kinetic += 0.5 * p.mass[i] * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i]);
+    b.rotational += 0.5 * p.inertia[i] * (p.wx[i] * p.wx[i] + p.wy[i] * p.wy[i] + p.wz[i] * p.wz[i]);
+    b.heat += p.heat_capacity[i] * (p.temperature[i] - temperature0_[i]) + heat_pending_[i];
+  }
+  for (std::uint32_t i = 0; i < n; ++i) {
+    for (std::uint32_t r = rods_.row_start[i]; r < rods_.row_start[i + 1]; ++r) {
+      if (rods_.broken[r]) continue;
+      const std::uint32_t j = rods_.second[r];
+      const double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i], dz = p.z[j] - p.z[i];
+      const double strain = std::sqrt(dx * dx + dy * dy + dz * dz) * rods_.inv_rest_length[r] - 1.0;
+      b.rod_elastic += rod_elastic_energy_density(rod_law_, strain, rods_.plastic_strain[r]) * rods_.area[r] /
+                       rods_.inv_rest_length[r];
+    }
+    for (std::uint32_t k = nl_.row_start[i]; k < nl_.row_start[i + 1]; ++k) {
+      const std::uint32_t j = nl_.second[k];
+      const double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i], dz = p.z[j] - p.z[i];
+      const double overlap = p.radius[i] + p.radius[j] - std::sqrt(dx * dx + dy * dy + dz * dz);
+      if (overlap <= 0) continue;
+      const HertzPair c = hertz_.pair(p.radius[i], p.radius[j], p.inv_mass[i], p.inv_mass[j]);
+      const double kt = hertz_.tangential_ratio * hertz_normal_stiffness(c, overlap);
+      b.contact_elastic += hertz_normal_energy(c, overlap) +
+                           0.5 * kt * (nl_.sx[k] * nl_.sx[k] + nl_.sy[k] * nl_.sy[k] + nl_.sz[k] * nl_.sz[k]);
+    }
+  }
+  b.plastic = plastic_;
+  b.viscous = viscous_;
+  b.friction = friction_;
+  b.broken_rods = broken_energy_;
+  b.external_work = external_;
+  b.heat_generated = heat_generated_;
+  b.heat_through_held = heat_through_held_;
+  b.initial = initial_energy_;
+  return b;
+}
+
+Vec3 Simulation::resultant_force(std::span<const std::uint32_t> group) const {
+  Vec3 f{0, 0, 0};
+  for (std::uint32_t i : group) f[0] += p_.fx[i], f[1] += p_.fy[i], f[2] += p_.fz[i];
+  return f;
+}
+
+double Simulation::mean_temperature(std::span<const std::uint32_t> group) const {
+  if (group.empty()) return std::numeric_limits<double>::quiet_NaN();
+  double s = 0;
+  for (std::uint32_t i : group) s += p_.temperature[i];
+  return s / static_cast<double>(group.size());
+}
+
+double Simulation::temperature_near(const Vec3& point, double radius) const {
+  double s = 0;
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    const double dx = p_.x[i] - point[0], dy = p_.y[i] - point[1], dz = p_.z[i] - point[2];
+    if (dx * dx + dy * dy + dz * dz <= radius * radius) s += p_.temperature[i], ++count;
+  }
+  return count > 0 ? s / static_cast<double>(count) : std::numeric_limits<double>::quiet_NaN();
+}
+
+std::array<double, 9> Simulation::virial_stress(std::span<const std::uint32_t> group, double volume_per_particle) const {
+  std::array<double, 9> sigma{};
+  if (group.empty()) return sigma;
+  std::vector<std::uint8_t> in(p_.size(), 0);
+  for (std::uint32_t i : group) in[i] = 1;
+  for (std::uint32_t i = 0; i < p_.size(); ++i) {
+    for (std::uint32_t r = rods_.row_start[i]; r < rods_.row_start[i + 1]; ++r) {
+      const std::uint32_t j = rods_.second[r];
+      const int weight = in[i] + in[j];
+      if (weight == 0 || rods_.broken[r]) continue;
+      const double d[3] = {p_.x[j] - p_.x[i], p_.y[j] - p_.y[i], p_.z[j] - p_.z[i]};
+      const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+      const double strain = len * rods_.inv_rest_length[r] - 1.0;
+      // The stored plastic strain was updated at these positions by the last force pass.
+      const double stress = rod_law_.modulus * (strain - rods_.plastic_strain[r]);
+      const double f_over_l = stress * rods_.area[r] / len;  // tension F / |l|
+      for (int a = 0; a < 3; ++a) {
+        for (int c = 0; c < 3; ++c) sigma[static_cast<std::size_t>(3 * a + c)] += 0.5 * weight * f_over_l * d[a] * d[c];
+      }
+    }
+  }
+  const double volume = volume_per_particle * static_cast<double>(group.size());
+  for (double& s : sigma) s /= volume;
+  return sigma;
+}
+
+double Simulation::bytes_per_particle() const {
+  // Every array with one entry per particle: Particles' fields, the solver's own, the row
+  // starts of the rod and pair lists, the neighbour list's positions at the last build and the
+  // threads' halo buffers.
+  const auto bytes = [](const auto& v) { return static_cast<double>(v.size() * sizeof(v[0])); };
+  const Particles& p = p_;
+  double total = 0;
+  for (const auto* v : {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.wx, &p.wy, &p.wz, &p.fx, &p.fy, &p.fz, &p.tx,
+                        &p.ty, &p.tz, &p.radius, &p.mass, &p.inv_mass, &p.inertia, &p.heat_capacity, &p.temperature,
+                        &p.heat_rate, &p.x0, &p.y0, &p.z0, &inv_inertia_, &temperature0_, &heat_pending_}) {
+    total += bytes(*v);
+  }
+  total += bytes(p.flags) + bytes(held_temperature_) + bytes(rods_.row_start) + bytes(nl_.row_start);
+  total += 3.0 * static_cast<double>(p.size() * sizeof(double));  // neighbour list's build positions
+  for (const ThreadScratch& s : scratch_) {
+    for (const auto* v : {&s.fx, &s.fy, &s.fz, &s.tx, &s.ty, &s.tz, &s.q}) total += bytes(*v);
+  }
+  return total / static_cast<double>(p.size());
+}
+
+double Simulation::bytes_per_rod() const { return static_cast<double>(Rods::kBytesPerRod); }
+
+}  // namespace demcal::solver

@@ -1,0 +1,173 @@
+#pragma once
+// One run of the DEM model of section 14.3.2: bonded spheres (rods, eq. 3-5), Hertz contact
+// with Coulomb friction between non-bonded spheres, heat (eq. 6-7), integrated by velocity
+// Verlet (eq. 1-2) with an automatic stable time step, with an energy book and a RunReport.
+//
+// Life cycle: build Particles (packing_fcc.h, or by hand), set their flags/velocities or use
+// the helpers below, Simulation::create() (validates, gives the particles the material's
+// mass and heat capacity, joins the rods, picks the time step), then step() or run().
+// Everything the time loop needs is allocated in create(); a step allocates nothing (the
+// neighbour list only grows its buffers if a rebuild finds more pairs than ever before).
+//
+// Held particles: kParticleFixed particles never move; kParticlePrescribed particles move
+// with the velocity they carry (a clamp or an impactor), whatever force acts on them. The
+// work the clamps do on the rest is booked as external work.
+//
+// Threads: the rod and contact loops split the particle rows into one contiguous block per
+// thread; a thread writes its own block directly and the few forces it scatters beyond its
+// block into a small per-thread halo, summed in thread order afterwards. No atomics, so a run
+// is bit-identical for a given thread count, and differs across thread counts at round-off.
+//
+// Rigid bodies and meshes (the geometry engineer's MeshContacts / RigidBody) are not wired
+// in yet: step() has a 'meshes' phase where MeshContacts::accumulate() and the bodies'
+// advance() belong, with their work going to EnergyBook::external_work and friction.
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "solver/energy_book.h"
+#include "solver/hertz_contact.h"
+#include "solver/neighbor_list.h"
+#include "solver/parameter_error.h"
+#include "solver/particles.h"
+#include "solver/rod_law.h"
+#include "solver/rods.h"
+#include "solver/run_report.h"
+#include "solver/simulation_options.h"
+
+namespace demcal::solver {
+
+using ParticleGroup = std::vector<std::uint32_t>;
+using Vec3 = std::array<double, 3>;
+
+class Simulation;
+
+struct RunControl {
+  double end_time = 0;           // stop once time() >= end_time [s]; 0: no limit
+  std::uint64_t max_steps = 0;   // steps of this call; 0: no limit (one of the two must be set)
+  // Called every check_interval steps; returning true stops the run (StopReason::kStopCondition).
+  std::function<bool(const Simulation&)> stop_when;
+  std::uint64_t check_interval = 200;  // steps between stop and divergence checks
+};
+
+class Simulation {
+ public:
+  // Validates options and particles (positive radii, finite positions, at least one
+  // particle), assigns mass = density / packing_fraction * volume, heat capacity and the
+  // initial temperature, joins the rods and chooses the time step. Returns null and fills
+  // *error when refused.
+  static std::unique_ptr<Simulation> create(Particles particles, const SimulationOptions& options,
+                                            ParameterError* error);
+
+  // --- set-up helpers (also usable between steps) -------------------------------------
+  void fix(std::span<const std::uint32_t> group);
+  // Holds the group at velocity v [m/s] from now on. Changing a held particle's velocity
+  // changes its kinetic energy; that change is booked as external work.
+  void prescribe_velocity(std::span<const std::uint32_t> group, const Vec3& v);
+  // Sets the velocity of free particles (an initial condition; before the first step it
+  // simply becomes part of E_0).
+  void set_velocity(std::span<const std::uint32_t> group, const Vec3& v);
+  // Holds the temperature of the group at t [K] (a heat bath); its heat flow is booked.
+  void hold_temperature(std::span<const std::uint32_t> group, double t);
+
+  // --- time loop ------------------------------------------------------------------------
+  void step();
+  RunReport run(const RunControl& control);
+
+  // --- state and probes -------------------------------------------------------------------
+  [[nodiscard]] const Particles& particles() const noexcept { return p_; }
+  // Direct access for initial conditions (temperatures, velocities) before the first step.
+  [[nodiscard]] Particles& mutable_particles() noexcept { return p_; }
+  [[nodiscard]] const Rods& rods() const noexcept { return rods_; }
+  [[nodiscard]] const NeighborList& neighbors() const noexcept { return nl_; }
+  [[nodiscard]] const SimulationOptions& options() const noexcept { return options_; }
+  [[nodiscard]] double time() const noexcept { return time_; }
+  [[nodiscard]] std::uint64_t steps() const noexcept { return step_; }
+  [[nodiscard]] double time_step() const noexcept { return dt_; }
+  [[nodiscard]] double stable_time_step() const noexcept { return dt_stable_; }
+  [[nodiscard]] int heat_interval() const noexcept { return heat_interval_; }
+  [[nodiscard]] std::size_t broken_rods() const noexcept { return rods_.broken_count; }
+  [[nodiscard]] const PhaseTimes& phase_times() const noexcept { return phases_; }
+  // The energy book at the current state (O(particles + rods + pairs)).
+  [[nodiscard]] EnergyBook energy() const;
+  // Sum of the forces [N] the rest of the system exerts on the group in the last step: for a
+  // held group (a clamp) the reaction it must supply, with the opposite sign.
+  [[nodiscard]] Vec3 resultant_force(std::span<const std::uint32_t> group) const;
+  // Mean temperature [K] of the group, and of the particles whose centre lies within
+  // `radius` of a point (NaN when there are none).
+  [[nodiscard]] double mean_temperature(std::span<const std::uint32_t> group) const;
+  [[nodiscard]] double temperature_near(const Vec3& point, double radius) const;
+  // Rod stress of the group [Pa], xx xy xz yx ... zz: the virial 1/V sum 1/2 F_ij l_ij (x) n_ij
+  // over the group's rods (tension positive), V = volume_per_particle * group size
+  // (a^3 / 4 for fcc). Exact for the periodic lattice when taken over interior particles.
+  [[nodiscard]] std::array<double, 9> virial_stress(std::span<const std::uint32_t> group,
+                                                    double volume_per_particle) const;
+  // Particles whose centre satisfies pred(x, y, z).
+  template <class Pred>
+  [[nodiscard]] ParticleGroup select(Pred&& pred) const {
+    ParticleGroup g;
+    for (std::uint32_t i = 0; i < p_.size(); ++i) {
+      if (pred(p_.x[i], p_.y[i], p_.z[i])) g.push_back(i);
+    }
+    return g;
+  }
+  // Memory held by the particle and rod arrays, per particle and per rod [bytes].
+  [[nodiscard]] double bytes_per_particle() const;
+  [[nodiscard]] double bytes_per_rod() const;
+
+ private:
+  Simulation() = default;
+  struct ThreadScratch {
+    std::vector<double> fx, fy, fz, tx, ty, tz, q;  // halo, indexed by particle
+    double plastic = 0, viscous = 0, friction = 0, broken = 0, heat = 0;
+    std::size_t broken_count = 0;
+  };
+
+  std::optional<ParameterError> set_up();
+  void compute_forces();
+  void force_pass(int t);
+  void reduce_halo(int t);
+  void kick(int t);
+  void drift_all();
+  void heat_pass();
+  void partition_rows();
+  void start_book();
+  void update_external_power();
+
+  Particles p_;
+  SimulationOptions options_;
+  Rods rods_;
+  NeighborList nl_;
+  RodLawCoefficients rod_law_;
+  HertzLaw hertz_;
+  double conductivity_micro_ = 0;  // lambda of eq. (7) [W/(m K)]
+  double dt_ = 0, dt_stable_ = 0;
+  int heat_interval_ = 1;
+  int threads_ = 1;
+  double time_ = 0;
+  std::uint64_t step_ = 0;
+  bool started_ = false;
+  bool rebuild_requested_ = false;
+  double displacement_bound_ = 0;  // upper bound of the largest move since the last build [m]
+
+  std::vector<double> inv_inertia_;
+  std::vector<double> temperature0_;   // temperatures at the start, for the heat term
+  std::vector<double> heat_pending_;   // plastic and friction heat not yet in T [J]
+  std::vector<std::uint8_t> held_temperature_;
+  ParticleGroup prescribed_;
+  std::vector<std::uint32_t> rows_;      // thread t owns rows [rows_[t], rows_[t+1])
+  std::vector<std::uint32_t> halo_end_;  // thread t scatters into [rows_[t+1], halo_end_[t])
+  std::vector<ThreadScratch> scratch_;
+
+  // accumulated energy terms [J]
+  double plastic_ = 0, viscous_ = 0, friction_ = 0, broken_energy_ = 0, external_ = 0;
+  double heat_generated_ = 0, heat_through_held_ = 0, initial_energy_ = 0;
+  double external_power_ = 0;  // -sum F . v over prescribed particles at the last force evaluation [W]
+  PhaseTimes phases_;
+};
+
+}  // namespace demcal::solver

@@ -1,0 +1,89 @@
+#pragma once
+// Everything a run of the DEM solver is configured with, as plain structs whose fields
+// document their default, and the one validator that refuses a bad value before the run
+// (the loops never re-check). SI units throughout.
+//
+// Material conversion (what the user enters and what the particles get):
+//  - material.density is the handbook density of the solid [kg/m^3]. The spheres fill only
+//    `packing_fraction` of the specimen's volume (0.7405 for fcc), so each sphere gets the
+//    density density / packing_fraction and the specimen weighs what the real part weighs.
+//    packing_fraction = 1 gives the spheres the handbook density themselves (as LAMMPS's
+//    deck of the bonded-block benchmark does).
+//  - material.specific_heat [J/(kg K)] is used as is: with the corrected mass each particle's
+//    heat capacity m_i c_i (eq. 6) sums to the specimen's.
+//  - material.conductivity is the handbook bulk conductivity kappa [W/(m K)]. Eq. (7) uses a
+//    per-contact lambda; an fcc lattice conducts kappa = 2.221 lambda in bulk
+//    (verification.md), so lambda = conductivity / conductivity_factor.
+//  - rods.rod_modulus is the chapter's micro-parameter E_rod, used as is: the fcc lattice's
+//    Young's modulus along a cube axis is then 0.7405 E_rod (a calibration target, not an
+//    input conversion).
+#include <cstdint>
+#include <optional>
+
+#include "solver/packing_fcc.h"
+#include "solver/parameter_error.h"
+
+namespace demcal::solver {
+
+struct Material {
+  double density = 2700.0;        // handbook density of the solid [kg/m^3] (aluminium)
+  double specific_heat = 900.0;   // [J/(kg K)]
+  double conductivity = 160.0;    // handbook bulk conductivity [W/(m K)]
+};
+
+struct RodParameters {            // eq. (3)-(5)
+  double rod_modulus = 5.31e10;   // E_rod [Pa] (Table 14.3, regular specimen)
+  double yield_strain = 0.00285;  // eps_0.2 [1]
+  double hardening_ratio = 0.01;  // k / E_rod, slope of the hardening line [1], 0 <= . < 1
+  double max_strain = 0.08;       // eq. (5): the rod breaks at this tensile strain [1]
+  double rod_damping = 0.0;       // viscous term as a fraction of the critical damping
+                                  // 2 sqrt(k m*) of the two-particle oscillator [1]
+  double gap_tolerance = 1e-3;    // pairs closer than (1 + this) (r_i + r_j) get a rod [1]
+};
+
+struct ContactParameters {        // Hertz between non-bonded spheres
+  double contact_modulus = 7e10;  // E of the spheres' material [Pa]
+  double poisson_ratio = 0.3;     // [1], in [0, 0.5)
+  double restitution = 1.0;       // normal coefficient of restitution, in (0, 1]
+  double friction = 0.0;          // Coulomb coefficient [1], >= 0
+};
+
+struct HeatParameters {           // eq. (6)-(7)
+  bool enabled = true;            // false: no conduction and no plastic heating
+  double initial_temperature = 293.15;  // [K], given to every particle at set-up
+  double taylor_quinney = 0.9;    // share beta of the rods' plastic work that heats [1]
+  double friction_heat_share = 1.0;  // share of the contact friction work that heats [1]
+  double time_step_safety = 0.5;  // conduction sub-step = this times its explicit limit
+  int max_interval = 100;         // conduction runs at least every this many steps
+};
+
+struct SimulationOptions {
+  Material material;
+  double packing_fraction = kFccPackingFraction;        // see the conversion note above
+  double conductivity_factor = kFccConductivityFactor;  // kappa_bulk / lambda
+  RodParameters rods;
+  ContactParameters contact;
+  HeatParameters heat;
+  // Verlet skin of the neighbour list, as a fraction of the largest radius [1].
+  double neighbor_skin = 0.25;
+  // Time step [s]: 0 chooses it as time_step_safety times the stable limit (stiffest rods
+  // per particle, omega_max^2 = 2 max eig(sum_j k_ij n n^T) / m_i, exact for fcc and a chain,
+  // plus the Hertz stiffness of 12 contacts at contact_reference_overlap). A value set by
+  // hand must stay below that limit.
+  double time_step = 0.0;
+  double time_step_safety = 0.2;
+  double contact_reference_overlap = 0.02;  // overlap, as a fraction of the smallest radius,
+                                            // at which the Hertz stiffness enters the limit
+  // false: a heat-only run (no forces, no motion), time step from conduction alone.
+  bool mechanics = true;
+  int threads = 1;  // OpenMP threads of the force loops (results depend on it only at round-off)
+  // Divergence: the run stops when |energy balance error| exceeds this share of the energy
+  // scale (E_0 + |W_external|), or on a non-finite value, checked every check_interval steps.
+  double divergence_tolerance = 0.5;
+};
+
+// The one validator: the first broken rule, naming the parameter(s), or nullopt.
+// Particle radii are checked by the Simulation (they live in Particles).
+[[nodiscard]] std::optional<ParameterError> validate(const SimulationOptions& options);
+
+}  // namespace demcal::solver

@@ -1,0 +1,114 @@
+// Verification 3: two-sphere Hertz impact (shared/reference/verification.md test vector:
+// steel, R = 1 mm, E = 210 GPa, nu = 0.3, rho = 7850, relative speed 1 m/s).
+#include "solver/hertz_contact.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <numbers>
+
+#include "solver/simulation.h"
+
+namespace demcal::solver {
+namespace {
+
+constexpr double kR = 1e-3, kE = 210e9, kNu = 0.3, kRho = 7850;
+
+struct Impact {
+  double contact_time;
+  double restitution;
+  double max_force;
+};
+
+Impact collide(double speed, double restitution, double dt) {
+  Particles p;
+  const double gap = 0.02 * kR;  // apart: above the rod gap tolerance, so no rod joins them
+  p.add(0, 0, 0, kR, 1, 0, 0);
+  p.add(2 * kR + gap, 0, 0, kR, 1, 0, 0);
+  p.vx[0] = 0.5 * speed, p.vx[1] = -0.5 * speed;
+  SimulationOptions o;
+  o.material.density = kRho;
+  o.packing_fraction = 1;  // the spheres themselves are steel
+  o.contact.contact_modulus = kE;
+  o.contact.poisson_ratio = kNu;
+  o.contact.restitution = restitution;
+  o.heat.enabled = false;
+  o.time_step = dt;
+  ParameterError error;
+  auto sim = Simulation::create(std::move(p), o, &error);
+  EXPECT_NE(sim, nullptr) << error.message();
+  if (!sim) return {};
+  EXPECT_EQ(sim->rods().size(), 0u);
+  const Particles& q = sim->particles();
+  const auto overlap = [&] { return 2 * kR - (q.x[1] - q.x[0]); };
+  // Approach: the first step with overlap starts the contact.
+  while (overlap() <= 0) sim->step();
+  // Linear interpolation of the overlap's zero crossings at both ends of the contact.
+  double o_prev = overlap() - (q.vx[0] - q.vx[1]) * dt;  // overlap one step earlier
+  const double start = sim->time() - dt * overlap() / (overlap() - o_prev);
+  double fmax = 0;
+  while (overlap() > 0) {
+    o_prev = overlap();
+    sim->step();
+    fmax = std::max(fmax, std::abs(q.fx[0]));
+  }
+  const double end = sim->time() - dt + dt * o_prev / (o_prev - overlap());
+  return {end - start, (q.vx[1] - q.vx[0]) / speed, fmax};
+}
+
+double e_star() { return kE / (2 * (1 - kNu * kNu)); }
+double m_star() { return 0.5 * kRho * 4.0 / 3.0 * std::numbers::pi * kR * kR * kR; }
+double r_star() { return 0.5 * kR; }
+double hertz_contact_time(double v) {
+  return 2.8683 * std::pow(m_star() * m_star() / (r_star() * e_star() * e_star() * v), 0.2);
+}
+
+TEST(HertzContact, TestVectorOfTheReference) {
+  EXPECT_NEAR(e_star(), 115.4e9, 0.1e9);
+  EXPECT_NEAR(m_star(), 1.644e-5, 0.001e-5);
+  EXPECT_NEAR(hertz_contact_time(1.0), 6.016e-6, 0.002e-6);
+}
+
+TEST(HertzContact, ElasticImpactHasHertzDurationAndRestitutionOne) {
+  const Impact r = collide(1.0, 1.0, 1e-9);
+  EXPECT_NEAR(r.contact_time / hertz_contact_time(1.0), 1.0, 0.01) << r.contact_time;
+  EXPECT_NEAR(r.restitution, 1.0, 0.01);
+  // Peak force (4/3) E* sqrt(R*) delta_max^(3/2), delta_max = (15 m* v^2 / (16 E* sqrt R*))^(2/5).
+  const double dmax = std::pow(15 * m_star() / (16 * e_star() * std::sqrt(r_star())), 0.4);
+  const double fmax = 4.0 / 3.0 * e_star() * std::sqrt(r_star()) * std::pow(dmax, 1.5);
+  EXPECT_NEAR(r.max_force / fmax, 1.0, 0.01);
+  EXPECT_NEAR(fmax, 10.05, 0.01);
+}
+
+TEST(HertzContact, ContactTimeScalesWithSpeedToTheMinusOneFifth) {
+  const Impact r = collide(0.1, 1.0, 2e-9);
+  EXPECT_NEAR(r.contact_time / hertz_contact_time(0.1), 1.0, 0.01);
+}
+
+TEST(HertzContact, DampedImpactReboundsWithConfiguredRestitution) {
+  for (double e : {0.9, 0.5, 0.2}) {
+    for (double v : {1.0, 0.1}) {
+      const Impact r = collide(v, e, 1e-9);
+      EXPECT_NEAR(r.restitution / e, 1.0, 0.02) << "e = " << e << ", v = " << v;
+    }
+  }
+}
+
+TEST(HertzContact, DampingForRestitutionInvertsRestitutionForDamping) {
+  for (double e : {0.95, 0.6, 0.3}) {
+    EXPECT_NEAR(hertz_restitution_for_damping(hertz_damping_for_restitution(e)), e, 1e-9);
+  }
+  EXPECT_EQ(hertz_damping_for_restitution(1.0), 0.0);
+}
+
+TEST(HertzContact, CoulombCapsTheTangentialForceAndBooksTheSlip) {
+  double sx = 1e-6, sy = 0, sz = 0;
+  const TangentialUpdate u = coulomb_tangential(1e7, 0.3, 10.0, sx, sy, sz);
+  EXPECT_DOUBLE_EQ(u.fx, 3.0);  // mu F_n, not k_t s = 10 N
+  EXPECT_DOUBLE_EQ(sx, 3e-7);
+  EXPECT_DOUBLE_EQ(u.slip_work, 3.0 * (1e-6 - 3e-7));
+}
+
+}  // namespace
+}  // namespace demcal::solver
