@@ -31,12 +31,16 @@ std::optional<SqliteConnection> SqliteConnection::open(const std::string& path, 
   }
   sqlite3_busy_timeout(raw, options.busy_timeout_ms);
   sqlite3_extended_result_codes(raw, 1);
-  if (!options.read_only) {
+  if (!options.read_only && options.wal) {
     // WAL lets readers (status, results, query) run while a runner commits.
     if (!conn.exec("PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL;", error)) return std::nullopt;
   }
   if (!conn.exec("PRAGMA foreign_keys=ON;", error)) return std::nullopt;
   return conn;
+}
+
+DbError SqliteConnection::error_for(int rc, const std::string& what) const {
+  return make_error(db_.get(), rc, what + " in '" + path_ + "'");
 }
 
 bool SqliteConnection::exec(const std::string& sql, DbError* error) {

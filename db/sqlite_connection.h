@@ -14,6 +14,10 @@ namespace demcal::db {
 struct ConnectionOptions {
   bool read_only = false;    // open with SQLITE_OPEN_READONLY; never creates the file
   int busy_timeout_ms = 30000;  // how long a writer waits for another's lock before SQLITE_BUSY
+  // Switch a writable database to WAL journal on open. The store turns this off and switches
+  // only after it has checked the schema version, because changing the journal mode writes
+  // the file header, and a database from a newer demcal must be left byte-identical.
+  bool wal = true;
 };
 
 class SqliteConnection {
@@ -31,6 +35,9 @@ class SqliteConnection {
 
   // Runs SQL that returns no rows (one or more statements).
   bool exec(const std::string& sql, DbError* error);
+
+  // The error SQLite reports for `rc` on this connection, prefixed with `what`.
+  DbError error_for(int rc, const std::string& what) const;
 
  private:
   struct Closer {
