@@ -137,9 +137,31 @@ Status fsync_file(const std::string& path) {
   return {};
 }
 
+// The 1.8+ file format puts a checksum on every metadata block (superblock v2, object
+// headers v2, B-tree v2, ...): a flipped byte in the metadata is then reported as a checksum
+// error instead of being parsed, which in HDF5 1.10 can crash on crafted input.
+H5PropertyList checksummed_file_access() {
+  H5PropertyList fapl(H5Pcreate(H5P_FILE_ACCESS));
+  if (fapl.valid()) H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V18, H5F_LIBVER_LATEST);
+  return fapl;
+}
+
+// Chunked with the Fletcher-32 filter, so corrupted numbers are an error on read, not
+// silently wrong values. (An empty dataset cannot be chunked with zero-size chunks.)
+H5PropertyList checksummed_dataset(hsize_t n) {
+  H5PropertyList dcpl(H5Pcreate(H5P_DATASET_CREATE));
+  if (dcpl.valid() && n > 0) {
+    const hsize_t chunk = std::min<hsize_t>(n, 65536);
+    H5Pset_chunk(dcpl.get(), 1, &chunk);
+    H5Pset_fletcher32(dcpl.get());
+  }
+  return dcpl;
+}
+
 Status write_all(const std::string& temp, const std::vector<Series>& series) {
   H5PropertyList fcpl = creation_order_plist(H5P_FILE_CREATE);
-  H5File file(H5Fcreate(temp.c_str(), H5F_ACC_TRUNC, fcpl.get(), H5P_DEFAULT));
+  H5PropertyList fapl = checksummed_file_access();
+  H5File file(H5Fcreate(temp.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get()));
   if (!file.valid()) return io_error(temp, "cannot create");
   H5PropertyList gcpl = creation_order_plist(H5P_GROUP_CREATE);
   for (const Series& s : series) {
@@ -150,8 +172,9 @@ Status write_all(const std::string& temp, const std::vector<Series>& series) {
       const std::string column_name = sanitize_name(c.name);
       const hsize_t n = c.values.size();
       H5Dataspace space(H5Screate_simple(1, &n, nullptr));
+      H5PropertyList dcpl = checksummed_dataset(n);
       H5Dataset dataset(H5Dcreate2(group.get(), column_name.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT,
-                                   H5P_DEFAULT, H5P_DEFAULT));
+                                   dcpl.get(), H5P_DEFAULT));
       if (!dataset.valid()) return io_error(temp, "cannot create dataset '" + group_name + "/" + column_name + "'");
       if (n > 0 &&
           H5Dwrite(dataset.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, c.values.data()) < 0) {
