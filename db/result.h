@@ -21,7 +21,8 @@ class [[nodiscard]] Result {
   // value() and error() may only be called on the matching side (asserted in debug builds).
   const T& value() const& { assert(ok()); return std::get<0>(v_); }
   T& value() & { assert(ok()); return std::get<0>(v_); }
-  T&& value() && { assert(ok()); return std::get<0>(std::move(v_)); }
+  // By value, not T&&: `for (auto& x : store.f().value())` must not dangle.
+  T value() && { assert(ok()); return std::get<0>(std::move(v_)); }
   const T* operator->() const { return &value(); }
   T* operator->() { return &value(); }
   const T& operator*() const& { return value(); }

@@ -127,10 +127,11 @@ void fsync_directory(const fs::path& dir) noexcept {
   }
 }
 
-Status fsync_file(const std::string& path) {
+Status sync_file(const std::string& path) {
   const int fd = ::open(path.c_str(), O_RDONLY);
   if (fd < 0) return make_db_error(DbErrorKind::io, "cannot open '" + path + "' to sync it: " + std::strerror(errno));
-  const int rc = ::fsync(fd);
+  // fdatasync: the data and the size, which is all a reader needs; the mtime can wait.
+  const int rc = ::fdatasync(fd);
   const int saved = errno;
   ::close(fd);
   if (rc != 0) return make_db_error(DbErrorKind::io, "cannot sync '" + path + "': " + std::strerror(saved));
@@ -158,7 +159,7 @@ H5PropertyList checksummed_dataset(hsize_t n) {
   return dcpl;
 }
 
-Status write_all(const std::string& temp, const std::vector<Series>& series) {
+Status write_all(const std::string& temp, const std::vector<Series>& series, bool sync) {
   H5PropertyList fcpl = creation_order_plist(H5P_FILE_CREATE);
   H5PropertyList fapl = checksummed_file_access();
   H5File file(H5Fcreate(temp.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get()));
@@ -184,7 +185,7 @@ Status write_all(const std::string& temp, const std::vector<Series>& series) {
     }
   }
   if (!file.close()) return io_error(temp, "cannot close (disk full?)");
-  return fsync_file(temp);
+  return sync ? sync_file(temp) : Status();
 }
 
 }  // namespace
@@ -203,7 +204,8 @@ std::string sanitize_name(std::string_view name) {
   return out;
 }
 
-Status write_series_file(const std::string& path, const std::vector<Series>& series) {
+Status write_series_file(const std::string& path, const std::vector<Series>& series,
+                         const SeriesWriteOptions& options) {
   // Validate everything first: a refused write leaves nothing behind.
   std::set<std::string> series_names;
   for (const Series& s : series) {
@@ -236,7 +238,7 @@ Status write_series_file(const std::string& path, const std::vector<Series>& ser
   static std::atomic<unsigned> counter{0};
   // Unique per writer: a slow former lease holder and the new one never share a temp file.
   const std::string temp = path + ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
-  Status written = write_all(temp, series);
+  Status written = write_all(temp, series, options.sync_file);
   if (!written) {
     std::error_code ec;
     fs::remove(temp, ec);
@@ -248,7 +250,7 @@ Status write_series_file(const std::string& path, const std::vector<Series>& ser
     fs::remove(temp, ec);
     return make_db_error(DbErrorKind::io, "cannot rename '" + temp + "' to '" + path + "': " + std::strerror(saved));
   }
-  fsync_directory(fs::path(path).parent_path());
+  if (options.sync_directory) fsync_directory(fs::path(path).parent_path());
   return {};
 }
 

@@ -27,10 +27,21 @@ struct Series {
   std::vector<SeriesColumn> columns; // columns[0] is the abscissa (time); equal lengths
 };
 
+struct SeriesWriteOptions {
+  // fdatasync the temporary file before the rename (default on): after a power loss the
+  // file named by a committed row then holds its data, not zeros. Costs one disk flush.
+  bool sync_file = true;
+  // fsync the folder after the rename (default on), so the rename itself survives a power
+  // loss. Neither flush is needed against a crash of the process (kill -9): the kernel keeps
+  // the written pages; turning them off trades power-loss safety for speed on slow disks.
+  bool sync_directory = true;
+};
+
 // Writes all series into one file at `path` (replacing it atomically). Refuses (nothing
 // written) an empty or duplicate series/column name after sanitising, or columns of unequal
 // length.
-Status write_series_file(const std::string& path, const std::vector<Series>& series);
+Status write_series_file(const std::string& path, const std::vector<Series>& series,
+                         const SeriesWriteOptions& options = {});
 
 // Names of the series in the file, in the order they were written.
 Result<std::vector<std::string>> list_series(const std::string& path);

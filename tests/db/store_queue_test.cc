@@ -404,3 +404,62 @@ TEST(StoreQueue, CheckpointPathIsHandedToTheNextHolderAndClearedOnCompletion) {
 
 }  // namespace
 }  // namespace demcal::db
+
+namespace demcal::db {
+namespace {
+
+// Three processes (not threads) on one database file, as separate `demcal run`s would be.
+TEST(StoreQueue, ThreeProcessesClaimEveryPointExactlyOnce) {
+  TempDir dir;
+  const std::string path = dir.file("demcal.db");
+  constexpr int kPoints = 300;
+  {
+    Store store = open_store(path);
+    ASSERT_TRUE(store.submit_study(sample_study(), sample_points(kPoints)).ok());
+  }
+  std::vector<pid_t> children;
+  for (int c = 0; c < 3; ++c) {
+    const pid_t child = fork();
+    ASSERT_GE(child, 0);
+    if (child == 0) {
+      // Child: its own connection; exit status 0 only if every call succeeded.
+      Result<Store> store = Store::open(path);
+      if (!store.ok()) _exit(2);
+      const WorkerId me = WorkerId::current();
+      for (;;) {
+        Result<std::optional<PointRow>> p = store->claim_next(me, 600);
+        if (!p.ok()) _exit(3);
+        if (!p->has_value()) break;
+        usleep(200);
+        if (!store->complete((*p)->id, me, {{"claimed_by", static_cast<double>(me.pid), ""}}, sample_provenance(),
+                             "")
+                 .ok()) {
+          _exit(4);
+        }
+      }
+      _exit(0);
+    }
+    children.push_back(child);
+  }
+  for (pid_t child : children) {
+    int status = 0;
+    ASSERT_EQ(waitpid(child, &status, 0), child);
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "child status " << status;
+  }
+  Store store = open_store(path);
+  Result<std::vector<PointResults>> rows = store.study_results(1);
+  ASSERT_TRUE(rows.ok());
+  std::set<double> workers;
+  for (const PointResults& r : *rows) {
+    EXPECT_EQ(r.state, PointState::done);
+    // One attempt each: no point was claimed a second time.
+    workers.insert(r.results.at("claimed_by").value);
+  }
+  for (const PointRow& p : store.points_of(1).value()) EXPECT_EQ(p.attempts, 1) << p.id;
+  EXPECT_EQ(rows->size(), static_cast<std::size_t>(kPoints));
+  EXPECT_GE(workers.size(), 2u);
+  EXPECT_EQ(*store.integrity_check(), "ok");
+}
+
+}  // namespace
+}  // namespace demcal::db
