@@ -71,6 +71,16 @@ int authorize(void* user, int action, const char* arg1, const char* arg2, const 
     case SQLITE_READ:
     case SQLITE_RECURSIVE:
       return SQLITE_OK;
+    case SQLITE_UPDATE:
+      // SQLite itself asks for UPDATE on sqlite_schema's columns when a SELECT uses a
+      // table-valued function (json_each, pragma_table_info). Allowing it opens nothing: a
+      // real UPDATE of the schema still fails on stmt_readonly, DEFENSIVE and the read-only
+      // file (tested).
+      if (arg1 != nullptr && (sqlite3_stricmp(arg1, "sqlite_master") == 0 ||
+                              sqlite3_stricmp(arg1, "sqlite_schema") == 0)) {
+        return SQLITE_OK;
+      }
+      return deny(action_name(action));
     case SQLITE_FUNCTION:  // arg2 is the function's name
       if (contains(kDeniedFunctions, arg2)) return deny(std::string("the function ") + arg2 + "()");
       return SQLITE_OK;

@@ -68,6 +68,16 @@ TEST_F(ReadOnlyQuery, ReadingPragmasOfTheWhitelistAreAllowed) {
   ASSERT_TRUE(r.ok()) << r.error().message;
   EXPECT_GT(r->rows.size(), 10u);
   EXPECT_TRUE(run_read_only_query(path_, "PRAGMA user_version").ok());
+  Result<QueryResult> tv = run_read_only_query(path_, "SELECT name FROM pragma_table_info('results')");
+  ASSERT_TRUE(tv.ok()) << tv.error().message;
+  EXPECT_EQ(tv->rows.size(), 4u);
+}
+
+TEST_F(ReadOnlyQuery, TableValuedJsonEachIsAllowed) {
+  Result<QueryResult> r = run_read_only_query(
+      path_, "SELECT p.idx, j.key FROM points p, json_each(p.parameters) j ORDER BY p.idx, j.key");
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_EQ(r->rows.size(), 6u);
 }
 
 TEST_F(ReadOnlyQuery, AttachIsRefused) {
@@ -116,6 +126,16 @@ TEST_F(ReadOnlyQuery, WritesOfEveryKindAreRefused) {
                           "BEGIN IMMEDIATE", "VACUUM", "REINDEX", "ANALYZE"}) {
     const DbError e = expect_refused(sql);
     EXPECT_EQ(e.kind, DbErrorKind::denied) << sql << ": " << e.message;
+  }
+}
+
+TEST_F(ReadOnlyQuery, UpdatingTheSchemaTableIsRefused) {
+  // SQLite refuses these itself (the authorizer lets sqlite_schema UPDATE checks through
+  // for table-valued functions): still refused, file unchanged.
+  for (const char* sql : {"UPDATE sqlite_master SET sql = '' WHERE name = 'points'",
+                          "UPDATE sqlite_schema SET name = 'x'"}) {
+    const DbError e = expect_refused(sql);
+    EXPECT_NE(e.message.find("may not be modified"), std::string::npos) << sql << ": " << e.message;
   }
 }
 
