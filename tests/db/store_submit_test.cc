@@ -132,3 +132,17 @@ TEST(StoreSubmit, WideViewHasAColumnPerParameterAndResult) {
 
 }  // namespace
 }  // namespace demcal::db
+
+namespace demcal::db {
+namespace {
+
+TEST(StoreSubmit, InMemoryStoreWorksForTests) {
+  Result<Store> store = Store::open(":memory:");
+  ASSERT_TRUE(store.ok()) << store.error().message;
+  ASSERT_TRUE(store->submit_study(testing::sample_study(), testing::sample_points(2)).ok());
+  EXPECT_EQ(store->counts()->queued, 2);
+  EXPECT_FALSE(store->results_dir().empty());
+}
+
+}  // namespace
+}  // namespace demcal::db
