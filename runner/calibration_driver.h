@@ -1,0 +1,52 @@
+#pragma once
+// Drives NLopt over an Objective (issue 6). The optimizer works on scaled variables u in
+// [0, 1]: x = min + u (max - min), or x = min (max / min)^u for "scale": "log", so that
+// parameters of very different size (rod_modulus ~1e11, max_strain ~0.1) are alike to it.
+//
+// A failed evaluation gets the penalty max(1e6, 10 x the largest objective seen so far) — the
+// same for the same history, so a replay from the cache follows the same path — and NLopt
+// goes on. No exception crosses NLopt's C boundary except nlopt::forced_stop, which the
+// objective's `stop` turns into.
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "runner/objective.h"
+#include "studies/study.h"
+
+namespace demcal::runner {
+
+struct IterationReport {
+  std::int64_t iteration = 0;
+  std::vector<double> x;        // declared units
+  double objective = 0;         // as NLopt saw it (penalised when failed)
+  bool failed = false;
+  double best_objective = 0;
+  std::vector<double> best_x;
+  const EvaluationOutcome* outcome = nullptr;
+};
+
+struct CalibrationSummary {
+  std::vector<double> best_x;  // declared units; the start when nothing succeeded
+  std::optional<double> best_objective;
+  std::int64_t evaluations = 0;
+  std::int64_t simulations = 0;
+  std::string stop_reason;     // NLopt's result name ("XTOL_REACHED", "MAXEVAL_REACHED", ...) or our reason
+  bool success = false;        // NLopt returned a positive result code
+  std::string error;           // a refused setting, when NLopt would not start
+};
+
+double to_scaled(const studies::FreeParameter& p, double x);
+double from_scaled(const studies::FreeParameter& p, double u);
+
+// Runs the optimization; `on_iteration` (may be empty) sees every evaluation in order.
+CalibrationSummary run_calibration(const studies::Calibration& settings, Objective& objective,
+                                   const std::function<void(const IterationReport&)>& on_iteration);
+
+// A warning when the free parameters outnumber the independent targets (they cannot all be
+// identified); empty when they do not.
+std::string identifiability_warning(const studies::Calibration& settings);
+
+}  // namespace demcal::runner
