@@ -5,7 +5,20 @@
 namespace demcal::runner {
 
 std::span<const CommandEntry> command_table() {
-  static const std::array<CommandEntry, 0> table{};
+  // The order `demcal --help` lists them in: the study life cycle first.
+  static const std::array table{
+      CommandEntry{"submit", "validate a study file and queue its points", add_submit_command},
+      CommandEntry{"run", "run queued points with parallel workers, then exit", add_run_command},
+      CommandEntry{"work", "run queued points and keep waiting for new ones (a batch service)", add_work_command},
+      CommandEntry{"status", "counts of points by state, per study", add_status_command},
+      CommandEntry{"results", "one row per point: parameters and scalar results", add_results_command},
+      CommandEntry{"show", "one point: parameters, results, provenance, series", add_show_command},
+      CommandEntry{"export", "one series of a point as CSV or JSON", add_export_command},
+      CommandEntry{"query", "run a read-only SQL query on the database", add_query_command},
+      CommandEntry{"cancel", "cancel a study's queued and running points", add_cancel_command},
+      CommandEntry{"retry", "queue a study's failed points again", add_retry_command},
+      CommandEntry{"scenarios", "list the scenarios, or describe one's parameters", add_scenarios_command},
+  };
   return table;
 }
 

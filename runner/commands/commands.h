@@ -21,4 +21,17 @@ struct CommandEntry {
 
 std::span<const CommandEntry> command_table();
 
+void add_submit_command(CLI::App& sub, CommandResult& result);
+void add_run_command(CLI::App& sub, CommandResult& result);
+void add_work_command(CLI::App& sub, CommandResult& result);
+void add_status_command(CLI::App& sub, CommandResult& result);
+void add_results_command(CLI::App& sub, CommandResult& result);
+void add_show_command(CLI::App& sub, CommandResult& result);
+void add_export_command(CLI::App& sub, CommandResult& result);
+void add_query_command(CLI::App& sub, CommandResult& result);
+void add_cancel_command(CLI::App& sub, CommandResult& result);
+void add_retry_command(CLI::App& sub, CommandResult& result);
+void add_scenarios_command(CLI::App& sub, CommandResult& result);
+
+
 }  // namespace demcal::runner

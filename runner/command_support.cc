@@ -1,0 +1,132 @@
+#include "runner/command_support.h"
+
+#include <charconv>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+namespace demcal::runner {
+
+std::string resolve_db_path(const std::string& flag_value) {
+  if (!flag_value.empty()) return flag_value;
+  if (const char* env = std::getenv("DEMCAL_DB"); env != nullptr && *env != '\0') return env;
+  return "demcal.db";
+}
+
+void add_db_option(CLI::App& sub, std::string* db_path) {
+  sub.add_option("--db", *db_path, "the study database (default: $DEMCAL_DB, else ./demcal.db)");
+}
+
+void add_format_option(CLI::App& sub, std::string* format, const std::vector<std::string>& choices) {
+  *format = choices.front();
+  sub.add_option("--format", *format, "output format")->check(CLI::IsMember(choices))->capture_default_str();
+}
+
+std::optional<db::Store> open_store_or_report(const std::string& path, bool must_exist) {
+  if (must_exist && path != ":memory:" && !std::filesystem::exists(path)) {
+    std::cerr << "demcal: no database at '" << path
+              << "' (submit a study first, or name one with --db or DEMCAL_DB)\n";
+    return std::nullopt;
+  }
+  auto store = db::Store::open(path);
+  if (!store) {
+    std::cerr << "demcal: " << store.error().message << "\n";
+    return std::nullopt;
+  }
+  return std::move(store).value();
+}
+
+std::string cell_text(const Cell& cell) {
+  struct Visitor {
+    std::string operator()(std::monostate) const { return ""; }
+    std::string operator()(double v) const {
+      char buf[32];
+      const auto r = std::to_chars(buf, buf + sizeof buf, v);
+      return std::string(buf, r.ptr);
+    }
+    std::string operator()(std::int64_t v) const { return std::to_string(v); }
+    std::string operator()(const std::string& v) const { return v; }
+  };
+  return std::visit(Visitor{}, cell);
+}
+
+namespace {
+
+std::string csv_quote(const std::string& s) {
+  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"') out += '"';
+    out += c;
+  }
+  return out + "\"";
+}
+
+nlohmann::json cell_json(const Cell& cell) {
+  struct Visitor {
+    nlohmann::json operator()(std::monostate) const { return nullptr; }
+    nlohmann::json operator()(double v) const { return v; }
+    nlohmann::json operator()(std::int64_t v) const { return v; }
+    nlohmann::json operator()(const std::string& v) const { return v; }
+  };
+  return std::visit(Visitor{}, cell);
+}
+
+}  // namespace
+
+void print_table(std::ostream& out, const Table& table, const std::string& format) {
+  if (format == "json") {
+    nlohmann::json list = nlohmann::json::array();
+    for (const auto& row : table.rows) {
+      nlohmann::json object = nlohmann::json::object();
+      for (std::size_t c = 0; c < table.columns.size() && c < row.size(); ++c) object[table.columns[c]] = cell_json(row[c]);
+      list.push_back(std::move(object));
+    }
+    out << list.dump(2) << "\n";
+    return;
+  }
+  if (format == "csv") {
+    for (std::size_t c = 0; c < table.columns.size(); ++c) out << (c ? "," : "") << csv_quote(table.columns[c]);
+    out << "\n";
+    for (const auto& row : table.rows) {
+      for (std::size_t c = 0; c < row.size(); ++c) out << (c ? "," : "") << csv_quote(cell_text(row[c]));
+      out << "\n";
+    }
+    return;
+  }
+  std::vector<std::size_t> width(table.columns.size());
+  std::vector<std::vector<std::string>> text;
+  for (std::size_t c = 0; c < table.columns.size(); ++c) width[c] = table.columns[c].size();
+  for (const auto& row : table.rows) {
+    std::vector<std::string> line;
+    for (std::size_t c = 0; c < row.size() && c < width.size(); ++c) {
+      line.push_back(cell_text(row[c]));
+      width[c] = std::max(width[c], line.back().size());
+    }
+    text.push_back(std::move(line));
+  }
+  auto print_line = [&](const std::vector<std::string>& cells) {
+    std::string line;
+    for (std::size_t c = 0; c < cells.size(); ++c) {
+      if (c) line += "  ";
+      line += cells[c];
+      if (c + 1 < cells.size()) line += std::string(width[c] - cells[c].size(), ' ');
+    }
+    out << line << "\n";
+  };
+  print_line(table.columns);
+  for (const auto& line : text) print_line(line);
+}
+
+std::optional<std::int64_t> parse_id(const std::string& text, const std::string& what) {
+  std::int64_t id = 0;
+  const auto r = std::from_chars(text.data(), text.data() + text.size(), id);
+  if (r.ec != std::errc() || r.ptr != text.data() + text.size() || id <= 0) {
+    std::cerr << "demcal: " << what << " '" << text << "' is not an id (a positive whole number)\n";
+    return std::nullopt;
+  }
+  return id;
+}
+
+}  // namespace demcal::runner

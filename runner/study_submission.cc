@@ -1,0 +1,87 @@
+#include "runner/study_submission.h"
+
+#include <unistd.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include "runner/scenario_catalog.h"
+#include "studies/expansion.h"
+#include "studies/study_parser.h"
+
+namespace demcal::runner {
+namespace {
+
+std::string current_user() {
+  if (const char* user = std::getenv("USER"); user != nullptr && *user != '\0') return user;
+  if (const char* login = getlogin(); login != nullptr) return login;
+  return "unknown";
+}
+
+std::string read_file(const std::string& path, bool* ok) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  *ok = static_cast<bool>(in) || in.eof();
+  return text.str();
+}
+
+}  // namespace
+
+std::variant<PreparedStudy, InputError> prepare_study(const std::string& path,
+                                                       const solver::ScenarioRegistry& registry) {
+  const studies::Catalog catalog = catalog_from_registry(registry);
+  bool readable = false;
+  const std::string text = read_file(path, &readable);
+  auto parsed = studies::load_study(path, catalog);
+  if (!parsed) return InputError{parsed.error().message()};
+  const studies::Study& study = *parsed;
+  if (study.calibrate) {
+    return InputError{path + ": calibrate: a calibration study runs with 'demcal calibrate " + path +
+                      "', not with submit"};
+  }
+  PreparedStudy prepared;
+  prepared.row.name = study.name;
+  prepared.row.scenario = study.scenario;
+  prepared.row.file_name = path;
+  prepared.row.submitted_text = readable ? text : std::string();
+  prepared.row.kind = db::StudyKind::sweep;
+  prepared.row.submitted_by = current_user();
+  prepared.row.host = db::WorkerId::current().host;
+
+  std::string canonical = "{\"name\":\"" + study.name + "\",\"points\":[";
+  for (const studies::Point& point : studies::expand(study)) {
+    const solver::ScenarioEntry* entry = registry.find(point.scenario);
+    if (entry == nullptr) return InputError{path + ": scenario: unknown scenario '" + point.scenario + "'"};
+    const std::unique_ptr<solver::Scenario> scenario = entry->factory();
+    auto resolved = solver::resolve_parameters(*scenario, point.preset.value_or(""),
+                                               to_solver_parameters(point.parameters));
+    if (const auto* error = std::get_if<solver::ScenarioError>(&resolved)) {
+      return InputError{path + ": point " + std::to_string(point.index) + ": " + error->message};
+    }
+    const studies::ParamMap full = to_study_parameters(std::get<solver::ParameterSet>(resolved));
+    PreparedPoint p;
+    p.idx = static_cast<std::int64_t>(point.index);
+    p.scenario = point.scenario;
+    p.parameters_json = studies::canonical_json(full);
+    p.config_hash = studies::config_hash(studies::canonical_config(point.scenario, std::nullopt, full),
+                                         cache_version(*entry));
+    if (!prepared.points.empty()) canonical += ",";
+    canonical += studies::canonical_json(point);
+    prepared.points.push_back(std::move(p));
+  }
+  prepared.row.canonical_json = canonical + "]}";
+  return prepared;
+}
+
+std::variant<SubmitReceiptView, InputError> store_study(db::Store& store, const PreparedStudy& study) {
+  std::vector<db::NewPoint> points;
+  points.reserve(study.points.size());
+  for (const PreparedPoint& p : study.points) points.push_back({p.idx, p.parameters_json, p.config_hash, p.scenario});
+  auto receipt = store.submit_study(study.row, points);
+  if (!receipt) return InputError{receipt.error().message};
+  return SubmitReceiptView{receipt->study_id, receipt->point_ids.size()};
+}
+
+}  // namespace demcal::runner
