@@ -57,6 +57,12 @@ std::string suggestion(std::string_view wanted, const std::vector<std::string>& 
   return "";
 }
 
+// "a length", "an energy".
+std::string a_or_an(const std::string& noun) {
+  const bool vowel = !noun.empty() && std::string_view("aeiou").find(noun.front()) != std::string_view::npos;
+  return (vowel ? "an " : "a ") + noun;
+}
+
 bool is_dimensionless(const std::string& unit) { return unit.empty() || unit == "1"; }
 
 // "0.0015 m" or "1.5" (dimensionless).
@@ -93,13 +99,14 @@ class Parser {
   Axis axis(const ScenarioSpec& s, const std::string& name, const Json& j, const std::string& path) const;
   std::vector<SampleRange> ranges(const ScenarioSpec& s, const Json& j, const std::string& path);
   OneAtATimeBlock one_at_a_time(Study& study, const ScenarioSpec& s, const Json& j, const std::string& path);
-  void claim(const Study& study, const std::string& name, const std::string& path);
+  void claim(const std::string& name, const std::string& path);
   void repeat(Study& study, const ScenarioSpec& s, const Json& j);
   Calibration calibrate(const Study& study, const ScenarioSpec& s, const Json& j);
 
   std::string file_;
   const Catalog& catalog_;
-  std::map<std::string, std::string> swept_by_;  // parameter -> path of the block that sweeps it
+  std::map<std::string, std::string> swept_by_;
+  std::size_t max_points_ = Limits{}.max_points;  // the study's limit, once limits is read  // parameter -> path of the block that sweeps it
 };
 
 void Parser::check_keys(const Json& object, const std::string& path, const std::vector<std::string>& allowed) const {
@@ -138,7 +145,8 @@ double Parser::positive_number(const Json& j, const std::string& path, std::stri
     auto v = parse_unit_value(j.get<std::string>(), &why);
     if (!v) refuse(path, why);
     if (!v->dimension.empty() && v->dimension != dimension) {
-      refuse(path, "'" + j.get<std::string>() + "' is a " + v->dimension + ", expected a " + std::string(dimension));
+      refuse(path, "'" + j.get<std::string>() + "' is " + a_or_an(v->dimension) + ", expected " +
+                       a_or_an(std::string(dimension)));
     }
     x = v->value;
   } else {
@@ -180,8 +188,8 @@ double Parser::number_in_unit(const Json& j, const std::string& unit, const std:
   const bool fits = v->dimension == declared->dimension || (v->dimension == "ratio" && declared->dimension.empty());
   if (!fits) {
     const std::string declared_text =
-        declared->dimension.empty() ? "dimensionless" : "a " + declared->dimension + " (" + unit + ")";
-    refuse(path, "'" + text + "' is a " + v->dimension + ", but " + what + " is " + declared_text);
+        declared->dimension.empty() ? "dimensionless" : a_or_an(declared->dimension) + " (" + unit + ")";
+    refuse(path, "'" + text + "' is " + a_or_an(v->dimension) + ", but " + what + " is " + declared_text);
   }
   return v->value / declared->factor;
 }
@@ -228,10 +236,9 @@ ParamMap Parser::parameters(const ScenarioSpec& s, const Json& j, const std::str
 
 const std::vector<std::string> kBlockKinds{"grid", "zip", "lhs", "sobol", "one_at_a_time"};
 
-void Parser::claim(const Study& study, const std::string& name, const std::string& path) {
-  if (study.parameters.count(name) != 0) {
-    refuse(path, name + " is also fixed in parameters; set it in one place");
-  }
+// A name may be swept by one block only; a swept value overrides the same name in
+// parameters (issue 5's own example fixes rod_modulus and sweeps it).
+void Parser::claim(const std::string& name, const std::string& path) {
   if (auto it = swept_by_.find(name); it != swept_by_.end()) {
     refuse(path, name + " is already swept by " + it->second);
   }
@@ -269,7 +276,10 @@ Axis Parser::axis(const ScenarioSpec& s, const std::string& name, const Json& j,
     refuse(child(path, "scale"), "log scale needs from and to above 0, got from " + format_number(from) + " and to " +
                                      format_number(to));
   }
-  if (static_cast<std::size_t>(steps) > Limits{}.max_points * 100) refuse(child(path, "steps"), std::to_string(steps) + " steps is more than any study may expand to");
+  if (static_cast<std::uint64_t>(steps) > max_points_) {
+    refuse(child(path, "steps"), std::to_string(steps) + " steps, more than the limit " + std::to_string(max_points_) +
+                                     " of points (limits.max_points)");
+  }
   const auto n = static_cast<std::size_t>(steps);
   for (std::size_t i = 0; i < n; ++i) {
     // The ends are exact (written by the user); interior points by one formula each.
@@ -341,9 +351,6 @@ OneAtATimeBlock Parser::one_at_a_time(Study& study, const ScenarioSpec& s, const
     block.base = parameters(s, j["base"], bp);
     for (const auto& [name, v] : block.base) {
       if (!vary.contains(name)) refuse(child(bp, name), name + " is not varied by this block; fix it in parameters");
-      if (study.parameters.count(name) != 0) {
-        refuse(child(bp, name), name + " is also fixed in parameters; set its base in one place");
-      }
     }
   }
   for (const auto& [name, entry] : vary.items()) {
@@ -419,7 +426,7 @@ SweepBlock Parser::block(Study& study, const ScenarioSpec& s, std::string_view k
     for (const auto& [name, v] : j.items()) {
       const std::string p = child(path, name);
       param(s, name, p);
-      claim(study, name, p);
+      claim(name, p);
       axes.push_back(axis(s, name, v, p));
       if (kind == "zip" && axes.back().values.size() != axes.front().values.size()) {
         refuse(p, std::to_string(axes.back().values.size()) + " values, but " + child(path, axes.front().name) +
@@ -443,7 +450,7 @@ SweepBlock Parser::block(Study& study, const ScenarioSpec& s, std::string_view k
     if (j["ranges"].is_object()) {
       for (const auto& [name, r] : j["ranges"].items()) {
         param(s, name, child(rp, name));
-        claim(study, name, child(rp, name));
+        claim(name, child(rp, name));
       }
     }
     std::vector<SampleRange> rs = ranges(s, j["ranges"], rp);
@@ -750,6 +757,7 @@ Study Parser::parse(const Json& root) {
     if (l.contains("max_points")) {
       study.limits.max_points = static_cast<std::size_t>(integer(l["max_points"], "limits.max_points", 1));
     }
+    max_points_ = study.limits.max_points;
   }
   if (root.contains("parameters")) study.parameters = parameters(s, root["parameters"], "parameters");
 
@@ -771,6 +779,54 @@ Study Parser::parse(const Json& root) {
   study.point_count = n;
   return study;
 }
+
+// JSON lets a key appear twice and nlohmann keeps the last; a study file that does so is
+// almost surely a mistake, so the parse callback tracks each object's keys and the path.
+class DuplicateKeyFinder {
+ public:
+  std::optional<std::string> path;  // the first duplicated key's JSON path
+
+  Json::parser_callback_t callback() {
+    return [this](int /*depth*/, Json::parse_event_t event, Json& parsed) {
+      switch (event) {
+        case Json::parse_event_t::object_start: begin_element(); stack_.push_back(Frame{true, {}, {}, 0}); break;
+        case Json::parse_event_t::array_start: begin_element(); stack_.push_back(Frame{false, {}, {}, 0}); break;
+        case Json::parse_event_t::object_end:
+        case Json::parse_event_t::array_end:
+          if (!stack_.empty()) stack_.pop_back();
+          break;
+        case Json::parse_event_t::key: {
+          Frame& top = stack_.back();
+          top.key = parsed.get<std::string>();
+          if (!top.keys.insert(top.key).second && !path) path = current_path();
+          break;
+        }
+        case Json::parse_event_t::value: begin_element(); break;
+      }
+      return true;
+    };
+  }
+
+ private:
+  struct Frame {
+    bool object;
+    std::set<std::string> keys;
+    std::string key;        // objects: the key being read
+    std::size_t index;      // arrays: 1 + the index of the element being read
+  };
+
+  void begin_element() {
+    if (!stack_.empty() && !stack_.back().object) ++stack_.back().index;
+  }
+
+  std::string current_path() const {
+    std::string p;
+    for (const Frame& f : stack_) p = f.object ? child(p, f.key) : element(p, f.index - 1);
+    return p;
+  }
+
+  std::vector<Frame> stack_;
+};
 
 // nlohmann reports the 1-based byte position of the last character it read.
 StudyError syntax_error(std::string_view text, const std::string& file, const nlohmann::json::parse_error& e) {
@@ -794,12 +850,16 @@ StudyError syntax_error(std::string_view text, const std::string& file, const nl
 Result<Study> parse_study(std::string_view text, std::string_view file, const Catalog& catalog) {
   const std::string file_name(file);
   Json root;
+  DuplicateKeyFinder duplicates;
   try {
-    root = Json::parse(text.begin(), text.end());
+    root = Json::parse(text.begin(), text.end(), duplicates.callback());
   } catch (const nlohmann::json::parse_error& e) {
     return syntax_error(text, file_name, e);
   } catch (const nlohmann::json::exception& e) {
     return StudyError{file_name, "", std::string("JSON error: ") + e.what(), 0, 0};
+  }
+  if (duplicates.path) {
+    return StudyError{file_name, *duplicates.path, "key given twice in one object (JSON would keep only the last)", 0, 0};
   }
   try {
     return Parser(file_name, catalog).parse(root);

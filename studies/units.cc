@@ -65,6 +65,8 @@ constexpr std::array kUnits{
     UnitRow{"W/m/K", 0, 1, 1, "thermal conductivity"},
     UnitRow{"J/(kg K)", 0, 1, 1, "specific heat capacity"},
     UnitRow{"J/kg/K", 0, 1, 1, "specific heat capacity"},
+    UnitRow{"kJ/(kg K)", 3, 1, 1, "specific heat capacity"},
+    UnitRow{"kJ/kg/K", 3, 1, 1, "specific heat capacity"},
     UnitRow{"1/s", 0, 1, 1, "strain rate"},
     UnitRow{"Hz", 0, 1, 1, "frequency"},
     UnitRow{"%", -2, 1, 1, "ratio"},

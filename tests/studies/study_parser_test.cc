@@ -1,0 +1,189 @@
+#include "studies/study_parser.h"
+
+#include <gtest/gtest.h>
+
+#include "studies/test_catalog.h"
+
+namespace demcal::studies {
+namespace {
+
+Result<Study> parse(const std::string& text) {
+  static const Catalog catalog = testing::test_catalog();
+  return parse_study(text, "s.json", catalog);
+}
+
+Study ok(const std::string& text) {
+  Result<Study> r = parse(text);
+  EXPECT_TRUE(r.ok()) << (r.ok() ? "" : r.error().message());
+  return r.ok() ? std::move(r).value() : Study{};
+}
+
+std::string refusal(const std::string& text) {
+  Result<Study> r = parse(text);
+  EXPECT_FALSE(r.ok()) << "accepted: " << text;
+  return r.ok() ? "" : r.error().message();
+}
+
+TEST(StudyParser, ReadsTheIssuesExample) {
+  // Verbatim from issue 5: rod_modulus is fixed and swept; the sweep's values win.
+  const Study s = ok(R"({
+    "name": "charpy-max-strain",
+    "scenario": "charpy",
+    "parameters": { "particle_radius": 4e-4, "rod_modulus": 5.31e10, "yield_strain": 0.00285, "density": 2700 },
+    "sweep": { "grid": { "max_strain": [0.07, 0.08, 0.09], "rod_modulus": { "from": 4e10, "to": 6e10, "steps": 3 } } }
+  })");
+  EXPECT_EQ(s.name, "charpy-max-strain");
+  EXPECT_EQ(s.scenario, "charpy");
+  EXPECT_FALSE(s.preset);
+  EXPECT_EQ(std::get<double>(s.parameters.at("particle_radius")), 4e-4);
+  ASSERT_EQ(s.sweep.size(), 1u);
+  const auto& grid = std::get<GridBlock>(s.sweep[0]);
+  ASSERT_EQ(grid.axes.size(), 2u);
+  EXPECT_EQ(grid.axes[0].name, "max_strain");  // file order, not sorted
+  EXPECT_EQ(grid.axes[1].name, "rod_modulus");
+  EXPECT_EQ(grid.axes[1].values, (std::vector<ParamValue>{4e10, 5e10, 6e10}));
+  EXPECT_EQ(s.point_count, 9u);
+}
+
+TEST(StudyParser, UnitStringsConvertToTheDeclaredUnit) {
+  const Study s = ok(R"js({"name": "u", "scenario": "cutting", "parameters": {
+      "depth_of_cut": "0.2 mm", "rake_angle": "8 deg", "rod_modulus": "53.1 GPa",
+      "cutting_speed": "100 m/min", "taylor_quinney": "40 %", "heat_capacity": "0.9 kJ/(kg K)" }})js");
+  EXPECT_EQ(std::get<double>(s.parameters.at("depth_of_cut")), 2e-4);
+  EXPECT_EQ(std::get<double>(s.parameters.at("rake_angle")), 8.0);
+  EXPECT_EQ(std::get<double>(s.parameters.at("rod_modulus")), 5.31e10);
+  EXPECT_EQ(std::get<double>(s.parameters.at("cutting_speed")), 100.0 / 60.0);
+  EXPECT_EQ(std::get<double>(s.parameters.at("taylor_quinney")), 0.4);
+  EXPECT_EQ(std::get<double>(s.parameters.at("heat_capacity")), 900.0);
+  EXPECT_EQ(s.point_count, 1u);  // no sweep: the one point of its parameters
+}
+
+TEST(StudyParser, LogGridIsGeometricWithExactEnds) {
+  const Study s = ok(R"({"name": "g", "scenario": "charpy",
+      "sweep": {"grid": {"rod_modulus": {"from": "1 GPa", "to": "100 GPa", "steps": 3, "scale": "log"}}}})");
+  const auto& v = std::get<GridBlock>(s.sweep[0]).axes[0].values;
+  ASSERT_EQ(v.size(), 3u);
+  EXPECT_EQ(std::get<double>(v[0]), 1e9);
+  EXPECT_NEAR(std::get<double>(v[1]), 1e10, 1e10 * 1e-14);
+  EXPECT_EQ(std::get<double>(v[2]), 1e11);
+}
+
+TEST(StudyParser, ChoiceParametersTakeTheirNames) {
+  const Study s = ok(R"({"name": "c", "scenario": "charpy", "sweep": {"grid": {"packing": ["fcc", "inflated"]}}})");
+  EXPECT_EQ(std::get<GridBlock>(s.sweep[0]).axes[0].values,
+            (std::vector<ParamValue>{std::string("fcc"), std::string("inflated")}));
+}
+
+TEST(StudyParser, ListOfBlocksIsTheirProduct) {
+  const Study s = ok(R"({"name": "p", "scenario": "cutting", "sweep": [
+      {"zip": {"depth_of_cut": ["0.1 mm", "0.2 mm"], "rake_angle": [0, 8]}},
+      {"lhs": {"samples": 5, "seed": 3, "ranges": {"max_strain": [0.05, 0.1]}}},
+      {"sobol": {"samples": 4, "ranges": {"taylor_quinney": [0.3, 0.9]}}} ]})");
+  EXPECT_EQ(s.sweep.size(), 3u);
+  EXPECT_EQ(s.point_count, 2u * 5u * 4u);
+}
+
+TEST(StudyParser, OneAtATimeTakesItsBaseFromParameters) {
+  const Study s = ok(R"({"name": "o", "scenario": "cutting", "parameters": {"rake_angle": 8},
+      "sweep": {"one_at_a_time": {"base": {"max_strain": 0.08},
+        "vary": {"max_strain": {"step": 0.01, "steps": 2}, "rake_angle": {"offsets": ["-4 deg", "4 deg"]}}}}})");
+  const auto& o = std::get<OneAtATimeBlock>(s.sweep[0]);
+  EXPECT_EQ(std::get<double>(o.base.at("rake_angle")), 8.0);
+  EXPECT_EQ(std::get<double>(o.base.at("max_strain")), 0.08);
+  ASSERT_EQ(o.vary.size(), 2u);
+  EXPECT_EQ(o.vary[0].values.size(), 4u);  // base - 2 step, base - step, base + step, base + 2 step
+  EXPECT_DOUBLE_EQ(std::get<double>(o.vary[0].values[0]), 0.06);
+  EXPECT_DOUBLE_EQ(std::get<double>(o.vary[0].values[3]), 0.10);
+  EXPECT_EQ(o.vary[1].values, (std::vector<ParamValue>{4.0, 12.0}));
+  EXPECT_EQ(s.point_count, 1u + 4u + 2u);
+}
+
+TEST(StudyParser, RepeatCountsUpFromTheStudysSeed) {
+  const Study s = ok(R"({"name": "r", "scenario": "charpy", "parameters": {"seed": 10}, "repeat": 3,
+      "sweep": {"grid": {"max_strain": [0.07, 0.08]}}})");
+  EXPECT_EQ(s.repeat_seeds, (std::vector<std::int64_t>{10, 11, 12}));
+  EXPECT_EQ(s.point_count, 6u);
+  const Study t = ok(R"({"name": "r", "scenario": "charpy", "repeat": {"seeds": [5, 9]}})");
+  EXPECT_EQ(t.repeat_seeds, (std::vector<std::int64_t>{5, 9}));
+  EXPECT_EQ(t.point_count, 2u);
+}
+
+TEST(StudyParser, LimitsMayRaiseThePointLimit) {
+  const std::string grid = R"("sweep": {"grid": {"max_strain": {"from": 0.01, "to": 0.4, "steps": 400},
+      "rod_modulus": {"from": 1e9, "to": 1e11, "steps": 300}}})";
+  EXPECT_EQ(refusal(R"({"name": "l", "scenario": "charpy", )" + grid + "}"),
+            "s.json: sweep: expands to 120000 points, more than the limit 100000 (raise limits.max_points to allow it)");
+  const Study s = ok(R"({"name": "l", "scenario": "charpy", "limits": {"max_points": 200000}, )" + grid + "}");
+  EXPECT_EQ(s.point_count, 120000u);
+}
+
+TEST(StudyParser, HugeProductsAreRefusedWithoutOverflow) {
+  // 1000^7 = 1e21 points: more than a 64-bit count holds.
+  std::string axes;
+  for (const char* name : {"max_strain", "yield_strain", "hardening_ratio", "friction", "taylor_quinney",
+                           "rod_damping", "time_step_safety"}) {
+    if (!axes.empty()) axes += ",";
+    axes += std::string("\"") + name + R"(": {"from": 0.02, "to": 0.04, "steps": 1000})";
+  }
+  const std::string msg = refusal(R"({"name": "h", "scenario": "charpy", "limits": {"max_points": 1000000000},
+      "sweep": {"grid": {)" + axes + "}}}");
+  EXPECT_EQ(msg, "s.json: sweep: expands to more than 18446744073709551615 points, more than the limit "
+                 "1000000000 (raise limits.max_points to allow it)");
+}
+
+TEST(StudyParser, CalibrateBlockIsReadWithDefaults) {
+  const Study s = ok(R"({"name": "c", "scenario": "charpy", "preset": "quick", "parameters": {"particle_radius": 8e-4},
+    "calibrate": {
+      "free": {"max_strain": {"min": 0.03, "max": 0.2, "start": 0.08},
+               "rod_modulus": {"min": "10 GPa", "max": "1000 GPa", "scale": "log"}},
+      "targets": [{"quantity": "absorbed_energy", "value": 6.99, "sigma": 0.07},
+                  {"scenario": "cutting", "quantity": "cutting_force", "value": "225 N/mm", "weight": 2,
+                   "parameters": {"depth_of_cut": "0.2 mm"}}],
+      "algorithm": "G_MLSL_LDS", "local_algorithm": "LN_SBPLX", "max_time": "2 h", "seed": 7 }})");
+  ASSERT_TRUE(s.calibrate);
+  const Calibration& c = *s.calibrate;
+  ASSERT_EQ(c.free.size(), 2u);
+  EXPECT_EQ(c.free[0].name, "max_strain");
+  EXPECT_EQ(c.free[1].scale, Scale::Log);
+  EXPECT_NEAR(c.free[1].start, 1e11, 1e-3);  // geometric middle of the log range
+  ASSERT_EQ(c.targets.size(), 2u);
+  EXPECT_DOUBLE_EQ(c.targets[0].residual_weight(), 1.0 / (0.07 * 0.07));
+  EXPECT_EQ(c.targets[0].scenario, "charpy");
+  EXPECT_EQ(c.targets[1].scenario, "cutting");
+  EXPECT_EQ(c.targets[1].value, 225000.0);  // N/mm to the declared N/m
+  EXPECT_EQ(c.targets[1].unit, "N/m");
+  EXPECT_EQ(c.targets[1].preset.value_or(""), "quick");  // the study's preset
+  EXPECT_EQ(c.targets[1].residual_weight(), 2.0);
+  EXPECT_EQ(c.algorithm, "G_MLSL_LDS");
+  EXPECT_EQ(c.local_algorithm.value_or(""), "LN_SBPLX");
+  EXPECT_EQ(c.max_evaluations, 100);
+  EXPECT_EQ(c.max_time.value_or(0), 7200.0);
+  EXPECT_EQ(c.seed, 7u);
+  EXPECT_EQ(s.point_count, 0u);
+}
+
+TEST(StudyParser, NloptPrefixIsAccepted) {
+  const Study s = ok(R"({"name": "c", "scenario": "charpy", "calibrate": {
+      "free": {"max_strain": {"min": 0.03, "max": 0.2}},
+      "targets": [{"quantity": "absorbed_energy", "value": 6.99, "sigma": 0.07}], "algorithm": "NLOPT_LN_COBYLA"}})");
+  EXPECT_EQ(s.calibrate->algorithm, "LN_COBYLA");
+}
+
+TEST(StudyParser, EveryRefusalIsOneLineNamingFilePathAndRule) {
+  EXPECT_EQ(refusal(R"({"name": "x", "scenario": "charpy", "sweep": {"grid": {"max_strain": [0.07, 0.08, 1.5]}}})"),
+            "s.json: sweep.grid.max_strain[2]: 1.5 is above the maximum 0.5 of max_strain");
+  EXPECT_EQ(refusal(R"({"name": "x", "scenario": "charpy", "parameters": {"particle_radius": "2 cm"}})"),
+            "s.json: parameters.particle_radius: 0.02 m is above the maximum 0.01 m of particle_radius");
+  EXPECT_EQ(refusal("{\n  \"name\": \"x\",\n  \"scenario\": \"charpy\",\n}"),
+            "s.json:4:1: JSON syntax error while parsing object key - unexpected '}'; expected string literal");
+}
+
+TEST(LoadStudy, MissingFileIsAnErrorValue) {
+  const Catalog catalog = testing::test_catalog();
+  Result<Study> r = load_study("/nonexistent/dir/study.json", catalog);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().message(), "/nonexistent/dir/study.json: cannot open the file for reading");
+}
+
+}  // namespace
+}  // namespace demcal::studies
