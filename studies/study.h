@@ -91,6 +91,7 @@ struct Target {
   std::string scenario;
   std::optional<std::string> preset;
   ParamMap parameters;
+  std::string note;  // free text, e.g. where the measured value comes from
 
   // The factor of this target's squared residual in the objective: 1/sigma^2 or weight.
   [[nodiscard]] double residual_weight() const;

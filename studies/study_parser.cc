@@ -659,7 +659,10 @@ Calibration Parser::calibrate(const Study& study, const ScenarioSpec& s, const J
       refuse(p, "give sigma (the measurement's standard deviation, in " + (is_dimensionless(q->unit) ? std::string("1") : q->unit) +
                     ") or weight");
     }
-    if (t.contains("note") && !t["note"].is_string()) refuse(child(p, "note"), "expected a string, got " + type_name(t["note"]));
+    if (t.contains("note")) {
+      if (!t["note"].is_string()) refuse(child(p, "note"), "expected a string, got " + type_name(t["note"]));
+      target.note = t["note"].get<std::string>();
+    }
     c.targets.push_back(std::move(target));
   }
 

@@ -67,8 +67,8 @@ constexpr std::array kUnits{
     UnitRow{"J/kg/K", 0, 1, 1, "specific heat capacity"},
     UnitRow{"kJ/(kg K)", 3, 1, 1, "specific heat capacity"},
     UnitRow{"kJ/kg/K", 3, 1, 1, "specific heat capacity"},
-    UnitRow{"1/s", 0, 1, 1, "strain rate"},
-    UnitRow{"Hz", 0, 1, 1, "frequency"},
+    UnitRow{"1/s", 0, 1, 1, "inverse time"},  // strain rates and frequencies alike
+    UnitRow{"Hz", 0, 1, 1, "inverse time"},
     UnitRow{"%", -2, 1, 1, "ratio"},
     UnitRow{"N m/rad", 0, 1, 1, "rotational stiffness"},
     UnitRow{"N m s/rad", 0, 1, 1, "rotational damping"},
