@@ -1,6 +1,7 @@
 #include "db/series_file.h"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -252,6 +253,34 @@ Status write_series_file(const std::string& path, const std::vector<Series>& ser
   }
   if (options.sync_directory) fsync_directory(fs::path(path).parent_path());
   return {};
+}
+
+Result<std::int64_t> remove_stale_series_temporaries(const std::string& folder) {
+  std::error_code ec;
+  if (!fs::is_directory(folder, ec)) return std::int64_t{0};
+  std::int64_t removed = 0;
+  for (fs::recursive_directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    const auto mark = name.rfind(".tmp-");
+    if (mark == std::string::npos || !it->is_regular_file(ec)) continue;
+    // ".tmp-<pid>-<counter>", as write_series_file names them.
+    const std::string rest = name.substr(mark + 5);
+    const auto dash = rest.find('-');
+    if (dash == std::string::npos || dash == 0) continue;
+    long pid = 0;
+    try {
+      pid = std::stol(rest.substr(0, dash));
+    } catch (...) {
+      continue;
+    }
+    if (pid <= 0 || pid == static_cast<long>(::getpid())) continue;
+    if (::kill(static_cast<pid_t>(pid), 0) == -1 && errno == ESRCH) {
+      std::error_code remove_ec;
+      if (fs::remove(it->path(), remove_ec)) ++removed;
+    }
+  }
+  if (ec) return make_db_error(DbErrorKind::io, "cannot scan '" + folder + "': " + ec.message());
+  return removed;
 }
 
 Result<std::vector<std::string>> list_series(const std::string& path) {

@@ -49,6 +49,11 @@ Result<std::vector<std::string>> list_series(const std::string& path);
 // One series with its columns and units. `name` is sanitised the same way as on writing.
 Result<Series> read_series(const std::string& path, const std::string& name);
 
+// Removes, under `folder` and its sub-folders, temporary series files ("*.tmp-<pid>-<n>")
+// left by writers of this host that no longer run (a writer killed mid-write). Files of
+// live processes are kept. Returns how many were removed. Call it when a runner starts.
+Result<std::int64_t> remove_stale_series_temporaries(const std::string& folder);
+
 // The name as it may appear in a file or group name: letters, digits, '_', '-', '.' kept,
 // every other byte becomes '_', no leading '.', at most 128 bytes; "" stays "" (refused by
 // the writers). Never contains '/' or "..": it cannot leave a folder.

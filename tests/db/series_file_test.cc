@@ -1,6 +1,8 @@
 #include "db/series_file.h"
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <fstream>
@@ -161,6 +163,27 @@ TEST(SeriesFile, FlippedByteAnywhereGivesAnErrorOrTheWrittenNumbersNeverWrongOne
     }
   }
   EXPECT_GT(errors, 0);
+}
+
+TEST(SeriesFile, StaleTemporariesOfDeadWritersAreRemovedOthersKept) {
+  TempDir dir;
+  std::filesystem::create_directories(dir.path() / "study-1");
+  const pid_t child = fork();
+  if (child == 0) _exit(0);
+  ASSERT_GT(child, 0);
+  int status = 0;
+  ASSERT_EQ(waitpid(child, &status, 0), child);
+  const std::string dead = (dir.path() / "study-1" / ("point-1.h5.tmp-" + std::to_string(child) + "-0")).string();
+  const std::string live = (dir.path() / "study-1" / ("point-2.h5.tmp-" + std::to_string(getppid()) + "-0")).string();
+  const std::string final_file = (dir.path() / "study-1" / "point-3.h5").string();
+  for (const std::string& f : {dead, live, final_file}) std::ofstream(f) << "x";
+  Result<std::int64_t> removed = remove_stale_series_temporaries(dir.path().string());
+  ASSERT_TRUE(removed.ok()) << removed.error().message;
+  EXPECT_EQ(*removed, 1);
+  EXPECT_FALSE(std::filesystem::exists(dead));
+  EXPECT_TRUE(std::filesystem::exists(live));
+  EXPECT_TRUE(std::filesystem::exists(final_file));
+  EXPECT_EQ(remove_stale_series_temporaries(dir.file("missing")).value(), 0);
 }
 
 TEST(SeriesFile, MissingSeriesIsNotFound) {
