@@ -859,7 +859,12 @@ Result<Study> parse_study(std::string_view text, std::string_view file, const Ca
   } catch (const nlohmann::json::parse_error& e) {
     return syntax_error(text, file_name, e);
   } catch (const nlohmann::json::exception& e) {
-    return StudyError{file_name, "", std::string("JSON error: ") + e.what(), 0, 0};
+    // out_of_range.406, a number beyond a double ("1e400"): nlohmann gives no position.
+    std::string what = e.what();
+    if (const std::size_t end = what.find("] "); what.starts_with("[json.exception") && end != std::string::npos) {
+      what = what.substr(end + 2);
+    }
+    return StudyError{file_name, "", "JSON " + what, 0, 0};
   }
   if (duplicates.path) {
     return StudyError{file_name, *duplicates.path, "key given twice in one object (JSON would keep only the last)", 0, 0};
