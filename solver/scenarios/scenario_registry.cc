@@ -2,6 +2,9 @@
 
 #include <utility>
 
+#include "solver/scenarios/charpy.h"
+#include "solver/scenarios/tensile.h"
+
 namespace demcal::solver {
 
 const ScenarioRegistry& ScenarioRegistry::builtin() {
@@ -9,6 +12,10 @@ const ScenarioRegistry& ScenarioRegistry::builtin() {
     ScenarioRegistry r;
     // One row per scenario (name, description, version, factory), in the order
     // `demcal scenarios` lists them.
+    r.add({"tensile", "tensile test of a prismatic specimen pulled at a strain rate until it breaks", "1",
+           [] { return std::make_unique<TensileScenario>(); }});
+    r.add({"charpy", "Charpy V-notch impact test: a striker of its own mass breaks a notched bar on two anvils", "1",
+           [] { return std::make_unique<CharpyScenario>(); }});
     return r;
   }();
   return registry;

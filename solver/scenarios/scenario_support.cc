@@ -1,0 +1,174 @@
+#include "solver/scenarios/scenario_support.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <sstream>
+
+#include "solver/packing_fcc.h"
+
+namespace demcal::solver {
+
+std::string num(double v) {
+  std::ostringstream s;
+  s.precision(6);
+  s << v;
+  return s.str();
+}
+
+ScenarioError refuse(std::vector<std::string> names, const std::string& rule) {
+  ScenarioError e;
+  e.kind = ScenarioError::Kind::kRefusedParameters;
+  std::string head;
+  for (const std::string& n : names) head += (head.empty() ? "" : ", ") + n;
+  e.message = head + ": " + rule;
+  e.parameters = std::move(names);
+  return e;
+}
+
+ScenarioError refuse(const ParameterError& error) { return refuse(error.names, error.rule); }
+
+std::variant<ParameterSet, ScenarioError> complete(const Scenario& scenario, const ParameterSet& given) {
+  return resolve_parameters(scenario, "", given);
+}
+
+SimulationOptions material_options(const ParamValues& v, int threads) {
+  SimulationOptions o;
+  const auto set = [&](const char* name, double& field) {
+    const double x = v.real(name);
+    if (std::isfinite(x)) field = x;
+  };
+  set("rod_modulus", o.rods.rod_modulus);
+  set("yield_strain", o.rods.yield_strain);
+  set("hardening_ratio", o.rods.hardening_ratio);
+  set("max_strain", o.rods.max_strain);
+  set("rod_damping", o.rods.rod_damping);
+  set("density", o.material.density);
+  set("heat_capacity", o.material.specific_heat);
+  set("thermal_conductivity", o.material.conductivity);
+  set("taylor_quinney", o.heat.taylor_quinney);
+  set("contact_modulus", o.contact.contact_modulus);
+  set("friction", o.contact.friction);
+  set("time_step_safety", o.time_step_safety);
+  o.threads = std::max(threads, 1);
+  return o;
+}
+
+std::variant<PackedBlock, ScenarioError> pack_box(const ParamValues& v, const Box& box) {
+  const double r = v.real("particle_radius");
+  const std::string packing = v.choice("packing").empty() ? "fcc" : v.choice("packing");
+  PackedBlock out;
+  out.packing = packing;
+  if (packing == "fcc") {
+    const double a = fcc_lattice_constant(r);
+    const double sx = box.x1 - box.x0, sy = box.y1 - box.y0, sz = box.z1 - box.z0;
+    if (sx < a || sy < a || sz < a) {
+      return refuse({"particle_radius", "workpiece_length", "workpiece_width", "workpiece_height"},
+                    "particle_radius = " + num(r) + " gives a lattice cell of " + num(a) +
+                        " m, larger than the specimen's smallest side " + num(std::min({sx, sy, sz})) + " m");
+    }
+    add_fcc_block(out.particles, {.radius = r, .size_x = sx, .size_y = sy, .size_z = sz,
+                                  .origin_x = box.x0, .origin_y = box.y0, .origin_z = box.z0});
+    out.packing_fraction = kFccPackingFraction;
+    out.lattice_constant = a;
+    return out;
+  }
+  return refuse({"packing"}, "packing = " + packing +
+                                 ": the inflated packing is not available in this build yet (needs solver/packing_inflated.h)");
+}
+
+LoopOutcome StepLoop::run() {
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  LoopOutcome out;
+  const std::uint64_t interval = std::max<std::uint64_t>(check_interval, 1);
+  const double tolerance = sim_.options().divergence_tolerance;
+  std::uint64_t n = 0;
+  while (true) {
+    if (end_time_ > 0 && sim_.time() >= end_time_ * (1.0 - 1e-12)) {
+      out.stop_reason = "end_time";
+      break;
+    }
+    sim_.step();
+    if (after_step) after_step();
+    if (++n % interval != 0) continue;
+    const EnergyBook book = sim_.energy();
+    const double total = book.stored() + book.dissipated() + book.external_work;
+    if (!std::isfinite(total) || std::abs(book.balance_error()) > tolerance) {
+      out.ok = false;
+      out.error.kind = ScenarioError::Kind::kDiverged;
+      out.error.message = std::string(std::isfinite(total) ? "diverged_energy" : "diverged_non_finite") +
+                          " at step " + std::to_string(sim_.steps()) + ", t = " + num(sim_.time()) +
+                          " s, energy balance error " + num(book.balance_error()) +
+                          " (lower time_step_safety or particle speeds)";
+      break;
+    }
+    if (context_.cancel != nullptr && context_.cancel->load()) {
+      out.ok = false;
+      out.error.kind = ScenarioError::Kind::kCancelled;
+      out.error.message = "cancelled at step " + std::to_string(sim_.steps()) + ", t = " + num(sim_.time()) + " s";
+      break;
+    }
+    if (context_.progress) context_.progress(sim_.time(), end_time_);
+    if (stop_when) {
+      if (std::string reason = stop_when(); !reason.empty()) {
+        out.stop_reason = "stop_condition: " + reason;
+        break;
+      }
+    }
+  }
+  out.wall_time = std::chrono::duration<double>(Clock::now() - t0).count();
+  return out;
+}
+
+ScenarioProvenance provenance_of(const Simulation& sim, const LoopOutcome& outcome) {
+  ScenarioProvenance p;
+  p.particles = static_cast<long long>(sim.particles().size());
+  p.rods = static_cast<long long>(sim.rods().size());
+  p.time_step = sim.time_step();
+  p.steps = static_cast<long long>(sim.steps());
+  p.simulated_time = sim.time();
+  p.wall_time = outcome.wall_time;
+  p.energy_balance_error = std::abs(sim.energy().balance_error());
+  p.stop_reason = outcome.stop_reason;
+  p.threads = sim.options().threads;
+  return p;
+}
+
+SeriesResult make_series(std::string name, std::vector<std::string> columns, std::vector<std::string> units,
+                         std::vector<std::vector<double>> values) {
+  return SeriesResult{std::move(name), std::move(columns), std::move(units), std::move(values)};
+}
+
+std::vector<std::size_t> piece_sizes(const Simulation& sim, const std::vector<std::uint8_t>& member) {
+  const std::size_t n = sim.particles().size();
+  std::vector<std::uint32_t> parent(n);
+  std::iota(parent.begin(), parent.end(), 0u);
+  const auto find = [&](std::uint32_t i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  };
+  const Rods& rods = sim.rods();
+  const auto in = [&](std::uint32_t i) { return member.empty() || member[i] != 0; };
+  for (std::uint32_t i = 0; i < n; ++i) {
+    if (!in(i)) continue;
+    for (std::uint32_t r = rods.row_start[i]; r < rods.row_start[i + 1]; ++r) {
+      const std::uint32_t j = rods.second[r];
+      if (rods.broken[r] || !in(j)) continue;
+      const std::uint32_t a = find(i), b = find(j);
+      if (a != b) parent[std::max(a, b)] = std::min(a, b);
+    }
+  }
+  std::vector<std::size_t> count(n, 0);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    if (in(i)) ++count[find(i)];
+  }
+  std::vector<std::size_t> sizes;
+  for (std::size_t c : count) {
+    if (c > 0) sizes.push_back(c);
+  }
+  std::sort(sizes.rbegin(), sizes.rend());
+  return sizes;
+}
+
+}  // namespace demcal::solver

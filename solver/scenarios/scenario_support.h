@@ -1,0 +1,88 @@
+#pragma once
+// What the scenarios share: turning the flat parameters into SimulationOptions and a packed
+// block, refusals that name their parameters, the step loop that honours the caller's
+// cancel flag and progress callback and watches for divergence, and the provenance record.
+// Internal to solver/scenarios/ (the runner sees scenario.h and scenario_registry.h only).
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "solver/scenarios/common_params.h"
+#include "solver/scenarios/scenario.h"
+#include "solver/simulation.h"
+
+namespace demcal::solver {
+
+// A refusal before the run, naming the parameters: "depth_of_cut, workpiece_height: ...".
+[[nodiscard]] ScenarioError refuse(std::vector<std::string> names, const std::string& rule);
+[[nodiscard]] ScenarioError refuse(const ParameterError& error);
+
+// Short decimal form of a number for messages (6 significant digits).
+[[nodiscard]] std::string num(double v);
+
+// Re-resolves `given` against the scenario's declarations (defaults for what is missing,
+// refusal of unknown or out-of-range names), so run() never trusts its caller blindly.
+[[nodiscard]] std::variant<ParameterSet, ScenarioError> complete(const Scenario& scenario, const ParameterSet& given);
+
+// Material, rods, contact, heat and time-step safety from the shared names; names the
+// scenario did not declare keep SimulationOptions' defaults.
+[[nodiscard]] SimulationOptions material_options(const ParamValues& v, int threads);
+
+// An axis-aligned box of material [m] to fill with spheres.
+struct Box {
+  double x0 = 0, y0 = 0, z0 = 0;
+  double x1 = 0, y1 = 0, z1 = 0;
+};
+
+struct PackedBlock {
+  Particles particles;
+  double packing_fraction = 0;   // solid share of the box the spheres stand for
+  double lattice_constant = 0;   // fcc only [m], else 0
+  std::string packing;           // "fcc" or "inflated"
+};
+
+// Fills `box` with spheres of particle_radius by the chosen packing. fcc: the lattice from
+// the box's lower corner (packing_fcc.h). Refuses a box thinner than one lattice cell.
+[[nodiscard]] std::variant<PackedBlock, ScenarioError> pack_box(const ParamValues& v, const Box& box);
+
+// Drives Simulation::step() for a scenario: after every step the scenario's own per-step
+// work (a striker's dynamics, sampling), and every `check_interval` steps the cancel flag,
+// the progress callback, the divergence checks (as Simulation::run does) and the stop test.
+struct LoopOutcome {
+  bool ok = true;                  // false: diverged or cancelled (see error)
+  ScenarioError error;             // when !ok
+  std::string stop_reason;         // "end_time", "stop_condition: ..." when ok
+  double wall_time = 0;            // [s]
+};
+class StepLoop {
+ public:
+  StepLoop(Simulation& sim, const RunContext& context, double end_time) : sim_(sim), context_(context), end_time_(end_time) {}
+  std::uint64_t check_interval = 200;
+  // Called after each step; return false to keep going.
+  std::function<void()> after_step;
+  // Tested every check_interval steps; a non-empty string stops the run with that reason.
+  std::function<std::string()> stop_when;
+  LoopOutcome run();
+
+ private:
+  Simulation& sim_;
+  const RunContext& context_;
+  double end_time_;
+};
+
+// The provenance record of a finished run.
+[[nodiscard]] ScenarioProvenance provenance_of(const Simulation& sim, const LoopOutcome& outcome);
+
+// Builds a series from columns of equal length.
+[[nodiscard]] SeriesResult make_series(std::string name, std::vector<std::string> columns,
+                                       std::vector<std::string> units, std::vector<std::vector<double>> values);
+
+// Union-find over the intact rods among `members` (all particles when empty): the sizes of the
+// connected pieces, largest first.
+[[nodiscard]] std::vector<std::size_t> piece_sizes(const Simulation& sim, const std::vector<std::uint8_t>& member);
+
+}  // namespace demcal::solver

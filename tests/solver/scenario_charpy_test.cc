@@ -1,0 +1,86 @@
+// The Charpy scenario: the striker's loss of kinetic energy is the work of the contact force
+// on it (verification.md, Structural checks) and so equals the energy book's external work;
+// the absorbed energy rises with the rods' rupture strain (Fig. 14.13's trend); unbuildable
+// set-ups are refused naming their parameters.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "solver/scenarios/scenario_registry.h"
+
+namespace demcal::solver {
+namespace {
+
+std::variant<ScenarioOutput, ScenarioError> run_charpy(const std::string& preset, const ParameterSet& given) {
+  auto scenario = ScenarioRegistry::builtin().find("charpy")->factory();
+  auto resolved = resolve_parameters(*scenario, preset, given);
+  if (auto* e = std::get_if<ScenarioError>(&resolved)) return *e;
+  return scenario->run(std::get<ParameterSet>(resolved), RunContext{});
+}
+
+double scalar(const ScenarioOutput& out, const std::string& name) {
+  for (const ScalarResult& s : out.scalars) {
+    if (s.name == name) return s.value;
+  }
+  ADD_FAILURE() << "no scalar " << name;
+  return 0;
+}
+
+ScenarioOutput output(const std::variant<ScenarioOutput, ScenarioError>& r) {
+  if (auto* e = std::get_if<ScenarioError>(&r)) {
+    ADD_FAILURE() << e->message;
+    return {};
+  }
+  return std::get<ScenarioOutput>(r);
+}
+
+TEST(CharpyScenario, AbsorbedEnergyRisesWithMaxStrainAsInFig1413) {
+  // The quick specimen at half its width: the trend survives and the run takes half as long.
+  double previous = 0;
+  for (double max_strain : {0.07, 0.08, 0.09}) {
+    const ScenarioOutput out = output(run_charpy("quick", {{"max_strain", max_strain}, {"workpiece_width", 5e-3}}));
+    const double absorbed = scalar(out, "absorbed_energy");
+    std::printf("max_strain %.2f: absorbed %.3f J, peak %.0f N, broken %g, fractured %g, energy error %.1e\n",
+                max_strain, absorbed, scalar(out, "peak_force"), scalar(out, "broken_rods"), scalar(out, "fractured"),
+                out.provenance.energy_balance_error);
+    EXPECT_GT(absorbed, previous) << max_strain;
+    EXPECT_LT(out.provenance.energy_balance_error, 0.01);
+    // The striker's kinetic-energy loss is the work its contact force did: the energy book's
+    // external work on the specimen, to round-off of the leapfrog pairing (charpy.h).
+    EXPECT_NEAR(scalar(out, "absorbed_energy_book") / absorbed, 1.0, 1e-6);
+    previous = absorbed;
+  }
+}
+
+TEST(CharpyScenario, StrikerKeepsNearlyAllItsEnergyAndSlowsDown) {
+  // 20 kg at 5.24 m/s carries 275 J: it absorbs a small part and leaves slower.
+  const ScenarioOutput out = output(run_charpy("quick", {{"workpiece_width", 5e-3}, {"max_strain", 0.02}}));
+  const double absorbed = scalar(out, "absorbed_energy");
+  const double v1 = scalar(out, "final_striker_velocity");
+  EXPECT_GT(absorbed, 0.1);
+  EXPECT_LT(absorbed, 0.5 * 20 * 5.24 * 5.24);
+  EXPECT_NEAR(0.5 * 20 * (5.24 * 5.24 - v1 * v1), absorbed, 1e-9 * absorbed + 1e-12);
+  EXPECT_GT(scalar(out, "peak_force"), 0);
+  EXPECT_GT(scalar(out, "broken_rods"), 0);
+}
+
+TEST(CharpyScenario, ParticlesTooLargeForTheNotchAreRefusedNamingBoth) {
+  const auto r = run_charpy("quick", {{"particle_radius", 1.5e-3}});
+  ASSERT_TRUE(std::holds_alternative<ScenarioError>(r));
+  const auto& e = std::get<ScenarioError>(r);
+  EXPECT_EQ(e.kind, ScenarioError::Kind::kRefusedParameters);
+  EXPECT_EQ(e.parameters, (std::vector<std::string>{"particle_radius", "notch_depth"}));
+  EXPECT_EQ(e.message.rfind("particle_radius, notch_depth: particle_radius = 0.0015 is too large", 0), 0u) << e.message;
+}
+
+TEST(CharpyScenario, NotchDeeperThanHalfTheBarAndSpanWiderThanTheBarAreRefused) {
+  const auto deep = run_charpy("quick", {{"notch_depth", 6e-3}});
+  ASSERT_TRUE(std::holds_alternative<ScenarioError>(deep));
+  EXPECT_EQ(std::get<ScenarioError>(deep).parameters, (std::vector<std::string>{"notch_depth", "workpiece_height"}));
+  const auto wide = run_charpy("quick", {{"span", 0.06}});
+  ASSERT_TRUE(std::holds_alternative<ScenarioError>(wide));
+  EXPECT_EQ(std::get<ScenarioError>(wide).parameters, (std::vector<std::string>{"span", "workpiece_length"}));
+}
+
+}  // namespace
+}  // namespace demcal::solver

@@ -1,0 +1,95 @@
+// The tensile scenario against the closed forms of verification.md: an fcc specimen's
+// modulus along the cube axis is E[100] = pi / (3 sqrt 2) E_rod = 0.7405 E_rod, it scales
+// with rod_modulus, its yield with yield_strain, and its run closes the energy book.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "solver/scenarios/scenario_registry.h"
+
+namespace demcal::solver {
+namespace {
+
+const double kE100PerErod = std::numbers::pi / (3 * std::sqrt(2.0));
+
+ScenarioOutput run_tensile(const std::string& preset, const ParameterSet& given) {
+  const ScenarioEntry* entry = ScenarioRegistry::builtin().find("tensile");
+  EXPECT_NE(entry, nullptr);
+  auto scenario = entry->factory();
+  auto resolved = resolve_parameters(*scenario, preset, given);
+  EXPECT_TRUE(std::holds_alternative<ParameterSet>(resolved)) << std::get<ScenarioError>(resolved).message;
+  auto result = scenario->run(std::get<ParameterSet>(resolved), RunContext{});
+  if (auto* e = std::get_if<ScenarioError>(&result)) {
+    ADD_FAILURE() << e->message;
+    return {};
+  }
+  return std::get<ScenarioOutput>(result);
+}
+
+double scalar(const ScenarioOutput& out, const std::string& name) {
+  for (const ScalarResult& s : out.scalars) {
+    if (s.name == name) return s.value;
+  }
+  ADD_FAILURE() << "no scalar " << name;
+  return 0;
+}
+
+// Only the elastic window is needed: stop after the gauge has passed yield_strain.
+ParameterSet elastic_window(double rod_modulus) {
+  return {{"rod_modulus", rod_modulus}, {"end_time", 3.5e-5}, {"workpiece_length", 20e-3}};
+}
+
+TEST(TensileScenario, FccModulusIsTheLatticesE100AtTheChaptersSection) {
+  // Table 14.3's spheres (r = 0.4 mm) in the Charpy specimen's 10 x 10 mm section.
+  ParameterSet given = elastic_window(5.31e10);
+  given["workpiece_width"] = 10e-3;
+  given["workpiece_height"] = 10e-3;
+  const ScenarioOutput out = run_tensile("quick", given);
+  const double ratio = scalar(out, "youngs_modulus") / (kE100PerErod * 5.31e10);
+  std::printf("E / (0.7405 E_rod) = %.4f (%lld particles)\n", ratio, out.provenance.particles);
+  EXPECT_NEAR(ratio, 1.0, 0.03);
+}
+
+TEST(TensileScenario, ModulusScalesWithRodModulus) {
+  const double e1 = scalar(run_tensile("quick", elastic_window(5.31e10)), "youngs_modulus");
+  const double e2 = scalar(run_tensile("quick", elastic_window(2 * 5.31e10)), "youngs_modulus");
+  EXPECT_NEAR(e2 / e1, 2.0, 0.02);
+}
+
+TEST(TensileScenario, QuickSpecimenYieldsHardensBreaksAndClosesItsEnergyBook) {
+  const ScenarioOutput out = run_tensile("quick", {});
+  const double e = scalar(out, "youngs_modulus"), yield = scalar(out, "yield_stress");
+  const double strength = scalar(out, "tensile_strength");
+  // The lattice yields at 3 yield_strain (every rod strains by a third of the axial strain):
+  // the offset yield lies between that elastic limit and 0.2% beyond it.
+  EXPECT_GT(yield, 0.8 * e * 3 * 0.00285);
+  EXPECT_LT(yield, e * (3 * 0.00285 + 0.002));
+  EXPECT_GT(strength, yield);
+  EXPECT_GT(scalar(out, "broken_rods"), 0);
+  EXPECT_GT(scalar(out, "elongation_at_break"), 3 * 0.00285);
+  EXPECT_LT(scalar(out, "elongation_at_break"), 5 * 0.08);
+  EXPECT_EQ(out.provenance.stop_reason, "stop_condition: specimen broken (stress below 10% of its peak)");
+  EXPECT_LT(out.provenance.energy_balance_error, 0.01);
+  ASSERT_EQ(out.series.size(), 1u);
+  EXPECT_EQ(out.series[0].columns, (std::vector<std::string>{"time", "grip_strain", "gauge_strain", "stress"}));
+}
+
+TEST(TensileScenario, TensileStrengthRisesWithMaxStrain) {
+  const double low = scalar(run_tensile("quick", {{"max_strain", 0.04}}), "tensile_strength");
+  const double high = scalar(run_tensile("quick", {{"max_strain", 0.08}}), "tensile_strength");
+  EXPECT_GT(high, low);
+}
+
+TEST(TensileScenario, TooShortSpecimenIsRefusedNamingLengthAndRadius) {
+  auto scenario = ScenarioRegistry::builtin().find("tensile")->factory();
+  auto resolved = resolve_parameters(*scenario, "quick", {{"workpiece_length", 2e-3}});
+  auto result = scenario->run(std::get<ParameterSet>(resolved), RunContext{});
+  ASSERT_TRUE(std::holds_alternative<ScenarioError>(result));
+  const auto& e = std::get<ScenarioError>(result);
+  EXPECT_EQ(e.kind, ScenarioError::Kind::kRefusedParameters);
+  EXPECT_EQ(e.parameters, (std::vector<std::string>{"workpiece_length", "particle_radius"}));
+}
+
+}  // namespace
+}  // namespace demcal::solver
