@@ -3,6 +3,8 @@
 #include <utility>
 
 #include "solver/scenarios/charpy.h"
+#include "solver/scenarios/cutting.h"
+#include "solver/scenarios/cutting_elastic_tool.h"
 #include "solver/scenarios/tensile.h"
 
 namespace demcal::solver {
@@ -16,6 +18,11 @@ const ScenarioRegistry& ScenarioRegistry::builtin() {
            [] { return std::make_unique<TensileScenario>(); }});
     r.add({"charpy", "Charpy V-notch impact test: a striker of its own mass breaks a notched bar on two anvils", "1",
            [] { return std::make_unique<CharpyScenario>(); }});
+    r.add({"cutting", "orthogonal cutting of a workpiece by a rigid tool at a depth of cut and cutting speed", "1",
+           [] { return std::make_unique<CuttingScenario>(); }});
+    r.add({"cutting_elastic_tool",
+           "orthogonal cutting with the tool on a rotational spring-damper, co-simulated with its own integrator", "1",
+           [] { return std::make_unique<CuttingElasticToolScenario>(); }});
     return r;
   }();
   return registry;

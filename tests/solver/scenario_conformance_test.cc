@@ -34,10 +34,12 @@ std::vector<std::string> registered_names() {
   return names;
 }
 
-TEST(ScenarioRegistryContents, HoldsTheTensileAndCharpyScenarios) {
+TEST(ScenarioRegistryContents, HoldsTheFourExperimentsOfTheChapter) {
   const auto names = registered_names();
   EXPECT_NE(std::find(names.begin(), names.end(), "tensile"), names.end());
   EXPECT_NE(std::find(names.begin(), names.end(), "charpy"), names.end());
+  EXPECT_NE(std::find(names.begin(), names.end(), "cutting"), names.end());
+  EXPECT_NE(std::find(names.begin(), names.end(), "cutting_elastic_tool"), names.end());
   for (const ScenarioEntry& e : ScenarioRegistry::builtin().entries()) {
     EXPECT_FALSE(e.description.empty()) << e.name;
     EXPECT_FALSE(e.version.empty()) << e.name;

@@ -1,0 +1,36 @@
+#include "solver/scenarios/cutting.h"
+
+#include "solver/scenarios/cutting_rig.h"
+#include "solver/scenarios/scenario_support.h"
+
+namespace demcal::solver {
+
+CuttingScenario::CuttingScenario() {
+  // Defaults: section 14.3.2.6's rods (E_rod 1.8e11, eps_max 0.16, eps_0.2 0.003, k = 0.01 E_rod,
+  // r = 0.04 mm) with the thermal data of steel Ck45 (beta 0.9), whose measured forces Table 14.2
+  // gives; cutting_speed 100 m/min as in those experiments.
+  specs_ = pick_parameters({{"rod_modulus", 1.8e11}, {"yield_strain", 0.003}, "hardening_ratio", {"max_strain", 0.16},
+                            "rod_damping", {"density", 7850}, {"heat_capacity", 470}, {"thermal_conductivity", 50},
+                            {"taylor_quinney", 0.9}, {"contact_modulus", 2.1e11}, "friction",
+                            {"particle_radius", 0.04e-3}, "packing", "seed", {"workpiece_length", 4e-3},
+                            {"workpiece_height", 1.3e-3}, {"workpiece_width", 0.23e-3}, "rake_angle", "clearance_angle",
+                            "depth_of_cut", "cutting_speed", "width_of_cut", {"time_step_safety", 0.5}, "end_time"});
+  // quick: a 1.5 mm long, coarser workpiece (0.06 mm spheres) cut at 20 m/s.
+  presets_["quick"] = {{"particle_radius", 0.06e-3}, {"workpiece_length", 1.5e-3}, {"workpiece_width", 0.17e-3},
+                       {"workpiece_height", 1.3e-3}, {"cutting_speed", 20.0}, {"time_step_safety", 0.7}};
+  // paper: the chapter's spheres in a 4 mm long workpiece at 100 m/min.
+  presets_["paper"] = {{"particle_radius", 0.04e-3}, {"workpiece_length", 4e-3}, {"cutting_speed", 1.667}};
+  results_ = {{"cutting_force", "N/m"}, {"passive_force", "N/m"}, {"cutting_force_at_width", "N"},
+              {"passive_force_at_width", "N"}, {"steady_window_start", "m"}, {"steady_window_end", "m"},
+              {"chip_thickness", "m"}, {"chip_compression", ""}, {"chip_largest_piece_share", ""},
+              {"max_temperature_rise", "K"}};
+  for (const std::string& name : probe_result_names()) results_.emplace_back(name, "K");
+}
+
+ScenarioResult CuttingScenario::run(const ParameterSet& given, const RunContext& context) const {
+  auto resolved = complete(*this, given);
+  if (auto* e = std::get_if<ScenarioError>(&resolved)) return *e;
+  return run_cutting_rig(ParamValues(std::get<ParameterSet>(resolved)), context, false);
+}
+
+}  // namespace demcal::solver

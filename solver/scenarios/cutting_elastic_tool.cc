@@ -1,0 +1,41 @@
+#include "solver/scenarios/cutting_elastic_tool.h"
+
+#include "solver/scenarios/cutting_rig.h"
+#include "solver/scenarios/scenario_support.h"
+
+namespace demcal::solver {
+
+CuttingElasticToolScenario::CuttingElasticToolScenario() {
+  // Section 14.3.2.7: the cutting parameters except E_rod = 5.9e10, initial depth 0.4 mm, a 4 mm
+  // workpiece, the pivot at w_e = 0.02 m, b_e = 0.04 m. The support's stiffness and the tool's
+  // mass are not in the chapter: 0.5 kg at 500 Hz are a test-bed tool's order (section 14.2.1).
+  specs_ = pick_parameters({{"rod_modulus", 5.9e10}, {"yield_strain", 0.003}, "hardening_ratio", {"max_strain", 0.16},
+                            "rod_damping", {"density", 7850}, {"heat_capacity", 470}, {"thermal_conductivity", 50},
+                            {"taylor_quinney", 0.9}, {"contact_modulus", 2.1e11}, "friction",
+                            {"particle_radius", 0.04e-3}, "packing", "seed", {"workpiece_length", 4e-3},
+                            {"workpiece_height", 1.3e-3}, {"workpiece_width", 0.23e-3}, "rake_angle", "clearance_angle",
+                            {"depth_of_cut", 0.4e-3}, "cutting_speed", "width_of_cut", "w_e", "b_e", "tool_mass",
+                            "support_frequency", "support_damping_ratio", "coupling_steps", {"time_step_safety", 0.5},
+                            "end_time"});
+  // quick: as cutting's quick; a light, fast support so that the tool settles within the
+  // 75-microsecond cut (its quasi-static drop depends on the stiffness only).
+  presets_["quick"] = {{"particle_radius", 0.06e-3}, {"workpiece_length", 1.5e-3}, {"workpiece_width", 0.17e-3},
+                       {"workpiece_height", 1.3e-3}, {"cutting_speed", 20.0}, {"time_step_safety", 0.7},
+                       {"tool_mass", 1e-4}, {"support_frequency", 2e4}, {"support_damping_ratio", 0.7}};
+  presets_["paper"] = {{"particle_radius", 0.04e-3}, {"workpiece_length", 4e-3}, {"cutting_speed", 1.667}};
+  results_ = {{"cutting_force", "N/m"}, {"passive_force", "N/m"}, {"cutting_force_at_width", "N"},
+              {"passive_force_at_width", "N"}, {"steady_window_start", "m"}, {"steady_window_end", "m"},
+              {"chip_thickness", "m"}, {"chip_compression", ""}, {"chip_largest_piece_share", ""},
+              {"max_temperature_rise", "K"}};
+  for (const std::string& name : probe_result_names()) results_.emplace_back(name, "K");
+  results_.emplace_back("tool_tip_drop", "m");
+  results_.emplace_back("final_depth_of_cut", "m");
+}
+
+ScenarioResult CuttingElasticToolScenario::run(const ParameterSet& given, const RunContext& context) const {
+  auto resolved = complete(*this, given);
+  if (auto* e = std::get_if<ScenarioError>(&resolved)) return *e;
+  return run_cutting_rig(ParamValues(std::get<ParameterSet>(resolved)), context, true);
+}
+
+}  // namespace demcal::solver

@@ -1,0 +1,24 @@
+#pragma once
+// `cutting_elastic_tool` (section 14.3.2.7, Figs. 14.22-14.24): the cutting rig with the tool
+// on a rotational spring-damper about a pivot at w_e, b_e, co-simulated with its own Newmark
+// integrator (cutting_rig.h); results as for cutting plus tool_tip_drop and the depth of cut
+// against tool travel.
+#include "solver/scenarios/scenario.h"
+
+namespace demcal::solver {
+
+class CuttingElasticToolScenario final : public Scenario {
+ public:
+  CuttingElasticToolScenario();
+  [[nodiscard]] const std::vector<ParamSpec>& parameters() const override { return specs_; }
+  [[nodiscard]] const std::map<std::string, ParameterSet>& presets() const override { return presets_; }
+  [[nodiscard]] const std::vector<std::pair<std::string, std::string>>& results() const override { return results_; }
+  ScenarioResult run(const ParameterSet& parameters, const RunContext& context) const override;
+
+ private:
+  std::vector<ParamSpec> specs_;
+  std::map<std::string, ParameterSet> presets_;
+  std::vector<std::pair<std::string, std::string>> results_;
+};
+
+}  // namespace demcal::solver

@@ -1,0 +1,293 @@
+#include "solver/scenarios/cutting_rig.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "solver/rigid_body.h"
+#include "solver/scenarios/scenario_support.h"
+
+namespace demcal::solver {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr double kRoomTemperature = 293.15;  // SimulationOptions' initial temperature [K]
+
+struct ToolSphere {
+  double x, z;  // centre relative to the tool's reference (edge sphere) centre [m]
+};
+
+// The wedge's spheres in the x-z plane, relative to the edge sphere's centre (cutting_rig.h).
+std::vector<ToolSphere> tool_profile(double alpha, double gamma, double r, double rake_length, double flank_length,
+                                     double* tip_x, double* tip_z) {
+  const double drx = -std::sin(alpha), drz = std::cos(alpha);  // along the rake face, up
+  const double nrx = std::cos(alpha), nrz = std::sin(alpha);   // rake face normal, out (+x)
+  const double dfx = -std::cos(gamma), dfz = std::sin(gamma);  // along the flank face, back
+  const double nfx = -std::sin(gamma), nfz = -std::cos(gamma); // flank face normal, out (down)
+  // Edge sphere centre u (from the virtual tip): u . n_r = -r and u . n_f = -r.
+  const double det = nrx * nfz - nrz * nfx;
+  const double ux = (-r * nfz + r * nrz) / det, uz = (-nrx * r + nfx * r) / det;
+  std::vector<ToolSphere> s{{0, 0}};
+  const double step = 0.7 * r;
+  for (double t = ux * drx + uz * drz + step; t <= rake_length; t += step) {
+    s.push_back({t * drx - r * nrx - ux, t * drz - r * nrz - uz});
+  }
+  for (double t = ux * dfx + uz * dfz + step; t <= flank_length; t += step) {
+    s.push_back({t * dfx - r * nfx - ux, t * dfz - r * nfz - uz});
+  }
+  *tip_x = -ux, *tip_z = -uz;  // the virtual sharp tip relative to the edge sphere
+  return s;
+}
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))];
+}
+
+std::string probe_name(double depth) {
+  return "temperature_rise_" + std::to_string(static_cast<int>(std::lround(depth * 1e6))) + "um";
+}
+
+}  // namespace
+
+std::vector<std::string> probe_result_names() {
+  std::vector<std::string> names;
+  for (double d : kProbeDepths) names.push_back(probe_name(d));
+  return names;
+}
+
+ScenarioResult run_cutting_rig(const ParamValues& v, const RunContext& context, bool elastic_tool) {
+  const double r = v.real("particle_radius");
+  const double length = v.real("workpiece_length"), height = v.real("workpiece_height"),
+               width = v.real("workpiece_width");
+  const double h = v.real("depth_of_cut"), alpha = v.real("rake_angle") * kDeg, gamma = v.real("clearance_angle") * kDeg;
+  const double speed = v.real("cutting_speed");
+  if (v.real("rake_angle") >= 90) {
+    return refuse({"rake_angle"}, "rake_angle = " + num(v.real("rake_angle")) + " must be below 90 (the rake face would lie flat)");
+  }
+  if (v.real("rake_angle") + v.real("clearance_angle") >= 90) {
+    return refuse({"rake_angle", "clearance_angle"},
+                  "rake_angle + clearance_angle = " + num(v.real("rake_angle") + v.real("clearance_angle")) +
+                      " must be below 90 (the wedge needs a positive angle)");
+  }
+  if (h >= height - 3 * r) {
+    return refuse({"depth_of_cut", "workpiece_height"}, "depth_of_cut = " + num(h) +
+                                                            " must leave the held bottom layers of the workpiece_height = " +
+                                                            num(height) + " uncut (at most height - 3 particle_radius)");
+  }
+  if (h < r) {
+    return refuse({"depth_of_cut", "particle_radius"}, "depth_of_cut = " + num(h) + " is below one particle_radius = " + num(r) +
+                                                            ": the tool would not cut a layer of spheres");
+  }
+  if (kProbeDepths[5] > height - 3 * r) {
+    return refuse({"workpiece_height"}, "workpiece_height = " + num(height) +
+                                            " must hold the deepest temperature probe (1 mm) above the held layers");
+  }
+  auto packed = pack_box(v, {0, 0, 0, length, width, height});
+  if (auto* e = std::get_if<ScenarioError>(&packed)) return *e;
+  PackedBlock& block = std::get<PackedBlock>(packed);
+  Particles particles = std::move(block.particles);
+  const auto workpiece = static_cast<std::uint32_t>(particles.size());
+  const double z_bottom = *std::min_element(particles.z.begin(), particles.z.end());
+  const double z_top = *std::max_element(particles.z.begin(), particles.z.end()) + r;  // top envelope
+  double y_lo = particles.y[0], y_hi = particles.y[0];
+  for (double y : particles.y) y_lo = std::min(y_lo, y), y_hi = std::max(y_hi, y);
+  const double half_a = 0.5 * block.lattice_constant;
+  const double slice_width = (std::round((y_hi - y_lo) / half_a) + 1) * half_a;  // cutting_rig.h
+  const std::vector<double> x_start(particles.x.begin(), particles.x.end());
+  const std::vector<double> z_start(particles.z.begin(), particles.z.end());
+
+  // Tool: edge sphere placed with its lowest point depth_of_cut below the top envelope and its
+  // front a small gap before the workpiece's left envelope.
+  double tip_dx = 0, tip_dz = 0;
+  const double rake_length = 4 * h + 2 * r, flank_length = 8 * r;
+  const std::vector<ToolSphere> profile = tool_profile(alpha, gamma, r, rake_length, flank_length, &tip_dx, &tip_dz);
+  double lowest = 0, front = 0;
+  for (const ToolSphere& s : profile) lowest = std::min(lowest, s.z - r), front = std::max(front, s.x + r);
+  const double gap = 0.05 * r;
+  const double edge_x0 = -r - gap - front, edge_z0 = z_top - h - lowest;
+  ParticleGroup tool;
+  std::vector<ToolSphere> tool_offset;  // each tool sphere relative to the edge sphere
+  for (double y = y_lo - r; y <= y_hi + r + 1e-12; y += r) {
+    for (const ToolSphere& s : profile) {
+      tool.push_back(static_cast<std::uint32_t>(particles.add(edge_x0 + s.x, y, edge_z0 + s.z, r, 1.0, 0.0, kRoomTemperature)));
+      tool_offset.push_back(s);
+    }
+  }
+
+  SimulationOptions options = material_options(v, context.threads);
+  options.packing_fraction = block.packing_fraction;
+  ParameterError error;
+  auto sim = Simulation::create(std::move(particles), options, &error);
+  if (sim == nullptr) return refuse(error);
+  const ParticleGroup held = sim->select([&](double, double, double z) { return z < z_bottom + 2 * r; });
+  sim->fix(held);
+  sim->prescribe_velocity(tool, {speed, 0, 0});
+
+  // Probes (cutting_rig.h).
+  std::vector<ParticleGroup> probes;
+  for (double depth : kProbeDepths) {
+    const double px = 0.5 * length, py = 0.5 * (y_lo + y_hi), pz = z_top - depth;
+    probes.push_back(sim->select([&](double x, double y, double z) {
+      const double dx = x - px, dy = y - py, dz = z - pz;
+      return dx * dx + dy * dy + dz * dz <= std::pow(0.75 * block.lattice_constant, 2) && z < z_top;
+    }));
+    std::erase_if(probes.back(), [&](std::uint32_t i) { return i >= workpiece; });
+  }
+
+  // Elastic support (cutting_rig.h).
+  const double w_e = v.real("w_e"), b_e = v.real("b_e"), width_of_cut = v.real("width_of_cut");
+  RotationalOscillator support;
+  const int coupling = elastic_tool ? static_cast<int>(v.integer("coupling_steps")) : 1;
+  if (elastic_tool) {
+    support.inertia = v.real("tool_mass") * (w_e * w_e + b_e * b_e);
+    const double omega = 2 * std::numbers::pi * v.real("support_frequency");
+    support.stiffness = support.inertia * omega * omega;
+    support.damping = 2 * v.real("support_damping_ratio") * std::sqrt(support.stiffness * support.inertia);
+  }
+  const double tip_x0 = edge_x0 + tip_dx, tip_z0 = edge_z0 + tip_dz;  // virtual tip at t = 0
+  const double pivot_x0 = tip_x0 - w_e, pivot_z0 = tip_z0 + b_e;
+
+  const double travel_total = length + r + gap + front + tip_dx;  // until the tip passes the workpiece's end
+  const double end_time = v.real("end_time") > 0 ? v.real("end_time") : travel_total / speed;
+  const double dt = sim->time_step();
+  const std::uint64_t sample_every = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(end_time / dt) / 2000);
+  const double window_lo = 0.25 * length, window_hi = 0.75 * length;
+
+  std::vector<double> ts, travel, fc_series, fp_series, depth_series;
+  std::vector<std::vector<double>> probe_series(probes.size());
+  std::vector<double> probe_peak(probes.size(), 0.0);
+  double fc_sum = 0, fp_sum = 0;
+  std::uint64_t window_steps = 0;
+  double torque_sum = 0, tip_drop = 0, depth_now = h;
+  int since_exchange = 0;
+  bool chip_measured = false;
+  double chip_thickness = 0;
+  const double nrx = std::cos(alpha), nrz = std::sin(alpha), drx = -std::sin(alpha), drz = std::cos(alpha);
+
+  const auto tip_position = [&](double t, double* x, double* z) {
+    if (!elastic_tool) {
+      *x = tip_x0 + speed * t, *z = tip_z0;
+      return;
+    }
+    const double c = std::cos(support.angle), s = std::sin(support.angle);
+    const double rx = w_e, rz = -b_e;
+    *x = pivot_x0 + speed * t + rx * c + rz * s;
+    *z = pivot_z0 - rx * s + rz * c;
+  };
+
+  StepLoop loop(*sim, context, end_time);
+  loop.after_step = [&] {
+    const double t = sim->time();
+    Vec3 f{0, 0, 0};
+    double torque = 0;
+    const Particles& p = sim->particles();
+    const double pivot_x = pivot_x0 + speed * t;
+    for (std::uint32_t i : tool) {
+      f[0] += p.fx[i], f[2] += p.fz[i];
+      if (elastic_tool) torque += (p.z[i] - pivot_z0) * p.fx[i] - (p.x[i] - pivot_x) * p.fz[i];
+    }
+    const double fc = -f[0] / slice_width, fp = f[2] / slice_width;  // per metre of width
+    double tip_x = 0, tip_z = 0;
+    tip_position(t, &tip_x, &tip_z);
+    if (elastic_tool) {
+      // The slice stands for width_of_cut of the tool's edge: the support feels that much torque.
+      torque_sum += torque / slice_width * width_of_cut;
+      if (++since_exchange == coupling) {
+        const double interval = coupling * dt;
+        support.step(torque_sum / coupling, interval);
+        torque_sum = 0, since_exchange = 0;
+        // Velocities that bring each sphere to the pose of the extrapolated angle.
+        const double angle = support.angle + support.rate * interval;
+        const double c = std::cos(angle), s = std::sin(angle);
+        const double px = pivot_x0 + speed * (t + interval);
+        for (std::size_t k = 0; k < tool.size(); ++k) {
+          const std::uint32_t i = tool[k];
+          const double bx = edge_x0 + tool_offset[k].x - pivot_x0, bz = edge_z0 + tool_offset[k].z - pivot_z0;
+          const double tx = px + bx * c + bz * s, tz = pivot_z0 - bx * s + bz * c;
+          const std::uint32_t one[1] = {i};
+          sim->prescribe_velocity(one, {(tx - p.x[i]) / interval, 0, (tz - p.z[i]) / interval});
+        }
+      }
+      tip_drop = std::max(tip_drop, tip_z0 - tip_z);
+      depth_now = h + (tip_z0 - tip_z);
+    }
+    if (tip_x >= window_lo && tip_x <= window_hi) fc_sum += fc, fp_sum += fp, ++window_steps;
+    if (!chip_measured && tip_x >= window_hi) {
+      chip_measured = true;
+      std::vector<double> d;
+      for (std::uint32_t i = 0; i < workpiece; ++i) {
+        if (z_start[i] <= z_top - h || x_start[i] >= tip_x) continue;
+        const double ex = p.x[i] - tip_x, ez = p.z[i] - tip_z;
+        const double along = ex * drx + ez * drz, normal = ex * nrx + ez * nrz;
+        if (along >= 0 && along <= rake_length && normal > 0) d.push_back(normal);
+      }
+      chip_thickness = d.empty() ? 0.0 : percentile(d, 0.95) + r;
+    }
+    if (sim->steps() % sample_every != 0) return;
+    ts.push_back(t);
+    travel.push_back(tip_x - tip_x0);
+    fc_series.push_back(fc);
+    fp_series.push_back(fp);
+    depth_series.push_back(depth_now);
+    for (std::size_t k = 0; k < probes.size(); ++k) {
+      const double rise = probes[k].empty() ? 0.0 : sim->mean_temperature(probes[k]) - kRoomTemperature;
+      probe_series[k].push_back(rise);
+      probe_peak[k] = std::max(probe_peak[k], rise);
+    }
+  };
+  const LoopOutcome outcome = loop.run();
+  if (!outcome.ok) return outcome.error;
+
+  const Particles& p = sim->particles();
+  double max_rise = 0;
+  for (std::uint32_t i = 0; i < workpiece; ++i) max_rise = std::max(max_rise, p.temperature[i] - kRoomTemperature);
+  // Chip cohesion: the cut layer behind the tip, pieces held by intact rods.
+  double tip_x = 0, tip_z = 0;
+  tip_position(sim->time(), &tip_x, &tip_z);
+  std::vector<std::uint8_t> chip(p.size(), 0);
+  std::size_t chip_count = 0;
+  for (std::uint32_t i = 0; i < workpiece; ++i) {
+    if (z_start[i] > z_top - h && x_start[i] < std::min(tip_x, length) - 2 * r) chip[i] = 1, ++chip_count;
+  }
+  const std::vector<std::size_t> pieces = piece_sizes(*sim, chip);
+  const double largest_share = chip_count > 0 ? static_cast<double>(pieces.front()) / static_cast<double>(chip_count) : 0.0;
+  const double fc_mean = window_steps > 0 ? fc_sum / static_cast<double>(window_steps) : 0.0;
+  const double fp_mean = window_steps > 0 ? fp_sum / static_cast<double>(window_steps) : 0.0;
+
+  ScenarioOutput out;
+  out.provenance = provenance_of(*sim, outcome);
+  out.scalars = {{"cutting_force", fc_mean, "N/m"},
+                 {"passive_force", fp_mean, "N/m"},
+                 {"cutting_force_at_width", fc_mean * width_of_cut, "N"},
+                 {"passive_force_at_width", fp_mean * width_of_cut, "N"},
+                 {"steady_window_start", window_lo, "m"},
+                 {"steady_window_end", window_hi, "m"},
+                 {"chip_thickness", chip_thickness, "m"},
+                 {"chip_compression", chip_thickness / h, ""},
+                 {"chip_largest_piece_share", largest_share, ""},
+                 {"max_temperature_rise", max_rise, "K"}};
+  for (std::size_t k = 0; k < probes.size(); ++k) out.scalars.push_back({probe_name(kProbeDepths[k]), probe_peak[k], "K"});
+  if (elastic_tool) {
+    out.scalars.push_back({"tool_tip_drop", tip_drop, "m"});
+    out.scalars.push_back({"final_depth_of_cut", depth_now, "m"});
+  }
+  out.series.push_back(make_series("forces", {"time", "tool_travel", "cutting_force", "passive_force"},
+                                   {"s", "m", "N/m", "N/m"}, {ts, travel, fc_series, fp_series}));
+  std::vector<std::string> columns{"time"}, units{"s"};
+  std::vector<std::vector<double>> values{ts};
+  for (std::size_t k = 0; k < probes.size(); ++k) {
+    columns.push_back(probe_name(kProbeDepths[k]));
+    units.push_back("K");
+    values.push_back(probe_series[k]);
+  }
+  out.series.push_back(make_series("probe_temperatures", columns, units, values));
+  if (elastic_tool) {
+    out.series.push_back(make_series("depth_of_cut", {"tool_travel", "depth_of_cut", "cutting_force", "passive_force"},
+                                     {"m", "m", "N/m", "N/m"}, {travel, depth_series, fc_series, fp_series}));
+  }
+  return out;
+}
+
+}  // namespace demcal::solver
