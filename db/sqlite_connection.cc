@@ -11,6 +11,9 @@ DbError make_error(sqlite3* db, int rc, const std::string& what) {
   e.code = primary;
   e.retryable = primary == SQLITE_BUSY || primary == SQLITE_LOCKED;
   e.message = what + ": " + (db != nullptr ? sqlite3_errmsg(db) : sqlite3_errstr(rc));
+  if (primary == SQLITE_FULL || primary == SQLITE_IOERR) {
+    e.message += " (is the disk full or the database folder not writable?)";
+  }
   return e;
 }
 
