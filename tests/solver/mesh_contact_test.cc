@@ -48,6 +48,7 @@ struct World {
     for (std::size_t i = 0; i < p.size(); ++i) p.x[i] += p.vx[i] * dt, p.y[i] += p.vy[i] * dt, p.z[i] += p.vz[i] * dt;
     forces(dt);
     kick(0.5 * dt);
+    for (auto& b : bodies) b.advance(dt);  // leapfrog on the loads just summed
   }
 };
 
@@ -129,6 +130,39 @@ void ExpectFeatureForce(const Vector3d& direction) {
 TEST(MeshContacts, SphereOnAnEdgeIsPushedAlongTheEdgeNormal) { ExpectFeatureForce({1, 0, 1}); }
 TEST(MeshContacts, SphereOnAVertexIsPushedAlongTheVertexNormal) { ExpectFeatureForce({1, 1, 1}); }
 TEST(MeshContacts, SphereOnAnEdgeOffTheBisectorIsStillPushedFromTheEdge) { ExpectFeatureForce({1, 0, 2.5}); }
+
+// A free striker (a box of mass M, axis-restricted) hits a resting sphere head-on: an elastic
+// collision of two free masses, u = 2 M v0 / (M + m) for the sphere and (M - m) v0 / (M + m)
+// for the striker, momentum kept throughout, and the striker's kinetic energy loss equal to
+// minus the work of the contact loads on it (the Charpy absorbed-energy identity).
+TEST(MeshContacts, FreeStrikerHitsSphereLikeTwoMassesCollide) {
+  World w;
+  w.p.add(0, 0, 0, kR, kRho, 0, 0);
+  const double m = w.p.mass[0], M = 20 * m, v0 = 1.0;
+  TranslatingMotion t;
+  t.mass = M, t.velocity = {0, 0, -v0}, t.axis = {0, 0, 1};
+  // Box bottom face at z = kR + 1e-9 above the sphere's top.
+  w.bodies.push_back(RigidBody::translating(make_box({0.005, 0.005, 0.005}), {0, 0, kR + 0.005 + 1e-9},
+                                            Eigen::Matrix3d::Identity(), t));
+  const double dt = 2e-9;
+  w.forces(dt);
+  const double ke0 = w.bodies[0].kinetic_energy();
+  bool touched = false;
+  for (int n = 0; n < 200000; ++n) {
+    w.step(dt);
+    touched |= w.last.contacts > 0;
+    if (touched && w.last.contacts == 0) break;
+  }
+  ASSERT_TRUE(touched);
+  ASSERT_EQ(w.last.contacts, 0u);
+  const double u = -w.p.vz[0], v1 = -w.bodies[0].velocity().z();
+  EXPECT_NEAR(u / (2 * M * v0 / (M + m)), 1.0, 0.01);
+  EXPECT_NEAR(v1 / ((M - m) * v0 / (M + m)), 1.0, 0.01);
+  EXPECT_NEAR((m * u + M * v1) / (M * v0), 1.0, 1e-6);
+  const double lost = ke0 - w.bodies[0].kinetic_energy();
+  EXPECT_NEAR(lost, -w.bodies[0].load_work(), 1e-9 * ke0);
+  EXPECT_NEAR(0.5 * m * u * u / lost, 1.0, 0.01);
+}
 
 TEST(MeshContacts, ReactionOnTheBodyIsMinusTheForceOnTheParticles) {
   World w;
