@@ -37,7 +37,8 @@ struct InflatedPackingOptions {
   double mean_radius = 4e-4;        // [m], mean of the radius distribution the particles grow towards
   double radius_spread = 0.0;       // [1] in [0, 0.5]: radii uniform in mean * [1 - spread, 1 + spread]
   std::size_t count = 0;            // particles; 0 = box volume * target_fraction / mean sphere volume
-  double target_fraction = 0.62;    // [1], only to derive `count` when it is 0
+  double target_fraction = 0.59;    // [1], only to derive `count` when it is 0 (0.59: what a mono-disperse
+                                    // packing reaches in a box 25 diameters wide, so radii end near mean_radius)
   double pressure_threshold = 1e-4; // [1], wall pressure / E_rep at which growth stops, in (0, 0.01]
   std::uint64_t seed = 1;
   std::size_t max_steps = 200000;   // force evaluations; a run that has not settled by then is refused
