@@ -164,6 +164,68 @@ TEST(MeshContacts, FreeStrikerHitsSphereLikeTwoMassesCollide) {
   EXPECT_NEAR(0.5 * m * u * u / lost, 1.0, 0.01);
 }
 
+// The cutting tool's rake face pushes a sphere along its outward normal (cos a, 0, sin a).
+TEST(MeshContacts, RakeFacePushesAlongItsNormal) {
+  CuttingToolSpec spec;
+  spec.rake_angle = 8, spec.clearance_angle = 4, spec.edge_radius = 20e-6;
+  spec.rake_face_length = spec.flank_face_length = 5e-3, spec.half_width = 5e-3;
+  Mesh tool;
+  ASSERT_FALSE(make_cutting_tool(spec, &tool).has_value());
+  World w;
+  w.bodies.push_back(StaticBody(std::move(tool)));
+  const double a = 8 * std::numbers::pi / 180;
+  const Vector3d on_face = 2e-3 * Vector3d(-std::sin(a), 0, std::cos(a)), n(std::cos(a), 0, std::sin(a));
+  const Vector3d c = on_face + n * (kR - 1e-6);
+  w.p.add(c.x(), c.y(), c.z(), kR, kRho, 0, 0);
+  w.forces(1e-9);
+  ASSERT_EQ(w.last.contacts, 1u);
+  const Vector3d f(w.p.fx[0], w.p.fy[0], w.p.fz[0]);
+  EXPECT_NEAR(f.normalized().dot(n), 1.0, 1e-12);
+  EXPECT_NEAR(f.norm() / (4.0 / 3.0 * WallEStar() * std::sqrt(kR) * std::pow(1e-6, 1.5)), 1.0, 1e-9);
+}
+
+// A sphere thrown at an elastically supported tool (undamped pivot, co-simulated every 10
+// steps, elastic contact): the sphere's and the tool's energies add up to the sphere's initial
+// kinetic energy once they have separated, up to the coupling's O(dt) error.
+TEST(MeshContacts, SphereOnSpringSupportedToolKeepsTotalEnergy) {
+  World w;
+  PivotMotion m;
+  m.pivot = {-0.02, 0.0, 0.04};  // behind and above the tip (the chapter's w_e, b_e)
+  m.axis = {0, 1, 0}, m.stiffness = 50.0, m.inertia = 2e-7, m.coupling_steps = 10;
+  CuttingToolSpec spec;
+  spec.rake_face_length = spec.flank_face_length = 5e-3, spec.half_width = 5e-3;
+  Mesh tool;
+  ASSERT_FALSE(make_cutting_tool(spec, &tool).has_value());
+  w.bodies.push_back(RigidBody::pivoting(std::move(tool), Vector3d::Zero(), Eigen::Matrix3d::Identity(), m));
+  ASSERT_FALSE(w.bodies[0].validate().has_value());
+  const double a = 8 * std::numbers::pi / 180;
+  const Vector3d n(std::cos(a), 0, std::sin(a));
+  const Vector3d c = 2e-3 * Vector3d(-std::sin(a), 0, std::cos(a)) + n * (kR + 1e-8);
+  w.p.add(c.x(), c.y(), c.z(), kR, kRho, 0, 0);
+  const double v0 = 1.0;
+  w.p.vx[0] = -v0 * n.x(), w.p.vz[0] = -v0 * n.z();
+  const double e0 = 0.5 * w.p.mass[0] * v0 * v0;
+  const double dt = 2e-9;
+  w.forces(dt);
+  bool touched = false;
+  int n_steps = 0;
+  for (; n_steps < 100000; ++n_steps) {
+    w.step(dt);
+    touched |= w.last.contacts > 0;
+    if (touched && w.last.contacts == 0) break;
+  }
+  ASSERT_TRUE(touched);
+  const RigidBody& b = w.bodies[0];
+  const double sphere = 0.5 * w.p.mass[0] * (w.p.vx[0] * w.p.vx[0] + w.p.vy[0] * w.p.vy[0] + w.p.vz[0] * w.p.vz[0]) +
+                        0.5 * w.p.inertia[0] * (w.p.wx[0] * w.p.wx[0] + w.p.wy[0] * w.p.wy[0] + w.p.wz[0] * w.p.wz[0]);
+  const double tool_energy = b.kinetic_energy() + b.spring_energy();
+  std::cout << "[ figure ] sphere on spring tool: tool share " << tool_energy / e0 << ", total/initial - 1 = "
+            << (sphere + tool_energy) / e0 - 1 << "\n";
+  EXPECT_GT(tool_energy, 0.05 * e0);  // the tool really took part
+  EXPECT_NEAR((sphere + tool_energy) / e0, 1.0, 0.01);
+  EXPECT_NEAR(b.load_work(), tool_energy, 1e-9 * e0);  // the tool's own book closes exactly
+}
+
 TEST(MeshContacts, ReactionOnTheBodyIsMinusTheForceOnTheParticles) {
   World w;
   w.law.friction = 0.4;
