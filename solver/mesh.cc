@@ -180,6 +180,38 @@ std::optional<ParameterError> make_cylinder(double radius, double half_length, i
   return std::nullopt;
 }
 
+std::optional<ParameterError> make_rounded_wedge(double tip_radius, double included_angle, double height,
+                                                 double half_width, int segments, Mesh* mesh) {
+  if (!(tip_radius > 0)) {
+    return ParameterError{{"tip_radius"}, "tip_radius = " + std::to_string(tip_radius) + " m must be > 0"};
+  }
+  if (!(included_angle > 0 && included_angle < 180)) {
+    return ParameterError{{"included_angle"},
+                          "included_angle = " + std::to_string(included_angle) + " deg must lie in (0, 180)"};
+  }
+  if (segments < 1) return ParameterError{{"segments"}, "segments = " + std::to_string(segments) + " must be >= 1"};
+  const double half = 0.5 * included_angle * std::numbers::pi / 180.0;
+  const Eigen::Vector2d centre(0.0, tip_radius);
+  // Outward normals of the left and right faces; the arc runs between them through -z.
+  const double phi_left = std::atan2(-std::sin(half), -std::cos(half)), phi_right = std::atan2(-std::sin(half), std::cos(half));
+  const double tangent_z = tip_radius * (1 - std::sin(half));
+  if (!(height > tangent_z * (1 + 1e-9))) {
+    return ParameterError{{"height", "tip_radius"}, "height = " + std::to_string(height) +
+                                                        " m must exceed the edge's tangent points at " +
+                                                        std::to_string(tangent_z) + " m"};
+  }
+  std::vector<Eigen::Vector2d> profile;
+  for (int k = 0; k <= segments; ++k) {
+    const double phi = phi_left + (phi_right - phi_left) * k / segments;
+    profile.push_back(centre + tip_radius * Eigen::Vector2d(std::cos(phi), std::sin(phi)));
+  }
+  // Faces rise from the tangent points along (+-sin(half), cos(half)) to z = height.
+  const double rise = (height - tangent_z) / std::cos(half);
+  profile.push_back(profile.back() + rise * Eigen::Vector2d(std::sin(half), std::cos(half)));
+  profile.push_back(profile.front() + rise * Eigen::Vector2d(-std::sin(half), std::cos(half)));
+  return make_prism(profile, half_width, mesh);
+}
+
 std::optional<ParameterError> CuttingToolSpec::validate() const {
   if (!(rake_angle > -90 && rake_angle < 90)) {
     return ParameterError{{"rake_angle"}, "rake_angle = " + std::to_string(rake_angle) + " deg must lie in (-90, 90)"};

@@ -77,6 +77,15 @@ class Mesh {
 // For the Charpy striker edge and the anvils' rounded edges.
 [[nodiscard]] std::optional<ParameterError> make_cylinder(double radius, double half_length, int segments, Mesh* mesh);
 
+// A striker edge (ISO 148-1: 2 mm radius, 30 degrees included angle): a wedge pointing down
+// (-z) whose two faces open symmetrically at included_angle and meet in a circular edge of
+// tip_radius (segments facets, vertices on the arc) whose lowest point is the body origin;
+// the wedge is cut off flat at `height` above it, extruded along y over [-half_width,
+// half_width]. Refused unless tip_radius > 0, included_angle in (0, 180), segments >= 1 and
+// height above the arc's tangent points.
+[[nodiscard]] std::optional<ParameterError> make_rounded_wedge(double tip_radius, double included_angle, double height,
+                                                               double half_width, int segments, Mesh* mesh);
+
 // The tool of orthogonal cutting (Fig. 14.15/14.16), a prism along y over [-half_width,
 // half_width]. Body frame: the tool cuts in +x, z is up; the wedge's (virtual, sharp) tip is
 // at the origin; the rake face rises from the tip leaning back by rake_angle from the +z axis

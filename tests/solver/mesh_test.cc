@@ -132,6 +132,23 @@ TEST(Mesh, RoundedCuttingEdgeIsTangentToBothFaces) {
   EXPECT_NEAR(-centre.dot(Vector3d(-std::sin(g), 0, -std::cos(g))), 20e-6, 1e-15);
 }
 
+TEST(Mesh, StrikerWedgeHasItsEdgeAtTheOriginAndFacesAtTheIncludedAngle) {
+  Mesh w;
+  ASSERT_FALSE(make_rounded_wedge(2e-3, 30.0, 10e-3, 5e-3, 16, &w).has_value());
+  EXPECT_TRUE(IsClosedAndConsistent(w));
+  EXPECT_TRUE(NormalsPointAwayFromCentroid(w));
+  EXPECT_NEAR(w.lower().z(), 0.0, 1e-18);  // 16 facets: a vertex sits at the bottom of the arc
+  EXPECT_NEAR(w.upper().z(), 10e-3, 1e-15);
+  const double h = 15 * std::numbers::pi / 180;
+  int faces = 0;
+  for (const auto& n : w.normals) {
+    faces += (n - Vector3d(std::cos(h), 0, -std::sin(h))).norm() < 1e-12;
+    faces += (n - Vector3d(-std::cos(h), 0, -std::sin(h))).norm() < 1e-12;
+  }
+  EXPECT_EQ(faces, 4);
+  EXPECT_TRUE(make_rounded_wedge(2e-3, 30.0, 1e-5, 5e-3, 16, &w).has_value());  // height inside the arc
+}
+
 TEST(Mesh, CuttingToolRefusesRakeOfNinetyDegrees) {
   CuttingToolSpec spec;
   spec.rake_angle = 90;
