@@ -118,6 +118,7 @@ ScenarioResult run_cutting_rig(const ParamValues& v, const RunContext& context, 
 
   SimulationOptions options = material_options(v, context.threads);
   options.packing_fraction = block.packing_fraction;
+  options.rods.gap_tolerance = block.gap_tolerance;
   ParameterError error;
   auto sim = Simulation::create(std::move(particles), options, &error);
   if (sim == nullptr) return refuse(error);

@@ -6,8 +6,12 @@
 #include <sstream>
 
 #include "solver/packing_fcc.h"
+#include "solver/packing_inflated.h"
 
 namespace demcal::solver {
+namespace {
+constexpr double kInflatedGapTolerance = 0.05;
+}  // namespace
 
 std::string num(double v) {
   std::ostringstream s;
@@ -73,8 +77,27 @@ std::variant<PackedBlock, ScenarioError> pack_box(const ParamValues& v, const Bo
     out.lattice_constant = a;
     return out;
   }
-  return refuse({"packing"}, "packing = " + packing +
-                                 ": the inflated packing is not available in this build yet (needs solver/packing_inflated.h)");
+  if (packing == "inflated") {
+    // Section 14.3.2.3's second random approach (packing_inflated.h), mono-disperse like
+    // Table 14.3's specimens; the spheres stand for the box's volume at the fraction reached.
+    InflatedPackingOptions o;
+    o.lower = {box.x0, box.y0, box.z0};
+    o.upper = {box.x1, box.y1, box.z1};
+    o.mean_radius = r;
+    o.seed = static_cast<std::uint64_t>(v.integer("seed"));
+    InflatedPacking packed;
+    if (auto e = make_inflated_packing(o, &packed)) {
+      return refuse({"packing", "particle_radius", "seed"}, "packing = inflated could not be built: " + e->message());
+    }
+    out.particles.reserve(packed.x.size());
+    for (std::size_t i = 0; i < packed.x.size(); ++i) {
+      out.particles.add(packed.x[i], packed.y[i], packed.z[i], packed.radius[i], 1.0, 0.0, 293.15);
+    }
+    out.packing_fraction = packed.packing_fraction;
+    out.gap_tolerance = kInflatedGapTolerance;
+    return out;
+  }
+  return refuse({"packing"}, "packing = " + packing + ": unknown packing");
 }
 
 LoopOutcome StepLoop::run() {

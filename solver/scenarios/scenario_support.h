@@ -43,6 +43,10 @@ struct PackedBlock {
   double packing_fraction = 0;   // solid share of the box the spheres stand for
   double lattice_constant = 0;   // fcc only [m], else 0
   std::string packing;           // "fcc" or "inflated"
+  // Pairs closer than (1 + this) (r_i + r_j) get a rod. fcc spheres touch exactly; a random
+  // packing frozen at a wall-pressure threshold leaves near-contacts a few percent apart, and
+  // bonding only the touching ones gives under 6 rods per sphere: a floppy network.
+  double gap_tolerance = 1e-3;
 };
 
 // Fills `box` with spheres of particle_radius by the chosen packing. fcc: the lattice from

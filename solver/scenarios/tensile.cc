@@ -62,6 +62,7 @@ ScenarioResult TensileScenario::run(const ParameterSet& given, const RunContext&
   PackedBlock& block = std::get<PackedBlock>(packed);
   SimulationOptions options = material_options(v, context.threads);
   options.packing_fraction = block.packing_fraction;
+  options.rods.gap_tolerance = block.gap_tolerance;
   ParameterError error;
   auto sim = Simulation::create(std::move(block.particles), options, &error);
   if (sim == nullptr) return refuse(error);

@@ -64,6 +64,16 @@ TEST(CharpyScenario, StrikerKeepsNearlyAllItsEnergyAndSlowsDown) {
   EXPECT_GT(scalar(out, "broken_rods"), 0);
 }
 
+TEST(CharpyScenario, InflatedSpecimenAbsorbsEnergyAndClosesItsBooks) {
+  // Table 14.3's second specimen: the random inflated packing, with its own rod modulus.
+  const ScenarioOutput out = output(run_charpy("quick", {{"packing", std::string("inflated")}, {"rod_modulus", 11.2e10},
+                                                         {"yield_strain", 0.00295}, {"max_strain", 0.09}}));
+  EXPECT_GT(scalar(out, "absorbed_energy"), 0.1);
+  EXPECT_NEAR(scalar(out, "absorbed_energy_book") / scalar(out, "absorbed_energy"), 1.0, 1e-6);
+  EXPECT_LT(out.provenance.energy_balance_error, 0.01);
+  std::printf("inflated quick: %lld particles, absorbed %.3f J\n", out.provenance.particles, scalar(out, "absorbed_energy"));
+}
+
 TEST(CharpyScenario, ParticlesTooLargeForTheNotchAreRefusedNamingBoth) {
   const auto r = run_charpy("quick", {{"particle_radius", 1.5e-3}});
   ASSERT_TRUE(std::holds_alternative<ScenarioError>(r));
