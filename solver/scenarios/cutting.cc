@@ -8,10 +8,12 @@ namespace demcal::solver {
 CuttingScenario::CuttingScenario() {
   // Defaults: section 14.3.2.6's rods (E_rod 1.8e11, eps_max 0.16, eps_0.2 0.003, k = 0.01 E_rod,
   // r = 0.04 mm) with the thermal data of steel Ck45 (beta 0.9), whose measured forces Table 14.2
-  // gives; cutting_speed 100 m/min as in those experiments.
+  // gives; cutting_speed 100 m/min as in those experiments. friction 0.3: the chapter gives no
+  // tool-chip coefficient; 0.3 is dry steel on carbide's order, and without friction the cut
+  // layer slides off the rake face as a block (the force then falls with depth of cut).
   specs_ = pick_parameters({{"rod_modulus", 1.8e11}, {"yield_strain", 0.003}, "hardening_ratio", {"max_strain", 0.16},
                             "rod_damping", {"density", 7850}, {"heat_capacity", 470}, {"thermal_conductivity", 50},
-                            {"taylor_quinney", 0.9}, {"contact_modulus", 2.1e11}, "friction",
+                            {"taylor_quinney", 0.9}, {"contact_modulus", 2.1e11}, {"friction", 0.3},
                             {"particle_radius", 0.04e-3}, "packing", "seed", {"workpiece_length", 4e-3},
                             {"workpiece_height", 1.3e-3}, {"workpiece_width", 0.23e-3}, "rake_angle", "clearance_angle",
                             "depth_of_cut", "cutting_speed", "width_of_cut", {"time_step_safety", 0.5}, "end_time"});

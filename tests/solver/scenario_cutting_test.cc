@@ -1,0 +1,73 @@
+// The cutting scenarios: the steady-state cutting force grows with the depth of cut (Figs.
+// 14.17 and 14.19, and Table 14.2's measurements), the rig refuses unbuildable tools and depths
+// naming their parameters, and the elastic tool's tip is pulled into the workpiece by the
+// cutting moment (section 14.3.2.7: b_e F_c > w_e F_p).
+#include <gtest/gtest.h>
+
+#include "solver/scenarios/scenario_registry.h"
+
+namespace demcal::solver {
+namespace {
+
+std::variant<ScenarioOutput, ScenarioError> run(const std::string& name, const ParameterSet& given) {
+  auto scenario = ScenarioRegistry::builtin().find(name)->factory();
+  auto resolved = resolve_parameters(*scenario, "quick", given);
+  if (auto* e = std::get_if<ScenarioError>(&resolved)) return *e;
+  return scenario->run(std::get<ParameterSet>(resolved), RunContext{});
+}
+
+double scalar(const std::variant<ScenarioOutput, ScenarioError>& r, const std::string& name) {
+  if (auto* e = std::get_if<ScenarioError>(&r)) {
+    ADD_FAILURE() << e->message;
+    return 0;
+  }
+  for (const ScalarResult& s : std::get<ScenarioOutput>(r).scalars) {
+    if (s.name == name) return s.value;
+  }
+  ADD_FAILURE() << "no scalar " << name;
+  return 0;
+}
+
+TEST(CuttingScenario, CuttingForceGrowsWithDepthOfCut) {
+  double previous = 0;
+  for (double h : {0.2e-3, 0.3e-3, 0.4e-3}) {
+    const auto r = run("cutting", {{"depth_of_cut", h}});
+    const double fc = scalar(r, "cutting_force");
+    std::printf("h = %.1f mm: cutting force %.0f N/m, passive %.0f N/m, chip compression %.2f, chip piece share %.2f\n",
+                h * 1e3, fc, scalar(r, "passive_force"), scalar(r, "chip_compression"),
+                scalar(r, "chip_largest_piece_share"));
+    EXPECT_GT(fc, previous) << h;
+    EXPECT_LT(std::get<ScenarioOutput>(r).provenance.energy_balance_error, 0.01);
+    previous = fc;
+  }
+}
+
+TEST(CuttingScenario, PlasticWorkHeatsTheChipMoreThanTheDeepMaterial) {
+  const auto r = run("cutting", {});
+  EXPECT_GT(scalar(r, "max_temperature_rise"), 0);
+  EXPECT_GT(scalar(r, "temperature_rise_40um"), scalar(r, "temperature_rise_1000um"));
+}
+
+TEST(CuttingScenario, UnbuildableToolsAndDepthsAreRefusedNamingTheParameters) {
+  const auto deep = run("cutting", {{"depth_of_cut", 2e-3}});
+  ASSERT_TRUE(std::holds_alternative<ScenarioError>(deep));
+  EXPECT_EQ(std::get<ScenarioError>(deep).parameters, (std::vector<std::string>{"depth_of_cut", "workpiece_height"}));
+  const auto flat = run("cutting", {{"rake_angle", 90.0}});
+  ASSERT_TRUE(std::holds_alternative<ScenarioError>(flat));
+  EXPECT_EQ(std::get<ScenarioError>(flat).parameters, std::vector<std::string>{"rake_angle"});
+  const auto blunt = run("cutting", {{"rake_angle", 60.0}, {"clearance_angle", 30.0}});
+  ASSERT_TRUE(std::holds_alternative<ScenarioError>(blunt));
+  EXPECT_EQ(std::get<ScenarioError>(blunt).parameters, (std::vector<std::string>{"rake_angle", "clearance_angle"}));
+}
+
+TEST(CuttingElasticToolScenario, CuttingMomentPullsTheTipIntoTheWorkpiece) {
+  const auto r = run("cutting_elastic_tool", {});
+  EXPECT_GT(scalar(r, "tool_tip_drop"), 0);
+  EXPECT_GT(scalar(r, "cutting_force"), 0);
+  // A stiffer support lets the tip drop less (quasi-static drop ~ moment / stiffness).
+  const auto stiff = run("cutting_elastic_tool", {{"support_frequency", 8e4}});
+  EXPECT_LT(scalar(stiff, "tool_tip_drop"), scalar(r, "tool_tip_drop"));
+}
+
+}  // namespace
+}  // namespace demcal::solver
