@@ -17,6 +17,9 @@ std::span<const CommandEntry> command_table() {
       CommandEntry{"query", "run a read-only SQL query on the database", add_query_command},
       CommandEntry{"cancel", "cancel a study's queued and running points", add_cancel_command},
       CommandEntry{"retry", "queue a study's failed points again", add_retry_command},
+      CommandEntry{"calibrate", "fit free parameters to measured targets with NLopt", add_calibrate_command},
+      CommandEntry{"calibrations", "list the calibrations", add_calibrations_command},
+      CommandEntry{"calibration", "one calibration's history of evaluations", add_calibration_command},
       CommandEntry{"scenarios", "list the scenarios, or describe one's parameters", add_scenarios_command},
   };
   return table;

@@ -32,6 +32,9 @@ void add_query_command(CLI::App& sub, CommandResult& result);
 void add_cancel_command(CLI::App& sub, CommandResult& result);
 void add_retry_command(CLI::App& sub, CommandResult& result);
 void add_scenarios_command(CLI::App& sub, CommandResult& result);
+void add_calibrate_command(CLI::App& sub, CommandResult& result);
+void add_calibrations_command(CLI::App& sub, CommandResult& result);
+void add_calibration_command(CLI::App& sub, CommandResult& result);
 
 
 }  // namespace demcal::runner

@@ -1,0 +1,177 @@
+#include "runner/calibration_objective.h"
+
+#include <cmath>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <ostream>
+
+#include "runner/scenario_catalog.h"
+#include "studies/expansion.h"
+#include "studies/point.h"
+
+namespace demcal::runner {
+
+StoreObjective::StoreObjective(db::Store& store, Executor& executor, const solver::ScenarioRegistry& registry,
+                               const studies::Study& study, std::int64_t study_id, std::int64_t calibration_id,
+                               RunOptions run_options, std::ostream& progress)
+    : store_(store),
+      executor_(executor),
+      registry_(registry),
+      study_(study),
+      study_id_(study_id),
+      calibration_id_(calibration_id),
+      run_options_(std::move(run_options)),
+      progress_(progress) {
+  run_options_.study_id = study_id;
+  run_options_.keep_waiting = false;
+  if (auto history = store_.calibration_history(calibration_id)) {
+    for (const auto& e : *history) stored_iterations_.insert(e.iteration);
+  }
+  if (auto points = store_.points_of(study_id)) {
+    for (const auto& p : *points) next_idx_ = std::max(next_idx_, p.idx + 1);
+  }
+}
+
+std::optional<std::int64_t> StoreObjective::point_for(const std::string& scenario, const std::string& parameters_json,
+                                                      const std::string& config_hash, bool* must_run,
+                                                      std::string* error) {
+  *must_run = false;
+  if (run_options_.use_cache) {
+    auto cached = store_.find_cached(config_hash);
+    if (!cached) {
+      *error = cached.error().message;
+      return std::nullopt;
+    }
+    if (cached->has_value()) return (*cached)->id;
+  }
+  // A point of this study with the same configuration that has not run yet (a calibration
+  // killed mid-evaluation): run that one rather than a copy.
+  if (auto points = store_.points_of(study_id_)) {
+    for (const auto& p : *points) {
+      if (p.config_hash == config_hash &&
+          (p.state == db::PointState::queued || p.state == db::PointState::running)) {
+        *must_run = true;
+        return p.id;
+      }
+    }
+  }
+  auto ids = store_.add_points(study_id_, {{next_idx_++, parameters_json, config_hash, scenario}});
+  if (!ids) {
+    *error = ids.error().message;
+    return std::nullopt;
+  }
+  *must_run = true;
+  return ids->at(0);
+}
+
+EvaluationOutcome StoreObjective::evaluate(const std::vector<double>& x, std::int64_t iteration) {
+  EvaluationOutcome outcome;
+  const auto& calibrate = *study_.calibrate;
+  const std::vector<studies::Experiment> experiments = studies::calibration_experiments(study_, x);
+  outcome.simulated.assign(calibrate.targets.size(), std::numeric_limits<double>::quiet_NaN());
+  outcome.residuals.assign(calibrate.targets.size(), std::numeric_limits<double>::quiet_NaN());
+
+  std::vector<std::int64_t> experiment_points;
+  bool any_to_run = false;
+  for (const studies::Experiment& e : experiments) {
+    const solver::ScenarioEntry* entry = registry_.find(e.point.scenario);
+    if (entry == nullptr) {
+      outcome.error = "unknown scenario '" + e.point.scenario + "'";
+      outcome.stop = true;
+      return outcome;
+    }
+    const auto scenario = entry->factory();
+    auto resolved = solver::resolve_parameters(*scenario, e.point.preset.value_or(""),
+                                               to_solver_parameters(e.point.parameters));
+    if (const auto* refused = std::get_if<solver::ScenarioError>(&resolved)) {
+      outcome.error = refused->message;  // a refused parameter set: a failed evaluation
+      experiment_points.push_back(0);
+      continue;
+    }
+    const studies::ParamMap full = to_study_parameters(std::get<solver::ParameterSet>(resolved));
+    const std::string parameters_json = studies::canonical_json(full);
+    const std::string hash =
+        studies::config_hash(studies::canonical_config(e.point.scenario, std::nullopt, full), cache_version(*entry));
+    bool must_run = false;
+    std::string error;
+    auto id = point_for(e.point.scenario, parameters_json, hash, &must_run, &error);
+    if (!id) {
+      outcome.error = error;
+      outcome.stop = true;  // the store failed: nothing sensible to do but stop
+      return outcome;
+    }
+    any_to_run |= must_run;
+    experiment_points.push_back(*id);
+    outcome.point_ids.push_back(*id);
+  }
+  if (any_to_run) {
+    const RunSummary summary = run_queue(store_, executor_, registry_, run_options_, progress_);
+    outcome.simulations = summary.done + summary.failed;
+    if (!summary.fatal_error.empty() || summary.interrupted) {
+      outcome.error = summary.fatal_error.empty() ? "interrupted" : summary.fatal_error;
+      outcome.stop = true;
+      return outcome;
+    }
+  }
+
+  double objective = 0;
+  bool failed = false;
+  for (std::size_t k = 0; k < experiments.size(); ++k) {
+    const std::int64_t id = experiment_points[k];
+    if (id == 0) {
+      failed = true;
+      continue;
+    }
+    auto detail = store_.show_point(id);
+    if (!detail || detail->point.state != db::PointState::done) {
+      failed = true;
+      if (detail && outcome.error.empty()) outcome.error = "point " + std::to_string(id) + ": " + detail->point.error;
+      continue;
+    }
+    for (std::size_t t : experiments[k].targets) {
+      const studies::Target& target = calibrate.targets[t];
+      bool found = false;
+      for (const auto& r : detail->results) {
+        if (r.name != target.quantity) continue;
+        found = true;
+        outcome.simulated[t] = r.value;
+        outcome.residuals[t] = r.value - target.value;
+        objective += target.residual_weight() * outcome.residuals[t] * outcome.residuals[t];
+      }
+      if (!found) {
+        failed = true;
+        outcome.error = "point " + std::to_string(id) + " has no result '" + target.quantity + "'";
+      }
+    }
+  }
+  if (!failed && std::isfinite(objective)) outcome.objective = objective;
+
+  if (!stored_iterations_.contains(iteration)) {
+    db::EvaluationRow row;
+    row.calibration_id = calibration_id_;
+    row.iteration = iteration;
+    nlohmann::json params = nlohmann::json::object();
+    for (std::size_t i = 0; i < x.size(); ++i) params[calibrate.free[i].name] = x[i];
+    row.parameters_json = params.dump();
+    row.objective = outcome.objective;
+    nlohmann::json residuals = nlohmann::json::array();
+    for (std::size_t t = 0; t < calibrate.targets.size(); ++t) {
+      const bool ok = std::isfinite(outcome.simulated[t]);
+      residuals.push_back({{"quantity", calibrate.targets[t].quantity},
+                           {"measured", calibrate.targets[t].value},
+                           {"simulated", ok ? nlohmann::json(outcome.simulated[t]) : nlohmann::json(nullptr)},
+                           {"residual", ok ? nlohmann::json(outcome.residuals[t]) : nlohmann::json(nullptr)}});
+    }
+    row.residuals_json = residuals.dump();
+    row.point_ids = outcome.point_ids;
+    if (auto s = store_.add_evaluation(row); !s) {
+      outcome.error = s.error().message;
+      outcome.stop = true;
+      return outcome;
+    }
+    stored_iterations_.insert(iteration);
+  }
+  return outcome;
+}
+
+}  // namespace demcal::runner

@@ -1,0 +1,334 @@
+// demcal calibrate STUDY.json | --rerun ID [--set key=value]... [--fresh] | --resume ID
+// demcal calibrations
+// demcal calibration ID [--format table|csv|json]
+#include <unistd.h>
+
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+#include "runner/calibration_driver.h"
+#include "runner/calibration_objective.h"
+#include "runner/calibration_sensitivity.h"
+#include "runner/cli.h"
+#include "runner/command_support.h"
+#include "runner/commands/commands.h"
+#include "runner/process_pool.h"
+#include "runner/scenario_catalog.h"
+#include "studies/point.h"
+#include "studies/study_parser.h"
+
+namespace demcal::runner {
+namespace {
+
+struct CalibrateOptions {
+  std::string file, db, format;
+  std::int64_t rerun = 0, resume = 0;
+  std::vector<std::string> sets;
+  bool fresh = false;
+  int jobs = 0;
+};
+
+std::string read_text(const std::string& path, bool* ok) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  *ok = static_cast<bool>(in) || in.eof();
+  return s.str();
+}
+
+// --set key=value edits the calibrate block of the stored study text (value parsed as JSON
+// when it is JSON, else taken as a string), and the study is validated again.
+bool apply_sets(std::string* text, const std::vector<std::string>& sets, std::string* error) {
+  nlohmann::json j = nlohmann::json::parse(*text, nullptr, false);
+  if (!j.is_object() || !j.contains("calibrate")) {
+    *error = "the stored study has no calibrate block";
+    return false;
+  }
+  for (const std::string& s : sets) {
+    const auto eq = s.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      *error = "--set '" + s + "': expected key=value (e.g. algorithm=LN_SBPLX)";
+      return false;
+    }
+    const std::string key = s.substr(0, eq), value = s.substr(eq + 1);
+    nlohmann::json v = nlohmann::json::parse(value, nullptr, false);
+    j["calibrate"][key] = v.is_discarded() ? nlohmann::json(value) : v;
+  }
+  *text = j.dump(2);
+  return true;
+}
+
+nlohmann::json params_json(const studies::Calibration& c, const std::vector<double>& x) {
+  nlohmann::json j = nlohmann::json::object();
+  for (std::size_t i = 0; i < c.free.size() && i < x.size(); ++i) j[c.free[i].name] = x[i];
+  return j;
+}
+
+int run_calibrate(const CalibrateOptions& o) {
+  const auto& registry = solver::ScenarioRegistry::builtin();
+  const studies::Catalog catalog = catalog_from_registry(registry);
+  const std::string db_path = resolve_db_path(o.db);
+  const bool from_store = o.rerun > 0 || o.resume > 0;
+  if (!from_store && o.file.empty()) {
+    std::cerr << "demcal: calibrate needs a STUDY file, --rerun ID or --resume ID\n";
+    return kExitUsage;
+  }
+  auto store = open_store_or_report(db_path, /*must_exist=*/from_store);
+  if (!store) return kExitUsage;
+
+  std::string text, file = o.file;
+  std::int64_t study_id = 0, calibration_id = 0;
+  if (from_store) {
+    auto previous = store->calibration(o.rerun > 0 ? o.rerun : o.resume);
+    if (!previous) {
+      std::cerr << "demcal: " << previous.error().message << "\n";
+      return kExitUsage;
+    }
+    auto study_row = store->study(previous->study_id);
+    if (!study_row) {
+      std::cerr << "demcal: " << study_row.error().message << "\n";
+      return kExitUsage;
+    }
+    study_id = study_row->id;
+    text = o.resume > 0 && !previous->settings_json.empty() ? previous->settings_json : study_row->submitted_text;
+    file = study_row->file_name;
+    if (o.resume > 0) calibration_id = previous->id;
+    std::string error;
+    if (!o.sets.empty() && !apply_sets(&text, o.sets, &error)) {
+      std::cerr << "demcal: " << error << "\n";
+      return kExitUsage;
+    }
+  } else {
+    bool ok = false;
+    text = read_text(file, &ok);
+    if (!ok) {
+      std::cerr << "demcal: " << file << ": cannot read the file\n";
+      return kExitUsage;
+    }
+  }
+  auto parsed = studies::parse_study(text, file, catalog);
+  if (!parsed) {
+    std::cerr << "demcal: " << parsed.error().message() << "\n";
+    return kExitUsage;
+  }
+  const studies::Study& study = *parsed;
+  if (!study.calibrate) {
+    std::cerr << "demcal: " << file << ": calibrate: the study has no calibrate block (use 'demcal submit')\n";
+    return kExitUsage;
+  }
+  const studies::Calibration& c = *study.calibrate;
+  if (study_id == 0) {
+    db::StudyRow row;
+    row.name = study.name;
+    row.scenario = study.scenario;
+    row.file_name = file;
+    row.submitted_text = text;
+    row.canonical_json = text;
+    row.kind = db::StudyKind::calibration;
+    row.submitted_by = std::getenv("USER") ? std::getenv("USER") : "unknown";
+    row.host = db::WorkerId::current().host;
+    auto receipt = store->submit_study(row, {});
+    if (!receipt) {
+      std::cerr << "demcal: " << receipt.error().message << "\n";
+      return kExitUsage;
+    }
+    study_id = receipt->study_id;
+  }
+  if (calibration_id == 0) {
+    db::CalibrationRow row;
+    row.study_id = study_id;
+    row.algorithm = c.algorithm;
+    row.settings_json = text;
+    row.seed = static_cast<std::int64_t>(c.seed);
+    auto id = store->create_calibration(row);
+    if (!id) {
+      std::cerr << "demcal: " << id.error().message << "\n";
+      return kExitUsage;
+    }
+    calibration_id = *id;
+  }
+  const bool json = o.format == "json";
+  std::ostream& log = std::cerr;
+  if (const std::string w = identifiability_warning(c); !w.empty()) log << w << "\n";
+  log << "calibration " << calibration_id << " (study " << study_id << "): " << c.algorithm << " on";
+  for (const auto& p : c.free) log << " " << p.name;
+  log << ", at most " << c.max_evaluations << " evaluations\n";
+
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  ProcessPool pool(registry, o.jobs > 0 ? o.jobs : cores);
+  RunOptions run_options;
+  run_options.use_cache = !o.fresh;
+  run_options.progress_interval_s = 1e9;  // the calibration prints its own line per iteration
+  install_stop_handlers();
+  std::ostringstream runner_log;
+  StoreObjective objective(*store, pool, registry, study, study_id, calibration_id, run_options, log);
+  const auto summary = run_calibration(c, objective, [&](const IterationReport& r) {
+    char line[256];
+    std::snprintf(line, sizeof line, "  iteration %3lld: objective %-12.6g best %-12.6g", static_cast<long long>(r.iteration),
+                  r.objective, r.best_objective);
+    log << line << (r.failed ? " (failed: " + r.outcome->error + ")" : "") << " at";
+    for (std::size_t i = 0; i < r.x.size(); ++i) log << " " << c.free[i].name << "=" << cell_text(r.x[i]);
+    if (r.outcome->simulations == 0 && !r.failed) log << " [cache]";
+    log << "\n";
+    if (!r.failed && r.objective <= r.best_objective) {
+      (void)store->update_calibration_best(calibration_id, params_json(c, r.x).dump(), r.objective);
+    }
+  });
+  if (!summary.error.empty() && !summary.best_objective) {
+    std::cerr << "demcal: " << summary.error << "\n";
+    (void)store->finish_calibration(calibration_id, db::CalibrationState::failed, "", std::nullopt, summary.error);
+    return kExitUsage;
+  }
+  const bool stopped = summary.stop_reason.rfind("stopped", 0) == 0;
+  const auto state = stopped ? db::CalibrationState::stopped
+                             : (summary.best_objective ? db::CalibrationState::done : db::CalibrationState::failed);
+  (void)store->finish_calibration(calibration_id, state, params_json(c, summary.best_x).dump(), summary.best_objective,
+                                  summary.stop_reason);
+
+  // The simulated values at the best point, and the sensitivities, from the stored history.
+  std::vector<SampledEvaluation> samples;
+  std::vector<double> best_simulated(c.targets.size(), std::nan(""));
+  if (auto history = store->calibration_history(calibration_id)) {
+    for (const auto& e : *history) {
+      const auto p = nlohmann::json::parse(e.parameters_json, nullptr, false);
+      const auto r = nlohmann::json::parse(e.residuals_json, nullptr, false);
+      SampledEvaluation s;
+      for (const auto& f : c.free) s.x.push_back(p.is_object() && p.contains(f.name) ? p[f.name].get<double>() : std::nan(""));
+      for (std::size_t t = 0; t < c.targets.size(); ++t) {
+        const bool ok = r.is_array() && t < r.size() && r[t].at("simulated").is_number();
+        s.simulated.push_back(ok ? r[t].at("simulated").get<double>() : std::nan(""));
+      }
+      if (s.x == summary.best_x) best_simulated = s.simulated;
+      samples.push_back(std::move(s));
+    }
+  }
+  const Sensitivity sensitivity = estimate_sensitivity(c, samples, summary.best_x);
+  if (json) {
+    nlohmann::json results = nlohmann::json::object();
+    for (std::size_t t = 0; t < c.targets.size(); ++t) {
+      results[c.targets[t].quantity] = std::isfinite(best_simulated[t]) ? nlohmann::json(best_simulated[t]) : nlohmann::json();
+    }
+    nlohmann::json out{{"calibration", calibration_id},
+                       {"best", params_json(c, summary.best_x)},
+                       {"objective", summary.best_objective ? nlohmann::json(*summary.best_objective) : nlohmann::json()},
+                       {"evaluations", summary.evaluations},
+                       {"simulations", summary.simulations},
+                       {"results", results},
+                       {"stop", summary.stop_reason}};
+    std::cout << out.dump() << "\n";
+  } else {
+    std::cout << "calibration " << calibration_id << ": " << summary.evaluations << " evaluations, "
+              << summary.simulations << " simulations run, stopped: " << summary.stop_reason << "\n";
+    std::cout << "best parameters:";
+    for (std::size_t i = 0; i < c.free.size(); ++i) std::cout << " " << c.free[i].name << " = " << cell_text(summary.best_x[i]);
+    std::cout << "\nobjective: " << (summary.best_objective ? cell_text(*summary.best_objective) : "none") << "\n";
+    for (std::size_t t = 0; t < c.targets.size(); ++t) {
+      const auto& target = c.targets[t];
+      std::cout << "  " << target.quantity << ": simulated " << cell_text(best_simulated[t]) << " " << target.unit
+                << ", measured " << cell_text(target.value) << " " << target.unit << "\n";
+    }
+    std::cout << format_sensitivity(c, sensitivity);
+  }
+  if (stopped) return kExitPointsFailed;
+  return summary.best_objective ? kExitOk : kExitPointsFailed;
+}
+
+int run_calibrations(const std::string& db, const std::string& format) {
+  auto store = open_store_or_report(resolve_db_path(db), true);
+  if (!store) return kExitUsage;
+  auto list = store->list_calibrations();
+  if (!list) {
+    std::cerr << "demcal: " << list.error().message << "\n";
+    return kExitUsage;
+  }
+  Table table{{"calibration", "study", "algorithm", "state", "best_objective", "best", "stop"}, {}};
+  for (const auto& c : *list) {
+    table.rows.push_back({c.id, c.study_id, c.algorithm, std::string(db::to_string(c.state)),
+                          c.best_objective ? Cell{*c.best_objective} : Cell{}, c.best_parameters_json, c.stop_reason});
+  }
+  print_table(std::cout, table, format);
+  return kExitOk;
+}
+
+int run_calibration_history(const std::string& db, const std::string& id_text, const std::string& format) {
+  auto id = parse_id(id_text, "calibration");
+  if (!id) return kExitUsage;
+  auto store = open_store_or_report(resolve_db_path(db), true);
+  if (!store) return kExitUsage;
+  auto history = store->calibration_history(*id);
+  if (!history) {
+    std::cerr << "demcal: " << history.error().message << "\n";
+    return kExitUsage;
+  }
+  Table table{{"iteration", "objective"}, {}};
+  std::vector<std::string> names;
+  for (const auto& e : *history) {
+    const auto p = nlohmann::json::parse(e.parameters_json, nullptr, false);
+    if (names.empty() && p.is_object()) {
+      for (const auto& [k, v] : p.items()) names.push_back(k);
+      for (const auto& n : names) table.columns.push_back(n);
+    }
+    std::vector<Cell> row{e.iteration, e.objective ? Cell{*e.objective} : Cell{}};
+    for (const auto& n : names) row.push_back(p.is_object() && p.contains(n) ? Cell{p[n].get<double>()} : Cell{});
+    const auto r = nlohmann::json::parse(e.residuals_json, nullptr, false);
+    if (r.is_array()) {
+      for (const auto& t : r) {
+        const std::string col = "simulated_" + t.value("quantity", std::string("?"));
+        if (std::find(table.columns.begin(), table.columns.end(), col) == table.columns.end()) table.columns.push_back(col);
+        row.push_back(t.at("simulated").is_number() ? Cell{t.at("simulated").get<double>()} : Cell{});
+      }
+    }
+    std::string points;
+    for (auto pid : e.point_ids) points += (points.empty() ? "" : " ") + std::to_string(pid);
+    row.push_back(points);
+    table.rows.push_back(std::move(row));
+  }
+  table.columns.push_back("points");
+  print_table(std::cout, table, format);
+  return kExitOk;
+}
+
+}  // namespace
+
+void add_calibrate_command(CLI::App& sub, CommandResult& result) {
+  auto o = std::make_shared<CalibrateOptions>();
+  sub.add_option("STUDY", o->file, "a study file with a calibrate block");
+  sub.add_option("--rerun", o->rerun, "run a stored calibration again (as a new calibration)");
+  sub.add_option("--resume", o->resume, "continue a calibration that was stopped or killed");
+  sub.add_option("--set", o->sets, "with --rerun: change a calibrate setting, e.g. --set algorithm=LN_SBPLX");
+  sub.add_flag("--fresh", o->fresh, "run every evaluation's simulations even if they are in the cache");
+  sub.add_option("--jobs,-j", o->jobs, "experiments run at once (default: the cores)");
+  add_db_option(sub, &o->db);
+  add_format_option(sub, &o->format, {"table", "json"});
+  sub.footer("Examples:\n  demcal calibrate studies/examples/charpy-energy-quick.json\n"
+             "  demcal calibrate --rerun 1 --set algorithm=LN_SBPLX --set max_evaluations=80\n"
+             "  demcal calibrate --resume 1");
+  sub.callback([o, &result] { result.exit_status = run_calibrate(*o); });
+}
+
+void add_calibrations_command(CLI::App& sub, CommandResult& result) {
+  auto db = std::make_shared<std::string>();
+  auto format = std::make_shared<std::string>();
+  add_db_option(sub, db.get());
+  add_format_option(sub, format.get(), {"table", "csv", "json"});
+  sub.footer("Example:\n  demcal calibrations");
+  sub.callback([db, format, &result] { result.exit_status = run_calibrations(*db, *format); });
+}
+
+void add_calibration_command(CLI::App& sub, CommandResult& result) {
+  auto db = std::make_shared<std::string>();
+  auto format = std::make_shared<std::string>();
+  auto id = std::make_shared<std::string>();
+  sub.add_option("ID", *id, "the calibration id")->required();
+  add_db_option(sub, db.get());
+  add_format_option(sub, format.get(), {"table", "csv", "json"});
+  sub.footer("One row per evaluation: objective, parameters, simulated targets, points.\n"
+             "Example:\n  demcal calibration 1 --format csv > history.csv");
+  sub.callback([db, format, id, &result] { result.exit_status = run_calibration_history(*db, *id, *format); });
+}
+
+}  // namespace demcal::runner

@@ -1,0 +1,181 @@
+// The batch service as a user drives it: submit, run, status, results, show, export, query,
+// retry, cancel, on the built binary and a real scenario (tensile's quick preset).
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "cli/cli_test_support.h"
+
+namespace demcal {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::run_demcal;
+
+std::string read_bytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+class ServiceCommands : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("demcal_cli_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    db_ = (dir_ / "studies.db").string();
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string write(const std::string& name, const std::string& text) {
+    const auto path = dir_ / name;
+    std::ofstream(path) << text;
+    return path.string();
+  }
+  testing::CommandOutput demcal(const std::string& args) { return run_demcal(args + " --db " + db_); }
+
+  fs::path dir_;
+  std::string db_;
+};
+
+// Two tensile points on a specimen smaller than the quick preset: a second or two each.
+constexpr const char* kTensileStudy = R"({
+  "name": "tensile-two",
+  "scenario": "tensile",
+  "preset": "quick",
+  "parameters": { "workpiece_length": "6 mm" },
+  "sweep": { "grid": { "rod_modulus": ["40 GPa", "60 GPa"] } }
+})";
+
+TEST_F(ServiceCommands, SubmitRunResultsShowAndExportAStudy) {
+  const auto study_file = write("tensile.json", kTensileStudy);
+  auto submit = demcal("submit " + study_file + " --format json");
+  ASSERT_EQ(submit.exit_status, 0) << submit.output;
+  const auto receipt = nlohmann::json::parse(submit.output);
+  EXPECT_EQ(receipt.at("points"), 2);
+  const int study = receipt.at("study");
+
+  auto run = demcal("run --jobs 2 --format json");
+  ASSERT_EQ(run.exit_status, 0) << run.output;
+  const auto summary = nlohmann::json::parse(run.output.substr(run.output.rfind('{')));
+  EXPECT_EQ(summary.at("done"), 2);
+  EXPECT_EQ(summary.at("failed"), 0);
+
+  auto status = demcal("status " + std::to_string(study) + " --format json");
+  ASSERT_EQ(status.exit_status, 0) << status.output;
+  EXPECT_EQ(nlohmann::json::parse(status.output).at("done"), 2);
+
+  auto results = demcal("results " + std::to_string(study) + " --format json");
+  ASSERT_EQ(results.exit_status, 0) << results.output;
+  const auto rows = nlohmann::json::parse(results.output);
+  ASSERT_EQ(rows.size(), 2u);
+  const double e40 = rows[0].at("youngs_modulus"), e60 = rows[1].at("youngs_modulus");
+  EXPECT_EQ(rows[0].at("rod_modulus"), 4e10);
+  // The specimen's modulus scales with the rods' (the lattice's E = 0.7405 E_rod).
+  EXPECT_NEAR(e60 / e40, 1.5, 0.03);
+
+  const int point = rows[0].at("point");
+  auto show = demcal("show " + std::to_string(point) + " --format json");
+  ASSERT_EQ(show.exit_status, 0) << show.output;
+  const auto detail = nlohmann::json::parse(show.output);
+  EXPECT_GT(detail.at("provenance").at("particles"), 100);
+  ASSERT_FALSE(detail.at("series").empty());
+  const std::string series = detail.at("series")[0];
+
+  auto csv = demcal("export " + std::to_string(point) + " --series " + series + " --format csv");
+  ASSERT_EQ(csv.exit_status, 0) << csv.output;
+  EXPECT_GT(std::count(csv.output.begin(), csv.output.end(), '\n'), 10) << csv.output.substr(0, 300);
+
+  auto text = demcal("results " + std::to_string(study));
+  EXPECT_NE(text.output.find("youngs_modulus"), std::string::npos) << text.output;
+
+  // Identical work is done once: the same study again comes from the cache.
+  ASSERT_EQ(demcal("submit " + study_file).exit_status, 0);
+  auto again = demcal("run --format json");
+  const auto cached = nlohmann::json::parse(again.output.substr(again.output.rfind('{')));
+  EXPECT_EQ(cached.at("cached"), 2) << again.output;
+  EXPECT_EQ(cached.at("done"), 0);
+}
+
+TEST_F(ServiceCommands, ARefusedStudyExitsTwoAndLeavesTheDatabaseByteIdentical) {
+  ASSERT_EQ(demcal("submit " + write("ok.json", kTensileStudy)).exit_status, 0);
+  const std::string before = read_bytes(db_);
+  int refused = 0;
+  for (const auto& entry : fs::directory_iterator(fs::path(DEMCAL_TEST_DATA_DIR) / "studies" / "malformed")) {
+    if (entry.path().extension() != ".json") continue;
+    auto r = demcal("submit " + entry.path().string());
+    EXPECT_EQ(r.exit_status, 2) << entry.path() << "\n" << r.output;
+    // One message that names the file.
+    EXPECT_NE(r.output.find(entry.path().string()), std::string::npos) << r.output;
+    ++refused;
+  }
+  EXPECT_GT(refused, 20);
+  EXPECT_EQ(read_bytes(db_), before) << "a refused submit changed the database";
+}
+
+TEST_F(ServiceCommands, UnknownParameterGetsTheNearestNameSuggested) {
+  auto r = demcal("submit " + write("typo.json", R"({"name": "t", "scenario": "tensile",
+    "parameters": {"rod_modulos": 5e10}})"));
+  EXPECT_EQ(r.exit_status, 2);
+  EXPECT_NE(r.output.find("rod_modulus"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("parameters.rod_modulos"), std::string::npos) << r.output;
+}
+
+TEST_F(ServiceCommands, DryRunPrintsTheExpansionAndWritesNothing) {
+  auto r = demcal("submit " + write("t.json", kTensileStudy) + " --dry-run --format json");
+  ASSERT_EQ(r.exit_status, 0) << r.output;
+  EXPECT_EQ(nlohmann::json::parse(r.output).at("points").size(), 2u);
+  EXPECT_FALSE(fs::exists(db_));
+}
+
+TEST_F(ServiceCommands, QueryIsReadOnly) {
+  ASSERT_EQ(demcal("submit " + write("t.json", kTensileStudy)).exit_status, 0);
+  auto count = demcal("query \"SELECT count(*) AS n FROM points\" --format json");
+  ASSERT_EQ(count.exit_status, 0) << count.output;
+  EXPECT_EQ(nlohmann::json::parse(count.output)[0].at("n"), 2);
+  const std::string before = read_bytes(db_);
+  for (const char* sql : {"DELETE FROM points", "DROP TABLE points", "ATTACH DATABASE 'x.db' AS x",
+                          "PRAGMA writable_schema=ON", "VACUUM INTO 'copy.db'"}) {
+    auto r = demcal(std::string("query \"") + sql + "\"");
+    EXPECT_EQ(r.exit_status, 2) << sql << ": " << r.output;
+  }
+  EXPECT_EQ(read_bytes(db_), before);
+  EXPECT_FALSE(fs::exists(dir_ / "copy.db"));
+}
+
+TEST_F(ServiceCommands, CancelAndRetryMoveThePoints) {
+  auto submit = demcal("submit " + write("t.json", kTensileStudy) + " --format json");
+  const int study = nlohmann::json::parse(submit.output).at("study");
+  auto cancel = demcal("cancel " + std::to_string(study));
+  EXPECT_EQ(cancel.exit_status, 0) << cancel.output;
+  EXPECT_NE(cancel.output.find("2 point(s) cancelled"), std::string::npos) << cancel.output;
+  auto retry = demcal("retry " + std::to_string(study) + " --cancelled");
+  EXPECT_NE(retry.output.find("2 point(s) queued again"), std::string::npos) << retry.output;
+}
+
+TEST_F(ServiceCommands, CommandsWithoutADatabaseSayWhereTheyLooked) {
+  auto r = demcal("status");
+  EXPECT_EQ(r.exit_status, 2);
+  EXPECT_NE(r.output.find("no database at '" + db_ + "'"), std::string::npos) << r.output;
+}
+
+TEST_F(ServiceCommands, ScenariosDescribeListsDeclaredParameters) {
+  auto r = run_demcal("scenarios --describe tensile --format json");
+  ASSERT_EQ(r.exit_status, 0) << r.output;
+  const auto j = nlohmann::json::parse(r.output);
+  bool has_rod_modulus = false;
+  for (const auto& p : j.at("parameters")) has_rod_modulus |= p.at("name") == "rod_modulus";
+  EXPECT_TRUE(has_rod_modulus);
+  EXPECT_TRUE(j.at("presets").contains("quick"));
+  EXPECT_EQ(run_demcal("scenarios --describe tensil").exit_status, 2);
+}
+
+}  // namespace
+}  // namespace demcal
