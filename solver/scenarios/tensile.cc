@@ -37,7 +37,7 @@ TensileScenario::TensileScenario() {
   // thin section reads E 4% below the lattice's E[100] (free edges; 2% at the paper's 10 mm).
   presets_["quick"] = {{"particle_radius", 0.4e-3}, {"workpiece_width", 4.6e-3}, {"workpiece_height", 4.6e-3},
                        {"workpiece_length", 13.7e-3}, {"strain_rate", 500.0}, {"time_step_safety", 0.4}};
-  // paper: Table 14.3's spheres in a 10 x 10 mm section, 30 mm long (about 28,000 particles).
+  // paper: Table 14.3's spheres in a 10 x 10 mm section, 30 mm long (8,748 particles).
   presets_["paper"] = {{"particle_radius", 0.4e-3}, {"workpiece_width", 10e-3}, {"workpiece_height", 10e-3},
                        {"workpiece_length", 30e-3}, {"strain_rate", 50.0}};
   results_ = {{"youngs_modulus", "Pa"}, {"yield_stress", "Pa"}, {"tensile_strength", "Pa"},
