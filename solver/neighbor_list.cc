@@ -1,5 +1,7 @@
 #include "solver/neighbor_list.h"
 
+#include "solver/checkpoint_io.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -49,6 +51,19 @@ void NeighborList::build(const Particles& p, const Rods& rods, double skin) {
   x_built_.assign(p.x.begin(), p.x.end());
   y_built_.assign(p.y.begin(), p.y.end());
   z_built_.assign(p.z.begin(), p.z.end());
+}
+
+void NeighborList::save(std::ostream& out) const {
+  using checkpoint::put;
+  put(out, skin_), put(out, builds_);
+  put(out, row_start), put(out, second), put(out, sx), put(out, sy), put(out, sz);
+  put(out, x_built_), put(out, y_built_), put(out, z_built_);
+}
+
+bool NeighborList::load(std::istream& in) {
+  using checkpoint::get;
+  return get(in, skin_) && get(in, builds_) && get(in, row_start) && get(in, second) && get(in, sx) && get(in, sy) &&
+         get(in, sz) && get(in, x_built_) && get(in, y_built_) && get(in, z_built_);
 }
 
 double NeighborList::max_displacement(const Particles& p) const {

@@ -7,6 +7,8 @@
 // rebuild carries over for the pairs that stay listed.
 #include <cstddef>
 #include <cstdint>
+#include <istream>
+#include <ostream>
 #include <vector>
 
 #include "solver/cell_grid.h"
@@ -32,6 +34,10 @@ class NeighborList {
   std::vector<std::uint32_t> row_start;  // CSR by first particle, size particles + 1
   std::vector<std::uint32_t> second;     // j > i
   std::vector<double> sx, sy, sz;        // tangential spring stretch per pair [m]
+
+  // Checkpoint: the list, its history and the positions it was built at.
+  void save(std::ostream& out) const;
+  bool load(std::istream& in);
 
  private:
   CellGrid grid_;

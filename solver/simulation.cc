@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <limits>
 #include <numbers>
 #include <sstream>
@@ -12,6 +14,8 @@
 #ifdef DEMCAL_HAVE_OPENMP
 #include <omp.h>
 #endif
+
+#include "solver/checkpoint_io.h"
 
 namespace demcal::solver {
 namespace {
@@ -70,7 +74,6 @@ std::optional<ParameterError> Simulation::set_up() {
   }
   // Material conversion (simulation_options.h).
   const double particle_density = o.material.density / o.packing_fraction;
-  conductivity_micro_ = o.material.conductivity / o.conductivity_factor;
   inv_inertia_.assign(n, 0.0);
   for (std::size_t i = 0; i < n; ++i) {
     const double r = p.radius[i];
@@ -85,8 +88,7 @@ std::optional<ParameterError> Simulation::set_up() {
     inv_inertia_[i] = held ? 0.0 : 1.0 / p.inertia[i];
     if (p.flags[i] & kParticlePrescribed) prescribed_.push_back(static_cast<std::uint32_t>(i));
   }
-  rod_law_ = RodLawCoefficients::from(o.rods.rod_modulus, o.rods.yield_strain, o.rods.hardening_ratio, o.rods.max_strain);
-  hertz_ = make_hertz_law(o.contact.contact_modulus, o.contact.poisson_ratio, o.contact.restitution, o.contact.friction);
+  derive_laws();
   rods_ = connect_touching_particles(p, o.rods.gap_tolerance);
 
   // Rod dashpots and the stable time step. Per particle, omega^2 <= 2 lambda_max(B_i) / m_i
@@ -163,20 +165,134 @@ std::optional<ParameterError> Simulation::set_up() {
     heat_interval_ = 1;
   }
 
-  threads_ = o.threads;
-#ifndef DEMCAL_HAVE_OPENMP
-  threads_ = 1;
-#endif
   temperature0_.assign(p.temperature.begin(), p.temperature.end());
   heat_pending_.assign(n, 0.0);
   held_temperature_.assign(n, 0);
-  scratch_.resize(static_cast<std::size_t>(threads_));
-  for (auto& s : scratch_) {
-    for (auto* v : {&s.fx, &s.fy, &s.fz, &s.tx, &s.ty, &s.tz, &s.q}) v->assign(n, 0.0);
-  }
   nl_.build(p, rods_, o.neighbor_skin * r_max);
-  partition_rows();
+  allocate_scratch();
   return std::nullopt;
+}
+
+void Simulation::derive_laws() {
+  const SimulationOptions& o = options_;
+  conductivity_micro_ = o.material.conductivity / o.conductivity_factor;
+  rod_law_ = RodLawCoefficients::from(o.rods.rod_modulus, o.rods.yield_strain, o.rods.hardening_ratio, o.rods.max_strain);
+  hertz_ = make_hertz_law(o.contact.contact_modulus, o.contact.poisson_ratio, o.contact.restitution, o.contact.friction);
+  // The same law between a sphere and a rigid triangle; the mesh code puts the heated share
+  // of the slip into heat_rate, which mesh_pass() moves into the pending heat.
+  mesh_law_ = {o.contact.contact_modulus, o.contact.poisson_ratio, o.contact.restitution, o.contact.friction,
+               o.heat.enabled ? o.heat.friction_heat_share : 0.0};
+}
+
+void Simulation::allocate_scratch() {
+  threads_ = options_.threads;
+#ifndef DEMCAL_HAVE_OPENMP
+  threads_ = 1;
+#endif
+  scratch_.assign(static_cast<std::size_t>(threads_), ThreadScratch{});
+  for (auto& s : scratch_) {
+    for (auto* v : {&s.fx, &s.fy, &s.fz, &s.tx, &s.ty, &s.tz, &s.q}) v->assign(p_.size(), 0.0);
+  }
+  partition_rows();
+}
+
+namespace {
+constexpr char kCheckpointMagic[8] = {'D', 'E', 'M', 'C', 'A', 'L', 'C', 'K'};
+constexpr std::uint32_t kCheckpointVersion = 1;
+
+template <class Stream, class Fn>
+void for_each_particle_field(Particles& p, Stream& s, Fn&& fn) {
+  for (auto* v : {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.wx, &p.wy, &p.wz, &p.fx, &p.fy, &p.fz, &p.tx, &p.ty,
+                  &p.tz, &p.radius, &p.mass, &p.inv_mass, &p.inertia, &p.heat_capacity, &p.temperature,
+                  &p.heat_rate, &p.x0, &p.y0, &p.z0}) {
+    fn(s, *v);
+  }
+  fn(s, p.flags);
+}
+}  // namespace
+
+std::optional<ParameterError> Simulation::save_checkpoint(const std::string& path) const {
+  if (!bodies_.empty()) {
+    return ParameterError{{"checkpoint"}, "checkpoint: runs with rigid bodies cannot be checkpointed yet"};
+  }
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) return ParameterError{{"checkpoint"}, "checkpoint " + tmp + ": cannot be opened for writing"};
+    using checkpoint::put;
+    out.write(kCheckpointMagic, sizeof kCheckpointMagic);
+    put(out, kCheckpointVersion);
+    for_each_particle_field(const_cast<Particles&>(p_), out, [](std::ostream& o, const auto& v) { put(o, v); });
+    put(out, rods_.row_start), put(out, rods_.second), put(out, rods_.inv_rest_length), put(out, rods_.area);
+    put(out, rods_.damping), put(out, rods_.plastic_strain), put(out, rods_.plastic_work), put(out, rods_.broken);
+    put(out, static_cast<std::uint64_t>(rods_.broken_count));
+    nl_.save(out);
+    put(out, inv_inertia_), put(out, temperature0_), put(out, heat_pending_), put(out, held_temperature_);
+    put(out, prescribed_);
+    const double scalars[] = {dt_, dt_stable_, time_, displacement_bound_, plastic_, viscous_, friction_,
+                              broken_energy_, external_, heat_generated_, heat_through_held_, initial_energy_,
+                              external_power_, mesh_elastic_, body_load_work_};
+    for (double d : scalars) put(out, d);
+    put(out, step_), put(out, heat_interval_), put(out, static_cast<std::uint8_t>(started_)),
+        put(out, static_cast<std::uint8_t>(rebuild_requested_));
+    if (!out) return ParameterError{{"checkpoint"}, "checkpoint " + tmp + ": write failed"};
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) return ParameterError{{"checkpoint"}, "checkpoint " + path + ": rename failed: " + ec.message()};
+  return std::nullopt;
+}
+
+std::unique_ptr<Simulation> Simulation::resume(const std::string& path, const SimulationOptions& options,
+                                               ParameterError* error) {
+  const auto fail = [&](const std::string& rule) {
+    if (error != nullptr) *error = ParameterError{{"checkpoint"}, "checkpoint " + path + ": " + rule};
+    return nullptr;
+  };
+  if (auto e = validate(options)) {
+    if (error != nullptr) *error = *e;
+    return nullptr;
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return fail("cannot be opened");
+  char magic[8];
+  std::uint32_t version = 0;
+  if (!in.read(magic, sizeof magic) || std::string(magic, 8) != std::string(kCheckpointMagic, 8)) {
+    return fail("not a demcal checkpoint");
+  }
+  if (!checkpoint::get(in, version) || version != kCheckpointVersion) return fail("unsupported checkpoint version");
+  std::unique_ptr<Simulation> sim(new Simulation());
+  Simulation& s = *sim;
+  s.options_ = options;
+  bool ok = true;
+  for_each_particle_field(s.p_, in, [&](std::istream& i, auto& v) { ok = ok && checkpoint::get(i, v); });
+  Rods& r = s.rods_;
+  std::uint64_t broken_count = 0;
+  ok = ok && checkpoint::get(in, r.row_start) && checkpoint::get(in, r.second) &&
+       checkpoint::get(in, r.inv_rest_length) && checkpoint::get(in, r.area) && checkpoint::get(in, r.damping) &&
+       checkpoint::get(in, r.plastic_strain) && checkpoint::get(in, r.plastic_work) && checkpoint::get(in, r.broken) &&
+       checkpoint::get(in, broken_count);
+  r.broken_count = broken_count;
+  ok = ok && s.nl_.load(in);
+  ok = ok && checkpoint::get(in, s.inv_inertia_) && checkpoint::get(in, s.temperature0_) &&
+       checkpoint::get(in, s.heat_pending_) && checkpoint::get(in, s.held_temperature_) &&
+       checkpoint::get(in, s.prescribed_);
+  double* scalars[] = {&s.dt_, &s.dt_stable_, &s.time_, &s.displacement_bound_, &s.plastic_, &s.viscous_,
+                       &s.friction_, &s.broken_energy_, &s.external_, &s.heat_generated_, &s.heat_through_held_,
+                       &s.initial_energy_, &s.external_power_, &s.mesh_elastic_, &s.body_load_work_};
+  for (double* d : scalars) ok = ok && checkpoint::get(in, *d);
+  std::uint8_t started = 0, rebuild = 0;
+  ok = ok && checkpoint::get(in, s.step_) && checkpoint::get(in, s.heat_interval_) && checkpoint::get(in, started) &&
+       checkpoint::get(in, rebuild);
+  if (!ok) return fail("truncated or corrupt");
+  const std::size_t n = s.p_.size();
+  if (r.row_start.size() != n + 1 || s.nl_.row_start.size() != n + 1 || s.inv_inertia_.size() != n) {
+    return fail("inconsistent sizes");
+  }
+  s.started_ = started != 0, s.rebuild_requested_ = rebuild != 0;
+  s.derive_laws();
+  s.allocate_scratch();
+  return sim;
 }
 
 void Simulation::partition_rows() {
@@ -243,6 +359,29 @@ void Simulation::set_velocity(std::span<const std::uint32_t> group, const Vec3& 
   }
 }
 
+std::optional<ParameterError> Simulation::add_body(RigidBody body, std::size_t* index) {
+  if (auto e = body.validate()) return e;
+  if (index != nullptr) *index = bodies_.size();
+  body_load_work_ += body.load_work();
+  bodies_.push_back(std::move(body));
+  return std::nullopt;
+}
+
+void Simulation::mesh_pass() {
+  if (bodies_.empty()) return;
+  const MeshContactStepEnergy e = mesh_contacts_.accumulate(p_, bodies_, mesh_law_, dt_);
+  viscous_ += e.damping_work;
+  friction_ += e.friction_work;
+  mesh_elastic_ = e.elastic_energy;
+  if (mesh_law_.friction_heat_fraction > 0 && e.friction_work > 0) {
+    for (std::size_t i = 0; i < p_.size(); ++i) {
+      heat_pending_[i] += p_.heat_rate[i] * dt_;
+      heat_generated_ += p_.heat_rate[i] * dt_;
+      p_.heat_rate[i] = 0;
+    }
+  }
+}
+
 void Simulation::hold_temperature(std::span<const std::uint32_t> group, double t) {
   for (std::uint32_t i : group) {
     if (started_) heat_through_held_ += p_.heat_capacity[i] * (t - p_.temperature[i]);
@@ -262,7 +401,7 @@ void Simulation::start_book() {
   // The first step fixes E_0: initial conditions set until now belong to it.
   started_ = true;
   temperature0_.assign(p_.temperature.begin(), p_.temperature.end());
-  if (options_.mechanics) compute_forces();
+  if (options_.mechanics) compute_forces(false);
   plastic_ = viscous_ = friction_ = broken_energy_ = external_ = heat_generated_ = heat_through_held_ = 0;
   for (double& q : heat_pending_) q = 0;
   for (double& w : rods_.plastic_work) w = 0;
@@ -286,11 +425,12 @@ void Simulation::kick(int t) {
   }
 }
 
-void Simulation::drift_all() {
-  // First half kick and drift; the forces are zeroed on the way for the next evaluation.
+void Simulation::drift(int t) {
+  // First half kick and drift of the thread's rows; the forces are zeroed on the way for the
+  // next evaluation, and the fastest speed bounds how far anything moved.
   const double h = 0.5 * dt_, dt = dt_;
   Particles& p = p_;
-  const std::size_t n = p.size();
+  const std::size_t a = rows_[static_cast<std::size_t>(t)], b = rows_[static_cast<std::size_t>(t) + 1];
   double* __restrict x = p.x.data();
   double* __restrict y = p.y.data();
   double* __restrict z = p.z.data();
@@ -302,7 +442,7 @@ void Simulation::drift_all() {
   double* __restrict fz = p.fz.data();
   const double* __restrict im = p.inv_mass.data();
   double v2max = 0;
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = a; i < b; ++i) {
     const double s = h * im[i];
     vx[i] += s * fx[i], vy[i] += s * fy[i], vz[i] += s * fz[i];
     x[i] += dt * vx[i], y[i] += dt * vy[i], z[i] += dt * vz[i];
@@ -317,12 +457,30 @@ void Simulation::drift_all() {
   double* __restrict ty = p.ty.data();
   double* __restrict tz = p.tz.data();
   const double* __restrict ii = inv_inertia_.data();
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = a; i < b; ++i) {
     const double u = h * ii[i];
     wx[i] += u * tx[i], wy[i] += u * ty[i], wz[i] += u * tz[i];
     tx[i] = 0, ty[i] = 0, tz[i] = 0;
   }
-  displacement_bound_ += std::sqrt(v2max) * dt;
+  scratch_[static_cast<std::size_t>(t)].v2max = v2max;
+}
+
+void Simulation::update_neighbors() {
+  double v2max = 0;
+  for (const ThreadScratch& s : scratch_) v2max = std::max(v2max, s.v2max);
+  displacement_bound_ += std::sqrt(v2max) * dt_;
+  const double half_skin = 0.5 * nl_.skin();
+  if (rebuild_requested_ || displacement_bound_ > half_skin) {
+    if (rebuild_requested_ || nl_.needs_rebuild(p_)) {
+      nl_.build(p_, rods_, nl_.skin());
+      partition_rows();
+      displacement_bound_ = 0;
+      rebuild_requested_ = false;
+    } else {
+      // Less than half the skin so far: the bound restarts from the measured largest move.
+      displacement_bound_ = nl_.max_displacement(p_);
+    }
+  }
 }
 
 void Simulation::force_pass(int t) {
@@ -352,50 +510,68 @@ void Simulation::force_pass(int t) {
   std::size_t broken_count = 0;
 
   // Rods (eq. 3-5): row i's force is summed in registers and written once; only j scatters.
+  // The common case (intact, elastic, below max_strain) takes one predictable branch; the
+  // return mapping, breakage and plastic heat live in the rare slow path.
   const auto clock0 = Clock::now();
-  for (std::uint32_t i = a; i < b; ++i) {
-    const double xi = x[i], yi = y[i], zi = z[i], vxi = vx[i], vyi = vy[i], vzi = vz[i];
-    double fxi = 0, fyi = 0, fzi = 0;
-    for (std::uint32_t r = rods_.row_start[i]; r < rods_.row_start[i + 1]; ++r) {
-      if (rods_.broken[r]) continue;
-      const std::uint32_t j = rods_.second[r];
-      const double dx = x[j] - xi, dy = y[j] - yi, dz = z[j] - zi;
-      const double d = std::sqrt(dx * dx + dy * dy + dz * dz);
-      const double inv_l0 = rods_.inv_rest_length[r];
-      const double strain = d * inv_l0 - 1.0;
-      const double area = rods_.area[r];
-      const double ep = rods_.plastic_strain[r];
-      if (rod_breaks(law, strain)) {
-        rods_.broken[r] = 1;
-        ++broken_count;
-        broken += rod_elastic_energy_density(law, strain, ep) * area / inv_l0;
-        continue;
+  {
+    const std::uint32_t* __restrict row = rods_.row_start.data();
+    const std::uint32_t* __restrict second = rods_.second.data();
+    const double* __restrict inv_len = rods_.inv_rest_length.data();
+    const double* __restrict areas = rods_.area.data();
+    const double* __restrict damping = rods_.damping.data();
+    double* __restrict plastic_strain = rods_.plastic_strain.data();
+    double* __restrict plastic_work = rods_.plastic_work.data();
+    std::uint8_t* __restrict is_broken = rods_.broken.data();
+    double* const pending = heat_pending_.data();
+    const double modulus = law.modulus, hardening = law.plastic_modulus, yield = law.yield_stress;
+    const double max_strain = law.max_strain;
+    for (std::uint32_t i = a; i < b; ++i) {
+      const double xi = x[i], yi = y[i], zi = z[i], vxi = vx[i], vyi = vy[i], vzi = vz[i];
+      double fxi = 0, fyi = 0, fzi = 0;
+      const std::uint32_t r_end = row[i + 1];
+      for (std::uint32_t r = row[i]; r < r_end; ++r) {
+        if (is_broken[r]) continue;
+        const std::uint32_t j = second[r];
+        const double dx = x[j] - xi, dy = y[j] - yi, dz = z[j] - zi;
+        const double d = std::sqrt(dx * dx + dy * dy + dz * dz);
+        const double inv_l0 = inv_len[r];
+        const double strain = d * inv_l0 - 1.0;
+        const double area = areas[r];
+        const double ep = plastic_strain[r];
+        double stress = modulus * (strain - ep);
+        if (std::abs(stress - hardening * ep) > yield || strain >= max_strain) [[unlikely]] {
+          if (rod_breaks(law, strain)) {
+            is_broken[r] = 1;
+            ++broken_count;
+            broken += rod_elastic_energy_density(law, strain, ep) * area / inv_l0;
+            continue;
+          }
+          const RodStressUpdate u = solver::rod_stress(law, strain, ep);
+          stress = u.stress;
+          plastic_strain[r] = u.plastic_strain;
+          const double w = u.plastic_work * area / inv_l0;
+          plastic_work[r] += w;
+          plastic += w;
+          const double q = beta_half * w;
+          heat += 2.0 * q;
+          pending[i] += q;
+          if (j < b) pending[j] += q; else hq[j] += q;
+        }
+        const double inv_d = 1.0 / d;
+        const double c = damping[r];
+        const double vn = ((vx[j] - vxi) * dx + (vy[j] - vyi) * dy + (vz[j] - vzi) * dz) * inv_d;
+        viscous_power += c * vn * vn;
+        const double f = (stress * area + c * vn) * inv_d;
+        const double gx = f * dx, gy = f * dy, gz = f * dz;
+        fxi += gx, fyi += gy, fzi += gz;
+        if (j < b) {
+          fx[j] -= gx, fy[j] -= gy, fz[j] -= gz;
+        } else {
+          hfx[j] -= gx, hfy[j] -= gy, hfz[j] -= gz;
+        }
       }
-      const RodStressUpdate u = solver::rod_stress(law, strain, ep);
-      if (u.plastic_work != 0.0) {
-        rods_.plastic_strain[r] = u.plastic_strain;
-        const double w = u.plastic_work * area / inv_l0;
-        rods_.plastic_work[r] += w;
-        plastic += w;
-        const double q = beta_half * w;
-        heat += 2.0 * q;
-        heat_pending_[i] += q;
-        if (j < b) heat_pending_[j] += q; else hq[j] += q;
-      }
-      const double inv_d = 1.0 / d;
-      const double c = rods_.damping[r];
-      const double vn = ((vx[j] - vxi) * dx + (vy[j] - vyi) * dy + (vz[j] - vzi) * dz) * inv_d;
-      viscous_power += c * vn * vn;
-      const double f = (u.stress * area + c * vn) * inv_d;
-      const double gx = f * dx, gy = f * dy, gz = f * dz;
-      fxi += gx, fyi += gy, fzi += gz;
-      if (j < b) {
-        fx[j] -= gx, fy[j] -= gy, fz[j] -= gz;
-      } else {
-        hfx[j] -= gx, hfy[j] -= gy, hfz[j] -= gz;
-      }
+      fx[i] += fxi, fy[i] += fyi, fz[i] += fzi;
     }
-    fx[i] += fxi, fy[i] += fyi, fz[i] += fzi;
   }
   if (t == 0) phases_.rods += seconds_since(clock0);
 
@@ -505,22 +681,63 @@ void Simulation::reduce_halo(int t) {
   }
 }
 
-void Simulation::compute_forces() {
+void Simulation::compute_forces(bool and_step) {
+  // One parallel region per step: drift; (barrier) the neighbour check on thread 0;
+  // (barrier) forces; (barrier) each thread adds the halos of the lower threads into its rows
+  // and, when no rigid body has to add its contacts first, kicks them.
+  const bool kick_here = and_step && bodies_.empty();
+  double kick_seconds = 0;
   for_each_thread(threads_, [&](int t) {
+    [[maybe_unused]] const bool parallel = threads_ > 1;
+    if (and_step) {
+      const auto t0 = Clock::now();
+      drift(t);
+#ifdef DEMCAL_HAVE_OPENMP
+      if (parallel) {
+#pragma omp barrier
+      }
+#endif
+      if (t == 0) {
+        phases_.integration += seconds_since(t0);
+        if (!bodies_.empty()) move_bodies();
+        const auto t1 = Clock::now();
+        update_neighbors();
+        phases_.neighbor += seconds_since(t1);
+      }
+#ifdef DEMCAL_HAVE_OPENMP
+      if (parallel) {
+#pragma omp barrier
+      }
+#endif
+    }
     force_pass(t);
 #ifdef DEMCAL_HAVE_OPENMP
-    if (threads_ > 1) {
+    if (parallel) {
 #pragma omp barrier
     }
 #endif
+    const auto t0 = Clock::now();
     reduce_halo(t);
+    if (kick_here) kick(t);
+    if (t == 0) kick_seconds = seconds_since(t0);
   });
+  phases_.integration += kick_seconds;
   for (const ThreadScratch& s : scratch_) {
     plastic_ += s.plastic, viscous_ += s.viscous, friction_ += s.friction, broken_energy_ += s.broken;
     heat_generated_ += s.heat;
     if (s.broken_count > 0) {
       rods_.broken_count += s.broken_count;
       rebuild_requested_ = true;  // the broken pairs must enter the contact search
+    }
+  }
+  if (!bodies_.empty()) {
+    const auto t0 = Clock::now();
+    mesh_pass();
+    phases_.meshes += seconds_since(t0);
+    if (and_step) {
+      const auto t1 = Clock::now();
+      for_each_thread(threads_, [&](int t) { kick(t); });
+      phases_.integration += seconds_since(t1);
     }
   }
 }
@@ -565,33 +782,27 @@ void Simulation::heat_pass() {
   }
 }
 
+void Simulation::move_bodies() {
+  // Bodies move over dt under the loads of the last evaluation; their work on the particles
+  // is minus the work the particles' loads did on them.
+  const auto t0 = Clock::now();
+  double load_work = 0;
+  for (RigidBody& b : bodies_) {
+    b.advance(dt_);
+    b.clear_loads();
+    load_work += b.load_work();
+  }
+  external_ -= load_work - body_load_work_;
+  body_load_work_ = load_work;
+  phases_.meshes += seconds_since(t0);
+}
+
 void Simulation::step() {
   if (!started_) start_book();
   if (options_.mechanics) {
-    auto t0 = Clock::now();
-    drift_all();
-    phases_.integration += seconds_since(t0);
-
-    t0 = Clock::now();
-    const double half_skin = 0.5 * nl_.skin();
-    if (rebuild_requested_ || displacement_bound_ > half_skin) {
-      if (rebuild_requested_ || nl_.needs_rebuild(p_)) {
-        nl_.build(p_, rods_, nl_.skin());
-        partition_rows();
-        displacement_bound_ = 0;
-        rebuild_requested_ = false;
-      } else {
-        // Less than half the skin so far: the bound restarts from the measured largest move.
-        displacement_bound_ = nl_.max_displacement(p_);
-      }
-    }
-    phases_.neighbor += seconds_since(t0);
-
     const double power_before = external_power_;
-    compute_forces();
-
-    t0 = Clock::now();
-    for_each_thread(threads_, [&](int t) { kick(t); });
+    compute_forces(true);
+    const auto t0 = Clock::now();
     update_external_power();
     external_ += 0.5 * dt_ * (power_before + external_power_);
     phases_.integration += seconds_since(t0);
@@ -699,6 +910,7 @@ EnergyBook Simulation::energy() const {
                            0.5 * kt * (nl_.sx[k] * nl_.sx[k] + nl_.sy[k] * nl_.sy[k] + nl_.sz[k] * nl_.sz[k]);
     }
   }
+  b.contact_elastic += mesh_elastic_;
   b.plastic = plastic_;
   b.viscous = viscous_;
   b.friction = friction_;

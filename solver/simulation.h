@@ -18,23 +18,28 @@
 // block into a small per-thread halo, summed in thread order afterwards. No atomics, so a run
 // is bit-identical for a given thread count, and differs across thread counts at round-off.
 //
-// Rigid bodies and meshes (the geometry engineer's MeshContacts / RigidBody) are not wired
-// in yet: step() has a 'meshes' phase where MeshContacts::accumulate() and the bodies'
-// advance() belong, with their work going to EnergyBook::external_work and friction.
+// Rigid bodies (rigid_body.h) with triangle meshes (mesh_contact.h): each step moves the
+// bodies over dt under the loads of the last evaluation (their own integrators), clears the
+// loads and adds the sphere-triangle contacts at the new positions. The work the bodies do on
+// the particles is external work; the mesh dashpots and slip go to viscous and friction work,
+// the slip's heat share into the particles' temperature.
 #include <array>
 #include <cstdint>
 #include <functional>
 #include <memory>
 #include <optional>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "solver/energy_book.h"
 #include "solver/hertz_contact.h"
+#include "solver/mesh_contact.h"
 #include "solver/neighbor_list.h"
 #include "solver/parameter_error.h"
 #include "solver/particles.h"
 #include "solver/rod_law.h"
+#include "solver/rigid_body.h"
 #include "solver/rods.h"
 #include "solver/run_report.h"
 #include "solver/simulation_options.h"
@@ -71,12 +76,28 @@ class Simulation {
   // Sets the velocity of free particles (an initial condition; before the first step it
   // simply becomes part of E_0).
   void set_velocity(std::span<const std::uint32_t> group, const Vec3& v);
+  // Adds a rigid body (its mesh meets the spheres with the run's contact law); refused with
+  // the body's own validation message. Returns the body's index.
+  std::optional<ParameterError> add_body(RigidBody body, std::size_t* index = nullptr);
+  [[nodiscard]] const std::vector<RigidBody>& bodies() const noexcept { return bodies_; }
+  [[nodiscard]] std::vector<RigidBody>& mutable_bodies() noexcept { return bodies_; }
   // Holds the temperature of the group at t [K] (a heat bath); its heat flow is booked.
   void hold_temperature(std::span<const std::uint32_t> group, double t);
 
   // --- time loop ------------------------------------------------------------------------
   void step();
   RunReport run(const RunControl& control);
+
+  // --- checkpoints ------------------------------------------------------------------------
+  // Writes the whole state (particles, rods with their plastic state, contact history, heat,
+  // energy book, step and time) to `path` (via path.tmp and a rename, so a kill never leaves a
+  // half-written checkpoint), so that resume() continues bit-identically to an uninterrupted
+  // run. Refused for runs with rigid bodies (their integrator state is not serialisable yet).
+  [[nodiscard]] std::optional<ParameterError> save_checkpoint(const std::string& path) const;
+  // Continues a checkpointed run; `options` must be those the run was created with (the
+  // thread count may differ, which changes results at round-off only).
+  static std::unique_ptr<Simulation> resume(const std::string& path, const SimulationOptions& options,
+                                            ParameterError* error);
 
   // --- state and probes -------------------------------------------------------------------
   [[nodiscard]] const Particles& particles() const noexcept { return p_; }
@@ -123,20 +144,25 @@ class Simulation {
   Simulation() = default;
   struct ThreadScratch {
     std::vector<double> fx, fy, fz, tx, ty, tz, q;  // halo, indexed by particle
-    double plastic = 0, viscous = 0, friction = 0, broken = 0, heat = 0;
+    double plastic = 0, viscous = 0, friction = 0, broken = 0, heat = 0, v2max = 0;
     std::size_t broken_count = 0;
   };
 
   std::optional<ParameterError> set_up();
-  void compute_forces();
+  void derive_laws();
+  void allocate_scratch();
+  void compute_forces(bool and_step);
+  void drift(int t);
+  void update_neighbors();
+  void move_bodies();
   void force_pass(int t);
   void reduce_halo(int t);
   void kick(int t);
-  void drift_all();
   void heat_pass();
   void partition_rows();
   void start_book();
   void update_external_power();
+  void mesh_pass();
 
   Particles p_;
   SimulationOptions options_;
@@ -168,6 +194,12 @@ class Simulation {
   double heat_generated_ = 0, heat_through_held_ = 0, initial_energy_ = 0;
   double external_power_ = 0;  // -sum F . v over prescribed particles at the last force evaluation [W]
   PhaseTimes phases_;
+
+  std::vector<RigidBody> bodies_;
+  MeshContacts mesh_contacts_;
+  MeshContactLaw mesh_law_;
+  double mesh_elastic_ = 0;     // energy in the mesh contacts at the last evaluation [J]
+  double body_load_work_ = 0;   // sum of the bodies' load_work() at the last evaluation [J]
 };
 
 }  // namespace demcal::solver

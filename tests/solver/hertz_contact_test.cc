@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <numbers>
 
@@ -72,6 +73,8 @@ TEST(HertzContact, TestVectorOfTheReference) {
 
 TEST(HertzContact, ElasticImpactHasHertzDurationAndRestitutionOne) {
   const Impact r = collide(1.0, 1.0, 1e-9);
+  std::printf("elastic impact: t_c %.4e s (Hertz %.4e s), restitution %.6f, F_max %.4f N\n", r.contact_time,
+              hertz_contact_time(1.0), r.restitution, r.max_force);
   EXPECT_NEAR(r.contact_time / hertz_contact_time(1.0), 1.0, 0.01) << r.contact_time;
   EXPECT_NEAR(r.restitution, 1.0, 0.01);
   // Peak force (4/3) E* sqrt(R*) delta_max^(3/2), delta_max = (15 m* v^2 / (16 E* sqrt R*))^(2/5).
@@ -90,6 +93,7 @@ TEST(HertzContact, DampedImpactReboundsWithConfiguredRestitution) {
   for (double e : {0.9, 0.5, 0.2}) {
     for (double v : {1.0, 0.1}) {
       const Impact r = collide(v, e, 1e-9);
+      std::printf("damped impact: e %.2f at %.1f m/s rebounds with %.5f\n", e, v, r.restitution);
       EXPECT_NEAR(r.restitution / e, 1.0, 0.02) << "e = " << e << ", v = " << v;
     }
   }

@@ -1,0 +1,137 @@
+// The bonded-block benchmark of shared/bench/bonded-block.md: 15,876 spheres on an fcc
+// lattice in a 10 x 10 x 55 mm box, 87,686 rods, an impactor of 78 spheres at 5 m/s, 12,000
+// steps of dt = 0.1 sqrt(m/k). Prints `particle-steps/s: <number>` per thread count and the
+// time split by phase; checks that it ran the same problem as LAMMPS (counts, no rod
+// broken, energy within 1 % of its start).
+//
+//   bonded_block [--threads 1,2] [--steps 12000] [--lean]
+//   --lean also times the run with plasticity, heat and the energy checks switched off.
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <ctime>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "solver/packing_fcc.h"
+#include "solver/simulation.h"
+
+using namespace demcal::solver;
+
+namespace {
+
+struct Result {
+  double rate = 0;
+  bool same_problem = false;
+};
+
+Result run_once(int threads, std::uint64_t steps, bool lean) {
+  Particles p;
+  const std::size_t n = add_fcc_block(p, FccBlock{});
+  SimulationOptions o;
+  o.material.density = 2700;
+  o.packing_fraction = 1;  // LAMMPS's spheres have density 2700 themselves: m = 7.2382e-7 kg
+  o.rods.rod_modulus = 5.31e10;
+  o.rods.yield_strain = lean ? 1.0 : 0.00285;  // lean: the plastic branch is never taken
+  o.rods.hardening_ratio = 0.01;
+  o.rods.max_strain = lean ? 2.0 : 0.08;
+  o.rods.rod_damping = 0;
+  o.contact.contact_modulus = 7e10;
+  o.contact.poisson_ratio = 0.3;
+  o.heat.enabled = !lean;
+  o.threads = threads;
+  const double r = 0.4e-3;
+  const double m = 2700 * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  const double k = 5.31e10 * std::numbers::pi * r * r / (2 * r);
+  o.time_step = 0.1 * std::sqrt(m / k);
+  demcal::solver::ParameterError error;
+  auto sim = Simulation::create(std::move(p), o, &error);
+  if (!sim) {
+    std::fprintf(stderr, "refused: %s\n", error.message().c_str());
+    std::exit(1);
+  }
+  const ParticleGroup impactor = sim->select([](double x, double y, double z) {
+    return std::hypot(x - 5e-3, y - 5e-3) <= 2e-3 && z >= 53e-3 && z <= 56e-3;
+  });
+  sim->set_velocity(impactor, {0, 0, -5.0});
+  const bool counts = n == 15876 && sim->rods().size() == 87686 && impactor.size() == 78;
+  if (!counts) {
+    std::fprintf(stderr, "not the benchmark problem: %zu particles, %zu rods, %zu impactor spheres\n", n,
+                 sim->rods().size(), impactor.size());
+    std::exit(1);
+  }
+  RunControl c;
+  c.max_steps = steps;
+  c.check_interval = lean ? steps : 200;
+  // Process CPU time beside the wall time: on a shared, overloaded machine the CPU-time rate
+  // (divided by the thread count) is what compares with LAMMPS's "Loop time / CPU use".
+  const std::clock_t cpu0 = std::clock();
+  const RunReport rep = sim->run(c);
+  const double cpu_seconds = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
+  const double e0 = rep.energy.initial;
+  const double e1 = rep.energy.stored() + rep.energy.dissipated();
+  const double rate = static_cast<double>(n) * static_cast<double>(rep.steps_run) / rep.wall_seconds;
+  const PhaseTimes& ph = rep.phases;
+  std::fflush(stdout);
+  std::printf("== %s, %d thread%s, %llu steps, dt %.4e s\n", lean ? "lean (no plasticity, no heat)" : "full rod law",
+              threads, threads > 1 ? "s" : "", static_cast<unsigned long long>(rep.steps_run), rep.time_step);
+  if (lean) {
+    std::printf("lean particle-steps/s: %.4e\n", rate);
+  } else {
+    std::printf("particle-steps/s: %.4e\n", rate);
+  }
+  std::printf("cpu %.3f s (%.0f %% of %d thread%s): %.4e particle-steps per CPU-second\n", cpu_seconds,
+              100 * cpu_seconds / (rep.wall_seconds * threads), threads, threads > 1 ? "s" : "",
+              static_cast<double>(n) * static_cast<double>(rep.steps_run) / cpu_seconds);
+  std::printf("wall %.3f s; phases: neighbour %.3f, rods %.3f, contacts %.3f, meshes %.3f, integration %.3f, heat %.3f, other %.3f\n",
+              rep.wall_seconds, ph.neighbor, ph.rods, ph.contacts, ph.meshes, ph.integration, ph.heat,
+              rep.wall_seconds - ph.total());
+  std::printf("energy: start %.5e J, end %.5e J (%+.3f %%), plastic %.3e J, broken rods %zu, neighbour builds %llu, stop %s\n",
+              e0, e1, 100 * (e1 / e0 - 1), rep.energy.plastic, rep.broken_rods,
+              static_cast<unsigned long long>(rep.neighbor_builds), std::string(to_string(rep.reason)).c_str());
+  std::printf("memory: %.1f bytes per particle, %.1f bytes per rod\n", sim->bytes_per_particle(), sim->bytes_per_rod());
+  std::fflush(stdout);
+  Result res;
+  res.rate = rate;
+  res.same_problem = rep.broken_rods == 0 && std::abs(e1 / e0 - 1) < 0.01 && rep.ok();
+  if (!res.same_problem) std::printf("WARNING: the run does not pass the benchmark's checks\n");
+  return res;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<int> threads{1, 2};
+  std::uint64_t steps = 12000;
+  bool lean = false;
+  for (int a = 1; a < argc; ++a) {
+    if (std::strcmp(argv[a], "--threads") == 0 && a + 1 < argc) {
+      threads.clear();
+      std::string list = argv[++a];
+      for (std::size_t pos = 0; pos <= list.size();) {
+        const std::size_t comma = std::min(list.find(',', pos), list.size());
+        threads.push_back(std::atoi(list.substr(pos, comma - pos).c_str()));
+        pos = comma + 1;
+      }
+    } else if (std::strcmp(argv[a], "--steps") == 0 && a + 1 < argc) {
+      steps = std::strtoull(argv[++a], nullptr, 10);
+    } else if (std::strcmp(argv[a], "--lean") == 0) {
+      lean = true;
+    } else {
+      std::fprintf(stderr, "usage: bonded_block [--threads 1,2] [--steps 12000] [--lean]\n");
+      return 2;
+    }
+  }
+  bool ok = true;
+  std::vector<double> rates;
+  for (int t : threads) {
+    const Result r = run_once(t, steps, false);
+    ok = ok && r.same_problem;
+    rates.push_back(r.rate);
+    if (lean) run_once(t, steps, true);
+  }
+  if (rates.size() > 1) std::printf("speed-up %d vs %d threads: %.2f\n", threads.back(), threads.front(), rates.back() / rates.front());
+  return ok ? 0 : 1;
+}

@@ -1,0 +1,68 @@
+// Determinism: the same inputs give bit-identical results for a given thread count, and
+// results that differ across thread counts only at round-off (issue 3, "Determinism").
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "solver/packing_fcc.h"
+#include "solver/simulation.h"
+
+namespace demcal::solver {
+namespace {
+
+// A block hit by a cluster: rods yielding and breaking, Hertz contacts with friction, heat.
+std::unique_ptr<Simulation> impact(int threads) {
+  const double r = 0.4e-3, a = fcc_lattice_constant(r);
+  Particles p;
+  add_fcc_block(p, {.radius = r, .size_x = 3 * a, .size_y = 3 * a, .size_z = 4 * a});
+  const std::size_t target = p.size();
+  add_fcc_block(p, {.radius = r, .size_x = a, .size_y = a, .size_z = a, .origin_x = a, .origin_y = a,
+                    .origin_z = 4 * a + 2.2 * r});
+  SimulationOptions o;
+  o.rods.rod_damping = 0.05;
+  o.rods.max_strain = 0.01;
+  o.contact.friction = 0.3;
+  o.contact.restitution = 0.7;
+  o.threads = threads;
+  ParameterError error;
+  auto sim = Simulation::create(std::move(p), o, &error);
+  EXPECT_NE(sim, nullptr) << error.message();
+  ParticleGroup cluster;
+  for (std::uint32_t i = static_cast<std::uint32_t>(target); i < sim->particles().size(); ++i) cluster.push_back(i);
+  sim->set_velocity(cluster, {5.0, 0, -150.0});
+  sim->fix(sim->select([](double, double, double z) { return z < 1e-4; }));
+  RunControl c;
+  c.max_steps = 1000;
+  const RunReport rep = sim->run(c);
+  EXPECT_TRUE(rep.ok()) << rep.message;
+  return sim;
+}
+
+TEST(Determinism, SameInputsAndThreadsGiveBitIdenticalResults) {
+  auto a = impact(1), b = impact(1);
+  EXPECT_GT(a->broken_rods(), 0u);  // the run exercises breakage and contacts
+  EXPECT_GT(a->energy().friction + a->energy().contact_elastic, 0.0);
+  EXPECT_EQ(a->particles().x, b->particles().x);
+  EXPECT_EQ(a->particles().vz, b->particles().vz);
+  EXPECT_EQ(a->particles().temperature, b->particles().temperature);
+  EXPECT_EQ(a->rods().plastic_strain, b->rods().plastic_strain);
+  auto c = impact(2), d = impact(2);
+  EXPECT_EQ(c->particles().x, d->particles().x);
+  EXPECT_EQ(c->particles().wx, d->particles().wx);
+}
+
+TEST(Determinism, OneAndTwoThreadsAgreeToRoundOff) {
+  auto a = impact(1), b = impact(2);
+  double worst = 0, scale = 0;
+  for (std::size_t i = 0; i < a->particles().size(); ++i) {
+    worst = std::max(worst, std::abs(a->particles().z[i] - b->particles().z[i]));
+    scale = std::max(scale, std::abs(a->particles().z[i]));
+  }
+  // 1000 steps of a fracturing, colliding system amplify round-off; 1e-9 of the size is still
+  // far below anything physical (and a race would show as a gross difference).
+  EXPECT_LT(worst / scale, 1e-9);
+  EXPECT_EQ(a->broken_rods(), b->broken_rods());
+}
+
+}  // namespace
+}  // namespace demcal::solver
