@@ -21,6 +21,7 @@ std::span<const CommandEntry> command_table() {
       CommandEntry{"calibrations", "list the calibrations", add_calibrations_command},
       CommandEntry{"calibration", "one calibration's history of evaluations", add_calibration_command},
       CommandEntry{"scenarios", "list the scenarios, or describe one's parameters", add_scenarios_command},
+      CommandEntry{"demo", "run a tiny built-in solver problem and print its run report", add_demo_command},
   };
   return table;
 }

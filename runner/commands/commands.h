@@ -35,6 +35,6 @@ void add_scenarios_command(CLI::App& sub, CommandResult& result);
 void add_calibrate_command(CLI::App& sub, CommandResult& result);
 void add_calibrations_command(CLI::App& sub, CommandResult& result);
 void add_calibration_command(CLI::App& sub, CommandResult& result);
-
+void add_demo_command(CLI::App& sub, CommandResult& result);
 
 }  // namespace demcal::runner
