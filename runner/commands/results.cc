@@ -36,6 +36,20 @@ int run_results(const ResultsOptions& o) {
     }
     for (const auto& [k, v] : r.results) result_names.insert(k);
   }
+  // The aligned table shows the parameters that vary between points (the fixed ones would push
+  // the results off the screen); csv and json carry every parameter, for scripts.
+  if (o.format == "table" && rows->size() > 1) {
+    std::set<std::string> fixed;
+    for (const auto& name : parameter_names) {
+      bool same = true;
+      for (const auto& j : parameters) {
+        same &= j.is_object() && parameters[0].is_object() && j.value(name, nlohmann::json()) == parameters[0].value(name, nlohmann::json());
+      }
+      if (same) fixed.insert(name);
+    }
+    for (const auto& name : fixed) parameter_names.erase(name);
+    if (!fixed.empty()) std::cout << "(" << fixed.size() << " parameters are the same for every point: 'demcal show POINT' or --format csv lists them)\n";
+  }
   Table table;
   table.columns = {"point", "state"};
   for (const auto& p : parameter_names) table.columns.push_back(p);
