@@ -177,5 +177,72 @@ TEST_F(ServiceCommands, ScenariosDescribeListsDeclaredParameters) {
   EXPECT_EQ(run_demcal("scenarios --describe tensil").exit_status, 2);
 }
 
+// Four tensile points of different rod moduli (no two share a cache entry).
+constexpr const char* kFourPoints = R"({
+  "name": "tensile-four",
+  "scenario": "tensile",
+  "preset": "quick",
+  "parameters": { "workpiece_length": "6 mm" },
+  "sweep": { "grid": { "rod_modulus": ["40 GPa", "50 GPa", "60 GPa", "70 GPa"] } }
+})";
+
+nlohmann::json last_json_object(const std::string& text) { return nlohmann::json::parse(text.substr(text.rfind('{'))); }
+
+TEST_F(ServiceCommands, TwoRunnersOnOneDatabaseRunEveryPointExactlyOnce) {
+  ASSERT_EQ(demcal("submit " + write("four.json", kFourPoints)).exit_status, 0);
+  const std::string bin = DEMCAL_BINARY;
+  const std::string a = (dir_ / "a.json").string(), b = (dir_ / "b.json").string();
+  const std::string both = "(" + bin + " run --jobs 1 --format json --db " + db_ + " > " + a + " 2>/dev/null & " +
+                           bin + " run --jobs 1 --format json --db " + db_ + " > " + b + " 2>/dev/null; wait)";
+  ASSERT_EQ(std::system(both.c_str()), 0);
+  const auto ra = last_json_object(read_bytes(a)), rb = last_json_object(read_bytes(b));
+  EXPECT_EQ(ra.at("done").get<int>() + rb.at("done").get<int>(), 4) << ra << rb;
+  EXPECT_EQ(ra.at("failed").get<int>() + rb.at("failed").get<int>(), 0);
+  auto q = demcal("query \"SELECT count(*) AS done, max(attempts) AS attempts FROM points WHERE state = 'done'\" "
+                  "--format json");
+  const auto row = nlohmann::json::parse(q.output)[0];
+  EXPECT_EQ(row.at("done"), 4);
+  EXPECT_EQ(row.at("attempts"), 1) << "a point ran twice";
+}
+
+TEST_F(ServiceCommands, KillDashNineAtRandomMomentsLosesNothingAndResumesToTheSameResults) {
+  // The reference: an uninterrupted run in another database.
+  const std::string study = write("four.json", kFourPoints);
+  const std::string reference_db = (dir_ / "reference.db").string();
+  ASSERT_EQ(run_demcal("submit " + study + " --db " + reference_db).exit_status, 0);
+  ASSERT_EQ(run_demcal("run --jobs 2 --db " + reference_db).exit_status, 0);
+  const auto reference = nlohmann::json::parse(run_demcal("results 1 --format json --db " + reference_db).output);
+
+  ASSERT_EQ(demcal("submit " + study).exit_status, 0);
+  const std::string bin = DEMCAL_BINARY;
+  int kills = 0;
+  for (int attempt = 0; attempt < 12; ++attempt) {
+    auto status = nlohmann::json::parse(demcal("status 1 --format json").output);
+    if (status.at("done") == 4) break;
+    // A delay between 0.15 and 1.2 s, different each time (a fixed sequence: repeatable).
+    const double delay = 0.15 + 0.35 * ((attempt * 7) % 4);
+    const std::string cmd = bin + " run --jobs 2 --db " + db_ + " > /dev/null 2>&1 & pid=$!; sleep " +
+                            std::to_string(delay) + "; kill -9 $pid 2>/dev/null && echo killed; wait $pid 2>/dev/null; true";
+    FILE* pipe = popen(cmd.c_str(), "r");
+    char buf[64] = {0};
+    const bool killed = fgets(buf, sizeof buf, pipe) != nullptr;
+    pclose(pipe);
+    kills += killed ? 1 : 0;
+  }
+  EXPECT_GE(kills, 2) << "the runs finished before any kill: the test lost its point";
+  auto resume = demcal("run --jobs 2 --format json");
+  ASSERT_EQ(resume.exit_status, 0) << resume.output;
+  const auto results = nlohmann::json::parse(demcal("results 1 --format json").output);
+  ASSERT_EQ(results.size(), 4u);
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_EQ(results[i].at("state"), "done");
+    // Bit for bit the numbers of the uninterrupted run.
+    EXPECT_EQ(results[i].at("youngs_modulus"), reference[i].at("youngs_modulus"));
+    EXPECT_EQ(results[i].at("tensile_strength"), reference[i].at("tensile_strength"));
+  }
+  auto integrity = demcal("query \"PRAGMA integrity_check\" --format json");
+  EXPECT_NE(integrity.output.find("ok"), std::string::npos) << integrity.output;
+}
+
 }  // namespace
 }  // namespace demcal
