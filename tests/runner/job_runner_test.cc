@@ -174,7 +174,10 @@ TEST_F(JobRunnerTest, ASecondStopRequestPutsRunningPointsBackInTheQueue) {
   auto counts = store_->counts(study);
   EXPECT_EQ(counts->queued, 2);
   EXPECT_EQ(counts->running, 0);
-  for (const auto& p : *store_->points_of(study)) EXPECT_EQ(p.attempts, 0) << "a graceful release gives the attempt back";
+  // Held in a local: a range-for over *temporary would read a destroyed Result.
+  const auto points = store_->points_of(study);
+  ASSERT_TRUE(points);
+  for (const auto& p : *points) EXPECT_EQ(p.attempts, 0) << "a graceful release gives the attempt back";
 }
 
 }  // namespace
