@@ -206,8 +206,13 @@ TEST_F(ServiceCommands, TwoRunnersOnOneDatabaseRunEveryPointExactlyOnce) {
 }
 
 TEST_F(ServiceCommands, KillDashNineAtRandomMomentsLosesNothingAndResumesToTheSameResults) {
+  // Eight points, so that a run cannot finish between the first kills even on an idle machine.
+  const std::string study = write("eight.json", R"({
+    "name": "tensile-eight", "scenario": "tensile", "preset": "quick",
+    "parameters": { "workpiece_length": "6 mm" },
+    "sweep": { "grid": { "rod_modulus": ["40 GPa", "45 GPa", "50 GPa", "55 GPa", "60 GPa", "65 GPa", "70 GPa", "75 GPa"] } }
+  })");
   // The reference: an uninterrupted run in another database.
-  const std::string study = write("four.json", kFourPoints);
   const std::string reference_db = (dir_ / "reference.db").string();
   ASSERT_EQ(run_demcal("submit " + study + " --db " + reference_db).exit_status, 0);
   ASSERT_EQ(run_demcal("run --jobs 2 --db " + reference_db).exit_status, 0);
@@ -218,9 +223,10 @@ TEST_F(ServiceCommands, KillDashNineAtRandomMomentsLosesNothingAndResumesToTheSa
   int kills = 0;
   for (int attempt = 0; attempt < 12; ++attempt) {
     auto status = nlohmann::json::parse(demcal("status 1 --format json").output);
-    if (status.at("done") == 4) break;
-    // A delay between 0.15 and 1.2 s, different each time (a fixed sequence: repeatable).
-    const double delay = 0.15 + 0.35 * ((attempt * 7) % 4);
+    if (status.at("done") == 8) break;
+    // Kills 0.1 to 0.4 s after the start, a different moment each time (start-up, claiming,
+    // running, storing), in a fixed sequence so the test repeats.
+    const double delay = 0.1 + 0.1 * (attempt % 4);
     const std::string cmd = bin + " run --jobs 2 --db " + db_ + " > /dev/null 2>&1 & pid=$!; sleep " +
                             std::to_string(delay) + "; kill -9 $pid 2>/dev/null && echo killed; wait $pid 2>/dev/null; true";
     FILE* pipe = popen(cmd.c_str(), "r");
@@ -233,8 +239,8 @@ TEST_F(ServiceCommands, KillDashNineAtRandomMomentsLosesNothingAndResumesToTheSa
   auto resume = demcal("run --jobs 2 --format json");
   ASSERT_EQ(resume.exit_status, 0) << resume.output;
   const auto results = nlohmann::json::parse(demcal("results 1 --format json").output);
-  ASSERT_EQ(results.size(), 4u);
-  for (std::size_t i = 0; i < 4; ++i) {
+  ASSERT_EQ(results.size(), 8u);
+  for (std::size_t i = 0; i < 8; ++i) {
     EXPECT_EQ(results[i].at("state"), "done");
     // Bit for bit the numbers of the uninterrupted run.
     EXPECT_EQ(results[i].at("youngs_modulus"), reference[i].at("youngs_modulus"));
