@@ -6,18 +6,10 @@
 
 namespace demcal::solver {
 
-class CuttingScenario final : public Scenario {
+class CuttingScenario final : public DeclaredScenario {
  public:
   CuttingScenario();
-  [[nodiscard]] const std::vector<ParamSpec>& parameters() const override { return specs_; }
-  [[nodiscard]] const std::map<std::string, ParameterSet>& presets() const override { return presets_; }
-  [[nodiscard]] const std::vector<std::pair<std::string, std::string>>& results() const override { return results_; }
   ScenarioResult run(const ParameterSet& parameters, const RunContext& context) const override;
-
- private:
-  std::vector<ParamSpec> specs_;
-  std::map<std::string, ParameterSet> presets_;
-  std::vector<std::pair<std::string, std::string>> results_;
 };
 
 }  // namespace demcal::solver

@@ -80,6 +80,20 @@ class Scenario {
   virtual ScenarioResult run(const ParameterSet& parameters, const RunContext& context) const = 0;
 };
 
+// The declarations every concrete scenario holds: its constructor fills specs_, presets_ and
+// results_ once, and the three accessors of the contract read them.
+class DeclaredScenario : public Scenario {
+ public:
+  [[nodiscard]] const std::vector<ParamSpec>& parameters() const override { return specs_; }
+  [[nodiscard]] const std::map<std::string, ParameterSet>& presets() const override { return presets_; }
+  [[nodiscard]] const std::vector<std::pair<std::string, std::string>>& results() const override { return results_; }
+
+ protected:
+  std::vector<ParamSpec> specs_;
+  std::map<std::string, ParameterSet> presets_;
+  std::vector<std::pair<std::string, std::string>> results_;
+};
+
 // Defaults, then the preset's values, then `given`: a complete set, or the error naming an
 // unknown parameter, an unknown preset, a wrong type or a value outside its range.
 std::variant<ParameterSet, ScenarioError> resolve_parameters(const Scenario& scenario, const std::string& preset,
