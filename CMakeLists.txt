@@ -16,6 +16,15 @@ option(DEMCAL_OPENMP "Use OpenMP threads inside the solver when available" ON)
 option(DEMCAL_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(DEMCAL_BUILD_BENCH "Build the benchmarks in bench/" ON)
 
+# Developers who run several builds side by side (worktrees, sanitizer builds) reuse
+# object files through ccache when it is installed; CI's clean machine has none and
+# builds as before.
+find_program(DEMCAL_CCACHE_PROGRAM ccache)
+if(DEMCAL_CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${DEMCAL_CCACHE_PROGRAM})
+  set(CMAKE_C_COMPILER_LAUNCHER ${DEMCAL_CCACHE_PROGRAM})
+endif()
+
 # Every project target gets the same warnings; third-party headers come in as SYSTEM
 # through their imported targets, so -Wpedantic stays about our own code.
 add_compile_options(-Wall -Wextra -Wpedantic)
