@@ -1,10 +1,30 @@
 #include "solver/rigid_body.h"
 
 #include <cmath>
+#include <istream>
+#include <ostream>
 #include <string>
 #include <utility>
 
+#include "solver/checkpoint_io.h"
+
 namespace demcal::solver {
+namespace {
+
+// Eigen's fixed-size types are written coefficient by coefficient (column-major, as stored),
+// never as raw objects: their trivially-copyable status is not part of Eigen's contract.
+template <class Derived>
+void put_eigen(std::ostream& out, const Eigen::MatrixBase<Derived>& m) {
+  for (Eigen::Index k = 0; k < m.size(); ++k) checkpoint::put(out, m.derived().data()[k]);
+}
+template <class Derived>
+bool get_eigen(std::istream& in, Eigen::MatrixBase<Derived>& m) {
+  bool ok = true;
+  for (Eigen::Index k = 0; k < m.size(); ++k) ok = ok && checkpoint::get(in, m.derived().data()[k]);
+  return ok;
+}
+
+}  // namespace
 
 void RotationalOscillator::step(double torque, double h) {
   // Average acceleration: theta1 = theta0 + h (w0 + w1)/2 and
@@ -212,5 +232,80 @@ double RigidBody::kinetic_energy() const {
 
 double RigidBody::spring_energy() const { return kind_ == BodyMotion::kPivoting ? oscillator_.spring_energy() : 0.0; }
 double RigidBody::damping_work() const { return kind_ == BodyMotion::kPivoting ? oscillator_.damping_work : 0.0; }
+
+}  // namespace demcal::solver
+
+namespace demcal::solver {
+
+void RigidBody::save(std::ostream& out) const {
+  using checkpoint::put;
+  put(out, static_cast<std::uint8_t>(kind_));
+  put<std::uint64_t>(out, mesh_.vertices.size());
+  for (const Eigen::Vector3d& v : mesh_.vertices) put_eigen(out, v);
+  put(out, mesh_.triangles);
+  put_eigen(out, position0_), put_eigen(out, position_), put_eigen(out, rotation0_), put_eigen(out, rotation_);
+  put(out, time_);
+  put_eigen(out, kinematic_.velocity), put_eigen(out, kinematic_.angular_velocity);
+  put(out, translating_.mass), put_eigen(out, translating_.velocity), put_eigen(out, translating_.axis);
+  put_eigen(out, translating_.external_force);
+  put_eigen(out, pivot_.pivot), put_eigen(out, pivot_.axis);
+  for (double d : {pivot_.stiffness, pivot_.damping, pivot_.inertia, pivot_.angle, pivot_.angular_rate}) put(out, d);
+  put_eigen(out, pivot_.carrier_velocity), put(out, pivot_.coupling_steps), put(out, pivot_.substeps);
+  for (double d : {oscillator_.stiffness, oscillator_.damping, oscillator_.inertia, oscillator_.angle, oscillator_.rate,
+                   oscillator_.load_work, oscillator_.damping_work}) {
+    put(out, d);
+  }
+  put(out, static_cast<std::uint8_t>(started_)), put(out, static_cast<std::uint8_t>(exchanged_));
+  put(out, steps_since_exchange_);
+  for (double d : {time_at_exchange_, torque_impulse_, load_work_, external_work_, carrier_work_}) put(out, d);
+  put_eigen(out, force), put_eigen(out, torque);
+}
+
+bool RigidBody::load(std::istream& in, RigidBody* body) {
+  using checkpoint::get;
+  RigidBody b;
+  std::uint8_t kind = 0;
+  std::uint64_t n_vertices = 0;
+  if (!get(in, kind) || kind > static_cast<std::uint8_t>(BodyMotion::kPivoting)) return false;
+  if (!get(in, n_vertices) || n_vertices > (std::uint64_t{1} << 28)) return false;
+  b.kind_ = static_cast<BodyMotion>(kind);
+  b.mesh_.vertices.resize(n_vertices);
+  bool ok = true;
+  for (Eigen::Vector3d& v : b.mesh_.vertices) ok = ok && get_eigen(in, v);
+  ok = ok && get(in, b.mesh_.triangles);
+  if (!ok) return false;
+  for (const auto& t : b.mesh_.triangles) {
+    for (int v : t) {
+      if (v < 0 || static_cast<std::uint64_t>(v) >= n_vertices) return false;
+    }
+  }
+  // finalize() recomputes normals and the triangle grid from the same vertices in the same
+  // order, so they come out identical to the saved body's.
+  b.mesh_.finalize();
+  ok = get_eigen(in, b.position0_) && get_eigen(in, b.position_) && get_eigen(in, b.rotation0_) &&
+       get_eigen(in, b.rotation_) && get(in, b.time_);
+  ok = ok && get_eigen(in, b.kinematic_.velocity) && get_eigen(in, b.kinematic_.angular_velocity);
+  ok = ok && get(in, b.translating_.mass) && get_eigen(in, b.translating_.velocity) &&
+       get_eigen(in, b.translating_.axis) && get_eigen(in, b.translating_.external_force);
+  ok = ok && get_eigen(in, b.pivot_.pivot) && get_eigen(in, b.pivot_.axis);
+  for (double* d : {&b.pivot_.stiffness, &b.pivot_.damping, &b.pivot_.inertia, &b.pivot_.angle, &b.pivot_.angular_rate}) {
+    ok = ok && get(in, *d);
+  }
+  ok = ok && get_eigen(in, b.pivot_.carrier_velocity) && get(in, b.pivot_.coupling_steps) && get(in, b.pivot_.substeps);
+  RotationalOscillator& o = b.oscillator_;
+  for (double* d : {&o.stiffness, &o.damping, &o.inertia, &o.angle, &o.rate, &o.load_work, &o.damping_work}) {
+    ok = ok && get(in, *d);
+  }
+  std::uint8_t started = 0, exchanged = 0;
+  ok = ok && get(in, started) && get(in, exchanged) && get(in, b.steps_since_exchange_);
+  for (double* d : {&b.time_at_exchange_, &b.torque_impulse_, &b.load_work_, &b.external_work_, &b.carrier_work_}) {
+    ok = ok && get(in, *d);
+  }
+  ok = ok && get_eigen(in, b.force) && get_eigen(in, b.torque);
+  if (!ok) return false;
+  b.started_ = started != 0, b.exchanged_ = exchanged != 0;
+  *body = std::move(b);
+  return true;
+}
 
 }  // namespace demcal::solver

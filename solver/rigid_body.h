@@ -19,6 +19,7 @@
 // Units: SI. Torques and angular quantities about the world axis given; angles in radians.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <iosfwd>
 #include <optional>
 
 #include "solver/mesh.h"
@@ -128,6 +129,14 @@ class RigidBody {
   [[nodiscard]] double angular_rate() const;   // [rad/s] as last exchanged
   [[nodiscard]] Eigen::Vector3d pivot() const; // [m], where the pivot is now
   [[nodiscard]] bool exchanged() const noexcept { return exchanged_; }  // the last advance() was an exchange
+
+  // ---- checkpoints ----
+  // Writes the whole body: mesh, pose, motion, the integrator's and the co-simulation's
+  // state, the loads of the current step and the energy book, so that a body read back by
+  // load() continues bit-identically (Simulation::save_checkpoint calls it per body).
+  void save(std::ostream& out) const;
+  // Reads what save() wrote into *body; false on a truncated or inconsistent stream.
+  [[nodiscard]] static bool load(std::istream& in, RigidBody* body);
 
  private:
   void place();

@@ -11,6 +11,7 @@ std::string_view to_string(StopReason r) {
     case StopReason::kStopCondition: return "stop_condition";
     case StopReason::kDivergedNonFinite: return "diverged_non_finite";
     case StopReason::kDivergedEnergy: return "diverged_energy";
+    case StopReason::kDivergedSolver: return "diverged_solver";
   }
   return "unknown";
 }

@@ -19,10 +19,12 @@ enum class StopReason {
   kStopCondition,   // the caller's stop_when returned true
   kDivergedNonFinite,  // a position, velocity or energy became NaN or infinite
   kDivergedEnergy,  // the energy balance error grew past divergence_tolerance
+  kDivergedSolver,  // the implicit step's Newton iteration did not converge
 };
 [[nodiscard]] std::string_view to_string(StopReason r);
 [[nodiscard]] inline bool is_divergence(StopReason r) {
-  return r == StopReason::kDivergedNonFinite || r == StopReason::kDivergedEnergy;
+  return r == StopReason::kDivergedNonFinite || r == StopReason::kDivergedEnergy ||
+         r == StopReason::kDivergedSolver;
 }
 
 // Wall time of the time loop by phase [s].

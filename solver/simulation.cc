@@ -150,15 +150,23 @@ std::optional<ParameterError> Simulation::set_up() {
     if (!std::isfinite(dt_heat)) return ParameterError{{"mechanics", "heat.enabled"}, "mechanics = false needs heat.enabled and a conductivity above zero"};
     dt_stable_ = dt_heat;
   }
+  const bool implicit = o.mechanics && o.integrator == Integrator::kNewmark;
   if (o.time_step > 0) {
-    if (o.time_step > dt_stable_) {
+    if (!implicit && o.time_step > dt_stable_) {
       return ParameterError{{"time_step"}, "time_step = " + num(o.time_step) + ": above the stable limit " + num(dt_stable_)};
     }
     dt_ = o.time_step;
+  } else if (implicit) {
+    dt_ = o.newmark.step_factor * dt_stable_;
   } else {
     dt_ = (o.mechanics ? o.time_step_safety : o.heat.time_step_safety) * dt_stable_;
   }
-  if (o.mechanics) {
+  if (implicit) {
+    // The step is above conduction's explicit limit as often as not: sub-step it.
+    heat_interval_ = 1;
+    heat_substeps_ = std::isfinite(dt_heat) ? static_cast<int>(std::ceil(dt_ / (o.heat.time_step_safety * dt_heat))) : 1;
+    heat_substeps_ = std::max(heat_substeps_, 1);
+  } else if (o.mechanics) {
     const double steps = std::floor(o.heat.time_step_safety * dt_heat / dt_);
     heat_interval_ = static_cast<int>(std::clamp(steps, 1.0, static_cast<double>(o.heat.max_interval)));
   } else {
@@ -198,7 +206,8 @@ void Simulation::allocate_scratch() {
 
 namespace {
 constexpr char kCheckpointMagic[8] = {'D', 'E', 'M', 'C', 'A', 'L', 'C', 'K'};
-constexpr std::uint32_t kCheckpointVersion = 1;
+// 2: rigid bodies and their mesh-contact history are part of the checkpoint.
+constexpr std::uint32_t kCheckpointVersion = 2;
 
 template <class Stream, class Fn>
 void for_each_particle_field(Particles& p, Stream& s, Fn&& fn) {
@@ -212,9 +221,6 @@ void for_each_particle_field(Particles& p, Stream& s, Fn&& fn) {
 }  // namespace
 
 std::optional<ParameterError> Simulation::save_checkpoint(const std::string& path) const {
-  if (!bodies_.empty()) {
-    return ParameterError{{"checkpoint"}, "checkpoint: runs with rigid bodies cannot be checkpointed yet"};
-  }
   const std::string tmp = path + ".tmp";
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
@@ -231,10 +237,13 @@ std::optional<ParameterError> Simulation::save_checkpoint(const std::string& pat
     put(out, prescribed_);
     const double scalars[] = {dt_, dt_stable_, time_, displacement_bound_, plastic_, viscous_, friction_,
                               broken_energy_, external_, heat_generated_, heat_through_held_, initial_energy_,
-                              external_power_, mesh_elastic_, body_load_work_};
+                              external_power_, mesh_elastic_, body_load_work_, newmark_viscous_power_};
     for (double d : scalars) put(out, d);
-    put(out, step_), put(out, heat_interval_), put(out, static_cast<std::uint8_t>(started_)),
+    put(out, step_), put(out, heat_interval_), put(out, heat_substeps_), put(out, static_cast<std::uint8_t>(started_)),
         put(out, static_cast<std::uint8_t>(rebuild_requested_));
+    put<std::uint64_t>(out, bodies_.size());
+    for (const RigidBody& b : bodies_) b.save(out);
+    put(out, mesh_contacts_.history());
     if (!out) return ParameterError{{"checkpoint"}, "checkpoint " + tmp + ": write failed"};
   }
   std::error_code ec;
@@ -279,12 +288,27 @@ std::unique_ptr<Simulation> Simulation::resume(const std::string& path, const Si
        checkpoint::get(in, s.prescribed_);
   double* scalars[] = {&s.dt_, &s.dt_stable_, &s.time_, &s.displacement_bound_, &s.plastic_, &s.viscous_,
                        &s.friction_, &s.broken_energy_, &s.external_, &s.heat_generated_, &s.heat_through_held_,
-                       &s.initial_energy_, &s.external_power_, &s.mesh_elastic_, &s.body_load_work_};
+                       &s.initial_energy_, &s.external_power_, &s.mesh_elastic_, &s.body_load_work_,
+                       &s.newmark_viscous_power_};
   for (double* d : scalars) ok = ok && checkpoint::get(in, *d);
   std::uint8_t started = 0, rebuild = 0;
-  ok = ok && checkpoint::get(in, s.step_) && checkpoint::get(in, s.heat_interval_) && checkpoint::get(in, started) &&
+  ok = ok && checkpoint::get(in, s.step_) && checkpoint::get(in, s.heat_interval_) &&
+       checkpoint::get(in, s.heat_substeps_) && checkpoint::get(in, started) &&
        checkpoint::get(in, rebuild);
+  std::uint64_t n_bodies = 0;
+  ok = ok && checkpoint::get(in, n_bodies) && n_bodies < (std::uint64_t{1} << 20);
+  for (std::uint64_t k = 0; ok && k < n_bodies; ++k) {
+    RigidBody body;
+    ok = RigidBody::load(in, &body);
+    if (ok) s.bodies_.push_back(std::move(body));
+  }
+  std::vector<MeshContactState> mesh_history;
+  ok = ok && checkpoint::get(in, mesh_history);
   if (!ok) return fail("truncated or corrupt");
+  for (const MeshContactState& c : mesh_history) {
+    if (c.body >= s.bodies_.size() || c.particle >= s.p_.size()) return fail("inconsistent mesh contacts");
+  }
+  s.mesh_contacts_.restore_history(std::move(mesh_history));
   const std::size_t n = s.p_.size();
   if (r.row_start.size() != n + 1 || s.nl_.row_start.size() != n + 1 || s.inv_inertia_.size() != n) {
     return fail("inconsistent sizes");
@@ -361,6 +385,9 @@ void Simulation::set_velocity(std::span<const std::uint32_t> group, const Vec3& 
 
 std::optional<ParameterError> Simulation::add_body(RigidBody body, std::size_t* index) {
   if (auto e = body.validate()) return e;
+  if (options_.integrator == Integrator::kNewmark) {
+    return ParameterError{{"integrator"}, "integrator = newmark: rigid bodies are not supported by the implicit step; use velocity Verlet"};
+  }
   if (index != nullptr) *index = bodies_.size();
   body_load_work_ += body.load_work();
   bodies_.push_back(std::move(body));
@@ -465,10 +492,9 @@ void Simulation::drift(int t) {
   scratch_[static_cast<std::size_t>(t)].v2max = v2max;
 }
 
-void Simulation::update_neighbors() {
-  double v2max = 0;
-  for (const ThreadScratch& s : scratch_) v2max = std::max(v2max, s.v2max);
-  displacement_bound_ += std::sqrt(v2max) * dt_;
+void Simulation::update_neighbors(double moved) {
+  // moved: an upper bound of how far any particle went in this step [m].
+  displacement_bound_ += moved;
   const double half_skin = 0.5 * nl_.skin();
   if (rebuild_requested_ || displacement_bound_ > half_skin) {
     if (rebuild_requested_ || nl_.needs_rebuild(p_)) {
@@ -701,7 +727,9 @@ void Simulation::compute_forces(bool and_step) {
         phases_.integration += seconds_since(t0);
         if (!bodies_.empty()) move_bodies();
         const auto t1 = Clock::now();
-        update_neighbors();
+        double v2max = 0;
+        for (const ThreadScratch& s : scratch_) v2max = std::max(v2max, s.v2max);
+        update_neighbors(std::sqrt(v2max) * dt_);
         phases_.neighbor += seconds_since(t1);
       }
 #ifdef DEMCAL_HAVE_OPENMP
@@ -742,10 +770,9 @@ void Simulation::compute_forces(bool and_step) {
   }
 }
 
-void Simulation::heat_pass() {
+void Simulation::heat_pass(double h) {
   // Eq. (7) over intact rods (G = lambda A / L0) and touching contacts (G = lambda pi R* delta / d),
-  // forward Euler over heat_interval steps; then eq. (6) with the pending plastic and friction heat.
-  const double h = dt_ * heat_interval_;
+  // forward Euler over h [s]; then eq. (6) with the pending plastic and friction heat.
   const double lambda = conductivity_micro_;
   Particles& p = p_;
   const std::size_t n = p.size();
@@ -801,7 +828,11 @@ void Simulation::step() {
   if (!started_) start_book();
   if (options_.mechanics) {
     const double power_before = external_power_;
-    compute_forces(true);
+    if (options_.integrator == Integrator::kNewmark) {
+      if (!newmark_step()) return;  // state left at the start of the step; run() stops
+    } else {
+      compute_forces(true);
+    }
     const auto t0 = Clock::now();
     update_external_power();
     external_ += 0.5 * dt_ * (power_before + external_power_);
@@ -811,7 +842,8 @@ void Simulation::step() {
   ++step_;
   if (options_.heat.enabled && step_ % static_cast<std::uint64_t>(heat_interval_) == 0) {
     const auto t0 = Clock::now();
-    heat_pass();
+    const double h = dt_ * heat_interval_ / heat_substeps_;
+    for (int k = 0; k < heat_substeps_; ++k) heat_pass(h);
     phases_.heat += seconds_since(t0);
   }
 }
@@ -835,6 +867,11 @@ RunReport Simulation::run(const RunControl& control) {
       break;
     }
     step();
+    if (!solver_failure_.empty()) {
+      report.reason = StopReason::kDivergedSolver;
+      report.message = solver_failure_;
+      break;
+    }
     if ((step_ - first) % interval == 0) {
       const EnergyBook book = energy();
       const double total = book.stored() + book.dissipated() + book.external_work;

@@ -26,6 +26,7 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <span>
@@ -61,6 +62,10 @@ struct RunControl {
 
 class Simulation {
  public:
+  ~Simulation();
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+
   // Validates options and particles (positive radii, finite positions, at least one
   // particle), assigns mass = density / packing_fraction * volume, heat capacity and the
   // initial temperature, joins the rods and chooses the time step. Returns null and fills
@@ -90,9 +95,10 @@ class Simulation {
 
   // --- checkpoints ------------------------------------------------------------------------
   // Writes the whole state (particles, rods with their plastic state, contact history, heat,
-  // energy book, step and time) to `path` (via path.tmp and a rename, so a kill never leaves a
-  // half-written checkpoint), so that resume() continues bit-identically to an uninterrupted
-  // run. Refused for runs with rigid bodies (their integrator state is not serialisable yet).
+  // energy book, step and time, the rigid bodies with their meshes, motion and integrator
+  // state, the mesh contacts' tangential history) to `path` (via path.tmp and a rename, so a
+  // kill never leaves a half-written checkpoint), so that resume() continues bit-identically
+  // to an uninterrupted run.
   [[nodiscard]] std::optional<ParameterError> save_checkpoint(const std::string& path) const;
   // Continues a checkpointed run; `options` must be those the run was created with (the
   // thread count may differ, which changes results at round-off only).
@@ -111,6 +117,11 @@ class Simulation {
   [[nodiscard]] double time_step() const noexcept { return dt_; }
   [[nodiscard]] double stable_time_step() const noexcept { return dt_stable_; }
   [[nodiscard]] int heat_interval() const noexcept { return heat_interval_; }
+  // Newmark: conduction sub-steps per step (1 with Verlet, where heat_interval() applies).
+  [[nodiscard]] int heat_substeps() const noexcept { return heat_substeps_; }
+  // Newmark: Newton iterations of the last step, and the most any step has needed.
+  [[nodiscard]] int newton_iterations() const noexcept { return newton_iterations_; }
+  [[nodiscard]] int max_newton_iterations() const noexcept { return max_newton_iterations_; }
   [[nodiscard]] std::size_t broken_rods() const noexcept { return rods_.broken_count; }
   [[nodiscard]] const PhaseTimes& phase_times() const noexcept { return phases_; }
   // The energy book at the current state (O(particles + rods + pairs)).
@@ -141,7 +152,7 @@ class Simulation {
   [[nodiscard]] double bytes_per_rod() const;
 
  private:
-  Simulation() = default;
+  Simulation();  // defined where NewmarkWorkspace is complete (simulation_newmark.cc)
   struct ThreadScratch {
     std::vector<double> fx, fy, fz, tx, ty, tz, q;  // halo, indexed by particle
     double plastic = 0, viscous = 0, friction = 0, broken = 0, heat = 0, v2max = 0;
@@ -153,12 +164,20 @@ class Simulation {
   void allocate_scratch();
   void compute_forces(bool and_step);
   void drift(int t);
-  void update_neighbors();
+  void update_neighbors(double moved);
   void move_bodies();
   void force_pass(int t);
   void reduce_halo(int t);
   void kick(int t);
-  void heat_pass();
+  void heat_pass(double h);
+  // The implicit step (simulation_newmark.cc): Newton on Newmark's average-acceleration
+  // equations; false when it did not converge (solver_failure_ says why).
+  bool newmark_step();
+  // Forces at the current positions and velocities, single-threaded, for the implicit step:
+  // rods trial-updated from the committed plastic state (commit: updated for good, broken,
+  // plastic heat booked), frictionless Hertz contacts; the tangent of each pair goes into
+  // the workspace's matrix when `assemble`. Returns the viscous power [W].
+  double newmark_forces(bool commit, bool assemble);
   void partition_rows();
   void start_book();
   void update_external_power();
@@ -194,6 +213,13 @@ class Simulation {
   double heat_generated_ = 0, heat_through_held_ = 0, initial_energy_ = 0;
   double external_power_ = 0;  // -sum F . v over prescribed particles at the last force evaluation [W]
   PhaseTimes phases_;
+
+  struct NewmarkWorkspace;
+  std::unique_ptr<NewmarkWorkspace> newmark_;  // created on the first implicit step
+  int heat_substeps_ = 1;
+  int newton_iterations_ = 0, max_newton_iterations_ = 0;
+  double newmark_viscous_power_ = std::numeric_limits<double>::quiet_NaN();  // at the last committed state [W]
+  std::string solver_failure_;  // set when an implicit step failed; run() stops on it
 
   std::vector<RigidBody> bodies_;
   MeshContacts mesh_contacts_;

@@ -86,6 +86,23 @@ std::optional<ParameterError> validate(const SimulationOptions& o) {
     return ParameterError{{"time_step_safety"},
                           "time_step_safety = " + num(o.time_step_safety) + ": must be below 1 (1 is the stability limit)"};
   }
+  if (o.integrator == Integrator::kNewmark) {
+    if (!(std::isfinite(o.newmark.step_factor) && o.newmark.step_factor > 0)) {
+      return ParameterError{{"newmark.step_factor"}, "newmark.step_factor = " + num(o.newmark.step_factor) + ": must be positive"};
+    }
+    if (o.newmark.max_iterations < 1) {
+      return ParameterError{{"newmark.max_iterations"}, "newmark.max_iterations = " +
+                                                            std::to_string(o.newmark.max_iterations) + ": must be at least 1"};
+    }
+    if (!(std::isfinite(o.newmark.tolerance) && o.newmark.tolerance > 0 && o.newmark.tolerance < 1)) {
+      return ParameterError{{"newmark.tolerance"}, "newmark.tolerance = " + num(o.newmark.tolerance) + ": must lie in (0, 1)"};
+    }
+    if (o.contact.friction != 0) {
+      return ParameterError{{"integrator", "friction"},
+                            "integrator = newmark: friction = " + num(o.contact.friction) +
+                                " must be 0 (the implicit step has no tangential springs; use velocity Verlet)"};
+    }
+  }
   return std::nullopt;
 }
 

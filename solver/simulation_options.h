@@ -57,6 +57,27 @@ struct HeatParameters {           // eq. (6)-(7)
   int max_interval = 100;         // conduction runs at least every this many steps
 };
 
+// Time integration. Velocity Verlet (explicit, the default) is cheap per step but limited to
+// the stable step 2 / omega_max of the stiffest rod and contact. Newmark's average
+// acceleration rule (beta = 1/4, gamma = 1/2, the chapter's implicit scheme) is
+// unconditionally stable for the linear problem and conserves its energy, at the price of a
+// Newton iteration with a sparse factorisation (Eigen's SimplicialLDLT) per step; it pays off
+// for slow, stiff, quasi-static loading (a tensile test at a low strain rate), where the
+// response has no high frequencies worth resolving and the step can be 10 to 100 times
+// Verlet's, and not for impacts, cutting or wave problems. It treats rods (the whole eq. 3-5
+// law) and frictionless Hertz contact implicitly, in one thread; friction and rigid bodies
+// are refused with it, and conduction is sub-stepped to its own explicit limit.
+enum class Integrator { kVelocityVerlet, kNewmark };
+
+struct NewmarkParameters {
+  // time_step = 0 chooses step_factor times the explicit stable limit [1], > 0.
+  double step_factor = 10.0;
+  int max_iterations = 25;    // Newton iterations per step before the run stops as diverged
+  // Converged when the largest position correction is below this times the smallest
+  // radius, or the largest residual force below this times the largest force [1].
+  double tolerance = 1e-10;
+};
+
 struct SimulationOptions {
   Material material;
   double packing_fraction = kFccPackingFraction;        // see the conversion note above
@@ -69,13 +90,15 @@ struct SimulationOptions {
   // Time step [s]: 0 chooses it as time_step_safety times the stable limit (stiffest rods
   // per particle, omega_max^2 = 2 max eig(sum_j k_ij n n^T) / m_i, exact for fcc and a chain,
   // plus the Hertz stiffness of 12 contacts at contact_reference_overlap). A value set by
-  // hand must stay below that limit.
+  // hand must stay below that limit with Verlet; Newmark takes any positive step.
   double time_step = 0.0;
   double time_step_safety = 0.2;
   double contact_reference_overlap = 0.02;  // overlap, as a fraction of the smallest radius,
                                             // at which the Hertz stiffness enters the limit
   // false: a heat-only run (no forces, no motion), time step from conduction alone.
   bool mechanics = true;
+  Integrator integrator = Integrator::kVelocityVerlet;
+  NewmarkParameters newmark;
   int threads = 1;  // OpenMP threads of the force loops (results depend on it only at round-off)
   // Divergence: the run stops when |energy balance error| exceeds this share of the energy
   // scale (E_0 + |W_external|), or on a non-finite value, checked every check_interval steps.

@@ -2,12 +2,15 @@
 // bit-identical to the uninterrupted run.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <unistd.h>
 
+#include "solver/mesh.h"
 #include "solver/packing_fcc.h"
+#include "solver/rigid_body.h"
 #include "solver/simulation.h"
 
 namespace demcal::solver {
@@ -68,6 +71,90 @@ TEST(Checkpoint, ResumedRunIsBitIdenticalToTheUninterruptedOne) {
   EXPECT_EQ(a.external_work, b.external_work);
   EXPECT_EQ(a.plastic, b.plastic);
   EXPECT_EQ(a.balance_residual(), b.balance_residual());
+}
+
+// A block on a fixed plate, hit by a free striker (translating body with mass) while a
+// spring-supported pivoting blade (co-simulated every 7 steps) scrapes its side: every kind
+// of body, with contact history on all three at the moment of the checkpoint.
+std::unique_ptr<Simulation> block_with_bodies() {
+  const double r = 0.4e-3, a = fcc_lattice_constant(r);
+  Particles p;
+  add_fcc_block(p, {.radius = r, .size_x = 4 * a, .size_y = 3 * a, .size_z = 3 * a, .origin_z = 1.001 * r});
+  ParameterError error;
+  auto sim = Simulation::create(std::move(p), impact_options(), &error);
+  EXPECT_NE(sim, nullptr) << error.message();
+  const auto add = [&](RigidBody b) {
+    const auto e = sim->add_body(std::move(b));
+    EXPECT_FALSE(e.has_value()) << e->message();
+  };
+  add(RigidBody::kinematic(make_rectangle(10 * a, 10 * a), Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity(), {}));
+  Mesh striker;
+  EXPECT_FALSE(make_cylinder(2 * r, 3 * a, 16, &striker).has_value());
+  double z_top = 0;
+  for (double z : sim->particles().z) z_top = std::max(z_top, z);
+  // The striker's edge starts 0.1 r above the top spheres and comes down at 20 m/s.
+  add(RigidBody::translating(std::move(striker), Eigen::Vector3d(2 * a, 1.5 * a, z_top + 3.1 * r),
+                             Eigen::Matrix3d::Identity(),
+                             {.mass = 2e-3, .velocity = Eigen::Vector3d(0, 0, -20.0), .axis = Eigen::Vector3d::UnitZ()}));
+  add(RigidBody::pivoting(make_box(Eigen::Vector3d(r, 3 * a, a)), Eigen::Vector3d(-1.9 * r, 1.5 * a, 2 * a), Eigen::Matrix3d::Identity(),
+                          {.pivot = Eigen::Vector3d(-1.9 * r, 1.5 * a, 6 * a),
+                           .axis = Eigen::Vector3d::UnitY(),
+                           .stiffness = 50.0,
+                           .damping = 1e-3,
+                           .inertia = 1e-7,
+                           .carrier_velocity = Eigen::Vector3d(2.0, 0, 0),
+                           .coupling_steps = 7,
+                           .substeps = 3}));
+  return sim;
+}
+
+TEST(Checkpoint, RunWithRigidBodiesResumesBitIdentically) {
+  auto whole = block_with_bodies();
+  auto first = block_with_bodies();
+  // 1203 steps: not a multiple of the blade's coupling interval, so the checkpoint falls
+  // between two exchanges and the co-simulation's partial sums must travel with it.
+  for (int s = 0; s < 1203; ++s) whole->step(), first->step();
+  ASSERT_LT(first->bodies()[1].load_work(), 0) << "the striker must have hit the block (and been slowed) by the checkpoint";
+  const std::string path = temp_path("demcal_checkpoint_bodies_");
+  ASSERT_FALSE(first->save_checkpoint(path).has_value());
+  first.reset();
+  ParameterError error;
+  auto resumed = Simulation::resume(path, impact_options(), &error);
+  ASSERT_NE(resumed, nullptr) << error.message();
+  std::filesystem::remove(path);
+  ASSERT_EQ(resumed->bodies().size(), 3u);
+  for (int s = 0; s < 1500; ++s) whole->step(), resumed->step();
+  EXPECT_EQ(resumed->particles().x, whole->particles().x);
+  EXPECT_EQ(resumed->particles().vz, whole->particles().vz);
+  EXPECT_EQ(resumed->particles().wy, whole->particles().wy);
+  for (std::size_t k = 0; k < 3; ++k) {
+    const RigidBody &a = whole->bodies()[k], &b = resumed->bodies()[k];
+    EXPECT_EQ(a.position(), b.position()) << "body " << k;
+    EXPECT_EQ(a.rotation(), b.rotation()) << "body " << k;
+    EXPECT_EQ(a.velocity(), b.velocity()) << "body " << k;
+    EXPECT_EQ(a.load_work(), b.load_work()) << "body " << k;
+    EXPECT_EQ(a.force, b.force) << "body " << k;
+  }
+  EXPECT_NE(whole->bodies()[2].angle(), 0.0) << "the blade must have turned";
+  EXPECT_EQ(whole->bodies()[2].angle(), resumed->bodies()[2].angle());
+  EXPECT_EQ(whole->bodies()[2].damping_work(), resumed->bodies()[2].damping_work());
+  const EnergyBook a = whole->energy(), b = resumed->energy();
+  EXPECT_EQ(a.external_work, b.external_work);
+  EXPECT_EQ(a.friction, b.friction);
+  EXPECT_EQ(a.contact_elastic, b.contact_elastic);
+  EXPECT_EQ(a.balance_residual(), b.balance_residual());
+}
+
+TEST(Checkpoint, TruncatedCheckpointIsRefusedNotHalfRead) {
+  auto sim = block_with_bodies();
+  for (int s = 0; s < 50; ++s) sim->step();
+  const std::string path = temp_path("demcal_checkpoint_truncated_");
+  ASSERT_FALSE(sim->save_checkpoint(path).has_value());
+  std::filesystem::resize_file(path, std::filesystem::file_size(path) - 40);
+  ParameterError error;
+  EXPECT_EQ(Simulation::resume(path, impact_options(), &error), nullptr);
+  EXPECT_EQ(error.message(), "checkpoint: checkpoint " + path + ": truncated or corrupt");
+  std::filesystem::remove(path);
 }
 
 TEST(Checkpoint, AFileThatIsNotACheckpointIsRefusedByName) {
