@@ -122,6 +122,8 @@ class Simulation {
   // Newmark: Newton iterations of the last step, and the most any step has needed.
   [[nodiscard]] int newton_iterations() const noexcept { return newton_iterations_; }
   [[nodiscard]] int max_newton_iterations() const noexcept { return max_newton_iterations_; }
+  // Newmark: sparse factorisations so far (modified Newton reuses one across steps).
+  [[nodiscard]] std::uint64_t factorizations() const noexcept { return factorizations_; }
   [[nodiscard]] std::size_t broken_rods() const noexcept { return rods_.broken_count; }
   [[nodiscard]] const PhaseTimes& phase_times() const noexcept { return phases_; }
   // The energy book at the current state (O(particles + rods + pairs)).
@@ -218,6 +220,7 @@ class Simulation {
   std::unique_ptr<NewmarkWorkspace> newmark_;  // created on the first implicit step
   int heat_substeps_ = 1;
   int newton_iterations_ = 0, max_newton_iterations_ = 0;
+  std::uint64_t factorizations_ = 0;
   double newmark_viscous_power_ = std::numeric_limits<double>::quiet_NaN();  // at the last committed state [W]
   std::string solver_failure_;  // set when an implicit step failed; run() stops on it
 

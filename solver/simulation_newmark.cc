@@ -54,6 +54,12 @@ struct Simulation::NewmarkWorkspace {
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
   Eigen::VectorXd residual, correction;
   std::uint64_t analysed_for_build = std::numeric_limits<std::uint64_t>::max();
+  // Modified Newton: the factorisation is kept across iterations and steps while it still
+  // converges fast (the tangent of a quasi-static elastic problem hardly changes), and made
+  // anew when the pattern changed or an iteration with the old one reduced the residual by
+  // less than a factor of 4.
+  bool factorized = false;
+  bool refactor = false;
 
   void emit(int row, int col, double value) {
     if (building) {
@@ -85,6 +91,7 @@ struct Simulation::NewmarkWorkspace {
     }
     ldlt.analyzePattern(jacobian);
     building = false;
+    factorized = false;
   }
 };
 
@@ -290,8 +297,13 @@ bool Simulation::newmark_step() {
       break;
     }
     ++iteration;
-    w.ldlt.factorize(w.jacobian);
-    if (w.ldlt.info() != Eigen::Success) break;
+    const bool fresh = !w.factorized || w.refactor;
+    if (fresh) {
+      w.ldlt.factorize(w.jacobian);
+      if (w.ldlt.info() != Eigen::Success) break;
+      w.factorized = true, w.refactor = false;
+      ++factorizations_;
+    }
     w.correction = w.ldlt.solve(w.residual);
     double correction_max = w.correction.cwiseAbs().maxCoeff();
     if (!std::isfinite(correction_max)) break;
@@ -305,11 +317,14 @@ bool Simulation::newmark_step() {
       if (trial < residual_max || halving == 8) break;
       alpha *= 0.5;
     }
-    residual_max = trial;
     if (alpha * correction_max <= tol * w.min_radius) {
+      residual_max = trial;
       converged = std::isfinite(residual_max);
       break;
     }
+    // Not converged yet: an old factorisation that no longer cuts the residual by 4 is renewed.
+    if (!fresh && !(trial < 0.25 * residual_max)) w.refactor = true;
+    residual_max = trial;
   }
   if (!converged) {
     // Leave the state of the start of the step, so what the caller sees is consistent.

@@ -63,8 +63,9 @@ struct HeatParameters {           // eq. (6)-(7)
 // unconditionally stable for the linear problem and conserves its energy, at the price of a
 // Newton iteration with a sparse factorisation (Eigen's SimplicialLDLT) per step; it pays off
 // for slow, stiff, quasi-static loading (a tensile test at a low strain rate), where the
-// response has no high frequencies worth resolving and the step can be 10 to 100 times
-// Verlet's, and not for impacts, cutting or wave problems. It treats rods (the whole eq. 3-5
+// response has no high frequencies worth resolving and the step can be 10 to 50 times
+// Verlet's limit (bench/newmark_vs_verlet: 5x less CPU at 50x on an 800-sphere column, force
+// within 0.5%), and not for impacts, cutting or wave problems. It treats rods (the whole eq. 3-5
 // law) and frictionless Hertz contact implicitly, in one thread; friction and rigid bodies
 // are refused with it, and conduction is sub-stepped to its own explicit limit.
 enum class Integrator { kVelocityVerlet, kNewmark };
