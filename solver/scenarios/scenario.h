@@ -4,6 +4,7 @@
 // solver and returns named scalars with units, named time series and a provenance record.
 // No JSON, SQLite or HDF5 here: the runner translates.
 #include <atomic>
+#include <cstdint>
 #include <functional>
 #include <map>
 #include <string>
@@ -58,12 +59,35 @@ struct ScenarioError {
 
 using ScenarioResult = std::variant<ScenarioOutput, ScenarioError>;
 
+class Simulation;
+
+// Which steps a run captures as snapshot frames (issue 8). kEvery: every `n` steps; kFrames:
+// `n` frames evenly spaced over the run's end time (the first at t = 0, the last at the end).
+// Both capture the state before the first step and the state at the end of the run.
+struct SnapshotSchedule {
+  enum class Kind { kOff, kEvery, kFrames } kind = Kind::kOff;
+  std::uint64_t n = 0;
+  [[nodiscard]] bool on() const noexcept { return kind != Kind::kOff && n > 0; }
+};
+
+// The frame-capture seam: the shared step loop (scenario_support.h) calls capture() once per
+// captured frame with the whole simulation (particles, rods, rigid bodies), never per particle
+// or pair. The sink copies what it keeps; it must not change the simulation. A non-empty
+// return stops the run with ScenarioError::kInternal "snapshots: <message>".
+class FrameSink {
+ public:
+  virtual ~FrameSink() = default;
+  virtual std::string capture(const Simulation& simulation) = 0;
+};
+
 // What the caller lends a run: progress reports (simulated time against end time), a way to ask
-// it to stop, and the threads it may use.
+// it to stop, the threads it may use, and where snapshot frames go (off unless both are set).
 struct RunContext {
   int threads = 1;
   std::function<void(double simulated_time, double end_time)> progress;  // may be empty
   const std::atomic<bool>* cancel = nullptr;  // when set and true, the run stops with kCancelled
+  SnapshotSchedule snapshots;                 // default off
+  FrameSink* frames = nullptr;                // not owned; null: no snapshots
 };
 
 class Scenario {

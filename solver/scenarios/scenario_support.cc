@@ -107,6 +107,35 @@ LoopOutcome StepLoop::run() {
   const std::uint64_t interval = std::max<std::uint64_t>(check_interval, 1);
   const double tolerance = sim_.options().divergence_tolerance;
   std::uint64_t n = 0;
+  // Snapshots: a frame before the first step, every frame_interval steps and at the end. Off,
+  // they cost one compare per step (next_frame stays at UINT64_MAX).
+  const bool snapshots = context_.frames != nullptr && context_.snapshots.on();
+  std::uint64_t frame_interval = UINT64_MAX, next_frame = UINT64_MAX, last_frame = UINT64_MAX;
+  auto capture = [&]() -> bool {
+    last_frame = sim_.steps();
+    if (std::string e = context_.frames->capture(sim_); !e.empty()) {
+      out.ok = false;
+      out.error.kind = ScenarioError::Kind::kInternal;
+      out.error.message = "snapshots: " + e;
+      return false;
+    }
+    return true;
+  };
+  if (snapshots) {
+    if (context_.snapshots.kind == SnapshotSchedule::Kind::kEvery) {
+      frame_interval = context_.snapshots.n;
+    } else {
+      const double dt = sim_.time_step();
+      const double total = end_time_ > 0 && dt > 0 ? std::ceil((end_time_ - sim_.time()) / dt) : 0.0;
+      const std::uint64_t gaps = std::max<std::uint64_t>(context_.snapshots.n - 1, 1);
+      frame_interval = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::ceil(total / static_cast<double>(gaps))));
+    }
+    next_frame = frame_interval;
+    if (!capture()) {
+      out.wall_time = std::chrono::duration<double>(Clock::now() - t0).count();
+      return out;
+    }
+  }
   while (true) {
     if (end_time_ > 0 && sim_.time() >= end_time_ * (1.0 - 1e-12)) {
       out.stop_reason = "end_time";
@@ -114,7 +143,12 @@ LoopOutcome StepLoop::run() {
     }
     sim_.step();
     if (after_step) after_step();
-    if (++n % interval != 0) continue;
+    ++n;
+    if (n == next_frame) {
+      next_frame += frame_interval;
+      if (!capture()) break;
+    }
+    if (n % interval != 0) continue;
     const EnergyBook book = sim_.energy();
     const double total = book.stored() + book.dissipated() + book.external_work;
     if (!std::isfinite(total) || std::abs(book.balance_error()) > tolerance) {
@@ -140,6 +174,7 @@ LoopOutcome StepLoop::run() {
       }
     }
   }
+  if (snapshots && out.ok && last_frame != sim_.steps()) (void)capture();
   out.wall_time = std::chrono::duration<double>(Clock::now() - t0).count();
   return out;
 }
