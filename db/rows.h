@@ -49,6 +49,7 @@ struct NewPoint {
   std::string parameters_json;    // the resolved parameters as canonical JSON text
   std::string config_hash;        // hash of the canonical config (scenario, parameters, versions)
   std::string scenario;           // empty: the study's scenario (calibration targets may differ)
+  std::string snapshots;          // "every=N" / "frames=N" (issue 8); empty: none. Not hashed.
 };
 
 struct PointRow {
@@ -69,6 +70,7 @@ struct PointRow {
   std::optional<std::int64_t> cached_from;  // the point whose results it copied
   std::string series_path;        // absolute path of its HDF5 series file, empty if none
   std::string checkpoint_path;    // absolute path of its last checkpoint, empty if none
+  std::string snapshots;          // "every=N" / "frames=N"; empty: none
 };
 
 // One scalar result of a point, in SI units (`unit` is the SI unit symbol, e.g. "J", "N").

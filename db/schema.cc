@@ -110,6 +110,12 @@ CREATE TABLE calibration_evaluations (
 ) WITHOUT ROWID;
 )sql";
 
+// Version 3: a point's snapshot schedule (issue 8): "every=N" or "frames=N", NULL = none. An
+// output option, not part of config_hash.
+constexpr const char* kV3 = R"sql(
+ALTER TABLE points ADD COLUMN snapshots TEXT;
+)sql";
+
 Result<int> read_int_pragma(SqliteConnection& connection, const char* sql) {
   Result<Statement> stmt = Statement::prepare(connection.handle(), sql);
   if (!stmt) return stmt.error();
@@ -157,6 +163,7 @@ const std::vector<Migration>& migrations() {
   static const std::vector<Migration> list = {
       {1, "studies, points, results, provenance, study_columns", kV1},
       {2, "calibrations, calibration_evaluations", kV2},
+      {3, "points.snapshots", kV3},
   };
   return list;
 }

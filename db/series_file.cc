@@ -160,11 +160,12 @@ H5PropertyList checksummed_dataset(hsize_t n) {
   return dcpl;
 }
 
-Status write_all(const std::string& temp, const std::vector<Series>& series, bool sync) {
+Status write_all(const std::string& temp, const std::vector<Series>& series, bool sync, bool onto_base) {
   H5PropertyList fcpl = creation_order_plist(H5P_FILE_CREATE);
   H5PropertyList fapl = checksummed_file_access();
-  H5File file(H5Fcreate(temp.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get()));
-  if (!file.valid()) return io_error(temp, "cannot create");
+  H5File file(onto_base ? H5Fopen(temp.c_str(), H5F_ACC_RDWR, fapl.get())
+                        : H5Fcreate(temp.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get()));
+  if (!file.valid()) return io_error(temp, onto_base ? "cannot open the snapshot file to add series" : "cannot create");
   H5PropertyList gcpl = creation_order_plist(H5P_GROUP_CREATE);
   for (const Series& s : series) {
     const std::string group_name = sanitize_name(s.name);
@@ -205,13 +206,33 @@ std::string sanitize_name(std::string_view name) {
   return out;
 }
 
+namespace {
+Status write_series_file_once(const std::string& path, const std::vector<Series>& series,
+                              const SeriesWriteOptions& options);
+}  // namespace
+
 Status write_series_file(const std::string& path, const std::vector<Series>& series,
                          const SeriesWriteOptions& options) {
+  Status s = write_series_file_once(path, series, options);
+  if (!s && !options.base_file.empty()) {
+    std::error_code ec;
+    fs::remove(options.base_file, ec);  // consumed whatever the outcome
+  }
+  return s;
+}
+
+namespace {
+Status write_series_file_once(const std::string& path, const std::vector<Series>& series,
+                              const SeriesWriteOptions& options) {
   // Validate everything first: a refused write leaves nothing behind.
   std::set<std::string> series_names;
   for (const Series& s : series) {
     const std::string name = sanitize_name(s.name);
     if (name.empty()) return make_db_error(DbErrorKind::invalid_argument, "series file '" + path + "': a series has no name");
+    if (name == kSnapshotsGroup) {
+      return make_db_error(DbErrorKind::invalid_argument,
+                           "series file '" + path + "': '" + name + "' is reserved for snapshots, not a series name");
+    }
     if (!series_names.insert(name).second) {
       return make_db_error(DbErrorKind::invalid_argument,
                            "series file '" + path + "': two series are both named '" + name + "' (after sanitising)");
@@ -239,7 +260,15 @@ Status write_series_file(const std::string& path, const std::vector<Series>& ser
   static std::atomic<unsigned> counter{0};
   // Unique per writer: a slow former lease holder and the new one never share a temp file.
   const std::string temp = path + ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
-  Status written = write_all(temp, series, options.sync_file);
+  const bool onto_base = !options.base_file.empty();
+  if (onto_base && std::rename(options.base_file.c_str(), temp.c_str()) != 0) {
+    const int saved = errno;
+    std::error_code ec;
+    fs::remove(options.base_file, ec);
+    return make_db_error(DbErrorKind::io, "cannot rename '" + options.base_file + "' to '" + temp + "': " +
+                                              std::strerror(saved));
+  }
+  Status written = write_all(temp, series, options.sync_file, onto_base);
   if (!written) {
     std::error_code ec;
     fs::remove(temp, ec);
@@ -254,6 +283,7 @@ Status write_series_file(const std::string& path, const std::vector<Series>& ser
   if (options.sync_directory) fsync_directory(fs::path(path).parent_path());
   return {};
 }
+}  // namespace
 
 Result<std::int64_t> remove_stale_series_temporaries(const std::string& folder) {
   std::error_code ec;
@@ -287,7 +317,10 @@ Result<std::vector<std::string>> list_series(const std::string& path) {
   silence_hdf5();
   Result<H5File> file = open_for_reading(path);
   if (!file) return file.error();
-  return link_names(file->get(), path, "root group");
+  Result<std::vector<std::string>> names = link_names(file->get(), path, "root group");
+  if (!names) return names;
+  std::erase(*names, std::string(kSnapshotsGroup));
+  return names;
 }
 
 Result<Series> read_series(const std::string& path, const std::string& name) {

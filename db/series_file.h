@@ -35,7 +35,14 @@ struct SeriesWriteOptions {
   // loss. Neither flush is needed against a crash of the process (kill -9): the kernel keeps
   // the written pages; turning them off trades power-loss safety for speed on slow disks.
   bool sync_directory = true;
+  // When set: an HDF5 file (a SnapshotWriter's, snapshot_file.h, finished) that becomes the
+  // series file: it is renamed to the temporary name and the series are added to it, so the
+  // snapshots and the series end up in one file. It is consumed (gone) whatever the outcome.
+  std::string base_file;
 };
+
+// The root group snapshot_file.h uses; no series may take this name, and list_series skips it.
+inline constexpr const char* kSnapshotsGroup = "snapshots";
 
 // Writes all series into one file at `path` (replacing it atomically). Refuses (nothing
 // written) an empty or duplicate series/column name after sanitising, or columns of unequal

@@ -155,6 +155,7 @@ PointRow Store::Impl::read_point(const Statement& s, int c) const {
   p.cached_from = s.column_optional_int(c + 14);
   p.series_path = to_absolute_path(s.column_text(c + 15));
   p.checkpoint_path = to_absolute_path(s.column_text(c + 16));
+  p.snapshots = s.column_text(c + 17);
   return p;
 }
 
@@ -254,7 +255,8 @@ Status Store::Impl::record_result_columns(std::int64_t study_id, std::int64_t po
 Result<std::vector<std::int64_t>> Store::Impl::insert_points(std::int64_t study_id, const std::string& study_scenario,
                                                               const std::vector<NewPoint>& points) {
   Result<Statement*> insert = stmt(
-      "INSERT INTO points (study_id, idx, scenario, parameters, config_hash) VALUES (?1, ?2, ?3, ?4, ?5)");
+      "INSERT INTO points (study_id, idx, scenario, parameters, config_hash, snapshots) "
+      "VALUES (?1, ?2, ?3, ?4, ?5, ?6)");
   if (!insert) return insert.error();
   std::vector<std::int64_t> ids;
   ids.reserve(points.size());
@@ -265,6 +267,7 @@ Result<std::vector<std::int64_t>> Store::Impl::insert_points(std::int64_t study_
     (*insert)->bind(3, p.scenario.empty() ? study_scenario : p.scenario);
     (*insert)->bind(4, p.parameters_json);
     (*insert)->bind(5, p.config_hash);
+    (*insert)->bind_text_or_null(6, p.snapshots);
     if (Status ran = (*insert)->run(); !ran) {
       DbError e = ran.error();
       e.message = "cannot insert point idx " + std::to_string(p.idx) + " of study " + std::to_string(study_id) +
@@ -619,13 +622,23 @@ Result<std::int64_t> Store::cancel(std::int64_t study_id) {
 // ---- cache ----------------------------------------------------------------------------
 
 Result<std::optional<PointRow>> Store::find_cached(const std::string& config_hash) {
+  return find_cached(config_hash, std::string());
+}
+
+Result<std::optional<PointRow>> Store::find_cached(const std::string& config_hash, const std::string& snapshots) {
   return impl_->retrying([&]() -> Result<std::optional<PointRow>> {
     // The earliest done point is the original (copies come later and point at it).
-    Result<Statement*> s = impl_->stmt(std::string("SELECT ") + kPointColumns +
-                                       " FROM points WHERE config_hash = ?1 AND state = 'done' ORDER BY id LIMIT 1");
+    Result<Statement*> s =
+        snapshots.empty()
+            ? impl_->stmt(std::string("SELECT ") + kPointColumns +
+                          " FROM points WHERE config_hash = ?1 AND state = 'done' ORDER BY id LIMIT 1")
+            : impl_->stmt(std::string("SELECT ") + kPointColumns +
+                          " FROM points WHERE config_hash = ?1 AND state = 'done' AND cached_from IS NULL "
+                          "AND snapshots = ?2 ORDER BY id LIMIT 1");
     if (!s) return s.error();
     StatementReset reset(**s);
     (*s)->bind(1, config_hash);
+    if (!snapshots.empty()) (*s)->bind(2, snapshots);
     Result<bool> row = (*s)->step();
     if (!row) return row.error();
     if (!*row) return std::optional<PointRow>();

@@ -100,6 +100,9 @@ class Store {
   // A done point, in any study, with this config hash (the original, not a copy); nullopt
   // if none.
   Result<std::optional<PointRow>> find_cached(const std::string& config_hash);
+  // The same for a point that wants snapshots: only an original whose snapshots column equals
+  // `snapshots` qualifies (its series file holds those frames); empty: as above.
+  Result<std::optional<PointRow>> find_cached(const std::string& config_hash, const std::string& snapshots);
   // Completes the leased point `point_id` from `source_point_id`: copies its results,
   // provenance and series path, and records cached_from (the original's id).
   Status complete_from_cache(std::int64_t point_id, const WorkerId& worker, std::int64_t source_point_id);

@@ -20,7 +20,7 @@ namespace demcal::db {
 // The columns of `points` in the order read_point() expects them.
 inline constexpr const char* kPointColumns =
     "id, study_id, idx, scenario, parameters, config_hash, state, attempts, worker, lease_until, "
-    "heartbeat_at, started_at, finished_at, error, cached_from, series_path, checkpoint_path";
+    "heartbeat_at, started_at, finished_at, error, cached_from, series_path, checkpoint_path, snapshots";
 
 struct Store::Impl {
   Impl(SqliteConnection connection, StoreOptions store_options)
