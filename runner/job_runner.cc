@@ -14,7 +14,9 @@
 
 #include "demcal_version.h"
 #include "db/series_file.h"
+#include "db/snapshot_file.h"
 #include "runner/scenario_catalog.h"
+#include "runner/snapshot_capture.h"
 
 namespace demcal::runner {
 namespace {
@@ -136,6 +138,7 @@ RunSummary run_queue(db::Store& store, Executor& executor, const solver::Scenari
   struct Running {
     db::PointRow row;
     SteadyClock::time_point last_heartbeat;
+    std::string snapshot_path;  // the child's snapshot file, "" without snapshots
   };
   std::map<std::int64_t, Running> running;
   std::map<std::int64_t, PointProgress> long_points;
@@ -166,8 +169,10 @@ RunSummary run_queue(db::Store& store, Executor& executor, const solver::Scenari
       fail_point(row, "unknown scenario '" + row.scenario + "' (this demcal does not have it)");
       return true;
     }
+    // A point that wants snapshots takes only a cached original with the same schedule (its
+    // file holds the frames); else it runs, though its results would be the cached ones.
     if (options.use_cache) {
-      auto cached = store.find_cached(row.config_hash);
+      auto cached = store.find_cached(row.config_hash, row.snapshots);
       if (cached && cached->has_value() && (*cached)->id != row.id) {
         if (auto s = store.complete_from_cache(row.id, worker, (*cached)->id); s) {
           ++summary.cached;
@@ -180,6 +185,22 @@ RunSummary run_queue(db::Store& store, Executor& executor, const solver::Scenari
     job.scenario = row.scenario;
     job.timeout_s = options.timeout_s;
     job.threads = options.threads_per_point;
+    if (!row.snapshots.empty()) {
+      auto schedule = parse_snapshot_schedule(row.snapshots);
+      if (!schedule) {
+        fail_point(row, "snapshots: '" + row.snapshots + "' is neither every=N nor frames=N");
+        return true;
+      }
+      auto path = store.series_path_for(row.study_id, row.id);
+      if (!path) {
+        fail_point(row, "cannot place its snapshot file: " + path.error().message);
+        return true;
+      }
+      job.snapshots = *schedule;
+      // Named for this (the parent) process, so remove_stale_series_temporaries keeps it while
+      // this runner lives, and removes it once this runner is gone.
+      job.snapshot_path = *path + ".tmp-" + std::to_string(::getpid()) + "-snap";
+    }
     std::string error;
     if (!parse_parameters_json(row.parameters_json, &job.parameters, &error)) {
       fail_point(row, error);
@@ -192,8 +213,9 @@ RunSummary run_queue(db::Store& store, Executor& executor, const solver::Scenari
       return true;
     }
     job.parameters = std::get<solver::ParameterSet>(std::move(resolved));
+    const std::string snapshot_path = job.snapshot_path;
+    running[row.id] = Running{row, SteadyClock::now(), snapshot_path};
     executor.start(std::move(job));
-    running[row.id] = Running{row, SteadyClock::now()};
     return true;
   };
 
@@ -201,25 +223,38 @@ RunSummary run_queue(db::Store& store, Executor& executor, const solver::Scenari
     auto it = running.find(c.point_id);
     if (it == running.end()) return;
     const db::PointRow row = it->second.row;
+    const std::string snapshot_path = it->second.snapshot_path;
     running.erase(it);
     long_points.erase(c.point_id);
+    std::error_code no_throw;
+    const bool has_snapshots = !snapshot_path.empty() && std::filesystem::exists(snapshot_path, no_throw);
     if (auto* error = std::get_if<solver::ScenarioError>(&c.result)) {
+      if (has_snapshots) std::filesystem::remove(snapshot_path, no_throw);
       fail_point(row, error->message);
       return;
     }
     auto& output = std::get<solver::ScenarioOutput>(c.result);
     std::string series_path;
-    if (!output.series.empty()) {
+    if (!output.series.empty() || has_snapshots) {
       auto path = store.series_path_for(row.study_id, row.id);
       if (!path) {
+        if (has_snapshots) std::filesystem::remove(snapshot_path, no_throw);
         fail_point(row, "cannot place its series file: " + path.error().message);
         return;
       }
-      if (auto s = db::write_series_file(*path, to_db_series(output.series)); !s) {
+      db::SeriesWriteOptions write_options;
+      if (has_snapshots) write_options.base_file = snapshot_path;
+      if (auto s = db::write_series_file(*path, to_db_series(output.series), write_options); !s) {
         fail_point(row, "cannot write its series file: " + s.error().message);
         return;
       }
       series_path = *path;
+      if (has_snapshots) {
+        if (auto x = db::write_xdmf(*path, std::filesystem::path(*path).replace_extension(".xdmf").string()); !x) {
+          fail_point(row, "cannot write its XDMF file: " + x.error().message);
+          return;
+        }
+      }
     }
     std::vector<db::ResultValue> results;
     for (const auto& s : output.scalars) results.push_back({s.name, s.value, s.unit});
@@ -232,7 +267,11 @@ RunSummary run_queue(db::Store& store, Executor& executor, const solver::Scenari
       } else {
         summary.fatal_error = status.error().message;
       }
-      if (!series_path.empty()) std::filesystem::remove(series_path);
+      if (!series_path.empty()) {
+        std::error_code ec;
+        std::filesystem::remove(series_path, ec);
+        std::filesystem::remove(std::filesystem::path(series_path).replace_extension(".xdmf"), ec);
+      }
       return;
     }
     if (!row.checkpoint_path.empty()) std::filesystem::remove(row.checkpoint_path);
@@ -253,6 +292,10 @@ RunSummary run_queue(db::Store& store, Executor& executor, const solver::Scenari
       for (std::int64_t id : executor.kill_all()) {
         if (auto s = store.release(id, worker); !s) {
           progress_out << "warning: could not put point " << id << " back: " << s.error().message << "\n";
+        }
+        if (auto r = running.find(id); r != running.end() && !r->second.snapshot_path.empty()) {
+          std::error_code ec;
+          std::filesystem::remove(r->second.snapshot_path, ec);
         }
         running.erase(id);
       }

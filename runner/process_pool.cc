@@ -14,6 +14,7 @@
 #include <optional>
 
 #include "runner/outcome_codec.h"
+#include "runner/snapshot_capture.h"
 
 namespace demcal::runner {
 namespace {
@@ -84,7 +85,21 @@ solver::ScenarioResult run_job(const solver::ScenarioRegistry& registry, const P
   if (entry == nullptr) return internal_error("unknown scenario '" + job.scenario + "'");
   try {
     const std::unique_ptr<solver::Scenario> scenario = entry->factory();
-    return scenario->run(job.parameters, context);
+    if (job.snapshot_path.empty() || !job.snapshots.on()) return scenario->run(job.parameters, context);
+    // Snapshots: the frames go straight to their file (in the child, for the process pool), so
+    // they never cross the pipe; the runner adds the series to that file afterwards.
+    auto writer = db::SnapshotWriter::create(job.snapshot_path);
+    if (!writer) return internal_error("snapshots: " + writer.error().message);
+    SnapshotCapture capture(std::move(writer).value(), to_string(job.snapshots));
+    solver::RunContext with_frames = context;
+    with_frames.snapshots = job.snapshots;
+    with_frames.frames = &capture;
+    solver::ScenarioResult result = scenario->run(job.parameters, with_frames);
+    db::Status finished = capture.finish();
+    if (std::holds_alternative<solver::ScenarioOutput>(result) && !finished) {
+      return internal_error("snapshots: " + finished.error().message);
+    }
+    return result;
   } catch (const std::exception& e) {
     return internal_error(std::string("scenario '") + job.scenario + "' threw: " + e.what());
   } catch (...) {

@@ -64,6 +64,7 @@ std::variant<PreparedStudy, InputError> prepare_study(const std::string& path,
     PreparedPoint p;
     p.idx = static_cast<std::int64_t>(point.index);
     p.scenario = point.scenario;
+    p.snapshots = study.snapshots;
     p.parameters_json = studies::canonical_json(full);
     p.config_hash = studies::config_hash(studies::canonical_config(point.scenario, std::nullopt, full),
                                          cache_version(*entry));
@@ -78,7 +79,9 @@ std::variant<PreparedStudy, InputError> prepare_study(const std::string& path,
 std::variant<SubmitReceiptView, InputError> store_study(db::Store& store, const PreparedStudy& study) {
   std::vector<db::NewPoint> points;
   points.reserve(study.points.size());
-  for (const PreparedPoint& p : study.points) points.push_back({p.idx, p.parameters_json, p.config_hash, p.scenario});
+  for (const PreparedPoint& p : study.points) {
+    points.push_back({p.idx, p.parameters_json, p.config_hash, p.scenario, p.snapshots});
+  }
   auto receipt = store.submit_study(study.row, points);
   if (!receipt) return InputError{receipt.error().message};
   return SubmitReceiptView{receipt->study_id, receipt->point_ids.size()};

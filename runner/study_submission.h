@@ -17,6 +17,7 @@ struct PreparedPoint {
   std::string scenario;
   std::string parameters_json;  // every resolved parameter, canonical JSON
   std::string config_hash;
+  std::string snapshots;        // the study's snapshot schedule, "" for none
 };
 
 struct PreparedStudy {

@@ -16,6 +16,10 @@ packages=(
   libhdf5-dev            # db: per-point time series (HDF5 1.10)
   libgtest-dev           # tests: GoogleTest
   libcli11-dev           # runner: the demcal command line
+  gnuplot-nox            # runner: demcal plot / report draw their SVG and PNG plots with gnuplot
+  python3-h5py           # tests: the snapshot acceptance check reads HDF5 behind the XDMF file
+  chromium               # tests: the report page is loaded in headless chromium (no JS errors)
+  fonts-dejavu-core      # plots and report screenshots: the font gnuplot and the page name
 )
 
 if [ "${1:-}" = "--print" ]; then

@@ -133,6 +133,9 @@ struct Study {
   std::vector<std::int64_t> repeat_seeds;
   std::optional<Calibration> calibrate;  // set: no sweep, no repeat
   Limits limits;
+  // Snapshot frames of every point (issue 8): "every=N" (steps) or "frames=N"; empty: none.
+  // An output option: not a parameter and not part of any config hash.
+  std::string snapshots;
 
   std::size_t point_count = 0;  // what expand() produces; 0 for a calibration
 };

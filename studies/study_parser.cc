@@ -716,7 +716,7 @@ Calibration Parser::calibrate(const Study& study, const ScenarioSpec& s, const J
 // ---- the whole study --------------------------------------------------------------------
 
 const std::vector<std::string> kTopKeys{"$schema", "name", "description", "scenario", "preset", "parameters",
-                                        "sweep", "repeat", "calibrate", "limits"};
+                                        "sweep", "repeat", "calibrate", "limits", "snapshots"};
 
 Study Parser::parse(const Json& root) {
   if (!root.is_object()) refuse("", "a study is a JSON object, got " + type_name(root));
@@ -763,10 +763,27 @@ Study Parser::parse(const Json& root) {
     max_points_ = study.limits.max_points;
   }
   if (root.contains("parameters")) study.parameters = parameters(s, root["parameters"], "parameters");
+  if (root.contains("snapshots")) {
+    const Json& j = require_object(root["snapshots"], "snapshots");
+    check_keys(j, "snapshots", {"every", "frames"});
+    if (j.contains("every") == j.contains("frames")) {
+      refuse("snapshots", "give exactly one of 'every' (steps between frames) and 'frames' (evenly spaced frames)");
+    }
+    if (j.contains("every")) {
+      study.snapshots = "every=" + std::to_string(integer(j["every"], "snapshots.every", 1));
+    } else {
+      const std::int64_t frames = integer(j["frames"], "snapshots.frames", 2);
+      if (frames > 100000) refuse("snapshots.frames", std::to_string(frames) + " is above the maximum 100000");
+      study.snapshots = "frames=" + std::to_string(frames);
+    }
+  }
 
   if (root.contains("calibrate")) {
     if (root.contains("sweep")) refuse("calibrate", "a study has sweep or calibrate, not both");
     if (root.contains("repeat")) refuse("repeat", "a calibration does not repeat; give seeds in targets[].parameters");
+    if (root.contains("snapshots")) {
+      refuse("snapshots", "a calibration takes no snapshots; submit its best point as a sweep study with snapshots");
+    }
     study.calibrate = calibrate(study, s, root["calibrate"]);
     return study;
   }

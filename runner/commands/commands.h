@@ -28,6 +28,8 @@ void add_status_command(CLI::App& sub, CommandResult& result);
 void add_results_command(CLI::App& sub, CommandResult& result);
 void add_show_command(CLI::App& sub, CommandResult& result);
 void add_export_command(CLI::App& sub, CommandResult& result);
+void add_plot_command(CLI::App& sub, CommandResult& result);
+void add_report_command(CLI::App& sub, CommandResult& result);
 void add_query_command(CLI::App& sub, CommandResult& result);
 void add_cancel_command(CLI::App& sub, CommandResult& result);
 void add_retry_command(CLI::App& sub, CommandResult& result);
