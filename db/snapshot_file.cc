@@ -234,7 +234,7 @@ Status SnapshotWriter::append(const SnapshotStatic& c, const SnapshotFrame& f) {
   }
   const std::size_t n = m.particles;
   if (f.position.size() != 3 * n || f.velocity.size() != 3 * n || f.displacement.size() != 3 * n ||
-      f.temperature.size() != n || f.plastic_strain.size() != n || f.broken_rods.size() != n ||
+      f.temperature.size() != n || f.plastic_strain.size() != n || f.broken_rods.size() != n || f.held.size() != n ||
       f.rod_broken.size() != m.rods || f.rod_plastic_strain.size() != m.rods || f.body_vertices.size() != m.bodies) {
     return make_db_error(DbErrorKind::invalid_argument,
                          "snapshot file '" + m.path + "': frame " + std::to_string(m.times.size()) +
@@ -250,6 +250,7 @@ Status SnapshotWriter::append(const SnapshotStatic& c, const SnapshotFrame& f) {
                    write_dataset(id, "temperature", f.temperature, 1, m.path),
                    write_dataset(id, "plastic_strain", f.plastic_strain, 1, m.path),
                    write_dataset(id, "broken_rods", f.broken_rods, 1, m.path),
+                   write_dataset(id, "held", f.held, 1, m.path),
                    write_dataset(id, "rod_broken", f.rod_broken, 1, m.path),
                    write_dataset(id, "rod_plastic_strain", f.rod_plastic_strain, 1, m.path)}) {
     if (!s) return s;
@@ -398,6 +399,9 @@ Result<SnapshotFrame> read_snapshot_frame(const std::string& path, std::size_t k
   Result<std::vector<std::int32_t>> broken = read_dataset<std::int32_t>(g.get(), "broken_rods", 1, path, no_particles);
   if (!broken) return broken.error();
   f.broken_rods = std::move(broken).value();
+  Result<std::vector<std::uint8_t>> held = read_dataset<std::uint8_t>(g.get(), "held", 1, path, no_particles);
+  if (!held) return held.error();
+  f.held = std::move(held).value();
   Result<std::vector<std::uint8_t>> rod_broken = read_dataset<std::uint8_t>(g.get(), "rod_broken", 1, path, no_rods);
   if (!rod_broken) return rod_broken.error();
   f.rod_broken = std::move(rod_broken).value();
@@ -476,6 +480,7 @@ Status write_xdmf(const std::string& h5_path, const std::string& xdmf_path) {
       w.attribute("temperature", "Scalar", "Node", f + "temperature", n, "Float", 8);
       w.attribute("plastic_strain", "Scalar", "Node", f + "plastic_strain", n, "Float", 8);
       w.attribute("broken_rods", "Scalar", "Node", f + "broken_rods", n, "Int", 4);
+      w.attribute("held", "Scalar", "Node", f + "held", n, "UChar", 1);
       w.out << "      </Grid>\n";
     }
     if (index->rods > 0) {

@@ -11,7 +11,8 @@
 //   /snapshots/frame_<k>/          one group per frame k = 000000, 000001, ...
 //       position, velocity, displacement [N,3]  [m], [m/s], [m]
 //       temperature [N] [K], plastic_strain [N] (largest |eps_p| of its rods),
-//       broken_rods [N] (int32, broken rods at the particle)
+//       broken_rods [N] (int32, broken rods at the particle), held [N] (uint8: 0 free,
+//       1 fixed, 2 moved at a prescribed velocity: tools, strikers and clamps built of spheres)
 //       rod_broken [M] (uint8), rod_plastic_strain [M]
 //       body_<b>_vertices [V,3]  the body's mesh vertices in the world [m]
 //
@@ -41,6 +42,7 @@ struct SnapshotFrame {
   std::vector<double> position, velocity, displacement;  // [3 N] xyz xyz ...
   std::vector<double> temperature, plastic_strain;       // [N]
   std::vector<std::int32_t> broken_rods;                 // [N]
+  std::vector<std::uint8_t> held;                        // [N] 0 free, 1 fixed, 2 prescribed (a tool)
   std::vector<std::uint8_t> rod_broken;                  // [M]
   std::vector<double> rod_plastic_strain;                // [M]
   std::vector<std::vector<double>> body_vertices;        // per body [3 V]

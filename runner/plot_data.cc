@@ -174,6 +174,7 @@ std::variant<Plot, std::string> calibration_plot(db::Store& store, std::int64_t 
   top.x_label = "evaluation";
   top.y_label = "objective (weighted sum of squared residuals)";
   top.log_y = true;
+  top.integer_x = true;
   for (double v : objective.y) top.log_y = top.log_y && (!std::isfinite(v) || v > 0);
   top.lines = {objective, best};
   plot.panels.push_back(std::move(top));
@@ -181,6 +182,7 @@ std::variant<Plot, std::string> calibration_plot(db::Store& store, std::int64_t 
     PlotPanel panel;
     panel.title = n;
     panel.x_label = "evaluation";
+    panel.integer_x = true;
     panel.y_label = axis_label(n, parameter_unit(scenario, n));
     PlotLine line = parameters[n];
     line.title = n;

@@ -91,6 +91,15 @@ std::string render_plot(const Plot& plot, const std::string& output) {
     script << "set title " << quoted(multi ? panel.title : (plot.title.empty() ? panel.title : plot.title)) << "\n";
     script << "set xlabel " << quoted(panel.x_label) << "\nset ylabel " << quoted(panel.y_label) << "\n";
     if (panel.log_y) script << "set logscale y\n";
+    double x_max = 0;
+    for (const PlotLine& line : panel.lines) {
+      for (double x : line.x) x_max = std::isfinite(x) ? std::max(x_max, x) : x_max;
+    }
+    if (panel.integer_x) {
+      script << (x_max <= 15 ? "set xtics 1\n" : "set xtics autofreq\n") << "set format x '%.0f'\n";
+    } else {
+      script << "set xtics autofreq\nset format x\n";
+    }
     std::string plots;
     for (const PlotLine& line : panel.lines) {
       const std::string data = dir.path + "/line" + std::to_string(file_no++) + ".dat";

@@ -19,6 +19,7 @@ struct PlotLine {
 struct PlotPanel {
   std::string title, x_label, y_label, color_label;  // labels carry their units: "time [s]"
   bool log_y = false;
+  bool integer_x = false;  // x is a count (evaluations): whole-number tics
   std::vector<PlotLine> lines;
 };
 

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
@@ -38,9 +39,19 @@ std::string html(const std::string& s) {
 
 std::string number(double v) { return std::isfinite(v) ? cell_text(Cell{v}) : ""; }
 
+// A table cell with a number: shown to 6 significant digits, sorted by the full value.
+std::string number_cell(double v) {
+  if (!std::isfinite(v)) return "<td></td>";
+  char shown[32];
+  std::snprintf(shown, sizeof shown, "%.6g", v);
+  return "<td data-value=\"" + number(v) + "\">" + shown + "</td>";
+}
+
 // Renders the plot to a temporary SVG and returns it ready to inline (no XML prologue), or a
 // paragraph with the error.
-std::string inline_svg(const Plot& plot) {
+std::string inline_svg(Plot plot) {
+  plot.width = 640;
+  if (plot.panels.size() == 1) plot.height = 400;
   char pattern[] = "/tmp/demcal-report-XXXXXX";
   if (::mkdtemp(pattern) == nullptr) return "<p class=\"error\">cannot create a temporary folder</p>";
   const std::string file = std::string(pattern) + "/plot.svg";
@@ -77,7 +88,8 @@ th,td{border:1px solid #ccc;padding:.25em .5em;text-align:right;white-space:nowr
 th{background:#eef;cursor:pointer;user-select:none}th.sorted-asc::after{content:" \25B2"}th.sorted-desc::after{content:" \25BC"}
 td.text{text-align:left}tr.failed td{background:#fee}tr.cancelled td,tr.queued td,tr.running td{background:#f6f6f6}
 .scroll{overflow-x:auto}pre{background:#f6f6f6;padding:.8em;overflow-x:auto;font-size:.85em}
-figure.plot{margin:1em 0}figure.plot svg{max-width:100%;height:auto}
+.plots{display:grid;grid-template-columns:repeat(auto-fill,minmax(520px,1fr));gap:1em}
+figure.plot{margin:0}figure.plot svg{width:100%;height:auto}
 .error{color:#a00}dl.meta{display:grid;grid-template-columns:max-content auto;gap:.2em 1em}dl.meta dt{font-weight:bold}
 )css";
 
@@ -220,9 +232,11 @@ std::string build_report(db::Store& store, const ReportOptions& options, std::st
           if (r.is_array()) {
             for (const auto& t : r) {
               const std::string q = t.value("quantity", std::string("?"));
-              auto get = [&](const char* k) { return t.contains(k) && t[k].is_number() ? number(t[k].get<double>()) : ""; };
-              page << "<tr><td class=\"text\">" << html(q) << "</td><td>" << get("measured") << "</td><td>"
-                   << get("simulated") << "</td><td>" << get("residual") << "</td><td class=\"text\">"
+              auto get = [&](const char* k) {
+                return t.contains(k) && t[k].is_number() ? number_cell(t[k].get<double>()) : std::string("<td></td>");
+              };
+              page << "<tr><td class=\"text\">" << html(q) << "</td>" << get("measured") << get("simulated")
+                   << get("residual") << "<td class=\"text\">"
                    << html(result_units.count(q) ? result_units[q] : "") << "</td></tr>\n";
             }
           }
@@ -251,14 +265,16 @@ std::string build_report(db::Store& store, const ReportOptions& options, std::st
          << "</td><td class=\"text\">" << db::to_string(r.state) << "</td>";
     for (const auto& n : varying) {
       const auto& p = parameters[i];
-      std::string text;
-      if (p.is_object() && p.contains(n)) text = p[n].is_number() ? number(p[n].get<double>()) : p[n].is_string() ? p[n].get<std::string>() : p[n].dump();
-      page << "<td" << (p.is_object() && p.contains(n) && !p[n].is_number() ? " class=\"text\"" : "") << ">" << html(text)
-           << "</td>";
+      if (p.is_object() && p.contains(n) && p[n].is_number()) {
+        page << number_cell(p[n].get<double>());
+      } else {
+        const std::string text = !p.is_object() || !p.contains(n) ? "" : p[n].is_string() ? p[n].get<std::string>() : p[n].dump();
+        page << "<td class=\"text\">" << html(text) << "</td>";
+      }
     }
     for (const auto& [n, unit] : result_units) {
       auto it = r.results.find(n);
-      page << "<td>" << (it != r.results.end() ? number(it->second.value) : "") << "</td>";
+      page << (it != r.results.end() ? number_cell(it->second.value) : "<td></td>");
     }
     page << "<td>" << (r.cached_from ? std::to_string(*r.cached_from) : "") << "</td></tr>\n";
   }
@@ -276,7 +292,7 @@ std::string build_report(db::Store& store, const ReportOptions& options, std::st
 
   // ---- plots: each result against the first varying parameter, coloured by the second ----
   if (study->kind == db::StudyKind::sweep) {
-    page << "<h2>Plots</h2>\n";
+    page << "<h2>Plots</h2>\n<div class=\"plots\">\n";
     int plotted = 0;
     if (!numeric_varying.empty() && counts.done > 0) {
       for (const auto& [n, unit] : result_units) {
@@ -304,6 +320,7 @@ std::string build_report(db::Store& store, const ReportOptions& options, std::st
       }
       break;
     }
+    page << "</div>\n";
     if (plotted == 0) page << "<p>No plots: no done point with a numeric varying parameter or a series.</p>\n";
   }
 

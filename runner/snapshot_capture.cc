@@ -60,6 +60,7 @@ std::string SnapshotCapture::capture(const solver::Simulation& sim) {
     frame_.temperature.resize(n);
     frame_.plastic_strain.resize(n);
     frame_.broken_rods.resize(n);
+    frame_.held.resize(n);
     frame_.rod_broken.resize(m);
     frame_.rod_plastic_strain.resize(m);
     frame_.body_vertices.resize(bodies.size());
@@ -83,6 +84,10 @@ std::string SnapshotCapture::capture(const solver::Simulation& sim) {
     frame_.displacement[3 * i + 2] = p.z[i] - p.z0[i];
   }
   std::copy(p.temperature.begin(), p.temperature.end(), frame_.temperature.begin());
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint8_t f = p.flags[i];
+    frame_.held[i] = (f & solver::kParticlePrescribed) != 0 ? 2 : (f & solver::kParticleFixed) != 0 ? 1 : 0;
+  }
   std::fill(frame_.plastic_strain.begin(), frame_.plastic_strain.end(), 0.0);
   std::fill(frame_.broken_rods.begin(), frame_.broken_rods.end(), 0);
   for (std::size_t i = 0; i < n; ++i) {

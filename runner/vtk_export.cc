@@ -97,6 +97,7 @@ std::string export_vtk(const std::string& h5_path, const std::string& folder, Vt
       scalars_double(out, "temperature", frame->temperature);
       scalars_double(out, "plastic_strain", frame->plastic_strain);
       scalars_int(out, "broken_rods", frame->broken_rods);
+      scalars_int(out, "held", std::vector<std::int32_t>(frame->held.begin(), frame->held.end()));
       vectors(out, "velocity", frame->velocity);
       vectors(out, "displacement", frame->displacement);
       files.emplace_back("particles", std::move(out));

@@ -1,8 +1,10 @@
 // demcal show POINT [--format table|json]
+#include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
 #include "db/series_file.h"
+#include "db/snapshot_file.h"
 #include "runner/cli.h"
 #include "runner/command_support.h"
 #include "runner/commands/commands.h"
@@ -31,6 +33,17 @@ int run_show(const ShowOptions& o) {
     if (auto names = db::list_series(p.series_path)) series = *names;
     else series_error = names.error().message;
   }
+  // Snapshots (issue 8): their frame count and the XDMF file beside the series file.
+  std::string snapshots;
+  std::size_t frames = 0;
+  if (!p.series_path.empty() && series_error.empty()) {
+    if (auto has = db::has_snapshots(p.series_path); has && *has) {
+      if (auto index = db::read_snapshot_index(p.series_path)) {
+        frames = index->time.size();
+        snapshots = std::filesystem::path(p.series_path).replace_extension(".xdmf").string();
+      }
+    }
+  }
   if (o.format == "json") {
     nlohmann::json j;
     j["point"] = p.id;
@@ -55,6 +68,8 @@ int run_show(const ShowOptions& o) {
     j["series_file"] = p.series_path;
     j["series"] = series;
     if (!series_error.empty()) j["series_error"] = series_error;
+    j["snapshots"] = p.snapshots.empty() ? nlohmann::json() : nlohmann::json(p.snapshots);
+    if (!snapshots.empty()) j["snapshot_frames"] = frames, j["xdmf_file"] = snapshots;
     std::cout << j.dump(2) << "\n";
     return kExitOk;
   }
@@ -81,6 +96,10 @@ int run_show(const ShowOptions& o) {
   if (series.empty()) std::cout << " (none)";
   std::cout << "\n";
   if (!series_error.empty()) std::cout << "  series file problem: " << series_error << "\n";
+  if (!snapshots.empty()) {
+    std::cout << "snapshots: " << frames << " frames (" << p.snapshots << "): open " << snapshots
+              << " in ParaView, or demcal export " << p.id << " --vtk DIR\n";
+  }
   return kExitOk;
 }
 

@@ -71,7 +71,7 @@ TEST_F(VizCommands, CuttingPointWithSnapshotsOpensAsAnXdmfTimeSeriesAndExportsVt
   const fs::path xdmf = fs::path(h5).replace_extension(".xdmf");
   ASSERT_TRUE(fs::exists(h5)) << run.output;
   ASSERT_TRUE(fs::exists(xdmf));
-  auto check = run_script("check_xdmf.py", xdmf.string() + " --min-frames 5 --grids particles,rods,body_0");
+  auto check = run_script("check_xdmf.py", xdmf.string() + " --min-frames 5 --grids particles,rods");
   EXPECT_EQ(check.exit_status, 0) << check.output;
   EXPECT_NE(check.output.find("5 frames"), std::string::npos) << check.output;
 
@@ -83,7 +83,7 @@ TEST_F(VizCommands, CuttingPointWithSnapshotsOpensAsAnXdmfTimeSeriesAndExportsVt
   auto vtk = run_demcal(demcal("export 1 --vtk " + (dir_ / "vtk").string()));
   ASSERT_EQ(vtk.exit_status, 0) << vtk.output;
   EXPECT_NE(vtk.output.find("for 5 frames"), std::string::npos) << vtk.output;
-  for (const char* f : {"particles_000000.vtk", "rods_000004.vtk", "body_0_000004.vtk", "snapshots.pvd"}) {
+  for (const char* f : {"particles_000000.vtk", "rods_000004.vtk", "snapshots.pvd"}) {
     EXPECT_TRUE(fs::exists(dir_ / "vtk" / f)) << f;
   }
   EXPECT_EQ(slurp(dir_ / "vtk" / "particles_000002.vtk").rfind("# vtk DataFile Version 3.0\n", 0), 0u);

@@ -33,6 +33,7 @@ SnapshotFrame frame_at(double t, std::int64_t step) {
   f.temperature = {293.15, 293.15 + t};
   f.plastic_strain = {0.01 * t, 0.01 * t};
   f.broken_rods = {0, static_cast<std::int32_t>(step > 10)};
+  f.held = {1, 0};
   f.rod_broken = {static_cast<std::uint8_t>(step > 10)};
   f.rod_plastic_strain = {0.01 * t};
   f.body_vertices = {{0, 1, 0, 1, 1, 0, 0, 1, 1 + t}};
@@ -76,6 +77,7 @@ TEST(SnapshotFile, FramesRoundTripAndTheSeriesJoinThemInOneFile) {
   EXPECT_EQ(f->position, want.position);
   EXPECT_EQ(f->temperature, want.temperature);
   EXPECT_EQ(f->broken_rods, want.broken_rods);
+  EXPECT_EQ(f->held, want.held);
   EXPECT_EQ(f->rod_broken, want.rod_broken);
   EXPECT_EQ(f->body_vertices, want.body_vertices);
   auto constants = read_snapshot_static(path);

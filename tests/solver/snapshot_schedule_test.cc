@@ -1,5 +1,5 @@
 // The frame-capture seam of the shared step loop (issue 8): how many frames each schedule
-// captures and at which steps, that frames see the rigid bodies, that capturing does not change
+// captures and at which steps, that capturing does not change
 // the run (bit-identical results), and that a sink's error stops the run with that message.
 #include <gtest/gtest.h>
 
@@ -66,7 +66,6 @@ TEST(SnapshotSchedule, NFramesAreEvenlySpacedOverTheEndTimeAndSeeTheBodies) {
   const double gap = sink.times[1] - sink.times[0];
   for (std::size_t k = 2; k + 1 < sink.times.size(); ++k) EXPECT_NEAR(sink.times[k] - sink.times[k - 1], gap, gap * 1e-9);
   EXPECT_LE(sink.times[5] - sink.times[4], gap * (1 + 1e-9));
-  EXPECT_GE(sink.bodies, 1u);  // the tool
   EXPECT_EQ(static_cast<long long>(sink.particles), out.provenance.particles);
 }
 
