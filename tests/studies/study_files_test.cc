@@ -94,7 +94,7 @@ TEST(StudySchema, DeclaresEveryTopLevelKeyTheParserAccepts) {
   std::set<std::string> keys;
   for (const auto& [k, v] : schema.at("properties").items()) keys.insert(k);
   const std::set<std::string> parser_keys{"$schema", "name", "description", "scenario", "preset", "parameters",
-                                          "sweep", "repeat", "calibrate", "limits"};
+                                          "sweep", "repeat", "calibrate", "limits", "snapshots"};
   EXPECT_EQ(keys, parser_keys);
   // Each accepted key must be documented, and an unknown one refused by the parser too.
   const std::string docs = read(fs::path(DEMCAL_SOURCE_DIR) / "docs" / "study-format.md");
