@@ -129,7 +129,7 @@ std::variant<Plot, std::string> study_plot(db::Store& store, std::int64_t study_
   if (!color.empty()) panel.color_label = axis_label(color, parameter_unit(study->scenario, color));
   panel.lines.push_back(std::move(sorted));
   Plot plot;
-  plot.title = "study " + std::to_string(study_id) + " (" + study->name + "): " + y + " against " + x;
+  plot.title = "study " + std::to_string(study_id) + ": " + y + " against " + x;
   plot.panels.push_back(std::move(panel));
   return plot;
 }

@@ -79,7 +79,7 @@ std::string render_plot(const Plot& plot, const std::string& output) {
     script << "set terminal pngcairo size " << plot.width << "," << height << " noenhanced font 'DejaVu Sans,10'\n";
   }
   script << "set output " << quoted(fs::absolute(output).string()) << "\n"
-         << "set datafile missing 'NaN'\nset grid\nset key outside right top\n"
+         << "set datafile missing 'NaN'\nset grid\n"
          << "set palette defined (0 '#2c7bb6', 0.5 '#ffffbf', 1 '#d7191c')\n";
   const bool multi = plot.panels.size() > 1;
   if (multi) {
@@ -88,6 +88,8 @@ std::string render_plot(const Plot& plot, const std::string& output) {
   int file_no = 0;
   for (const PlotPanel& panel : plot.panels) {
     script << "unset logscale\nunset colorbox\nunset cblabel\n";
+    // A single line needs no legend (the axis labels say what it is); several get one inside.
+    script << (panel.lines.size() > 1 ? "set key inside top right opaque box\n" : "unset key\n");
     script << "set title " << quoted(multi ? panel.title : (plot.title.empty() ? panel.title : plot.title)) << "\n";
     script << "set xlabel " << quoted(panel.x_label) << "\nset ylabel " << quoted(panel.y_label) << "\n";
     if (panel.log_y) script << "set logscale y\n";
@@ -96,9 +98,10 @@ std::string render_plot(const Plot& plot, const std::string& output) {
       for (double x : line.x) x_max = std::isfinite(x) ? std::max(x_max, x) : x_max;
     }
     if (panel.integer_x) {
-      script << (x_max <= 15 ? "set xtics 1\n" : "set xtics autofreq\n") << "set format x '%.0f'\n";
+      script << (x_max <= 15 ? "set xtics 1 norotate\n" : "set xtics autofreq norotate\n") << "set format x '%.0f'\n";
     } else {
-      script << "set xtics autofreq\nset format x\n";
+      // Rotated, so that long tick labels (0.00012) do not run into each other.
+      script << "set xtics autofreq rotate by 30 right\nset format x '%g'\n";
     }
     std::string plots;
     for (const PlotLine& line : panel.lines) {
