@@ -1,7 +1,10 @@
 // Wall time and particle count of each scenario preset (issue 4, "Speed"). Prints one line per
-// run; asserts nothing. Usage: scenario_presets [preset ...] (default: quick). The paper
-// presets run for minutes each (docs/validation.md, "Scenarios", has the measured figures).
+// run; asserts nothing. Usage: scenario_presets [--only NAME] [--threads N] [--series DIR] [name=value ...]
+// [preset ...] (default preset: quick); name=value overrides a parameter of the preset (a
+// number, or a choice such as packing=inflated). The paper presets run for minutes each
+// (docs/validation.md, "Scenarios", has the measured figures).
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -10,21 +13,49 @@
 int main(int argc, char** argv) {
   using namespace demcal::solver;
   std::vector<std::string> presets;
-  for (int i = 1; i < argc; ++i) presets.emplace_back(argv[i]);
+  std::string only, series_dir;
+  int threads = 1;
+  ParameterSet given;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--only" && i + 1 < argc) {
+      only = argv[++i];
+    } else if (arg == "--series" && i + 1 < argc) {
+      series_dir = argv[++i];
+    } else if (arg == "--threads" && i + 1 < argc) {
+      threads = std::atoi(argv[++i]);
+    } else if (const auto eq = arg.find('='); eq != std::string::npos) {
+      const std::string value = arg.substr(eq + 1);
+      char* end = nullptr;
+      const double number = std::strtod(value.c_str(), &end);
+      if (end != value.c_str() && *end == '\0') {
+        given[arg.substr(0, eq)] = number;
+      } else {
+        given[arg.substr(0, eq)] = value;
+      }
+    } else {
+      presets.push_back(arg);
+    }
+  }
   if (presets.empty()) presets = {"quick"};
   std::printf("%-22s %-6s %10s %8s %10s %9s %10s  %s\n", "scenario", "preset", "particles", "rods", "steps", "wall_s",
               "energy_err", "stop");
   int failures = 0;
   for (const ScenarioEntry& entry : ScenarioRegistry::builtin().entries()) {
+    if (!only.empty() && entry.name != only) continue;
     const auto scenario = entry.factory();
     for (const std::string& preset : presets) {
-      const auto resolved = resolve_parameters(*scenario, preset, {});
+      const auto resolved = resolve_parameters(*scenario, preset, given);
       if (const auto* e = std::get_if<ScenarioError>(&resolved)) {
         std::printf("%-22s %-6s refused: %s\n", entry.name.c_str(), preset.c_str(), e->message.c_str());
         ++failures;
         continue;
       }
-      const ScenarioResult result = scenario->run(std::get<ParameterSet>(resolved), RunContext{});
+      const ScenarioResult result = scenario->run(std::get<ParameterSet>(resolved), [&] {
+        RunContext context;
+        context.threads = threads;
+        return context;
+      }());
       if (const auto* e = std::get_if<ScenarioError>(&result)) {
         std::printf("%-22s %-6s failed: %s\n", entry.name.c_str(), preset.c_str(), e->message.c_str());
         ++failures;
@@ -35,6 +66,23 @@ int main(int argc, char** argv) {
                   p.rods, p.steps, p.wall_time, p.energy_balance_error, p.stop_reason.c_str());
       for (const ScalarResult& s : std::get<ScenarioOutput>(result).scalars) {
         std::printf("    %s = %.6g %s\n", s.name.c_str(), s.value, s.unit.c_str());
+      }
+      if (!series_dir.empty()) {  // one CSV per series: <dir>/<scenario>_<preset>_<series>.csv
+        for (const SeriesResult& series : std::get<ScenarioOutput>(result).series) {
+          const std::string path = series_dir + "/" + entry.name + "_" + preset + "_" + series.name + ".csv";
+          if (FILE* f = std::fopen(path.c_str(), "w")) {
+            for (std::size_t c = 0; c < series.columns.size(); ++c) {
+              std::fprintf(f, "%s%s", c ? "," : "", series.columns[c].c_str());
+            }
+            std::fprintf(f, "\n");
+            const std::size_t rows = series.values.empty() ? 0 : series.values[0].size();
+            for (std::size_t k = 0; k < rows; ++k) {
+              for (std::size_t c = 0; c < series.values.size(); ++c) std::fprintf(f, "%s%.6g", c ? "," : "", series.values[c][k]);
+              std::fprintf(f, "\n");
+            }
+            std::fclose(f);
+          }
+        }
       }
       std::fflush(stdout);
     }

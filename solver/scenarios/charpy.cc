@@ -4,7 +4,9 @@
 #include <cmath>
 #include <numbers>
 
+#include "solver/mesh.h"
 #include "solver/packing_fcc.h"
+#include "solver/rigid_body.h"
 #include "solver/scenarios/scenario_support.h"
 
 namespace demcal::solver {
@@ -13,18 +15,8 @@ namespace {
 constexpr double kAnvilRadius = 1e-3;    // ISO 148-1 support radius [m]
 constexpr double kStrikerRadius = 2e-3;  // ISO 148-1 striker edge radius [m]
 constexpr double kClearTime = 50e-6;     // no striker force for this long: it is clear [s]
-
-// A cylinder of `radius` along y from y0 to y1 through (x, z), as overlapping spheres of that
-// radius every quarter radius (charpy.h). Returns the indices added.
-ParticleGroup add_cylinder(Particles& p, double x, double z, double y0, double y1, double radius) {
-  ParticleGroup g;
-  const int n = std::max(2, static_cast<int>(std::ceil((y1 - y0) / (0.25 * radius))) + 1);
-  for (int k = 0; k < n; ++k) {
-    const double y = y0 + (y1 - y0) * k / (n - 1);
-    g.push_back(static_cast<std::uint32_t>(p.add(x, y, z, radius, 1.0, 0.0, 293.15)));
-  }
-  return g;
-}
+constexpr int kFacets = 32;              // facets of the anvils' and striker's round edges
+constexpr double kStrikerAngle = 30;     // ISO 148-1 striker included angle [deg]
 
 }  // namespace
 
@@ -83,21 +75,13 @@ ScenarioResult CharpyScenario::run(const ParameterSet& given, const RunContext& 
   double y_lo = raw.y[0], y_hi = raw.y[0];
   for (double y : raw.y) y_lo = std::min(y_lo, y), y_hi = std::max(y_hi, y);
   Particles particles;
-  particles.reserve(raw.size() + 200);
+  particles.reserve(raw.size());
   for (std::size_t i = 0; i < raw.size(); ++i) {
     const double depth = raw.z[i] - z_bottom;  // above the notched face
     if (depth < notch && std::abs(raw.x[i]) < (notch - depth) * std::tan(half_angle)) continue;
     particles.add(raw.x[i], raw.y[i], raw.z[i], raw.radius[i], 1.0, 0.0, 293.15);
   }
   const auto specimen_count = static_cast<std::uint32_t>(particles.size());
-  // Fixtures, a small gap (5% of a radius) away so that no rod joins them to the specimen.
-  const double gap = 0.05 * r;
-  const ParticleGroup anvil_l =
-      add_cylinder(particles, -0.5 * span, z_bottom - r - gap - kAnvilRadius, y_lo - r, y_hi + r, kAnvilRadius);
-  const ParticleGroup anvil_r =
-      add_cylinder(particles, 0.5 * span, z_bottom - r - gap - kAnvilRadius, y_lo - r, y_hi + r, kAnvilRadius);
-  const double striker_z0 = z_top + r + gap + kStrikerRadius;
-  const ParticleGroup striker = add_cylinder(particles, 0.0, striker_z0, y_lo - r, y_hi + r, kStrikerRadius);
 
   SimulationOptions options = material_options(v, context.threads);
   options.packing_fraction = block.packing_fraction;
@@ -105,41 +89,66 @@ ScenarioResult CharpyScenario::run(const ParameterSet& given, const RunContext& 
   ParameterError error;
   auto sim = Simulation::create(std::move(particles), options, &error);
   if (sim == nullptr) return refuse(error);
-  sim->fix(anvil_l);
-  sim->fix(anvil_r);
-  const double mass = v.real("hammer_mass"), v0 = v.real("hammer_velocity");
-  double v_mid = -v0;  // leapfrog half-step velocity of the striker (along z)
-  sim->prescribe_velocity(striker, {0, 0, v_mid});
-  const double striker_ke0 = [&] {
-    double e = 0;
-    for (std::uint32_t i : striker) e += 0.5 * sim->particles().mass[i] * v0 * v0;
-    return e;
-  }();
 
-  const double end_time = v.real("end_time") > 0 ? v.real("end_time") : 2.0 * (height + gap) / v0 + 10 * kClearTime;
+  // Fixtures (charpy.h), a small gap (5% of a radius) away from the specimen's envelope.
+  const double gap = 0.05 * r, y_mid = 0.5 * (y_lo + y_hi), half_length = 0.5 * (y_hi - y_lo) + 2 * r;
+  const Eigen::Matrix3d identity = Eigen::Matrix3d::Identity();
+  for (const double side : {-1.0, 1.0}) {
+    Mesh anvil;
+    if (auto e = make_cylinder(kAnvilRadius, half_length, kFacets, &anvil)) return refuse(*e);
+    const Eigen::Vector3d at(side * 0.5 * span, y_mid, z_bottom - r - gap - kAnvilRadius);
+    if (auto e = sim->add_body(RigidBody::kinematic(std::move(anvil), at, identity, KinematicMotion{}))) {
+      return refuse(*e);
+    }
+  }
+  const double mass = v.real("hammer_mass"), v0 = v.real("hammer_velocity");
+  const double striker_z0 = z_top + r + gap;  // the striker edge's lowest point
+  {
+    Mesh edge;
+    if (auto e = make_rounded_wedge(kStrikerRadius, kStrikerAngle, height, half_length, kFacets, &edge)) {
+      return refuse(*e);
+    }
+    TranslatingMotion motion;
+    motion.mass = mass;
+    motion.velocity = Eigen::Vector3d(0, 0, -v0);
+    motion.axis = Eigen::Vector3d::UnitZ();
+    if (auto e = sim->add_body(RigidBody::translating(std::move(edge), Eigen::Vector3d(0, y_mid, striker_z0), identity,
+                                                      motion))) {
+      return refuse(*e);
+    }
+  }
+  const std::size_t striker = 2;
+  const RigidBody& hammer = sim->bodies()[striker];
+
+  // Without fracture the bar is pushed between the anvils: the striker travels the height
+  // plus half the span at most.
+  const double max_travel = height + 0.5 * span;
+  const double end_time = v.real("end_time") > 0 ? v.real("end_time") : 1.2 * max_travel / v0 + 10 * kClearTime;
   const double dt = sim->time_step();
   const std::uint64_t sample_every =
       std::max<std::uint64_t>(1, static_cast<std::uint64_t>(end_time / dt) / 4000);
   std::vector<double> ts, travel, force, absorbed;
-  double velocity = -v0, peak = 0, last_contact = 0;
+  double peak = 0, last_contact = 0;
   bool fractured = false;
   std::vector<std::uint8_t> member(sim->particles().size(), 0);
   std::fill(member.begin(), member.begin() + specimen_count, 1);
   const double min_piece = 0.1 * specimen_count;
+  const auto absorbed_now = [&] {
+    const double w = hammer.velocity().z();
+    return 0.5 * mass * (v0 * v0 - w * w);
+  };
 
   StepLoop loop(*sim, context, end_time);
   loop.after_step = [&] {
-    const double f = sim->resultant_force(striker)[2];  // the specimen pushes the striker up: f > 0
-    velocity = v_mid + 0.5 * dt * f / mass;
-    v_mid += dt * f / mass;
-    sim->prescribe_velocity(striker, {0, 0, v_mid});
+    // The specimen's push on the striker at this step's positions (loads not yet applied).
+    const double f = hammer.force.z();
     if (f != 0) last_contact = sim->time();
     peak = std::max(peak, std::abs(f));
     if (sim->steps() % sample_every != 0) return;
     ts.push_back(sim->time());
-    travel.push_back(striker_z0 - sim->particles().z[striker[0]]);
+    travel.push_back(striker_z0 - hammer.position().z());
     force.push_back(f);
-    absorbed.push_back(0.5 * mass * (v0 * v0 - velocity * velocity));
+    absorbed.push_back(absorbed_now());
   };
   loop.stop_when = [&]() -> std::string {
     if (!fractured && sim->broken_rods() > 0) {
@@ -147,28 +156,23 @@ ScenarioResult CharpyScenario::run(const ParameterSet& given, const RunContext& 
       fractured = pieces.size() >= 2 && static_cast<double>(pieces[1]) >= min_piece;
     }
     if (fractured && sim->time() - last_contact > kClearTime) return "specimen fractured and striker clear";
-    if (striker_z0 - sim->particles().z[striker[0]] > height) return "striker travelled the specimen height";
+    if (striker_z0 - hammer.position().z() > max_travel) return "striker travelled the height plus half the span";
     return "";
   };
   const LoopOutcome outcome = loop.run();
   if (!outcome.ok) return outcome.error;
 
   const EnergyBook book = sim->energy();
-  double striker_ke = 0;
-  for (std::uint32_t i : striker) {
-    const Particles& q = sim->particles();
-    striker_ke += 0.5 * q.mass[i] * (q.vx[i] * q.vx[i] + q.vy[i] * q.vy[i] + q.vz[i] * q.vz[i]);
-  }
   ScenarioOutput out;
   out.provenance = provenance_of(*sim, outcome);
-  out.scalars = {{"absorbed_energy", 0.5 * mass * (v0 * v0 - velocity * velocity), "J"},
-                 // External work on the specimen by the striker's spheres, less their own kinetic
-                 // energy change: the energy book's view of the same quantity.
-                 {"absorbed_energy_book", book.external_work - (striker_ke - striker_ke0), "J"},
+  out.scalars = {{"absorbed_energy", absorbed_now(), "J"},
+                 // The bodies' work on the specimen (the anvils are at rest and do none): the
+                 // energy book's view of the same quantity.
+                 {"absorbed_energy_book", book.external_work, "J"},
                  {"peak_force", peak, "N"},
                  {"broken_rods", static_cast<double>(sim->broken_rods()), ""},
                  {"fractured", fractured ? 1.0 : 0.0, ""},
-                 {"final_striker_velocity", -velocity, "m/s"}};
+                 {"final_striker_velocity", -hammer.velocity().z(), "m/s"}};
   out.series.push_back(make_series("striker_vs_time", {"time", "displacement", "force", "absorbed_energy"},
                                    {"s", "m", "N", "J"}, {ts, travel, force, absorbed}));
   out.series.push_back(make_series("striker_vs_displacement", {"displacement", "force", "absorbed_energy"},

@@ -7,22 +7,20 @@
 //    mm), packed from its lower corner; a lattice plane sits at x = 0 so the notch is centred
 //    on one. The V-notch of notch_depth and included notch_angle removes the spheres whose
 //    centres lie inside the V (its root radius of 0.25 mm is below any sphere size used here).
-//  - anvils: two cylinders of radius 1 mm (ISO 148-1's support radius), axes along y at
-//    x = +-span/2, just below the specimen; the striker: a cylinder of radius 2 mm (ISO's
-//    striker edge) along y above x = 0. Until the solver can hold rigid triangle meshes in its
-//    time loop, each fixture is a row of overlapping held spheres of the cylinder's radius
-//    along its axis (spacing a quarter radius: the envelope deviates from the cylinder by
-//    under 1% of its radius), touching the specimen by the same Hertz law the meshes use.
-//  - the striker moves along -z only; its velocity is integrated by leapfrog from the
-//    specimen's reaction, M dv/dt = F_z, and handed to its spheres as a prescribed velocity
-//    for each step. The solver books the work of prescribed particles trapezoidally with that
-//    same mid-step velocity, so the striker's loss of kinetic energy and the energy book's
-//    external work agree to round-off (both are reported).
+//  - anvils: two kinematic rigid cylinders (triangle meshes, 32 facets) of radius 1 mm (ISO
+//    148-1's support radius), axes along y at x = +-span/2, just below the specimen, at rest.
+//  - striker: a rigid triangle mesh of ISO 148-1's striker edge (2 mm radius, 30 degrees
+//    included angle), a RigidBody::translating of hammer_mass moving along z only, starting at
+//    hammer_velocity just above the specimen opposite the notch. Its own leapfrog integrator
+//    moves it under the specimen's contact force (rigid_body.h); the solver books the bodies'
+//    work as external work, so the striker's loss of kinetic energy and the energy book agree
+//    to round-off (both are reported).
 // Results: absorbed_energy = M (v0^2 - v^2) / 2 when the run stops; peak_force; broken_rods;
 // fractured = 1 when the specimen has split into two pieces each holding at least 10% of its
 // particles. The run stops once the specimen is fractured and the striker has felt no force
-// for 50 microseconds (it is clear of both halves), or when the striker has travelled the
-// specimen's height (an unbroken bar is then pushed between the anvils), or at end_time.
+// for 50 microseconds (it is clear of both halves: absorbed_energy is then the pendulum's
+// loss), or when the striker has travelled the specimen's height plus half the span (an
+// unbroken bar is by then folded and pushed between the anvils), or at end_time.
 #include "solver/scenarios/scenario.h"
 
 namespace demcal::solver {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "solver/mesh.h"
 #include "solver/rigid_body.h"
 #include "solver/scenarios/scenario_support.h"
 
@@ -12,32 +13,6 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kRoomTemperature = 293.15;  // SimulationOptions' initial temperature [K]
-
-struct ToolSphere {
-  double x, z;  // centre relative to the tool's reference (edge sphere) centre [m]
-};
-
-// The wedge's spheres in the x-z plane, relative to the edge sphere's centre (cutting_rig.h).
-std::vector<ToolSphere> tool_profile(double alpha, double gamma, double r, double rake_length, double flank_length,
-                                     double* tip_x, double* tip_z) {
-  const double drx = -std::sin(alpha), drz = std::cos(alpha);  // along the rake face, up
-  const double nrx = std::cos(alpha), nrz = std::sin(alpha);   // rake face normal, out (+x)
-  const double dfx = -std::cos(gamma), dfz = std::sin(gamma);  // along the flank face, back
-  const double nfx = -std::sin(gamma), nfz = -std::cos(gamma); // flank face normal, out (down)
-  // Edge sphere centre u (from the virtual tip): u . n_r = -r and u . n_f = -r.
-  const double det = nrx * nfz - nrz * nfx;
-  const double ux = (-r * nfz + r * nrz) / det, uz = (-nrx * r + nfx * r) / det;
-  std::vector<ToolSphere> s{{0, 0}};
-  const double step = 0.7 * r;
-  for (double t = ux * drx + uz * drz + step; t <= rake_length; t += step) {
-    s.push_back({t * drx - r * nrx - ux, t * drz - r * nrz - uz});
-  }
-  for (double t = ux * dfx + uz * dfz + step; t <= flank_length; t += step) {
-    s.push_back({t * dfx - r * nfx - ux, t * dfz - r * nfz - uz});
-  }
-  *tip_x = -ux, *tip_z = -uz;  // the virtual sharp tip relative to the edge sphere
-  return s;
-}
 
 double percentile(std::vector<double> v, double q) {
   if (v.empty()) return 0;
@@ -61,7 +36,7 @@ ScenarioResult run_cutting_rig(const ParamValues& v, const RunContext& context, 
   const double r = v.real("particle_radius");
   const double length = v.real("workpiece_length"), height = v.real("workpiece_height"),
                width = v.real("workpiece_width");
-  const double h = v.real("depth_of_cut"), alpha = v.real("rake_angle") * kDeg, gamma = v.real("clearance_angle") * kDeg;
+  const double h = v.real("depth_of_cut"), alpha = v.real("rake_angle") * kDeg;
   const double speed = v.real("cutting_speed");
   if (v.real("rake_angle") >= 90) {
     return refuse({"rake_angle"}, "rake_angle = " + num(v.real("rake_angle")) + " must be below 90 (the rake face would lie flat)");
@@ -98,24 +73,6 @@ ScenarioResult run_cutting_rig(const ParamValues& v, const RunContext& context, 
   const std::vector<double> x_start(particles.x.begin(), particles.x.end());
   const std::vector<double> z_start(particles.z.begin(), particles.z.end());
 
-  // Tool: edge sphere placed with its lowest point depth_of_cut below the top envelope and its
-  // front a small gap before the workpiece's left envelope.
-  double tip_dx = 0, tip_dz = 0;
-  const double rake_length = 4 * h + 2 * r, flank_length = 8 * r;
-  const std::vector<ToolSphere> profile = tool_profile(alpha, gamma, r, rake_length, flank_length, &tip_dx, &tip_dz);
-  double lowest = 0, front = 0;
-  for (const ToolSphere& s : profile) lowest = std::min(lowest, s.z - r), front = std::max(front, s.x + r);
-  const double gap = 0.05 * r;
-  const double edge_x0 = -r - gap - front, edge_z0 = z_top - h - lowest;
-  ParticleGroup tool;
-  std::vector<ToolSphere> tool_offset;  // each tool sphere relative to the edge sphere
-  for (double y = y_lo - r; y <= y_hi + r + 1e-12; y += r) {
-    for (const ToolSphere& s : profile) {
-      tool.push_back(static_cast<std::uint32_t>(particles.add(edge_x0 + s.x, y, edge_z0 + s.z, r, 1.0, 0.0, kRoomTemperature)));
-      tool_offset.push_back(s);
-    }
-  }
-
   SimulationOptions options = material_options(v, context.threads);
   options.packing_fraction = block.packing_fraction;
   options.rods.gap_tolerance = block.gap_tolerance;
@@ -124,7 +81,46 @@ ScenarioResult run_cutting_rig(const ParamValues& v, const RunContext& context, 
   if (sim == nullptr) return refuse(error);
   const ParticleGroup held = sim->select([&](double, double, double z) { return z < z_bottom + 2 * r; });
   sim->fix(held);
-  sim->prescribe_velocity(tool, {speed, 0, 0});
+
+  // Tool (cutting_rig.h): a rigid triangle mesh, its lowest edge point depth_of_cut below the
+  // top envelope and its tip a small gap before the workpiece's left envelope.
+  const double x_left = *std::min_element(sim->particles().x.begin(), sim->particles().x.end()) - r;
+  CuttingToolSpec spec;
+  spec.rake_angle = v.real("rake_angle");
+  spec.clearance_angle = v.real("clearance_angle");
+  spec.edge_radius = v.real("edge_radius");
+  const double rake_length = 4 * h + 2 * r;
+  spec.rake_face_length = rake_length;
+  spec.flank_face_length = 8 * r;
+  spec.half_width = 0.5 * (y_hi - y_lo) + 2 * r;
+  Mesh tool_mesh;
+  if (auto e = make_cutting_tool(spec, &tool_mesh)) return refuse(*e);
+  const Eigen::Vector3d edge = cutting_tool_lowest_point(spec);  // body frame, origin = virtual tip
+  const double gap = 0.05 * r;
+  const Eigen::Vector3d tip0(x_left - gap, 0.5 * (y_lo + y_hi), z_top - h - edge.z());
+  const double w_e = v.real("w_e"), b_e = v.real("b_e"), width_of_cut = v.real("width_of_cut");
+  const Eigen::Matrix3d identity = Eigen::Matrix3d::Identity();
+  if (elastic_tool) {
+    // The slice stands for width_of_cut of the tool's edge: a support with J, k and c scaled
+    // by slice_width / width_of_cut under the slice's torque moves as the real one does.
+    const double scale = slice_width / width_of_cut;
+    PivotMotion pivot;
+    pivot.pivot = tip0 + Eigen::Vector3d(-w_e, 0, b_e);
+    pivot.axis = Eigen::Vector3d::UnitY();
+    const double inertia = v.real("tool_mass") * (w_e * w_e + b_e * b_e);
+    const double omega = 2 * std::numbers::pi * v.real("support_frequency");
+    pivot.inertia = inertia * scale;
+    pivot.stiffness = inertia * omega * omega * scale;
+    pivot.damping = 2 * v.real("support_damping_ratio") * inertia * omega * scale;
+    pivot.carrier_velocity = Eigen::Vector3d(speed, 0, 0);
+    pivot.coupling_steps = static_cast<int>(v.integer("coupling_steps"));
+    if (auto e = sim->add_body(RigidBody::pivoting(std::move(tool_mesh), tip0, identity, pivot))) return refuse(*e);
+  } else {
+    KinematicMotion feed;
+    feed.velocity = Eigen::Vector3d(speed, 0, 0);
+    if (auto e = sim->add_body(RigidBody::kinematic(std::move(tool_mesh), tip0, identity, feed))) return refuse(*e);
+  }
+  const RigidBody& tool = sim->bodies().front();
 
   // Probes (cutting_rig.h).
   std::vector<ParticleGroup> probes;
@@ -137,20 +133,7 @@ ScenarioResult run_cutting_rig(const ParamValues& v, const RunContext& context, 
     std::erase_if(probes.back(), [&](std::uint32_t i) { return i >= workpiece; });
   }
 
-  // Elastic support (cutting_rig.h).
-  const double w_e = v.real("w_e"), b_e = v.real("b_e"), width_of_cut = v.real("width_of_cut");
-  RotationalOscillator support;
-  const int coupling = elastic_tool ? static_cast<int>(v.integer("coupling_steps")) : 1;
-  if (elastic_tool) {
-    support.inertia = v.real("tool_mass") * (w_e * w_e + b_e * b_e);
-    const double omega = 2 * std::numbers::pi * v.real("support_frequency");
-    support.stiffness = support.inertia * omega * omega;
-    support.damping = 2 * v.real("support_damping_ratio") * std::sqrt(support.stiffness * support.inertia);
-  }
-  const double tip_x0 = edge_x0 + tip_dx, tip_z0 = edge_z0 + tip_dz;  // virtual tip at t = 0
-  const double pivot_x0 = tip_x0 - w_e, pivot_z0 = tip_z0 + b_e;
-
-  const double travel_total = length + r + gap + front + tip_dx;  // until the tip passes the workpiece's end
+  const double travel_total = length + 2 * r + gap;  // until the tip passes the workpiece's end
   const double end_time = v.real("end_time") > 0 ? v.real("end_time") : travel_total / speed;
   const double dt = sim->time_step();
   const std::uint64_t sample_every = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(end_time / dt) / 2000);
@@ -161,62 +144,36 @@ ScenarioResult run_cutting_rig(const ParamValues& v, const RunContext& context, 
   std::vector<double> probe_peak(probes.size(), 0.0);
   double fc_sum = 0, fp_sum = 0;
   std::uint64_t window_steps = 0;
-  double torque_sum = 0, tip_drop = 0, depth_now = h;
-  int since_exchange = 0;
-  bool chip_measured = false;
-  double chip_thickness = 0;
+  double tip_drop = 0, depth_now = h;
+  constexpr int kChipSamples = 11;  // chip thickness samples over the steady window (cutting_rig.h)
+  int chip_samples_taken = 0;
+  std::vector<double> chip_samples;
   const double nrx = std::cos(alpha), nrz = std::sin(alpha), drx = -std::sin(alpha), drz = std::cos(alpha);
 
-  const auto tip_position = [&](double t, double* x, double* z) {
-    if (!elastic_tool) {
-      *x = tip_x0 + speed * t, *z = tip_z0;
-      return;
-    }
-    const double c = std::cos(support.angle), s = std::sin(support.angle);
-    const double rx = w_e, rz = -b_e;
-    *x = pivot_x0 + speed * t + rx * c + rz * s;
-    *z = pivot_z0 - rx * s + rz * c;
+  const double tip_z0 = tip0.z() + edge.z();
+  const auto tip_position = [&](double* x, double* z) {
+    const Eigen::Vector3d at = tool.to_world(edge);
+    *x = at.x(), *z = at.z();
   };
+  double tip_x0 = 0, tip_z_start = 0;
+  tip_position(&tip_x0, &tip_z_start);
 
   StepLoop loop(*sim, context, end_time);
   loop.after_step = [&] {
     const double t = sim->time();
-    Vec3 f{0, 0, 0};
-    double torque = 0;
     const Particles& p = sim->particles();
-    const double pivot_x = pivot_x0 + speed * t;
-    for (std::uint32_t i : tool) {
-      f[0] += p.fx[i], f[2] += p.fz[i];
-      if (elastic_tool) torque += (p.z[i] - pivot_z0) * p.fx[i] - (p.x[i] - pivot_x) * p.fz[i];
-    }
-    const double fc = -f[0] / slice_width, fp = f[2] / slice_width;  // per metre of width
+    // The workpiece's push on the tool at this step's positions: F_c = -F_x, F_p = +F_z.
+    const double fc = -tool.force.x() / slice_width, fp = tool.force.z() / slice_width;  // per metre of width
     double tip_x = 0, tip_z = 0;
-    tip_position(t, &tip_x, &tip_z);
+    tip_position(&tip_x, &tip_z);
     if (elastic_tool) {
-      // The slice stands for width_of_cut of the tool's edge: the support feels that much torque.
-      torque_sum += torque / slice_width * width_of_cut;
-      if (++since_exchange == coupling) {
-        const double interval = coupling * dt;
-        support.step(torque_sum / coupling, interval);
-        torque_sum = 0, since_exchange = 0;
-        // Velocities that bring each sphere to the pose of the extrapolated angle.
-        const double angle = support.angle + support.rate * interval;
-        const double c = std::cos(angle), s = std::sin(angle);
-        const double px = pivot_x0 + speed * (t + interval);
-        for (std::size_t k = 0; k < tool.size(); ++k) {
-          const std::uint32_t i = tool[k];
-          const double bx = edge_x0 + tool_offset[k].x - pivot_x0, bz = edge_z0 + tool_offset[k].z - pivot_z0;
-          const double tx = px + bx * c + bz * s, tz = pivot_z0 - bx * s + bz * c;
-          const std::uint32_t one[1] = {i};
-          sim->prescribe_velocity(one, {(tx - p.x[i]) / interval, 0, (tz - p.z[i]) / interval});
-        }
-      }
       tip_drop = std::max(tip_drop, tip_z0 - tip_z);
       depth_now = h + (tip_z0 - tip_z);
     }
     if (tip_x >= window_lo && tip_x <= window_hi) fc_sum += fc, fp_sum += fp, ++window_steps;
-    if (!chip_measured && tip_x >= window_hi) {
-      chip_measured = true;
+    if (chip_samples_taken < kChipSamples &&
+        tip_x >= window_lo + (window_hi - window_lo) * chip_samples_taken / (kChipSamples - 1)) {
+      ++chip_samples_taken;
       std::vector<double> d;
       for (std::uint32_t i = 0; i < workpiece; ++i) {
         if (z_start[i] <= z_top - h || x_start[i] >= tip_x) continue;
@@ -224,7 +181,7 @@ ScenarioResult run_cutting_rig(const ParamValues& v, const RunContext& context, 
         const double along = ex * drx + ez * drz, normal = ex * nrx + ez * nrz;
         if (along >= 0 && along <= rake_length && normal > 0) d.push_back(normal);
       }
-      chip_thickness = d.empty() ? 0.0 : percentile(d, 0.95) + r;
+      if (!d.empty()) chip_samples.push_back(percentile(d, 0.95) + r);
     }
     if (sim->steps() % sample_every != 0) return;
     ts.push_back(t);
@@ -240,13 +197,14 @@ ScenarioResult run_cutting_rig(const ParamValues& v, const RunContext& context, 
   };
   const LoopOutcome outcome = loop.run();
   if (!outcome.ok) return outcome.error;
+  const double chip_thickness = percentile(chip_samples, 0.5);
 
   const Particles& p = sim->particles();
   double max_rise = 0;
   for (std::uint32_t i = 0; i < workpiece; ++i) max_rise = std::max(max_rise, p.temperature[i] - kRoomTemperature);
   // Chip cohesion: the cut layer behind the tip, pieces held by intact rods.
   double tip_x = 0, tip_z = 0;
-  tip_position(sim->time(), &tip_x, &tip_z);
+  tip_position(&tip_x, &tip_z);
   std::vector<std::uint8_t> chip(p.size(), 0);
   std::size_t chip_count = 0;
   for (std::uint32_t i = 0; i < workpiece; ++i) {

@@ -5,23 +5,27 @@
 // Workpiece: workpiece_length (x) x workpiece_height (z) x workpiece_width (y) packed from the
 // origin, its two bottom (001) layers held. Its width for the per-metre forces is the number of
 // (010) sphere layers times a/2 (each layer of the fcc lattice stands for that much width, the
-// volume per sphere being a^3/4). Its sides are free: the solver has no periodic boundaries,
-// so the default slice is two lattice cells wide and behaves closer to plane stress than to
-// the chapter's plane strain.
+// volume per sphere being a^3/4). Its sides are free: the solver has no periodic boundaries
+// yet, so the default slice is about one lattice cell wide and behaves closer to plane stress
+// than to the chapter's plane strain.
 //
-// Tool: a wedge with rake_angle alpha and clearance_angle gamma (rake face leaning back by
-// alpha from +z, flank face rising by gamma behind the tip), cutting in +x with its lowest
-// point depth_of_cut below the workpiece's top envelope (highest centre + radius). Until the
-// solver's time loop holds rigid triangle meshes, its two faces are rows of overlapping held
-// spheres of particle_radius, centres one radius inside each face, every 0.7 radius along a
-// face (the envelope ripples by 6% of a radius) and every radius across the width; a sphere
-// touching both faces rounds the edge with the particle radius. Forces on the tool are the sums
-// over these spheres: cutting force F_c = -F_x, passive force F_p = +F_z.
+// Tool: a rigid triangle mesh (make_cutting_tool, mesh.h) with rake_angle alpha and
+// clearance_angle gamma (rake face leaning back by alpha from +z, flank face rising by gamma
+// behind the tip) and edge_radius, 4 h + 2 r of rake face and 8 r of flank, wider than the
+// slice by 2 r on each side; its lowest edge point depth_of_cut below the workpiece's top
+// envelope (highest centre + radius), its tip 0.05 r before the workpiece's left envelope. It
+// meets the spheres by the Hertz law with the run's friction (mesh_contact.h). cutting: a
+// kinematic body fed at cutting_speed along +x. The forces are the sum of the spheres' loads on
+// the mesh: cutting force F_c = -F_x, passive force F_p = +F_z.
 //
 // Steady state: the forces are averaged while the tool's tip travels from 25% to 75% of the
-// workpiece length (the window is reported). Chip: the cut layer's spheres that lie on the rake
-// face when the tip reaches 75% of the length; chip_thickness = their 95th-percentile distance
-// from the rake face plus a radius; chip_compression = chip_thickness / depth_of_cut;
+// workpiece length (the window is reported). Over the last ~1.2 mm of the cut the uncut layer
+// ahead of the tool shears off along the cutting plane as one block (an end effect of the free
+// far end), so the window must close before that: workpieces shorter than about 3 mm for
+// h = 0.4 mm do not reach a steady state. Chip: the cut layer's spheres that lie on the rake
+// face at 11 evenly spaced tip positions over the window; at each, their 95th-percentile
+// distance from the rake face plus a radius; chip_thickness = the median of those 11;
+// chip_compression = chip_thickness / depth_of_cut;
 // chip_largest_piece_share = the share of the cut layer's spheres (behind the tip at the end)
 // held together by intact rods in one piece.
 // Temperatures: probes are the workpiece spheres within 0.75 a of the points at x = L/2, y =
@@ -29,13 +33,14 @@
 // material (the chapter's probes in the chip move with it); each probe reports its largest
 // mean temperature rise. max_temperature_rise is over all workpiece spheres.
 //
-// Elastic tool (elastic_tool = true): the tool rotates about a pivot w_e behind and b_e above
-// its tip, carried at cutting_speed, with J = tool_mass (w_e^2 + b_e^2), k = J (2 pi
-// support_frequency)^2 and c = 2 support_damping_ratio sqrt(k J). Co-simulation: every
-// coupling_steps particle steps the axial torque of the spheres' forces about the pivot,
-// averaged over the interval, goes to the separate Newmark integrator (RotationalOscillator of
-// rigid_body.h), and the tool spheres get the velocities that bring them to the pose of the
-// extrapolated angle (angle + rate * interval) at the next exchange. tool_tip_drop is the
+// Elastic tool (elastic_tool = true): the mesh is a RigidBody::pivoting about a pivot w_e
+// behind and b_e above its tip, carried at cutting_speed, with J = tool_mass (w_e^2 + b_e^2),
+// k = J (2 pi support_frequency)^2 and c = 2 support_damping_ratio sqrt(k J) for width_of_cut
+// of edge (the slice's torque drives J, k and c scaled by slice width / width_of_cut).
+// Co-simulation (rigid_body.h): every coupling_steps particle steps the axial torque about the
+// pivot, averaged over the interval, goes to the separate Newmark integrator
+// (RotationalOscillator), and between exchanges the mesh moves with the extrapolated angle
+// (angle + rate * elapsed). tool_tip_drop is the
 // largest fall of the tip below its carried path; the series depth_of_cut is the initial depth
 // plus that fall against tool travel.
 #include "solver/scenarios/common_params.h"

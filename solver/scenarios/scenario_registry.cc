@@ -16,12 +16,12 @@ const ScenarioRegistry& ScenarioRegistry::builtin() {
     // `demcal scenarios` lists them.
     r.add({"tensile", "tensile test of a prismatic specimen pulled at a strain rate until it breaks", "1",
            [] { return std::make_unique<TensileScenario>(); }});
-    r.add({"charpy", "Charpy V-notch impact test: a striker of its own mass breaks a notched bar on two anvils", "1",
+    r.add({"charpy", "Charpy V-notch impact test: a striker of its own mass breaks a notched bar on two anvils", "2",
            [] { return std::make_unique<CharpyScenario>(); }});
-    r.add({"cutting", "orthogonal cutting of a workpiece by a rigid tool at a depth of cut and cutting speed", "1",
+    r.add({"cutting", "orthogonal cutting of a workpiece by a rigid tool at a depth of cut and cutting speed", "2",
            [] { return std::make_unique<CuttingScenario>(); }});
     r.add({"cutting_elastic_tool",
-           "orthogonal cutting with the tool on a rotational spring-damper, co-simulated with its own integrator", "1",
+           "orthogonal cutting with the tool on a rotational spring-damper, co-simulated with its own integrator", "2",
            [] { return std::make_unique<CuttingElasticToolScenario>(); }});
     return r;
   }();

@@ -106,6 +106,14 @@ LoopOutcome StepLoop::run() {
   LoopOutcome out;
   const std::uint64_t interval = std::max<std::uint64_t>(check_interval, 1);
   const double tolerance = sim_.options().divergence_tolerance;
+  // The balance error is relative to E_0 + |W_external|, and a specimen at rest with a rigid
+  // tool not yet touching has both at round-off (1e-30 J): an absolute floor, one millionth of
+  // the elastic energy of one rod at yield (1/2 E eps_y^2 A L0 for the first particle's size),
+  // keeps round-off from reading as divergence.
+  const double r0 = sim_.particles().size() > 0 ? sim_.particles().radius[0] : 0.0;
+  const RodParameters& rods = sim_.options().rods;
+  const double floor = 1e-6 * 0.5 * rods.rod_modulus * rods.yield_strain * rods.yield_strain * 3.14159265358979 * r0 *
+                       r0 * 2 * r0;
   std::uint64_t n = 0;
   while (true) {
     if (end_time_ > 0 && sim_.time() >= end_time_ * (1.0 - 1e-12)) {
@@ -117,7 +125,8 @@ LoopOutcome StepLoop::run() {
     if (++n % interval != 0) continue;
     const EnergyBook book = sim_.energy();
     const double total = book.stored() + book.dissipated() + book.external_work;
-    if (!std::isfinite(total) || std::abs(book.balance_error()) > tolerance) {
+    const double scale = std::abs(book.initial) + std::abs(book.external_work);
+    if (!std::isfinite(total) || std::abs(book.balance_residual()) > tolerance * std::max(scale, floor)) {
       out.ok = false;
       out.error.kind = ScenarioError::Kind::kDiverged;
       out.error.message = std::string(std::isfinite(total) ? "diverged_energy" : "diverged_non_finite") +

@@ -60,13 +60,36 @@ TEST(CuttingScenario, UnbuildableToolsAndDepthsAreRefusedNamingTheParameters) {
   EXPECT_EQ(std::get<ScenarioError>(blunt).parameters, (std::vector<std::string>{"rake_angle", "clearance_angle"}));
 }
 
-TEST(CuttingElasticToolScenario, CuttingMomentPullsTheTipIntoTheWorkpiece) {
+// The depth of cut against tool travel, read off the scenario's depth_of_cut series at the
+// first sample at or beyond `travel`.
+double depth_at(const std::variant<ScenarioOutput, ScenarioError>& r, double travel) {
+  if (std::holds_alternative<ScenarioError>(r)) return 0;
+  for (const SeriesResult& s : std::get<ScenarioOutput>(r).series) {
+    if (s.name != "depth_of_cut") continue;
+    for (std::size_t k = 0; k < s.values[0].size(); ++k) {
+      if (s.values[0][k] >= travel) return s.values[1][k];
+    }
+  }
+  ADD_FAILURE() << "no depth_of_cut sample at " << travel;
+  return 0;
+}
+
+TEST(CuttingElasticToolScenario, DepthOfCutGrowsWithFeedAsInFig1423) {
+  // Section 14.3.2.7's set-up (rod_modulus 5.9e10, initial depth 0.4 mm, 4 mm workpiece): the
+  // cutting moment pulls the tip in, and the deeper cut pulls harder, so the depth keeps
+  // growing with feed (cutting_elastic_tool.h gives the gain of that feedback).
   const auto r = run("cutting_elastic_tool", {});
-  EXPECT_GT(scalar(r, "tool_tip_drop"), 0);
+  EXPECT_LT(std::get<ScenarioOutput>(r).provenance.energy_balance_error, 0.01);
+  const double d1 = depth_at(r, 1e-3), d2 = depth_at(r, 2e-3), d25 = depth_at(r, 2.5e-3);
+  std::printf("depth of cut at 1 / 2 / 2.5 mm of travel: %.4f / %.4f / %.4f mm, tip drop %.4f mm\n", d1 * 1e3,
+              d2 * 1e3, d25 * 1e3, scalar(r, "tool_tip_drop") * 1e3);
+  EXPECT_GT(d1, 0.4e-3);
+  EXPECT_GT(d2 - d1, 0.02e-3);
+  EXPECT_GT(d25, d2);
   EXPECT_GT(scalar(r, "cutting_force"), 0);
-  // A stiffer support lets the tip drop less (quasi-static drop ~ moment / stiffness).
-  const auto stiff = run("cutting_elastic_tool", {{"support_frequency", 8e4}});
-  EXPECT_LT(scalar(stiff, "tool_tip_drop"), scalar(r, "tool_tip_drop"));
+  // A support 100 times stiffer (10 times the frequency) lets the tip drop far less.
+  const auto stiff = run("cutting_elastic_tool", {{"support_frequency", 1.2e4}});
+  EXPECT_LT(scalar(stiff, "tool_tip_drop"), 0.1 * scalar(r, "tool_tip_drop"));
 }
 
 }  // namespace
