@@ -10,10 +10,13 @@ std::size_t CellGrid::cell_of(double x, double y, double z) const {
     long c = static_cast<long>((v - origin) * inv_edge);
     return c < 0 ? 0 : (c >= n ? n - 1 : c);
   };
-  return static_cast<std::size_t>((coord(z, z0, nz) * ny + coord(y, y0, ny)) * nx + coord(x, x0, nx));
+  long cy = static_cast<long>((periodic.fold(y) - y0) * inv_edge_y);
+  cy = cy < 0 ? 0 : (cy >= ny ? ny - 1 : cy);
+  return static_cast<std::size_t>((coord(z, z0, nz) * ny + cy) * nx + coord(x, x0, nx));
 }
 
-void CellGrid::build(const Particles& p, double min_cell) {
+void CellGrid::build(const Particles& p, double min_cell, const PeriodicY& periodic_y) {
+  periodic = periodic_y;
   const std::size_t n = p.size();
   double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
   if (n > 0) {
@@ -26,8 +29,11 @@ void CellGrid::build(const Particles& p, double min_cell) {
   }
   double edge = min_cell;
   const double max_cells = 2.0 * static_cast<double>(std::max<std::size_t>(n, 1)) + 27.0;
+  if (periodic.on()) lo[1] = periodic.origin, hi[1] = periodic.origin + periodic.length;
   for (;;) {
-    const double cx = std::floor((hi[0] - lo[0]) / edge) + 1, cy = std::floor((hi[1] - lo[1]) / edge) + 1,
+    const double cy = periodic.on() ? std::max(1.0, std::floor(periodic.length / edge))
+                                    : std::floor((hi[1] - lo[1]) / edge) + 1;
+    const double cx = std::floor((hi[0] - lo[0]) / edge) + 1,
                  cz = std::floor((hi[2] - lo[2]) / edge) + 1;
     if (cx * cy * cz <= max_cells) {
       nx = static_cast<long>(cx), ny = static_cast<long>(cy), nz = static_cast<long>(cz);
@@ -36,6 +42,7 @@ void CellGrid::build(const Particles& p, double min_cell) {
     edge *= 1.26;  // doubles the volume per cell
   }
   x0 = lo[0], y0 = lo[1], z0 = lo[2], inv_edge = 1.0 / edge;
+  inv_edge_y = periodic.on() ? static_cast<double>(ny) / periodic.length : inv_edge;
   const std::size_t cells = static_cast<std::size_t>(nx * ny * nz);
   cell_start.assign(cells + 1, 0);
   cell_items.resize(n);

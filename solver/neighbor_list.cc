@@ -8,7 +8,7 @@
 
 namespace demcal::solver {
 
-void NeighborList::build(const Particles& p, const Rods& rods, double skin) {
+void NeighborList::build(const Particles& p, const Rods& rods, double skin, const PeriodicY& periodic) {
   const std::size_t n = p.size();
   skin_ = skin;
   ++builds_;
@@ -19,11 +19,11 @@ void NeighborList::build(const Particles& p, const Rods& rods, double skin) {
   second.clear(), sx.clear(), sy.clear(), sz.clear();
   double r_max = 0;
   for (double r : p.radius) r_max = std::max(r_max, r);
-  grid_.build(p, 2.0 * r_max + skin);
+  grid_.build(p, 2.0 * r_max + skin, periodic);
   std::size_t row_begin = 0;
   for (std::uint32_t i = 0; i < n; ++i) {
     grid_.for_each_candidate_of(i, p, [&](std::uint32_t a, std::uint32_t b) {
-      const double dx = p.x[b] - p.x[a], dy = p.y[b] - p.y[a], dz = p.z[b] - p.z[a];
+      const double dx = p.x[b] - p.x[a], dy = periodic.image(p.y[b] - p.y[a]), dz = p.z[b] - p.z[a];
       const double cut = p.radius[a] + p.radius[b] + skin;
       if (dx * dx + dy * dy + dz * dz >= cut * cut) return;
       const std::size_t r = rods.find(a, b);

@@ -19,8 +19,9 @@ namespace demcal::solver {
 
 class NeighborList {
  public:
-  // skin [m] > 0.
-  void build(const Particles& p, const Rods& rods, double skin);
+  // skin [m] > 0. With a periodic y (periodic.h) pairs are found and measured by their
+  // minimum image.
+  void build(const Particles& p, const Rods& rods, double skin, const PeriodicY& periodic = {});
 
   // True when some particle moved more than skin / 2 since the last build.
   [[nodiscard]] bool needs_rebuild(const Particles& p) const { return max_displacement(p) > 0.5 * skin_; }

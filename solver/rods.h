@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "solver/particles.h"
+#include "solver/periodic.h"
 
 namespace demcal::solver {
 
@@ -39,6 +40,7 @@ struct Rods {
 
 // Joins every pair whose gap |x_j - x_i| - (r_i + r_j) is below gap_tolerance * (r_i + r_j).
 // O(N) by a cell grid. Damping is left at zero (the Simulation sets it from rod_damping).
-Rods connect_touching_particles(const Particles& p, double gap_tolerance);
+// With a periodic y, pairs are joined across the boundary by their minimum image.
+Rods connect_touching_particles(const Particles& p, double gap_tolerance, const PeriodicY& periodic = {});
 
 }  // namespace demcal::solver

@@ -89,7 +89,8 @@ std::optional<ParameterError> Simulation::set_up() {
     if (p.flags[i] & kParticlePrescribed) prescribed_.push_back(static_cast<std::uint32_t>(i));
   }
   derive_laws();
-  rods_ = connect_touching_particles(p, o.rods.gap_tolerance);
+  const PeriodicY periodic = periodic_y();
+  rods_ = connect_touching_particles(p, o.rods.gap_tolerance, periodic);
 
   // Rod dashpots and the stable time step. Per particle, omega^2 <= 2 lambda_max(B_i) / m_i
   // with B_i = sum_j k_ij n n^T bounded by its largest absolute row sum (Gershgorin):
@@ -104,7 +105,7 @@ std::optional<ParameterError> Simulation::set_up() {
       const double inv_m = p.inv_mass[i] + p.inv_mass[j];
       const double m_eff = inv_m > 0 ? 1.0 / inv_m : 0.0;
       rods_.damping[r] = o.rods.rod_damping * 2.0 * std::sqrt(k * m_eff);
-      const double d[3] = {p.x[j] - p.x[i], p.y[j] - p.y[i], p.z[j] - p.z[i]};
+      const double d[3] = {p.x[j] - p.x[i], periodic.image(p.y[j] - p.y[i]), p.z[j] - p.z[i]};
       const double inv_l2 = rods_.inv_rest_length[r] * rods_.inv_rest_length[r];
       for (int a = 0; a < 3; ++a) {
         double s = 0;
@@ -168,7 +169,12 @@ std::optional<ParameterError> Simulation::set_up() {
   temperature0_.assign(p.temperature.begin(), p.temperature.end());
   heat_pending_.assign(n, 0.0);
   held_temperature_.assign(n, 0);
-  nl_.build(p, rods_, o.neighbor_skin * r_max);
+  if (periodic.on() && !(periodic.length > 2 * (2 * r_max + o.neighbor_skin * r_max))) {
+    return ParameterError{{"periodic_y"}, "periodic_y = " + std::to_string(periodic.length) +
+                                              " m must exceed twice the neighbour cut-off 2 (2 r_max + skin) = " +
+                                              std::to_string(2 * (2 * r_max + o.neighbor_skin * r_max)) + " m"};
+  }
+  nl_.build(p, rods_, o.neighbor_skin * r_max, periodic);
   allocate_scratch();
   return std::nullopt;
 }
@@ -472,7 +478,7 @@ void Simulation::update_neighbors() {
   const double half_skin = 0.5 * nl_.skin();
   if (rebuild_requested_ || displacement_bound_ > half_skin) {
     if (rebuild_requested_ || nl_.needs_rebuild(p_)) {
-      nl_.build(p_, rods_, nl_.skin());
+      nl_.build(p_, rods_, nl_.skin(), periodic_y());
       partition_rows();
       displacement_bound_ = 0;
       rebuild_requested_ = false;
@@ -484,6 +490,7 @@ void Simulation::update_neighbors() {
 }
 
 void Simulation::force_pass(int t) {
+  const PeriodicY per = periodic_y();
   ThreadScratch& s = scratch_[static_cast<std::size_t>(t)];
   const std::uint32_t a = rows_[static_cast<std::size_t>(t)], b = rows_[static_cast<std::size_t>(t) + 1];
   const std::uint32_t halo_end = halo_end_[static_cast<std::size_t>(t)];
@@ -532,7 +539,7 @@ void Simulation::force_pass(int t) {
       for (std::uint32_t r = row[i]; r < r_end; ++r) {
         if (is_broken[r]) continue;
         const std::uint32_t j = second[r];
-        const double dx = x[j] - xi, dy = y[j] - yi, dz = z[j] - zi;
+        const double dx = x[j] - xi, dy = per.image(y[j] - yi), dz = z[j] - zi;
         const double d = std::sqrt(dx * dx + dy * dy + dz * dz);
         const double inv_l0 = inv_len[r];
         const double strain = d * inv_l0 - 1.0;
@@ -591,7 +598,7 @@ void Simulation::force_pass(int t) {
     for (std::uint32_t i = a; i < b; ++i) {
       for (std::uint32_t k = nl_.row_start[i]; k < nl_.row_start[i + 1]; ++k) {
         const std::uint32_t j = nl_.second[k];
-        const double dx = x[j] - x[i], dy = y[j] - y[i], dz = z[j] - z[i];
+        const double dx = x[j] - x[i], dy = per.image(y[j] - y[i]), dz = z[j] - z[i];
         const double d2 = dx * dx + dy * dy + dz * dz;
         const double sum = p.radius[i] + p.radius[j];
         if (d2 >= sum * sum) {
@@ -743,6 +750,7 @@ void Simulation::compute_forces(bool and_step) {
 }
 
 void Simulation::heat_pass() {
+  const PeriodicY per = periodic_y();
   // Eq. (7) over intact rods (G = lambda A / L0) and touching contacts (G = lambda pi R* delta / d),
   // forward Euler over heat_interval steps; then eq. (6) with the pending plastic and friction heat.
   const double h = dt_ * heat_interval_;
@@ -761,7 +769,7 @@ void Simulation::heat_pass() {
     }
     for (std::uint32_t k = nl_.row_start[i]; k < nl_.row_start[i + 1]; ++k) {
       const std::uint32_t j = nl_.second[k];
-      const double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i], dz = p.z[j] - p.z[i];
+      const double dx = p.x[j] - p.x[i], dy = per.image(p.y[j] - p.y[i]), dz = p.z[j] - p.z[i];
       const double d = std::sqrt(dx * dx + dy * dy + dz * dz);
       const double overlap = p.radius[i] + p.radius[j] - d;
       if (overlap <= 0) continue;
@@ -882,6 +890,7 @@ RunReport Simulation::run(const RunControl& control) {
 // ---- probes -----------------------------------------------------------------------------------
 
 EnergyBook Simulation::energy() const {
+  const PeriodicY per = periodic_y();
   EnergyBook b;
   const Particles& p = p_;
   const std::size_t n = p.size();
@@ -894,14 +903,14 @@ EnergyBook Simulation::energy() const {
     for (std::uint32_t r = rods_.row_start[i]; r < rods_.row_start[i + 1]; ++r) {
       if (rods_.broken[r]) continue;
       const std::uint32_t j = rods_.second[r];
-      const double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i], dz = p.z[j] - p.z[i];
+      const double dx = p.x[j] - p.x[i], dy = per.image(p.y[j] - p.y[i]), dz = p.z[j] - p.z[i];
       const double strain = std::sqrt(dx * dx + dy * dy + dz * dz) * rods_.inv_rest_length[r] - 1.0;
       b.rod_elastic += rod_elastic_energy_density(rod_law_, strain, rods_.plastic_strain[r]) * rods_.area[r] /
                        rods_.inv_rest_length[r];
     }
     for (std::uint32_t k = nl_.row_start[i]; k < nl_.row_start[i + 1]; ++k) {
       const std::uint32_t j = nl_.second[k];
-      const double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i], dz = p.z[j] - p.z[i];
+      const double dx = p.x[j] - p.x[i], dy = per.image(p.y[j] - p.y[i]), dz = p.z[j] - p.z[i];
       const double overlap = p.radius[i] + p.radius[j] - std::sqrt(dx * dx + dy * dy + dz * dz);
       if (overlap <= 0) continue;
       const HertzPair c = hertz_.pair(p.radius[i], p.radius[j], p.inv_mass[i], p.inv_mass[j]);
@@ -946,6 +955,7 @@ double Simulation::temperature_near(const Vec3& point, double radius) const {
 }
 
 std::array<double, 9> Simulation::virial_stress(std::span<const std::uint32_t> group, double volume_per_particle) const {
+  const PeriodicY per = periodic_y();
   std::array<double, 9> sigma{};
   if (group.empty()) return sigma;
   std::vector<std::uint8_t> in(p_.size(), 0);
@@ -955,7 +965,7 @@ std::array<double, 9> Simulation::virial_stress(std::span<const std::uint32_t> g
       const std::uint32_t j = rods_.second[r];
       const int weight = in[i] + in[j];
       if (weight == 0 || rods_.broken[r]) continue;
-      const double d[3] = {p_.x[j] - p_.x[i], p_.y[j] - p_.y[i], p_.z[j] - p_.z[i]};
+      const double d[3] = {p_.x[j] - p_.x[i], per.image(p_.y[j] - p_.y[i]), p_.z[j] - p_.z[i]};
       const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
       const double strain = len * rods_.inv_rest_length[r] - 1.0;
       // The stored plastic strain was updated at these positions by the last force pass.

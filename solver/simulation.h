@@ -38,6 +38,7 @@
 #include "solver/neighbor_list.h"
 #include "solver/parameter_error.h"
 #include "solver/particles.h"
+#include "solver/periodic.h"
 #include "solver/rod_law.h"
 #include "solver/rigid_body.h"
 #include "solver/rods.h"
@@ -106,6 +107,8 @@ class Simulation {
   [[nodiscard]] const Rods& rods() const noexcept { return rods_; }
   [[nodiscard]] const NeighborList& neighbors() const noexcept { return nl_; }
   [[nodiscard]] const SimulationOptions& options() const noexcept { return options_; }
+  // The periodic boundary along y of the options (periodic.h); length 0 when there is none.
+  [[nodiscard]] PeriodicY periodic_y() const noexcept { return {options_.periodic_y, options_.periodic_y_origin}; }
   [[nodiscard]] double time() const noexcept { return time_; }
   [[nodiscard]] std::uint64_t steps() const noexcept { return step_; }
   [[nodiscard]] double time_step() const noexcept { return dt_; }

@@ -53,6 +53,7 @@ std::optional<ParameterError> validate(const SimulationOptions& o) {
       positive("time_step_safety", o.time_step_safety),
       positive("contact_reference_overlap", o.contact_reference_overlap),
       positive("divergence_tolerance", o.divergence_tolerance),
+      non_negative("periodic_y", o.periodic_y),
   };
   for (const auto& c : checks) {
     if (c) return c;

@@ -80,6 +80,9 @@ struct SimulationOptions {
   // Divergence: the run stops when |energy balance error| exceeds this share of the energy
   // scale (E_0 + |W_external|), or on a non-finite value, checked every check_interval steps.
   double divergence_tolerance = 0.5;
+  // Periodic boundary along y (periodic.h): period [m] (0: none) and the period's lower edge.
+  double periodic_y = 0.0;
+  double periodic_y_origin = 0.0;
 };
 
 // The one validator: the first broken rule, naming the parameter(s), or nullopt.

@@ -55,6 +55,7 @@ std::vector<ParamSpec> make_table() {
       real("depth_of_cut", "m", 0.2e-3, 1e-6, 0.01, "depth of cut h below the workpiece's top"),
       real("cutting_speed", "m/s", 1.667, 1e-3, 200, "tool feed speed along x"),
       real("width_of_cut", "m", 1e-3, 1e-6, 1.0, "width of cut the absolute forces (and the elastic tool's torque) refer to; chapter: 1 mm"),
+      integer("periodic_sides", 1, 0, 1, "1: the workpiece slice's y sides are periodic (plane strain; fcc only); 0: free"),
       real("edge_radius", "m", 0.0, 0.0, 1e-3, "cutting-edge radius of the tool (0: sharp)"),
       // --- elastically supported tool (section 14.3.2.7) ---
       real("w_e", "m", 0.02, 0, 1, "horizontal distance of the tool's pivot behind the tool tip"),

@@ -14,7 +14,7 @@ CuttingElasticToolScenario::CuttingElasticToolScenario() {
                             {"taylor_quinney", 0.9}, {"contact_modulus", 2.1e11}, {"friction", 0.3},
                             {"particle_radius", 0.04e-3}, "packing", "seed", {"workpiece_length", 4e-3},
                             {"workpiece_height", 1.3e-3}, {"workpiece_width", 0.23e-3}, "rake_angle", "clearance_angle",
-                            {"depth_of_cut", 0.4e-3}, "cutting_speed", "width_of_cut", "edge_radius", "w_e", "b_e", "tool_mass",
+                            {"depth_of_cut", 0.4e-3}, "cutting_speed", "width_of_cut", "edge_radius", "periodic_sides", "w_e", "b_e", "tool_mass",
                             {"support_frequency", 100.0}, "support_damping_ratio", "coupling_steps", {"time_step_safety", 0.5},
                             "end_time"});
   // The support's default stiffness: 0.5 kg at 100 Hz gives k = J (2 pi f)^2 = 395 N m/rad,
@@ -23,7 +23,7 @@ CuttingElasticToolScenario::CuttingElasticToolScenario() {
   // quick: the chapter's 4 mm long workpiece of cutting's quick spheres (0.06 mm) cut at 20 m/s,
   // 12 times faster: a 12 times lighter-and-faster support of the same stiffness (3.5 g at 1200
   // Hz: 398 N m/rad) keeps the ratio of the support's period to the cut's duration.
-  presets_["quick"] = {{"particle_radius", 0.06e-3}, {"workpiece_length", 4e-3}, {"workpiece_width", 0.17e-3},
+  presets_["quick"] = {{"particle_radius", 0.06e-3}, {"workpiece_length", 4e-3}, {"workpiece_width", 0.34e-3},
                        {"workpiece_height", 1.3e-3}, {"cutting_speed", 20.0}, {"time_step_safety", 0.7},
                        {"tool_mass", 3.5e-3}, {"support_frequency", 1200.0}};
   presets_["paper"] = {{"particle_radius", 0.04e-3}, {"workpiece_length", 4e-3}, {"cutting_speed", 1.667}};

@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "solver/mesh.h"
+#include "solver/packing_fcc.h"
 #include "solver/rigid_body.h"
 #include "solver/scenarios/scenario_support.h"
 
@@ -59,7 +60,19 @@ ScenarioResult run_cutting_rig(const ParamValues& v, const RunContext& context, 
     return refuse({"workpiece_height"}, "workpiece_height = " + num(height) +
                                             " must hold the deepest temperature probe (1 mm) above the held layers");
   }
-  auto packed = pack_box(v, {0, 0, 0, length, width, height});
+  // Periodic sides (cutting_rig.h): the width rounded to whole lattice cells, the sites of the
+  // period's upper edge left out (they are the images of those at y = 0).
+  const bool periodic = v.integer("periodic_sides") == 1 && v.choice("packing") != "inflated";
+  const double a = fcc_lattice_constant(r);
+  const double period = std::max(1.0, std::round(width / a)) * a;
+  if (periodic && !(period > 2 * 2.25 * r * (1 + 1e-9))) {
+    return refuse({"workpiece_width", "particle_radius"},
+                  "workpiece_width = " + num(width) + " gives a period of " + num(period) +
+                      " m, which must exceed twice the contact cut-off 4.5 particle_radius = " + num(4.5 * r) +
+                      " m (at least " + std::to_string(static_cast<int>(std::floor(4.5 * r / a)) + 1) +
+                      " lattice cells of " + num(a) + " m)");
+  }
+  auto packed = pack_box(v, {0, 0, 0, length, periodic ? period - 0.25 * a : width, height});
   if (auto* e = std::get_if<ScenarioError>(&packed)) return *e;
   PackedBlock& block = std::get<PackedBlock>(packed);
   Particles particles = std::move(block.particles);
@@ -69,13 +82,14 @@ ScenarioResult run_cutting_rig(const ParamValues& v, const RunContext& context, 
   double y_lo = particles.y[0], y_hi = particles.y[0];
   for (double y : particles.y) y_lo = std::min(y_lo, y), y_hi = std::max(y_hi, y);
   const double half_a = 0.5 * block.lattice_constant;
-  const double slice_width = (std::round((y_hi - y_lo) / half_a) + 1) * half_a;  // cutting_rig.h
+  const double slice_width = periodic ? period : (std::round((y_hi - y_lo) / half_a) + 1) * half_a;  // cutting_rig.h
   const std::vector<double> x_start(particles.x.begin(), particles.x.end());
   const std::vector<double> z_start(particles.z.begin(), particles.z.end());
 
   SimulationOptions options = material_options(v, context.threads);
   options.packing_fraction = block.packing_fraction;
   options.rods.gap_tolerance = block.gap_tolerance;
+  if (periodic) options.periodic_y = period, options.periodic_y_origin = -0.25 * a;
   ParameterError error;
   auto sim = Simulation::create(std::move(particles), options, &error);
   if (sim == nullptr) return refuse(error);
@@ -92,7 +106,8 @@ ScenarioResult run_cutting_rig(const ParamValues& v, const RunContext& context, 
   const double rake_length = 4 * h + 2 * r;
   spec.rake_face_length = rake_length;
   spec.flank_face_length = 8 * r;
-  spec.half_width = 0.5 * (y_hi - y_lo) + 2 * r;
+  // Wider than the slice: with periodic sides particles may drift past the period's edges.
+  spec.half_width = 0.5 * (y_hi - y_lo) + (periodic ? 10 : 2) * r;
   Mesh tool_mesh;
   if (auto e = make_cutting_tool(spec, &tool_mesh)) return refuse(*e);
   const Eigen::Vector3d edge = cutting_tool_lowest_point(spec);  // body frame, origin = virtual tip
