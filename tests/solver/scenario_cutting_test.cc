@@ -58,6 +58,14 @@ TEST(CuttingScenario, UnbuildableToolsAndDepthsAreRefusedNamingTheParameters) {
   const auto blunt = run("cutting", {{"rake_angle", 60.0}, {"clearance_angle", 30.0}});
   ASSERT_TRUE(std::holds_alternative<ScenarioError>(blunt));
   EXPECT_EQ(std::get<ScenarioError>(blunt).parameters, (std::vector<std::string>{"rake_angle", "clearance_angle"}));
+  // One lattice cell (0.17 mm of 0.06 mm spheres) is a period shorter than twice the contact
+  // cut-off: a sphere would meet its own image.
+  const auto narrow = run("cutting", {{"workpiece_width", 0.17e-3}});
+  ASSERT_TRUE(std::holds_alternative<ScenarioError>(narrow));
+  EXPECT_EQ(std::get<ScenarioError>(narrow).parameters, (std::vector<std::string>{"workpiece_width", "particle_radius"}));
+  // With free sides the same slice is buildable.
+  EXPECT_FALSE(std::holds_alternative<ScenarioError>(
+      run("cutting", {{"workpiece_width", 0.17e-3}, {"periodic_sides", 0.0}, {"end_time", 1e-7}})));
 }
 
 // The depth of cut against tool travel, read off the scenario's depth_of_cut series at the
