@@ -137,6 +137,7 @@ double Simulation::newmark_forces(bool commit, bool assemble) {
   const double beta_half = options_.heat.enabled ? 0.5 * options_.heat.taylor_quinney : 0.0;
   double viscous_power = 0;
   const double zero_n[3] = {0, 0, 0};
+  const PeriodicY per = periodic_y();  // minimum image along y, as in the explicit loops
 
   for (std::uint32_t i = 0; i < n; ++i) {
     const int di = w.dof[i];
@@ -147,7 +148,7 @@ double Simulation::newmark_forces(bool commit, bool assemble) {
         if (assemble) add_pair_block(w, di, dj, 0, 0, zero_n);  // keeps the pattern
         continue;
       }
-      const double d[3] = {p.x[j] - p.x[i], p.y[j] - p.y[i], p.z[j] - p.z[i]};
+      const double d[3] = {p.x[j] - p.x[i], per.image(p.y[j] - p.y[i]), p.z[j] - p.z[i]};
       const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
       const double inv_l0 = rods_.inv_rest_length[r];
       const double strain = len * inv_l0 - 1.0;
@@ -185,7 +186,7 @@ double Simulation::newmark_forces(bool commit, bool assemble) {
     for (std::uint32_t k = nl_.row_start[i]; k < nl_.row_start[i + 1]; ++k) {
       const std::uint32_t j = nl_.second[k];
       const int dj = w.dof[j];
-      const double d[3] = {p.x[j] - p.x[i], p.y[j] - p.y[i], p.z[j] - p.z[i]};
+      const double d[3] = {p.x[j] - p.x[i], per.image(p.y[j] - p.y[i]), p.z[j] - p.z[i]};
       const double d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
       const double sum = p.radius[i] + p.radius[j];
       if (d2 >= sum * sum) {
