@@ -15,6 +15,7 @@ option(DEMCAL_WERROR "Treat compiler warnings as errors" OFF)
 option(DEMCAL_OPENMP "Use OpenMP threads inside the solver when available" ON)
 option(DEMCAL_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(DEMCAL_BUILD_BENCH "Build the benchmarks in bench/" ON)
+option(DEMCAL_MPI "Build the MPI back end (demcal run --mpi) when MPI is found" ON)
 
 # Developers who run several builds side by side (worktrees, sanitizer builds) reuse
 # object files through ccache when it is installed; CI's clean machine has none and
@@ -57,6 +58,17 @@ pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt_cxx>=2.7)
 find_package(Threads REQUIRED)
 if(DEMCAL_OPENMP)
   find_package(OpenMP COMPONENTS CXX)
+endif()
+# MPI (issue 7): the C API only (the C++ bindings are deprecated), used by runner/mpi/ alone.
+# Without it everything builds as before and `--mpi` says how to get it.
+set(DEMCAL_WITH_MPI OFF)
+if(DEMCAL_MPI)
+  find_package(MPI COMPONENTS C)
+  if(MPI_C_FOUND)
+    set(DEMCAL_WITH_MPI ON)
+  else()
+    message(STATUS "MPI not found (libopenmpi-dev): demcal builds without its MPI back end")
+  endif()
 endif()
 
 # HDF5's FindHDF5 gives variables, not a target in CMake 3.25 for every layout: wrap them.

@@ -24,6 +24,11 @@ struct PointCompletion {
   // ScenarioError{kInternal} with a message that says which ("killed by signal 11 (SIGSEGV)").
   solver::ScenarioResult result;
   double wall_time_s = 0.0;
+  // The point did not run to an end through no fault of its own (the MPI rank running it was
+  // lost): the runner puts it back in the queue instead of recording `result` as its error.
+  bool retry = false;
+  // The host the point ran on, for its provenance; empty: this host.
+  std::string host{};
 };
 
 struct PointProgress {
@@ -34,6 +39,7 @@ struct PointProgress {
 class Executor {
  public:
   virtual ~Executor() = default;
+  // Points it can run at once; 0 when it has lost every worker it had (MPI) and cannot run any.
   [[nodiscard]] virtual int capacity() const = 0;
   [[nodiscard]] virtual int running() const = 0;
   // Starts the job; requires running() < capacity().

@@ -43,12 +43,12 @@ std::vector<db::Series> to_db_series(const std::vector<solver::SeriesResult>& se
 }
 
 db::Provenance to_db_provenance(const solver::ScenarioProvenance& p, const std::string& settings_json,
-                                double wall_time_s) {
+                                double wall_time_s, const std::string& host) {
   db::Provenance d;
   d.demcal_version = DEMCAL_VERSION;
   d.git_commit = DEMCAL_GIT_COMMIT;
   d.solver_settings_json = settings_json;
-  d.host = db::WorkerId::current().host;
+  d.host = host.empty() ? db::WorkerId::current().host : host;
   d.wall_time_s = p.wall_time > 0 ? p.wall_time : wall_time_s;
   d.particle_count = p.particles;
   d.rod_count = p.rods;
@@ -203,6 +203,18 @@ RunSummary run_queue(db::Store& store, Executor& executor, const solver::Scenari
     const db::PointRow row = it->second.row;
     running.erase(it);
     long_points.erase(c.point_id);
+    if (c.retry) {
+      // Lost with its worker (an MPI rank that died): back to the queue for another worker.
+      const std::string why = std::holds_alternative<solver::ScenarioError>(c.result)
+                                  ? std::get<solver::ScenarioError>(c.result).message
+                                  : std::string("its worker was lost");
+      if (auto s = store.release(row.id, worker); !s) {
+        progress_out << "warning: could not put point " << row.id << " back: " << s.error().message << "\n";
+      } else {
+        progress_out << "point " << row.id << " goes back to the queue: " << why << "\n";
+      }
+      return;
+    }
     if (auto* error = std::get_if<solver::ScenarioError>(&c.result)) {
       fail_point(row, error->message);
       return;
@@ -224,7 +236,7 @@ RunSummary run_queue(db::Store& store, Executor& executor, const solver::Scenari
     std::vector<db::ResultValue> results;
     for (const auto& s : output.scalars) results.push_back({s.name, s.value, s.unit});
     auto status = store.complete(row.id, worker, results,
-                                 to_db_provenance(output.provenance, row.parameters_json, c.wall_time_s), series_path);
+                                 to_db_provenance(output.provenance, row.parameters_json, c.wall_time_s, c.host), series_path);
     if (!status) {
       if (status.error().kind == db::DbErrorKind::lease_lost) {
         progress_out << "point " << row.id << ": result discarded, the point was cancelled or taken over ("
@@ -256,6 +268,10 @@ RunSummary run_queue(db::Store& store, Executor& executor, const solver::Scenari
         }
         running.erase(id);
       }
+      break;
+    }
+    if (executor.capacity() == 0) {
+      summary.fatal_error = "no worker is left to run points (every MPI worker rank was lost)";
       break;
     }
     if (!stopping) {

@@ -16,6 +16,8 @@ packages=(
   libhdf5-dev            # db: per-point time series (HDF5 1.10)
   libgtest-dev           # tests: GoogleTest
   libcli11-dev           # runner: the demcal command line
+  libopenmpi-dev         # runner: the MPI back end (demcal run --mpi), MPI C API
+  openmpi-bin            # mpirun, for the MPI tests and for running on a cluster
 )
 
 if [ "${1:-}" = "--print" ]; then

@@ -15,7 +15,8 @@ function(demcal_add_test_folder folder library)
     target_compile_definitions(${target} PRIVATE
       DEMCAL_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
       DEMCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-      DEMCAL_BINARY="$<TARGET_FILE:demcal>")
+      DEMCAL_BINARY="$<TARGET_FILE:demcal>"
+      DEMCAL_MPIEXEC="${MPIEXEC_EXECUTABLE}")
     add_dependencies(${target} demcal)  # command-line tests run the built binary
     # Files named *_long_test.cc hold validations that run for minutes: they get the ctest
     # label 'long', which the default run leaves out (scripts/test.sh runs ctest -LE long).
@@ -32,6 +33,10 @@ demcal_add_test_folder(studies demcal_studies)
 demcal_add_test_folder(db demcal_db)
 demcal_add_test_folder(runner demcal_runner)
 demcal_add_test_folder(cli demcal_runner)
+# The MPI back end's tests run `mpirun ... demcal run --mpi`: only in a build with MPI.
+if(DEMCAL_WITH_MPI)
+  demcal_add_test_folder(mpi demcal_runner)
+endif()
 
 # The layering rule as a test too, so a violation shows in ctest's summary.
 add_test(NAME layering.solver_studies_db_include_only_what_they_may

@@ -8,7 +8,6 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
-#include <thread>
 
 #include "runner/calibration_driver.h"
 #include "runner/calibration_objective.h"
@@ -16,6 +15,8 @@
 #include "runner/cli.h"
 #include "runner/command_support.h"
 #include "runner/commands/commands.h"
+#include "runner/mpi_backend.h"
+#include "runner/parallelism.h"
 #include "runner/process_pool.h"
 #include "runner/scenario_catalog.h"
 #include "studies/point.h"
@@ -30,6 +31,8 @@ struct CalibrateOptions {
   std::vector<std::string> sets;
   bool fresh = false;
   int jobs = 0;
+  bool mpi = false;
+  double mpi_timeout_s = 60.0;
 };
 
 std::string read_text(const std::string& path, bool* ok) {
@@ -68,7 +71,8 @@ nlohmann::json params_json(const studies::Calibration& c, const std::vector<doub
   return j;
 }
 
-int run_calibrate(const CalibrateOptions& o) {
+// `cluster`: the MPI worker ranks (rank 0 runs this), or nullptr for a local process pool.
+int run_calibrate(const CalibrateOptions& o, MpiCluster* cluster) {
   const auto& registry = solver::ScenarioRegistry::builtin();
   const studies::Catalog catalog = catalog_from_registry(registry);
   const std::string db_path = resolve_db_path(o.db);
@@ -158,14 +162,25 @@ int run_calibrate(const CalibrateOptions& o) {
   for (const auto& p : c.free) log << " " << p.name;
   log << ", at most " << c.max_evaluations << " evaluations\n";
 
-  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  ProcessPool pool(registry, o.jobs > 0 ? o.jobs : cores);
+  // The experiments of an evaluation run at once, one solver thread each (as before MPI), on
+  // the worker ranks or in a local pool of at most the cores available.
+  std::unique_ptr<ProcessPool> local_pool;
+  Executor* executor = nullptr;
+  if (cluster != nullptr) {
+    executor = &cluster->executor(0);
+    log << "mpi: " << cluster->worker_ranks() << " worker rank(s)\n" << cluster->describe();
+  } else {
+    const Split split = choose_split(available_cores(), 0, o.jobs, 1);
+    if (!split.note.empty()) log << "note: " << split.note << "\n";
+    local_pool = std::make_unique<ProcessPool>(registry, split.jobs);
+    executor = local_pool.get();
+  }
   RunOptions run_options;
   run_options.use_cache = !o.fresh;
   run_options.progress_interval_s = 1e9;  // the calibration prints its own line per iteration
   install_stop_handlers();
   std::ostringstream runner_log;
-  StoreObjective objective(*store, pool, registry, study, study_id, calibration_id, run_options, log);
+  StoreObjective objective(*store, *executor, registry, study, study_id, calibration_id, run_options, log);
   const auto summary = run_calibration(c, objective, [&](const IterationReport& r) {
     char line[256];
     std::snprintf(line, sizeof line, "  iteration %3lld: objective %-12.6g best %-12.6g", static_cast<long long>(r.iteration),
@@ -301,13 +316,33 @@ void add_calibrate_command(CLI::App& sub, CommandResult& result) {
   sub.add_option("--resume", o->resume, "continue a calibration that was stopped or killed");
   sub.add_option("--set", o->sets, "with --rerun: change a calibrate setting, e.g. --set algorithm=LN_SBPLX");
   sub.add_flag("--fresh", o->fresh, "run every evaluation's simulations even if they are in the cache");
-  sub.add_option("--jobs,-j", o->jobs, "experiments run at once (default: the cores)");
+  sub.add_option("--jobs,-j", o->jobs, "experiments run at once (with --mpi: per worker rank; default: the cores)");
+  sub.add_flag("--mpi", o->mpi, "run under mpirun/srun: the experiments of each evaluation run on the worker ranks");
+  sub.add_option("--mpi-timeout", o->mpi_timeout_s,
+                 "with --mpi: seconds of silence after which a worker rank is taken as lost (default 60)");
   add_db_option(sub, &o->db);
   add_format_option(sub, &o->format, {"table", "json"});
   sub.footer("Examples:\n  demcal calibrate studies/examples/charpy-energy-quick.json\n"
              "  demcal calibrate --rerun 1 --set algorithm=LN_SBPLX --set max_evaluations=80\n"
-             "  demcal calibrate --resume 1");
-  sub.callback([o, &result] { result.exit_status = run_calibrate(*o); });
+             "  demcal calibrate --resume 1\n"
+             "  mpirun -np 5 demcal calibrate --mpi studies/examples/charpy-plus-cutting.json");
+  sub.callback([o, &result] {
+    if (!o->mpi) {
+      result.exit_status = run_calibrate(*o, nullptr);
+      return;
+    }
+    if (!(o->mpi_timeout_s > 0)) {
+      std::cerr << "demcal: --mpi-timeout = " << o->mpi_timeout_s << ": must be a positive number of seconds\n";
+      result.exit_status = kExitUsage;
+      return;
+    }
+    MpiSettings settings;
+    settings.timeout_s = o->mpi_timeout_s;
+    settings.jobs = o->jobs;
+    settings.threads = 1;
+    result.exit_status = run_with_mpi(settings, solver::ScenarioRegistry::builtin(),
+                                      [&](MpiCluster& cluster) { return run_calibrate(*o, &cluster); }, std::cerr);
+  });
 }
 
 void add_calibrations_command(CLI::App& sub, CommandResult& result) {

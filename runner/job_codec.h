@@ -1,0 +1,19 @@
+#pragma once
+// Byte encoding of a PointJob (point id, scenario, resolved parameters, limits), for the
+// process that owns the database to hand a point to a worker in another process: an MPI rank
+// today. Like outcome_codec, raw host-endian values with length prefixes (both ends are the
+// same build); parameter values travel as their exact bits, so a point run from a decoded job
+// repeats the results of the same job run locally bit for bit.
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "runner/executor.h"
+
+namespace demcal::runner {
+
+std::string encode_job(const PointJob& job);
+// nullopt, with *error set, for bytes that are not a complete job.
+std::optional<PointJob> decode_job(std::string_view bytes, std::string* error);
+
+}  // namespace demcal::runner
