@@ -14,6 +14,7 @@
 #include <regex>
 #include <sstream>
 #include <thread>
+#include <vector>
 
 #include "cli/cli_test_support.h"
 
@@ -86,7 +87,9 @@ void expect_every_point_done_once(const std::string& database, int points) {
   for (const auto& row : rows) {
     EXPECT_EQ(row.at("state"), "done") << row;
     EXPECT_EQ(row.at("attempts"), 1) << "a point was run to its end more than once: " << row;
-    EXPECT_TRUE(fs::exists(row.at("series_path").get<std::string>())) << row;
+    // Stored relative to the database's folder.
+    const fs::path series = fs::path(database).parent_path() / row.at("series_path").get<std::string>();
+    EXPECT_TRUE(fs::exists(series)) << row;
   }
   const auto doubled = query(database,
                              "SELECT count(*) AS n FROM (SELECT point_id, name FROM results GROUP BY point_id, name "
@@ -134,10 +137,10 @@ TEST_F(MpiRun, AWorkerRankKilledMidStudyLosesNoPoint) {
   const std::string database = db("kill.db");
   ASSERT_EQ(run_demcal("submit " + study + " --db " + database).exit_status, 0);
   // --enable-recovery: OpenMPI's mpirun otherwise ends the whole job when one rank dies.
-  // A 5 s timeout: long against a heartbeat every 0.6 s even on a loaded machine, short for a test.
+  // An 8 s timeout: long against a heartbeat every second even on a loaded machine, short for a test.
   const fs::path rc_file = dir_ / "mpirun.rc";
   const std::string background = "(" + mpirun(3, "--enable-recovery") +
-                                 " run --mpi --threads 1 --mpi-timeout 5 --format json --db " + database + " > " +
+                                 " run --mpi --threads 1 --mpi-timeout 8 --format json --db " + database + " > " +
                                  (dir_ / "kill.out").string() + " 2> " + (dir_ / "kill.err").string() +
                                  "; echo $? > " + rc_file.string() + ") &";
   ASSERT_EQ(std::system(background.c_str()), 0);
@@ -179,18 +182,82 @@ TEST_F(MpiRun, AWorkerRankKilledMidStudyLosesNoPoint) {
   expect_every_point_done_once(database, 8);
 }
 
-// The quick Charpy calibration (one experiment per evaluation) and a two-experiment variant
-// of it, so that an evaluation's experiments are out on both worker ranks at once.
+TEST_F(MpiRun, AKilledRankZeroLeavesADatabaseThatAPlainRunResumes) {
+  const std::string study = write("six.json", kSixPoints);
+  const std::string database = db("resume.db");
+  ASSERT_EQ(run_demcal("submit " + study + " --db " + database).exit_status, 0);
+  const fs::path rc_file = dir_ / "mpirun.rc", pid_file = dir_ / "mpirun.pid";
+  const std::string background = "(" + mpirun(3, "") + " run --mpi --threads 1 --db " + database + " > " +
+                                 (dir_ / "r0.out").string() + " 2> " + (dir_ / "r0.err").string() + " & echo $! > " +
+                                 pid_file.string() + "; wait $!; echo $? > " + rc_file.string() + ") &";
+  ASSERT_EQ(std::system(background.c_str()), 0);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(300);
+  // Rank 0 is the child of mpirun that is not among the workers rank 0 lists.
+  std::vector<long> workers;
+  const std::regex worker(R"(rank [0-9]+ \([^,]*, pid ([0-9]+)\))");
+  while (workers.size() < 2 && std::chrono::steady_clock::now() < deadline) {
+    workers.clear();
+    const std::string text = err("r0");
+    for (auto it = std::sregex_iterator(text.begin(), text.end(), worker); it != std::sregex_iterator(); ++it) {
+      workers.push_back(std::stol((*it)[1]));
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  ASSERT_EQ(workers.size(), 2u) << err("r0");
+  long rank0 = 0;
+  {
+    FILE* pipe = popen(("pgrep -P $(cat " + pid_file.string() + ")").c_str(), "r");
+    char line[64];
+    while (pipe != nullptr && fgets(line, sizeof line, pipe) != nullptr) {
+      const long pid = std::atol(line);
+      if (pid != workers[0] && pid != workers[1]) rank0 = pid;
+    }
+    if (pipe != nullptr) pclose(pipe);
+  }
+  ASSERT_GT(rank0, 0);
+  bool killed = false;
+  while (!killed && !fs::exists(rc_file) && std::chrono::steady_clock::now() < deadline) {
+    const auto done = query(database, "SELECT count(*) AS n FROM points WHERE state = 'done'").at(0).at("n").get<int>();
+    if (done >= 1) killed = ::kill(static_cast<pid_t>(rank0), SIGKILL) == 0;
+    else std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ASSERT_TRUE(killed) << err("r0");
+  while (!fs::exists(rc_file) && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  const auto left = query(database, "SELECT count(*) AS n FROM points WHERE state != 'done'").at(0).at("n").get<int>();
+  EXPECT_GT(left, 0) << "the study finished before rank 0 was killed: the test lost its point";
+  // The points rank 0 had handed out are still leased to it: a plain run on this host sees
+  // its pid gone and takes them back at once.
+  auto resume = run_demcal("run --jobs 1 --threads 1 --format json --db " + database);
+  ASSERT_EQ(resume.exit_status, 0) << resume.output;
+  const auto rows = query(database, "SELECT state FROM points");
+  for (const auto& row : rows) EXPECT_EQ(row.at("state"), "done");
+  auto integrity = run_demcal("query \"PRAGMA integrity_check\" --format json --db " + database);
+  EXPECT_NE(integrity.output.find("ok"), std::string::npos) << integrity.output;
+}
+
+// The JSON summary a command prints as its last line.
+nlohmann::json last_line_json(std::string text) {
+  while (!text.empty() && text.back() == '\n') text.pop_back();
+  const auto start = text.rfind('\n');
+  return nlohmann::json::parse(start == std::string::npos ? text : text.substr(start + 1));
+}
+
+// Two experiments per evaluation (the same tensile target with and without extra damping), so
+// that an evaluation's experiments are out on both worker ranks at once; quick tensile points
+// on a 6 mm specimen keep it to seconds.
 TEST_F(MpiRun, ACalibrationUnderMpiEndsAtTheSameBestParameters) {
   const std::string study = write("two-experiments.json", R"({
-    "name": "charpy-two-speeds", "scenario": "charpy", "preset": "quick",
+    "name": "tensile-two-dampings", "scenario": "tensile", "preset": "quick",
+    "parameters": { "workpiece_length": "6 mm" },
     "calibrate": {
-      "free": { "max_strain": { "min": 0.005, "max": 0.2, "start": 0.03 } },
+      "free": { "rod_modulus": { "min": "30 GPa", "max": "90 GPa", "start": "50 GPa" } },
       "targets": [
-        { "quantity": "absorbed_energy", "value": "6.99 J", "sigma": "0.07 J" },
-        { "quantity": "absorbed_energy", "value": "6.99 J", "sigma": "0.2 J", "parameters": { "rod_damping": 0.05 } }
+        { "quantity": "youngs_modulus", "value": "40 GPa", "sigma": "1 GPa" },
+        { "quantity": "youngs_modulus", "value": "40 GPa", "sigma": "2 GPa", "parameters": { "rod_damping": 0.2 } }
       ],
-      "algorithm": "LN_BOBYQA", "max_evaluations": 8, "f_tolerance": 1e-4, "seed": 1
+      "algorithm": "LN_BOBYQA", "max_evaluations": 5, "seed": 1
     }
   })");
   const std::string local = db("local.db"), mpi = db("mpi.db");
@@ -198,7 +265,7 @@ TEST_F(MpiRun, ACalibrationUnderMpiEndsAtTheSameBestParameters) {
       << err("local");
   ASSERT_EQ(shell(mpirun(3, "") + " calibrate --mpi " + study + " --format json --db " + mpi, "mpi"), 0) << err("mpi");
   const std::string ta = out("local"), tb = out("mpi");
-  const auto a = nlohmann::json::parse(ta.substr(ta.rfind('{'))), b = nlohmann::json::parse(tb.substr(tb.rfind('{')));
+  const auto a = last_line_json(ta), b = last_line_json(tb);
   EXPECT_EQ(a.at("best"), b.at("best")) << ta << "\n" << tb;
   EXPECT_EQ(a.at("objective"), b.at("objective"));
   EXPECT_EQ(a.at("evaluations"), b.at("evaluations"));
