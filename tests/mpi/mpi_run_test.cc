@@ -128,6 +128,14 @@ TEST_F(MpiRun, ThreeRanksGiveTheResultsOfOneLocalJobBitForBit) {
   expect_every_point_done_once(mpi, 6);
 }
 
+TEST_F(MpiRun, OneRankAloneIsRefusedWithTheReason) {
+  const std::string database = db("one.db");
+  ASSERT_EQ(run_demcal("submit " + write("six.json", kSixPoints) + " --db " + database).exit_status, 0);
+  EXPECT_EQ(shell(mpirun(1, "") + " run --mpi --db " + database, "one"), 2) << err("one");
+  EXPECT_NE(err("one").find("--mpi needs at least 2 ranks"), std::string::npos) << err("one");
+  EXPECT_EQ(query(database, "SELECT count(*) AS n FROM points WHERE state = 'queued'").at(0).at("n"), 6);
+}
+
 TEST_F(MpiRun, AWorkerRankKilledMidStudyLosesNoPoint) {
   const std::string study = write("eight.json", R"({
     "name": "tensile-eight", "scenario": "tensile", "preset": "quick",
