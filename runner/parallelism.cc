@@ -5,25 +5,33 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <thread>
 
 namespace demcal::runner {
 namespace {
 
-// cgroup v2 "cpu.max": "<quota> <period>" in microseconds, or "max <period>" for no limit.
-// 0 when there is no readable limit.
+int quota_cores(double quota_us, double period_us) {
+  return quota_us > 0 && period_us > 0 ? std::max(1, static_cast<int>(std::ceil(quota_us / period_us))) : 0;
+}
+
+// The CPU quota of this process's cgroup (a container's --cpus): cgroup v2 "cpu.max"
+// ("<quota> <period>" in microseconds, "max" for none), else cgroup v1 cpu.cfs_quota_us
+// (-1 for none) over cpu.cfs_period_us. 0 when there is no readable limit.
 int cgroup_quota_cores() {
-  std::ifstream in("/sys/fs/cgroup/cpu.max");
-  std::string quota;
-  double period = 0;
-  if (!(in >> quota >> period) || quota == "max" || period <= 0) return 0;
-  try {
-    const double q = std::stod(quota);
-    return q > 0 ? std::max(1, static_cast<int>(std::ceil(q / period))) : 0;
-  } catch (...) {
-    return 0;
+  if (std::ifstream v2("/sys/fs/cgroup/cpu.max"); v2) {
+    std::string quota;
+    double period = 0;
+    if (!(v2 >> quota >> period) || quota == "max") return 0;
+    char* end = nullptr;
+    const double q = std::strtod(quota.c_str(), &end);
+    return end != quota.c_str() ? quota_cores(q, period) : 0;
   }
+  std::ifstream quota_file("/sys/fs/cgroup/cpu/cpu.cfs_quota_us"), period_file("/sys/fs/cgroup/cpu/cpu.cfs_period_us");
+  double quota = 0, period = 0;
+  if (!(quota_file >> quota) || !(period_file >> period)) return 0;
+  return quota_cores(quota, period);
 }
 
 }  // namespace
