@@ -6,6 +6,7 @@
 
 #include <cstdlib>
 #include <cstring>
+#include <iostream>
 #include <ostream>
 #include <vector>
 
@@ -55,6 +56,7 @@ class Cluster final : public MpiCluster {
     return executor_;
   }
   std::string describe() const override { return executor_.describe(); }
+  int lost_ranks() const { return executor_.lost_ranks(); }
 
  private:
   int world_size_;
@@ -94,8 +96,22 @@ int run_with_mpi(const MpiSettings& settings, const solver::ScenarioRegistry& re
   const int cores = cores_of_this_rank(rank);
   int status = 0;
   if (rank == 0) {
-    Cluster cluster(size, settings, log);  // its destructor tells the workers to stop
-    status = rank0(cluster);
+    int lost = 0;
+    {
+      Cluster cluster(size, settings, log);  // its destructor tells the workers to stop
+      status = rank0(cluster);
+      lost = cluster.lost_ranks();
+    }
+    if (lost > 0) {
+      // MPI_Finalize waits for every rank, the dead one too (OpenMPI 4.1 hangs there, as do
+      // the surviving workers): the work is stored, so end the job instead.
+      log << "demcal: " << lost << " worker rank(s) were lost: ending the MPI job with MPI_Abort (exit status "
+          << status << "); the results are stored\n"
+          << std::flush;
+      std::cout << std::flush;
+      MPI_Abort(MPI_COMM_WORLD, status);
+      std::_Exit(status);
+    }
   } else {
     mpi::Hello hello;
     hello.cores = cores;

@@ -276,6 +276,13 @@ std::string MpiExecutor::describe() const {
   return s.str();
 }
 
+int MpiExecutor::lost_ranks() const {
+  std::lock_guard lock(impl_->mutex);
+  int n = 0;
+  for (std::size_t r = 1; r < impl_->ranks.size(); ++r) n += impl_->ranks[r].lost ? 1 : 0;
+  return n;
+}
+
 int MpiExecutor::capacity() const {
   std::lock_guard lock(impl_->mutex);
   return impl_->capacity_locked();

@@ -32,6 +32,8 @@ class MpiExecutor final : public Executor {
   // each rank's cores for `points` waiting points (0: unknown) and sends the configuration.
   void configure(std::int64_t points);
   [[nodiscard]] std::string describe() const;
+  // How many worker ranks were taken as lost.
+  [[nodiscard]] int lost_ranks() const;
 
   [[nodiscard]] int capacity() const override;
   [[nodiscard]] int running() const override;
