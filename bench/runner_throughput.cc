@@ -54,7 +54,8 @@ int main(int argc, char** argv) {
     "parameters": { "workpiece_length": "6 mm" }, "sweep": { "grid": { "rod_modulus": [)" << grid << "] } } }\n";
 
   const std::string bin = DEMCAL_BINARY;
-  const std::string mpirun = std::string("OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 ") +
+  const std::string mpirun = std::string("OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 "
+                                         "OMPI_MCA_btl_vader_single_copy_mechanism=none ") +
                              DEMCAL_MPIEXEC + " --oversubscribe";
   struct Config {
     std::string label, command;

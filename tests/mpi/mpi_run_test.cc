@@ -31,10 +31,12 @@ std::string read_text(const fs::path& p) {
   return s.str();
 }
 
-// mpirun with what a container's root needs, and a wall-clock limit so a hang fails the test
+// mpirun with what a container's root needs (and no cross-memory-attach copies, which
+// containers without ptrace rights refuse), and a wall-clock limit so a hang fails the test
 // instead of the whole suite.
 std::string mpirun(int ranks, const std::string& extra) {
-  return "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 timeout 400 " + std::string(DEMCAL_MPIEXEC) +
+  return "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_btl_vader_single_copy_mechanism=none "
+         "timeout 400 " + std::string(DEMCAL_MPIEXEC) +
          " --oversubscribe " + extra + " -np " + std::to_string(ranks) + " " + DEMCAL_BINARY;
 }
 
@@ -74,6 +76,24 @@ constexpr const char* kSixPoints = R"({
   "parameters": { "workpiece_length": "6 mm" },
   "sweep": { "grid": { "rod_modulus": ["40 GPa", "48 GPa", "56 GPa", "64 GPa", "72 GPa", "80 GPa"] } }
 })";
+
+// The pids whose parent is `parent`, from /proc (a clean Debian has no pgrep).
+std::vector<long> children_of(long parent) {
+  std::vector<long> out;
+  for (const auto& entry : fs::directory_iterator("/proc")) {
+    const std::string name = entry.path().filename().string();
+    if (name.empty() || name.find_first_not_of("0123456789") != std::string::npos) continue;
+    const std::string stat = read_text(entry.path() / "stat");
+    // "pid (comm) state ppid ...": comm may hold spaces, so read after its closing parenthesis.
+    const auto close = stat.rfind(')');
+    if (close == std::string::npos) continue;
+    std::istringstream rest(stat.substr(close + 1));
+    std::string state;
+    long ppid = 0;
+    if (rest >> state >> ppid && ppid == parent) out.push_back(std::stol(name));
+  }
+  return out;
+}
 
 nlohmann::json query(const std::string& database, const std::string& sql) {
   auto q = run_demcal("query \"" + sql + "\" --format json --db " + database);
@@ -167,7 +187,7 @@ TEST_F(MpiRun, AWorkerRankKilledMidStudyLosesNoPoint) {
   ASSERT_GT(pid, 0) << err("kill");
   bool killed = false;
   while (!killed && !fs::exists(rc_file) && std::chrono::steady_clock::now() < deadline) {
-    const bool has_child = std::system(("pgrep -P " + std::to_string(pid) + " > /dev/null").c_str()) == 0;
+    const bool has_child = !children_of(pid).empty();
     const auto done = query(database, "SELECT count(*) AS n FROM points WHERE state = 'done'").at(0).at("n").get<int>();
     if (has_child && done >= 1) {
       killed = ::kill(static_cast<pid_t>(pid), SIGKILL) == 0;
@@ -213,14 +233,8 @@ TEST_F(MpiRun, AKilledRankZeroLeavesADatabaseThatAPlainRunResumes) {
   }
   ASSERT_EQ(workers.size(), 2u) << err("r0");
   long rank0 = 0;
-  {
-    FILE* pipe = popen(("pgrep -P $(cat " + pid_file.string() + ")").c_str(), "r");
-    char line[64];
-    while (pipe != nullptr && fgets(line, sizeof line, pipe) != nullptr) {
-      const long pid = std::atol(line);
-      if (pid != workers[0] && pid != workers[1]) rank0 = pid;
-    }
-    if (pipe != nullptr) pclose(pipe);
+  for (long pid : children_of(std::stol(read_text(pid_file)))) {
+    if (pid != workers[0] && pid != workers[1]) rank0 = pid;
   }
   ASSERT_GT(rank0, 0);
   bool killed = false;
