@@ -20,6 +20,8 @@ packages=(
   python3-h5py           # tests: the snapshot acceptance check reads HDF5 behind the XDMF file
   chromium               # tests: the report page is loaded in headless chromium (no JS errors)
   fonts-dejavu-core      # plots and report screenshots: the font gnuplot and the page name
+  libopenmpi-dev         # runner: the MPI back end (demcal run --mpi), MPI C API
+  openmpi-bin            # mpirun, for the MPI tests and for running on a cluster
 )
 
 if [ "${1:-}" = "--print" ]; then
