@@ -16,6 +16,16 @@ struct PointJob {
   solver::ParameterSet parameters;  // complete: resolve_parameters has run
   double timeout_s = 0.0;           // wall-clock limit of the run; 0: none
   int threads = 1;                  // OpenMP threads the solver may use
+  // Where the point's series file goes (the runner has made its folder); empty: the executor
+  // returns the series in the result and the runner writes the file. When set, an executor
+  // may write the file itself under a temporary name beside it (PointCompletion::series_file):
+  // the runner renames it into place and commits the row after the rename.
+  std::string series_path;
+  bool sync_series = false;         // fdatasync the series file before reporting it
+  // The point's checkpoint (a scenario whose Simulation can checkpoint saves it there every
+  // checkpoint_interval_s of wall time, and resumes from it when it exists); empty: none.
+  std::string checkpoint_path;
+  double checkpoint_interval_s = 300.0;
 };
 
 struct PointCompletion {
@@ -24,11 +34,15 @@ struct PointCompletion {
   // ScenarioError{kInternal} with a message that says which ("killed by signal 11 (SIGSEGV)").
   solver::ScenarioResult result;
   double wall_time_s = 0.0;
+  // The series, already written by the worker to this temporary file (complete; synced if the
+  // job asked); the result's series are then empty. Empty: the runner writes them.
+  std::string series_file;
 };
 
 struct PointProgress {
   std::int64_t point_id = 0;
   double simulated_time = 0.0, end_time = 0.0;
+  int checkpoints = 0;  // checkpoints the point has saved so far in this run
 };
 
 class Executor {

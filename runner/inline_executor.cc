@@ -11,6 +11,12 @@ void InlineExecutor::start(PointJob job) {
   const auto t0 = std::chrono::steady_clock::now();
   solver::RunContext context;
   context.threads = job.threads;
+  solver::CheckpointSettings checkpoint;
+  if (!job.checkpoint_path.empty()) {
+    checkpoint.path = job.checkpoint_path;
+    checkpoint.interval_s = job.checkpoint_interval_s;
+    context.checkpoint = &checkpoint;
+  }
   PointCompletion c;
   c.point_id = job.point_id;
   c.result = run_job(registry_, job, context);

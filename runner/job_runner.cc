@@ -14,6 +14,7 @@
 
 #include "demcal_version.h"
 #include "db/series_file.h"
+#include "runner/point_files.h"
 #include "runner/scenario_catalog.h"
 
 namespace demcal::runner {
@@ -27,19 +28,6 @@ using SteadyClock = std::chrono::steady_clock;
 
 double seconds_since(SteadyClock::time_point t) {
   return std::chrono::duration<double>(SteadyClock::now() - t).count();
-}
-
-std::vector<db::Series> to_db_series(const std::vector<solver::SeriesResult>& series) {
-  std::vector<db::Series> out;
-  for (const auto& s : series) {
-    db::Series d;
-    d.name = s.name;
-    for (std::size_t c = 0; c < s.columns.size(); ++c) {
-      d.columns.push_back({s.columns[c], c < s.units.size() ? s.units[c] : "", s.values.at(c)});
-    }
-    out.push_back(std::move(d));
-  }
-  return out;
 }
 
 db::Provenance to_db_provenance(const solver::ScenarioProvenance& p, const std::string& settings_json,
@@ -136,6 +124,8 @@ RunSummary run_queue(db::Store& store, Executor& executor, const solver::Scenari
   struct Running {
     db::PointRow row;
     SteadyClock::time_point last_heartbeat;
+    std::string checkpoint_path;  // where the point checkpoints (removed once it is done)
+    bool checkpoint_recorded = false;
   };
   std::map<std::int64_t, Running> running;
   std::map<std::int64_t, PointProgress> long_points;
@@ -180,6 +170,20 @@ RunSummary run_queue(db::Store& store, Executor& executor, const solver::Scenari
     job.scenario = row.scenario;
     job.timeout_s = options.timeout_s;
     job.threads = options.threads_per_point;
+    job.sync_series = options.sync_series;
+    job.checkpoint_interval_s = options.checkpoint_interval_s;
+    if (auto path = store.series_path_for(row.study_id, row.id)) {
+      job.series_path = *path;
+    } else {
+      fail_point(row, "cannot place its series file: " + path.error().message);
+      return true;
+    }
+    // A point taken over resumes from the checkpoint its former holder recorded.
+    if (!row.checkpoint_path.empty()) {
+      job.checkpoint_path = row.checkpoint_path;
+    } else if (auto path = store.checkpoint_path_for(row.study_id, row.id)) {
+      job.checkpoint_path = *path;
+    }
     std::string error;
     if (!parse_parameters_json(row.parameters_json, &job.parameters, &error)) {
       fail_point(row, error);
@@ -192,8 +196,9 @@ RunSummary run_queue(db::Store& store, Executor& executor, const solver::Scenari
       return true;
     }
     job.parameters = std::get<solver::ParameterSet>(std::move(resolved));
+    const std::string job_checkpoint = job.checkpoint_path;
     executor.start(std::move(job));
-    running[row.id] = Running{row, SteadyClock::now()};
+    running[row.id] = Running{row, SteadyClock::now(), job_checkpoint, false};
     return true;
   };
 
@@ -201,23 +206,37 @@ RunSummary run_queue(db::Store& store, Executor& executor, const solver::Scenari
     auto it = running.find(c.point_id);
     if (it == running.end()) return;
     const db::PointRow row = it->second.row;
+    const std::string checkpoint_path = it->second.checkpoint_path;
     running.erase(it);
     long_points.erase(c.point_id);
     if (auto* error = std::get_if<solver::ScenarioError>(&c.result)) {
+      if (!c.series_file.empty()) std::filesystem::remove(c.series_file);
       fail_point(row, error->message);
+      // A failed point starts over when retried: its checkpoint may be what failed it.
+      remove_point_checkpoint(checkpoint_path);
       return;
     }
     auto& output = std::get<solver::ScenarioOutput>(c.result);
     std::string series_path;
-    if (!output.series.empty()) {
+    if (!c.series_file.empty() || !output.series.empty()) {
       auto path = store.series_path_for(row.study_id, row.id);
       if (!path) {
         fail_point(row, "cannot place its series file: " + path.error().message);
         return;
       }
-      if (auto s = db::write_series_file(*path, to_db_series(output.series)); !s) {
-        fail_point(row, "cannot write its series file: " + s.error().message);
-        return;
+      // Renamed into place only when complete; the row that names it is committed after.
+      if (!c.series_file.empty()) {
+        if (auto s = install_series_file(c.series_file, *path, options.sync_series); !s) {
+          fail_point(row, "cannot install its series file: " + s.error().message);
+          return;
+        }
+      } else {
+        db::SeriesWriteOptions write_options;
+        write_options.sync_file = write_options.sync_directory = options.sync_series;
+        if (auto s = db::write_series_file(*path, to_db_series(output.series), write_options); !s) {
+          fail_point(row, "cannot write its series file: " + s.error().message);
+          return;
+        }
       }
       series_path = *path;
     }
@@ -235,7 +254,7 @@ RunSummary run_queue(db::Store& store, Executor& executor, const solver::Scenari
       if (!series_path.empty()) std::filesystem::remove(series_path);
       return;
     }
-    if (!row.checkpoint_path.empty()) std::filesystem::remove(row.checkpoint_path);
+    remove_point_checkpoint(checkpoint_path);
     ++summary.done;
   };
 
@@ -284,7 +303,18 @@ RunSummary run_queue(db::Store& store, Executor& executor, const solver::Scenari
     }
     std::vector<PointProgress> progress;
     auto completions = executor.poll(0.5, &progress);
-    for (const PointProgress& p : progress) long_points[p.point_id] = p;
+    for (const PointProgress& p : progress) {
+      long_points[p.point_id] = p;
+      // The first checkpoint of a point is recorded in its row, for whoever takes it over.
+      auto it = running.find(p.point_id);
+      if (p.checkpoints > 0 && it != running.end() && !it->second.checkpoint_recorded) {
+        it->second.checkpoint_recorded = true;
+        if (auto s = store.set_checkpoint(p.point_id, worker, it->second.checkpoint_path); !s) {
+          progress_out << "warning: could not record the checkpoint of point " << p.point_id << ": "
+                       << s.error().message << "\n";
+        }
+      }
+    }
     for (PointCompletion& c : completions) store_completion(c);
     for (auto& [id, r] : running) {
       if (seconds_since(r.last_heartbeat) < options.heartbeat_s) continue;

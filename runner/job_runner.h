@@ -23,6 +23,13 @@ struct RunOptions {
   double heartbeat_s = 10.0;    // how often running points' leases are renewed
   double idle_poll_s = 1.0;     // how often an idle runner looks for work (or for others' points)
   int threads_per_point = 1;
+  // A point running longer than this (wall time) checkpoints itself beside the database, and
+  // a point taken over resumes from its last checkpoint (scenarios that can checkpoint).
+  double checkpoint_interval_s = 300.0;
+  // Flush each series file (fdatasync, then the folder after the rename) before its row is
+  // committed: survives a power loss, at one or two disk flushes per point. Off, a finished
+  // result still survives kill -9 of the runner (docs/architecture.md, "Durability").
+  bool sync_series = false;
   bool progress_bar = false;    // a redrawn bar (stderr is a terminal) instead of plain lines
   double progress_interval_s = 2.0;  // plain progress lines at most this often
   // Stop requests: 1 = finish running points and stop, 2 = stop them now and put them back.

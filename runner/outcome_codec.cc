@@ -167,6 +167,72 @@ std::optional<solver::ScenarioResult> decode_result(std::string_view bytes, std:
   return fail("unknown tag");
 }
 
+std::string encode_job(const PointJob& job) {
+  Writer w;
+  w.put(job.point_id);
+  w.put_string(job.scenario);
+  w.put<std::uint64_t>(job.parameters.size());
+  for (const auto& [name, value] : job.parameters) {
+    w.put_string(name);
+    if (const auto* d = std::get_if<double>(&value)) {
+      w.put<std::uint8_t>(0);
+      w.put(*d);
+    } else {
+      w.put<std::uint8_t>(1);
+      w.put_string(std::get<std::string>(value));
+    }
+  }
+  w.put(job.timeout_s);
+  w.put(job.threads);
+  w.put_string(job.series_path);
+  w.put<std::uint8_t>(job.sync_series ? 1 : 0);
+  w.put_string(job.checkpoint_path);
+  w.put(job.checkpoint_interval_s);
+  return w.take();
+}
+
+std::optional<PointJob> decode_job(std::string_view bytes, std::string* error) {
+  Reader r(bytes);
+  auto fail = [&](const char* what) -> std::optional<PointJob> {
+    if (error != nullptr) *error = std::string("malformed job message: ") + what;
+    return std::nullopt;
+  };
+  PointJob job;
+  std::uint64_t n = 0;
+  if (!r.get(job.point_id) || !r.get_string(job.scenario) || !r.get(n) || !r.plausible_count(n, 10)) {
+    return fail("header");
+  }
+  for (std::uint64_t i = 0; i < n; ++i) {
+    std::string name;
+    std::uint8_t tag = 0;
+    if (!r.get_string(name) || !r.get(tag)) return fail("parameter");
+    if (tag == 0) {
+      double d = 0;
+      if (!r.get(d)) return fail("parameter value");
+      job.parameters[name] = d;
+    } else {
+      std::string text;
+      if (!r.get_string(text)) return fail("parameter value");
+      job.parameters[name] = std::move(text);
+    }
+  }
+  std::uint8_t sync = 0;
+  if (!r.get(job.timeout_s) || !r.get(job.threads) || !r.get_string(job.series_path) || !r.get(sync) ||
+      !r.get_string(job.checkpoint_path) || !r.get(job.checkpoint_interval_s) || !r.empty()) {
+    return fail("settings");
+  }
+  job.sync_series = sync != 0;
+  return job;
+}
+
+std::string encode_checkpoint_frame() { return frame(FrameKind::kCheckpoint, {}); }
+
+std::string encode_series_file_frame(const std::string& temporary_path) {
+  return frame(FrameKind::kSeriesFile, temporary_path);
+}
+
+std::string encode_job_frame(const PointJob& job) { return frame(FrameKind::kJob, encode_job(job)); }
+
 std::string encode_progress_frame(double simulated_time, double end_time) {
   Writer w;
   w.put(simulated_time);
@@ -184,7 +250,8 @@ std::optional<DecodedFrame> take_frame(std::string& buffer, std::string* error) 
   const auto kind = static_cast<FrameKind>(static_cast<std::uint8_t>(buffer[0]));
   std::uint64_t length = 0;
   std::memcpy(&length, buffer.data() + 1, sizeof(length));
-  if (kind != FrameKind::kProgress && kind != FrameKind::kResult) {
+  if (kind != FrameKind::kProgress && kind != FrameKind::kResult && kind != FrameKind::kCheckpoint &&
+      kind != FrameKind::kSeriesFile && kind != FrameKind::kJob) {
     if (error != nullptr) *error = "malformed frame: unknown kind";
     return std::nullopt;
   }
@@ -198,9 +265,14 @@ std::optional<DecodedFrame> take_frame(std::string& buffer, std::string* error) 
       if (error != nullptr) *error = "malformed progress frame";
       return std::nullopt;
     }
-  } else {
+  } else if (kind == FrameKind::kResult) {
     f.result = decode_result(payload, error);
     if (!f.result) return std::nullopt;
+  } else if (kind == FrameKind::kSeriesFile) {
+    f.path.assign(payload);
+  } else if (kind == FrameKind::kJob) {
+    f.job = decode_job(payload, error);
+    if (!f.job) return std::nullopt;
   }
   buffer.erase(0, kHeader + length);
   return f;

@@ -8,20 +8,34 @@
 #include <string>
 #include <string_view>
 
+#include "runner/executor.h"
 #include "solver/scenarios/scenario.h"
 
 namespace demcal::runner {
 
-enum class FrameKind : std::uint8_t { kProgress = 'P', kResult = 'R' };
+// Worker to runner: progress, a checkpoint saved, the series file written (its temporary
+// path), the result. Runner to worker: a job.
+enum class FrameKind : std::uint8_t {
+  kProgress = 'P',
+  kResult = 'R',
+  kCheckpoint = 'C',
+  kSeriesFile = 'F',
+  kJob = 'J'
+};
 
 // A frame on the wire: 1 byte kind, 8 bytes payload length, payload.
 std::string encode_progress_frame(double simulated_time, double end_time);
 std::string encode_result_frame(const solver::ScenarioResult& result);
+std::string encode_checkpoint_frame();
+std::string encode_series_file_frame(const std::string& temporary_path);
+std::string encode_job_frame(const PointJob& job);
 
 struct DecodedFrame {
   FrameKind kind = FrameKind::kProgress;
   double simulated_time = 0.0, end_time = 0.0;  // kProgress
   std::optional<solver::ScenarioResult> result;  // kResult
+  std::string path;                              // kSeriesFile
+  std::optional<PointJob> job;                   // kJob
 };
 
 // Takes the first complete frame off the front of `buffer` (removing its bytes). nullopt when
@@ -30,5 +44,8 @@ std::optional<DecodedFrame> take_frame(std::string& buffer, std::string* error);
 
 std::string encode_result(const solver::ScenarioResult& result);
 std::optional<solver::ScenarioResult> decode_result(std::string_view bytes, std::string* error);
+
+std::string encode_job(const PointJob& job);
+std::optional<PointJob> decode_job(std::string_view bytes, std::string* error);
 
 }  // namespace demcal::runner

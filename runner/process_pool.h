@@ -1,7 +1,11 @@
 #pragma once
-// The default executor: each point runs in a child process of its own (fork), which sends its
-// progress and its result back over a pipe and exits. A point that segfaults, aborts or runs out
-// of memory kills only its child; the pool reports it as that point's error and goes on.
+// The default executor: points run in long-lived worker child processes (fork), at most
+// `slots` of them, each running one point at a time from jobs the pool sends over a socket
+// pair; a worker sends back progress, checkpoint notices, its series file (written under a
+// temporary name, so the flushes of several workers overlap) and the result, then waits for
+// the next job. A point that segfaults, aborts or runs out of memory kills only its worker:
+// the pool reports it as that point's error and starts a fresh worker for the next point. A
+// point past its timeout has its worker killed the same way.
 #include <memory>
 
 #include "runner/executor.h"

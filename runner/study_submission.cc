@@ -8,6 +8,7 @@
 
 #include "runner/scenario_catalog.h"
 #include "studies/expansion.h"
+#include "studies/study_canonical.h"
 #include "studies/study_parser.h"
 
 namespace demcal::runner {
@@ -50,7 +51,9 @@ std::variant<PreparedStudy, InputError> prepare_study(const std::string& path,
   prepared.row.submitted_by = current_user();
   prepared.row.host = db::WorkerId::current().host;
 
-  std::string canonical = "{\"name\":\"" + study.name + "\",\"points\":[";
+  // The study's canonical form (studies/study_canonical.h). Points' config hashes do not
+  // depend on it: they hash each point's own canonical config.
+  prepared.row.canonical_json = studies::canonical_json(study);
   for (const studies::Point& point : studies::expand(study)) {
     const solver::ScenarioEntry* entry = registry.find(point.scenario);
     if (entry == nullptr) return InputError{path + ": scenario: unknown scenario '" + point.scenario + "'"};
@@ -67,11 +70,8 @@ std::variant<PreparedStudy, InputError> prepare_study(const std::string& path,
     p.parameters_json = studies::canonical_json(full);
     p.config_hash = studies::config_hash(studies::canonical_config(point.scenario, std::nullopt, full),
                                          cache_version(*entry));
-    if (!prepared.points.empty()) canonical += ",";
-    canonical += studies::canonical_json(point);
     prepared.points.push_back(std::move(p));
   }
-  prepared.row.canonical_json = canonical + "]}";
   return prepared;
 }
 

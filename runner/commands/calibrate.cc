@@ -3,7 +3,9 @@
 // demcal calibration ID [--format table|csv|json]
 #include <unistd.h>
 
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -19,10 +21,19 @@
 #include "runner/process_pool.h"
 #include "runner/scenario_catalog.h"
 #include "studies/point.h"
+#include "studies/study_canonical.h"
 #include "studies/study_parser.h"
 
 namespace demcal::runner {
 namespace {
+
+std::string format_eta(double s) {
+  char buf[32];
+  if (s < 90) std::snprintf(buf, sizeof buf, "%.0f s", s);
+  else if (s < 5400) std::snprintf(buf, sizeof buf, "%.0f min", s / 60);
+  else std::snprintf(buf, sizeof buf, "%.1f h", s / 3600);
+  return buf;
+}
 
 struct CalibrateOptions {
   std::string file, db, format;
@@ -127,7 +138,7 @@ int run_calibrate(const CalibrateOptions& o) {
     row.scenario = study.scenario;
     row.file_name = file;
     row.submitted_text = text;
-    row.canonical_json = text;
+    row.canonical_json = studies::canonical_json(study);
     row.kind = db::StudyKind::calibration;
     row.submitted_by = std::getenv("USER") ? std::getenv("USER") : "unknown";
     row.host = db::WorkerId::current().host;
@@ -166,10 +177,28 @@ int run_calibrate(const CalibrateOptions& o) {
   install_stop_handlers();
   std::ostringstream runner_log;
   StoreObjective objective(*store, pool, registry, study, study_id, calibration_id, run_options, log);
+  // Progress: evaluation k of max, objective, best so far, the mean wall time of the
+  // evaluations that ran simulations (cache replays take none) and the ETA to max_evaluations
+  // (an upper bound: the stopping criteria may end it earlier).
+  const auto started = std::chrono::steady_clock::now();
+  auto last_evaluation = started;
+  double simulated_seconds = 0;
+  std::int64_t simulated_evaluations = 0;
   const auto summary = run_calibration(c, objective, [&](const IterationReport& r) {
-    char line[256];
-    std::snprintf(line, sizeof line, "  iteration %3lld: objective %-12.6g best %-12.6g", static_cast<long long>(r.iteration),
-                  r.objective, r.best_objective);
+    const auto now = std::chrono::steady_clock::now();
+    if (r.outcome->simulations > 0) {
+      simulated_seconds += std::chrono::duration<double>(now - last_evaluation).count();
+      ++simulated_evaluations;
+    }
+    last_evaluation = now;
+    const double per_evaluation =
+        simulated_evaluations > 0 ? simulated_seconds / static_cast<double>(simulated_evaluations) : 0.0;
+    const auto left = std::max<std::int64_t>(0, static_cast<std::int64_t>(c.max_evaluations) - r.iteration);
+    char line[320];
+    std::snprintf(line, sizeof line, "  evaluation %3lld of %lld: objective %-12.6g best %-12.6g %5.1f s/evaluation, ETA <= %s,",
+                  static_cast<long long>(r.iteration), static_cast<long long>(c.max_evaluations), r.objective,
+                  r.best_objective, per_evaluation,
+                  per_evaluation > 0 ? format_eta(per_evaluation * static_cast<double>(left)).c_str() : "?");
     log << line << (r.failed ? " (failed: " + r.outcome->error + ")" : "") << " at";
     for (std::size_t i = 0; i < r.x.size(); ++i) log << " " << c.free[i].name << "=" << cell_text(r.x[i]);
     if (r.outcome->simulations == 0 && !r.failed) log << " [cache]";

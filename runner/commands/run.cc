@@ -21,6 +21,8 @@ struct RunCommandOptions {
   double timeout_s = 0;
   bool no_cache = false;
   int threads = 1;
+  double checkpoint_interval_s = 300.0;
+  bool sync_series = false;
 };
 
 int run_run(const RunCommandOptions& o, bool keep_waiting) {
@@ -36,6 +38,8 @@ int run_run(const RunCommandOptions& o, bool keep_waiting) {
   options.use_cache = !o.no_cache;
   options.timeout_s = o.timeout_s;
   options.threads_per_point = threads;
+  options.checkpoint_interval_s = o.checkpoint_interval_s;
+  options.sync_series = o.sync_series;
   options.progress_bar = ::isatty(STDERR_FILENO) != 0;
   if (o.study > 0) {
     if (auto s = store->study(o.study); !s) {
@@ -69,6 +73,11 @@ std::shared_ptr<RunCommandOptions> add_run_options(CLI::App& sub) {
   sub.add_option("--timeout", o->timeout_s, "wall-clock limit per point in seconds (0: none)");
   sub.add_option("--threads", o->threads, "solver threads per point (default 1)");
   sub.add_flag("--no-cache", o->no_cache, "run points even when the same configuration is already done");
+  sub.add_option("--checkpoint-interval", o->checkpoint_interval_s,
+                 "seconds of wall time between checkpoints of a long point (default 300)")
+      ->check(CLI::PositiveNumber);
+  sub.add_flag("--sync-series", o->sync_series,
+               "flush each series file to disk before its row is committed (power-loss safe; slower)");
   add_format_option(sub, &o->format, {"table", "json"});
   return o;
 }

@@ -58,12 +58,24 @@ struct ScenarioError {
 
 using ScenarioResult = std::variant<ScenarioOutput, ScenarioError>;
 
+// Checkpoints of a long run. A scenario whose Simulation can checkpoint (see StepLoop in
+// scenario_support.h) saves the simulation and its own state (series sampled so far, phase)
+// under `path` every `interval_s` of wall time, and when `path` holds a checkpoint at the
+// start it resumes from it, so the result is bit-identical to an uninterrupted run. Other
+// scenarios ignore it. The caller removes the files (path and path.*) when the point is done.
+struct CheckpointSettings {
+  std::string path;
+  double interval_s = 300.0;
+  std::function<void()> saved;  // called after each complete checkpoint; may be empty
+};
+
 // What the caller lends a run: progress reports (simulated time against end time), a way to ask
-// it to stop, and the threads it may use.
+// it to stop, the threads it may use, and where to checkpoint.
 struct RunContext {
   int threads = 1;
   std::function<void(double simulated_time, double end_time)> progress;  // may be empty
   const std::atomic<bool>* cancel = nullptr;  // when set and true, the run stops with kCancelled
+  const CheckpointSettings* checkpoint = nullptr;  // nullptr or empty path: no checkpoints
 };
 
 class Scenario {

@@ -7,6 +7,7 @@
 
 #include "solver/packing_fcc.h"
 #include "solver/packing_inflated.h"
+#include "solver/scenarios/scenario_checkpoint.h"
 
 namespace demcal::solver {
 namespace {
@@ -106,7 +107,7 @@ LoopOutcome StepLoop::run() {
   LoopOutcome out;
   const std::uint64_t interval = std::max<std::uint64_t>(check_interval, 1);
   const double tolerance = sim_.options().divergence_tolerance;
-  std::uint64_t n = 0;
+  std::uint64_t n = checkpoint != nullptr && checkpoint->resumed() ? checkpoint->loop_count() : 0;
   while (true) {
     if (end_time_ > 0 && sim_.time() >= end_time_ * (1.0 - 1e-12)) {
       out.stop_reason = "end_time";
@@ -139,6 +140,7 @@ LoopOutcome StepLoop::run() {
         break;
       }
     }
+    if (checkpoint != nullptr && checkpoint->due()) (void)checkpoint->save(sim_, n);
   }
   out.wall_time = std::chrono::duration<double>(Clock::now() - t0).count();
   return out;

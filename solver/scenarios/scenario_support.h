@@ -62,6 +62,7 @@ struct LoopOutcome {
   std::string stop_reason;         // "end_time", "stop_condition: ..." when ok
   double wall_time = 0;            // [s]
 };
+class ScenarioCheckpoint;
 class StepLoop {
  public:
   StepLoop(Simulation& sim, const RunContext& context, double end_time) : sim_(sim), context_(context), end_time_(end_time) {}
@@ -70,6 +71,9 @@ class StepLoop {
   std::function<void()> after_step;
   // Tested every check_interval steps; a non-empty string stops the run with that reason.
   std::function<std::string()> stop_when;
+  // When set (and enabled), checkpoints are taken at check steps once its interval has passed,
+  // and a resumed run continues the loop's step count where it stopped.
+  ScenarioCheckpoint* checkpoint = nullptr;
   LoopOutcome run();
 
  private:

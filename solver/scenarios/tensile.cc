@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "solver/checkpoint_io.h"
+#include "solver/scenarios/scenario_checkpoint.h"
 #include "solver/scenarios/scenario_support.h"
 
 namespace demcal::solver {
@@ -109,9 +111,31 @@ ScenarioResult TensileScenario::run(const ParameterSet& given, const RunContext&
   double peak = 0, strain_at_peak = 0;
   bool ramp_done = false;
 
-  StepLoop loop(*sim, context, end_time);
   // `p` is the simulation's live particle array: the initial clamp distance is kept by value.
   const double clamp0 = mean_z(p, top) - mean_z(p, bottom);
+  // Checkpoints (RunContext::checkpoint): the samples so far and the ramp's phase go with
+  // the simulation, so a resumed run ends bit-identical. From here on `p` is not used: a
+  // resume replaces the simulation.
+  ScenarioCheckpoint checkpoint(context);
+  checkpoint.save_state = [&](std::ostream& o) {
+    checkpoint::put(o, ts), checkpoint::put(o, grip), checkpoint::put(o, gauge), checkpoint::put(o, stress);
+    checkpoint::put(o, peak), checkpoint::put(o, strain_at_peak), checkpoint::put(o, static_cast<std::uint8_t>(ramp_done));
+  };
+  checkpoint.load_state = [&](std::istream& i) {
+    std::vector<double> t1, g1, g2, s1;
+    double pk = 0, sp = 0;
+    std::uint8_t rd = 0;
+    if (!(checkpoint::get(i, t1) && checkpoint::get(i, g1) && checkpoint::get(i, g2) && checkpoint::get(i, s1) &&
+          checkpoint::get(i, pk) && checkpoint::get(i, sp) && checkpoint::get(i, rd))) {
+      return false;
+    }
+    ts = std::move(t1), grip = std::move(g1), gauge = std::move(g2), stress = std::move(s1);
+    peak = pk, strain_at_peak = sp, ramp_done = rd != 0;
+    return true;
+  };
+  checkpoint.resume(sim);
+  StepLoop loop(*sim, context, end_time);
+  loop.checkpoint = &checkpoint;
   loop.after_step = [&, clamp0] {
     const double t = sim->time();
     if (!ramp_done && sim->steps() % 10 == 1) {

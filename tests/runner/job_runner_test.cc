@@ -180,5 +180,32 @@ TEST_F(JobRunnerTest, ASecondStopRequestPutsRunningPointsBackInTheQueue) {
   for (const auto& p : *points) EXPECT_EQ(p.attempts, 0) << "a graceful release gives the attempt back";
 }
 
+
+TEST_F(JobRunnerTest, ProgressShowsCountsThroughputEtaAndALongPointsSimulatedTime) {
+  // Two quick points, then one that runs 1.5 s (simulated time against its end time).
+  submit(R"({"name": "probe-progress", "scenario": "probe",
+    "sweep": {"zip": {"x": [1, 2, 3], "mode": [0, 0, 3], "seconds": [0, 0, 1.5]}}})");
+  ProcessPool pool(probe_registry(), 1);
+  RunOptions options;
+  options.idle_poll_s = 0.01;
+  options.progress_interval_s = 0.2;
+  std::ostringstream plain;
+  EXPECT_EQ(run_queue(*store_, pool, probe_registry(), options, plain).done, 3);
+  const std::string text = plain.str();
+  EXPECT_NE(text.find("progress: 2/3 done, 0 failed, 1 running, "), std::string::npos) << text;
+  EXPECT_NE(text.find(" points/s, ETA "), std::string::npos) << text;
+  EXPECT_NE(text.find("| point 3: t = "), std::string::npos) << text;
+  EXPECT_NE(text.find(" of 1.5 s"), std::string::npos) << text;
+  EXPECT_EQ(text.find('\r'), std::string::npos) << "plain lines when not a terminal";
+
+  // On a terminal: one redrawn bar.
+  submit(R"({"name": "probe-bar", "scenario": "probe", "sweep": {"zip": {"x": [7, 8], "mode": [3, 0], "seconds": [1.0, 0]}}})");
+  options.progress_bar = true;
+  std::ostringstream bar;
+  EXPECT_EQ(run_queue(*store_, pool, probe_registry(), options, bar).done, 2);
+  EXPECT_NE(bar.str().find("\r["), std::string::npos) << bar.str();
+  EXPECT_NE(bar.str().find("] 5/5 done"), std::string::npos) << bar.str();
+}
+
 }  // namespace
 }  // namespace demcal::runner

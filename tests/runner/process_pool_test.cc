@@ -3,8 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <filesystem>
 #include <map>
+#include <set>
 
+#include <unistd.h>
+
+#include "db/series_file.h"
 #include "runner/test_scenarios.h"
 
 namespace demcal::runner {
@@ -12,6 +17,15 @@ namespace {
 
 using testing::probe_parameters;
 using testing::probe_registry;
+
+PointJob job_of(std::int64_t id, solver::ParameterSet parameters, double timeout_s = 0.0) {
+  PointJob job;
+  job.point_id = id;
+  job.scenario = "probe";
+  job.parameters = std::move(parameters);
+  job.timeout_s = timeout_s;
+  return job;
+}
 
 std::map<std::int64_t, PointCompletion> run_all(ProcessPool& pool, std::vector<PointJob> jobs) {
   std::map<std::int64_t, PointCompletion> done;
@@ -27,7 +41,7 @@ std::map<std::int64_t, PointCompletion> run_all(ProcessPool& pool, std::vector<P
 TEST(ProcessPool, RunsPointsInChildrenAndReturnsTheirResults) {
   ProcessPool pool(probe_registry(), 2);
   std::vector<PointJob> jobs;
-  for (int i = 1; i <= 6; ++i) jobs.push_back({i, "probe", probe_parameters(i), 0.0, 1});
+  for (int i = 1; i <= 6; ++i) jobs.push_back(job_of(i, probe_parameters(i), 0.0));
   auto done = run_all(pool, jobs);
   ASSERT_EQ(done.size(), 6u);
   for (int i = 1; i <= 6; ++i) {
@@ -40,9 +54,9 @@ TEST(ProcessPool, RunsPointsInChildrenAndReturnsTheirResults) {
 
 TEST(ProcessPool, ASegfaultingPointFailsAloneAndTheOthersFinish) {
   ProcessPool pool(probe_registry(), 2);
-  auto done = run_all(pool, {{1, "probe", probe_parameters(1), 0, 1},
-                             {2, "probe", probe_parameters(2, /*mode=*/1), 0, 1},
-                             {3, "probe", probe_parameters(3), 0, 1}});
+  auto done = run_all(pool, {job_of(1, probe_parameters(1), 0),
+                             job_of(2, probe_parameters(2, /*mode=*/1), 0),
+                             job_of(3, probe_parameters(3), 0)});
   const auto& crashed = std::get<solver::ScenarioError>(done.at(2).result);
   EXPECT_EQ(crashed.message, "worker process killed by signal 11 (SIGSEGV)");
   EXPECT_TRUE(std::holds_alternative<solver::ScenarioOutput>(done.at(1).result));
@@ -51,7 +65,7 @@ TEST(ProcessPool, ASegfaultingPointFailsAloneAndTheOthersFinish) {
 
 TEST(ProcessPool, AnExceptionBecomesThePointsError) {
   ProcessPool pool(probe_registry(), 1);
-  auto done = run_all(pool, {{7, "probe", probe_parameters(1, /*mode=*/2), 0, 1}});
+  auto done = run_all(pool, {job_of(7, probe_parameters(1, /*mode=*/2), 0)});
   EXPECT_EQ(std::get<solver::ScenarioError>(done.at(7).result).message,
             "scenario 'probe' threw: probe asked to throw");
 }
@@ -59,7 +73,7 @@ TEST(ProcessPool, AnExceptionBecomesThePointsError) {
 TEST(ProcessPool, APointPastItsTimeoutIsStoppedAndReported) {
   ProcessPool pool(probe_registry(), 1);
   const auto t0 = std::chrono::steady_clock::now();
-  auto done = run_all(pool, {{9, "probe", probe_parameters(1, /*mode=*/3, /*seconds=*/60), 0.3, 1}});
+  auto done = run_all(pool, {job_of(9, probe_parameters(1, /*mode=*/3, /*seconds=*/60), 0.3)});
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_LT(elapsed, 5.0);
   EXPECT_NE(std::get<solver::ScenarioError>(done.at(9).result).message.find("timed out"), std::string::npos);
@@ -67,7 +81,7 @@ TEST(ProcessPool, APointPastItsTimeoutIsStoppedAndReported) {
 
 TEST(ProcessPool, ProgressOfALongPointIsReported) {
   ProcessPool pool(probe_registry(), 1);
-  pool.start({4, "probe", probe_parameters(1, 3, 1.0), 0, 1});
+  pool.start(job_of(4, probe_parameters(1, 3, 1.0), 0));
   std::vector<PointProgress> progress;
   std::vector<PointCompletion> done;
   while (done.empty()) {
@@ -81,12 +95,58 @@ TEST(ProcessPool, ProgressOfALongPointIsReported) {
 
 TEST(ProcessPool, KillAllStopsRunningPointsAndNamesThem) {
   ProcessPool pool(probe_registry(), 2);
-  pool.start({1, "probe", probe_parameters(1, 3, 60), 0, 1});
-  pool.start({2, "probe", probe_parameters(1, 3, 60), 0, 1});
+  pool.start(job_of(1, probe_parameters(1, 3, 60), 0));
+  pool.start(job_of(2, probe_parameters(1, 3, 60), 0));
   auto ids = pool.kill_all();
   std::sort(ids.begin(), ids.end());
   EXPECT_EQ(ids, (std::vector<std::int64_t>{1, 2}));
   EXPECT_EQ(pool.running(), 0);
+}
+
+
+TEST(ProcessPool, WorkersAreLongLivedAndRunManyPoints) {
+  ProcessPool pool(probe_registry(), 2);
+  std::vector<PointJob> jobs;
+  for (int i = 1; i <= 20; ++i) jobs.push_back(job_of(i, probe_parameters(i, /*mode=*/5), 0));
+  auto done = run_all(pool, jobs);
+  std::set<double> pids;
+  for (const auto& [id, c] : done) pids.insert(std::get<solver::ScenarioOutput>(c.result).scalars.at(0).value);
+  // Two workers ran the twenty points (not one child per point), and neither is this process.
+  EXPECT_LE(pids.size(), 2u);
+  EXPECT_EQ(pids.count(static_cast<double>(::getpid())), 0u);
+}
+
+TEST(ProcessPool, AWorkerThatCrashesIsReplacedAndTheNextPointsRun) {
+  ProcessPool pool(probe_registry(), 1);
+  auto before = run_all(pool, {job_of(1, probe_parameters(1, 5), 0)});
+  auto crashed = run_all(pool, {job_of(2, probe_parameters(2, /*mode=*/1), 0)});
+  EXPECT_EQ(std::get<solver::ScenarioError>(crashed.at(2).result).message,
+            "worker process killed by signal 11 (SIGSEGV)");
+  auto after = run_all(pool, {job_of(3, probe_parameters(3, 5), 0), job_of(4, probe_parameters(4), 0)});
+  const double pid_before = std::get<solver::ScenarioOutput>(before.at(1).result).scalars.at(0).value;
+  const double pid_after = std::get<solver::ScenarioOutput>(after.at(3).result).scalars.at(0).value;
+  EXPECT_NE(pid_before, pid_after);  // a fresh worker
+  EXPECT_EQ(std::get<solver::ScenarioOutput>(after.at(4).result).scalars.at(0).value, 2.0 * 4 * 4);
+}
+
+TEST(ProcessPool, AWorkerWritesTheSeriesFileUnderATemporaryName) {
+  const std::string final_path = (std::filesystem::temp_directory_path() /
+                                  ("demcal_pool_series_" + std::to_string(::getpid()) + ".h5"))
+                                     .string();
+  ProcessPool pool(probe_registry(), 1);
+  PointJob job = job_of(5, probe_parameters(3));
+  job.series_path = final_path;
+  auto done = run_all(pool, {job});
+  const auto& c = done.at(5);
+  const auto& out = std::get<solver::ScenarioOutput>(c.result);
+  EXPECT_TRUE(out.series.empty());  // in the file, not in the message
+  ASSERT_FALSE(c.series_file.empty());
+  EXPECT_NE(c.series_file, final_path);
+  EXPECT_FALSE(std::filesystem::exists(final_path));  // renaming is the runner's
+  auto series = db::read_series(c.series_file, "curve");
+  ASSERT_TRUE(series) << series.error().message;
+  EXPECT_EQ(series->columns.at(1).values.at(2), 2.0 * 3 * 3);
+  std::filesystem::remove(c.series_file);
 }
 
 }  // namespace

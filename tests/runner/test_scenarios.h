@@ -2,6 +2,8 @@
 // Scenarios registered by the runner's tests, so the executors and the job runner are tested
 // on behaviour they cannot otherwise provoke on demand: a known answer, a segfault, an
 // exception, a run that never ends.
+#include <unistd.h>
+
 #include <csignal>
 #include <thread>
 
@@ -10,14 +12,14 @@
 namespace demcal::testing {
 
 // `mode`: 0 answers y = a * x^2 with a series, 1 segfaults, 2 throws, 3 sleeps `seconds`,
-// 4 refuses its parameters.
+// 4 refuses its parameters, 5 answers y = its process id (which worker ran it).
 class ProbeScenario final : public solver::Scenario {
  public:
   ProbeScenario() {
     using solver::ParamKind;
     specs_ = {{"x", "m", ParamKind::kReal, 1.0, -1e6, 1e6, {}, "abscissa"},
               {"a", "", ParamKind::kReal, 2.0, -1e6, 1e6, {}, "coefficient"},
-              {"mode", "", ParamKind::kInteger, 0, 0, 4, {}, "what the probe does"},
+              {"mode", "", ParamKind::kInteger, 0, 0, 5, {}, "what the probe does"},
               {"seconds", "s", ParamKind::kReal, 0.0, 0.0, 3600, {}, "how long mode 3 sleeps"},
               {"seed", "", ParamKind::kInteger, 1, 0, 1e9, {}, "unused seed"}};
     results_ = {{"y", "m^2"}};
@@ -50,6 +52,11 @@ class ProbeScenario final : public solver::Scenario {
         e.parameters = {"x"};
         e.message = "x: refused by the probe";
         return e;
+      }
+      case 5: {
+        solver::ScenarioOutput pid;
+        pid.scalars.push_back({"y", static_cast<double>(::getpid()), ""});
+        return pid;
       }
       default:
         break;
