@@ -3,6 +3,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -63,6 +64,10 @@ class ProgressReporter {
   void report(const db::StateCounts& counts, const RunSummary& summary, int running,
               const std::map<std::int64_t, PointProgress>& long_points, bool force) {
     if (!force && seconds_since(last_) < (options_.progress_bar ? 0.2 : options_.progress_interval_s)) return;
+    // An idle runner (`work` waiting for submissions) reports once, not every interval.
+    const std::array<std::int64_t, 4> state{counts.done, counts.failed, counts.total(), running};
+    if (running == 0 && state == last_state_ && !force) return;
+    last_state_ = state;
     last_ = SteadyClock::now();
     const double elapsed = seconds_since(start_);
     const std::int64_t finished_here = summary.done + summary.failed + summary.cached;
@@ -104,6 +109,7 @@ class ProgressReporter {
   SteadyClock::time_point start_ = SteadyClock::now();
   SteadyClock::time_point last_ = SteadyClock::now() - std::chrono::hours(1);
   bool bar_drawn_ = false;
+  std::array<std::int64_t, 4> last_state_{-1, -1, -1, -1};
 };
 
 }  // namespace

@@ -193,10 +193,11 @@ int run_calibrate(const CalibrateOptions& o) {
     last_evaluation = now;
     const double per_evaluation =
         simulated_evaluations > 0 ? simulated_seconds / static_cast<double>(simulated_evaluations) : 0.0;
-    const auto left = std::max<std::int64_t>(0, static_cast<std::int64_t>(c.max_evaluations) - r.iteration);
+    const std::int64_t k = r.iteration + 1;  // iterations count from 0
+    const auto left = std::max<std::int64_t>(0, static_cast<std::int64_t>(c.max_evaluations) - k);
     char line[320];
     std::snprintf(line, sizeof line, "  evaluation %3lld of %lld: objective %-12.6g best %-12.6g %5.1f s/evaluation, ETA <= %s,",
-                  static_cast<long long>(r.iteration), static_cast<long long>(c.max_evaluations), r.objective,
+                  static_cast<long long>(k), static_cast<long long>(c.max_evaluations), r.objective,
                   r.best_objective, per_evaluation,
                   per_evaluation > 0 ? format_eta(per_evaluation * static_cast<double>(left)).c_str() : "?");
     log << line << (r.failed ? " (failed: " + r.outcome->error + ")" : "") << " at";

@@ -37,9 +37,13 @@ class WorkCommand : public ::testing::Test {
     auto s = run_demcal("status --format json --db " + db_);
     return nlohmann::json::parse(s.output, nullptr, false);
   }
+  // Points in `state` over all studies (status without a study lists one object per study).
   int count(const char* state) {
     auto s = status();
-    return s.is_object() && s.contains(state) ? s.at(state).get<int>() : -1;
+    if (!s.is_array()) return -1;
+    int n = 0;
+    for (const auto& study : s) n += study.at(state).get<int>();
+    return n;
   }
   std::string submit(const std::string& name, const std::string& modulus) {
     std::string text = kStudy;
@@ -88,7 +92,8 @@ TEST_F(WorkCommand, ServesSubmissionsMadeWhileItRunsUntilStopped) {
   ::kill(pid, SIGINT);
   EXPECT_EQ(testing::wait_demcal(pid, 30), 0) << testing::read_text(log);
   const std::string out = testing::read_text(log);
-  EXPECT_NE(out.find("done 4, failed 0"), std::string::npos) << out;
+  // The second study's 60 GPa point is the first's: it came from the cache.
+  EXPECT_NE(out.find("done 3, failed 0, cached 1"), std::string::npos) << out;
   EXPECT_EQ(count("running"), 0);
   EXPECT_EQ(count("queued"), 0);
   auto integrity = run_demcal("query \"PRAGMA integrity_check\" --format json --db " + db_);
