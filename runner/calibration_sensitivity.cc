@@ -30,8 +30,21 @@ Sensitivity estimate_sensitivity(const studies::Calibration& calibration, const 
     if (ok) ranked.emplace_back((scaled(e.x) - center).norm(), &e);
   }
   std::sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  // Nearest first, but no two closer than kMinSpacing of the scaled range: a local optimizer
+  // ends with many evaluations a hair apart, and a plane through those fits the run-to-run
+  // noise of the simulation (a chaotic contact problem), not its trend.
+  constexpr double kMinSpacing = 0.01;
   const std::size_t wanted = std::max<std::size_t>(2 * n + 2, 6);
-  if (ranked.size() > wanted) ranked.resize(wanted);
+  std::vector<std::pair<double, const SampledEvaluation*>> picked;
+  for (const auto& candidate : ranked) {
+    if (picked.size() == wanted) break;
+    bool far_enough = true;
+    for (const auto& p : picked) {
+      far_enough &= (scaled(candidate.second->x) - scaled(p.second->x)).norm() >= kMinSpacing;
+    }
+    if (far_enough) picked.push_back(candidate);
+  }
+  ranked = std::move(picked);
   if (ranked.size() < n + 1) {
     s.reason = "needs at least " + std::to_string(n + 1) + " successful evaluations, has " +
                std::to_string(ranked.size());

@@ -1,7 +1,9 @@
 #pragma once
 // How sensitive each target is to each free parameter near the optimum, from the evaluations
 // already stored (no new simulation): a least-squares plane through the simulated value of
-// each target over the evaluations nearest the best one, in the optimizer's scaled variables.
+// each target over the evaluations nearest the best one (no two closer than 1% of the scaled
+// range, so the optimizer's final cluster does not turn noise into slopes), in the
+// optimizer's scaled variables.
 // A slope is the change of the target over the parameter's whole range; divided by the
 // target's sigma it says how many measurement uncertainties that is, i.e. how firmly the data
 // pin the parameter down (near zero: the target says nothing about it).
