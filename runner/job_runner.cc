@@ -264,6 +264,10 @@ RunSummary run_queue(db::Store& store, Executor& executor, const solver::Scenari
     ++summary.done;
   };
 
+  // Series temporaries of writers of this host that died mid-write (a killed runner's workers).
+  if (auto removed = db::remove_stale_series_temporaries(store.results_dir()); !removed) {
+    progress_out << "warning: " << removed.error().message << "\n";
+  }
   bool announced_stop = false;
   auto last_reclaim = SteadyClock::now() - std::chrono::hours(1);
   while (summary.fatal_error.empty()) {

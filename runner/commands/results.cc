@@ -54,6 +54,10 @@ int run_results(const ResultsOptions& o) {
   table.columns = {"point", "state"};
   for (const auto& p : parameter_names) table.columns.push_back(p);
   for (const auto& r : result_names) table.columns.push_back(r);
+  // Failed points say why, in a last column that is there only when a point failed.
+  bool any_error = false;
+  for (const auto& r : *rows) any_error |= !r.error.empty();
+  if (any_error) table.columns.push_back("error");
   for (std::size_t i = 0; i < rows->size(); ++i) {
     const auto& r = (*rows)[i];
     std::vector<Cell> cells{r.point_id, std::string(db::to_string(r.state))};
@@ -67,6 +71,7 @@ int run_results(const ResultsOptions& o) {
       const auto it = r.results.find(name);
       cells.emplace_back(it == r.results.end() ? Cell{std::monostate{}} : Cell{it->second.value});
     }
+    if (any_error) cells.emplace_back(r.error.empty() ? Cell{std::monostate{}} : Cell{r.error});
     table.rows.push_back(std::move(cells));
   }
   print_table(std::cout, table, o.format);
@@ -80,7 +85,8 @@ void add_results_command(CLI::App& sub, CommandResult& result) {
   sub.add_option("STUDY", o->study, "the study id")->required();
   add_db_option(sub, &o->db);
   add_format_option(sub, &o->format, {"table", "csv", "json"});
-  sub.footer("One row per point: id, state, every parameter, every scalar result (SI units).\n"
+  sub.footer("One row per point: id, state, every parameter, every scalar result (SI units), and\n"
+             "the error of failed points.\n"
              "Example:\n  demcal results 1 --format csv > results.csv");
   sub.callback([o, &result] { result.exit_status = run_results(*o); });
 }

@@ -250,5 +250,19 @@ TEST_F(ServiceCommands, KillDashNineAtRandomMomentsLosesNothingAndResumesToTheSa
   EXPECT_NE(integrity.output.find("ok"), std::string::npos) << integrity.output;
 }
 
+
+TEST_F(ServiceCommands, ResultsListTheErrorOfFailedPoints) {
+  // end_time 1e-6 s leaves no sample in the elastic window: the scenario refuses the point.
+  ASSERT_EQ(demcal("submit " + write("fails.json", R"({"name": "fails", "scenario": "tensile", "preset": "quick",
+    "parameters": { "workpiece_length": "6 mm" }, "sweep": { "zip": { "end_time": [0, 1e-6] } }})")).exit_status, 0);
+  EXPECT_EQ(demcal("run --jobs 2").exit_status, 1);
+  auto table = demcal("results 1");
+  EXPECT_NE(table.output.find(" error"), std::string::npos) << table.output;
+  EXPECT_NE(table.output.find("only 0 samples fell in the elastic window"), std::string::npos) << table.output;
+  const auto rows = nlohmann::json::parse(demcal("results 1 --format json").output);
+  EXPECT_EQ(rows[1].at("state"), "failed");
+  EXPECT_NE(rows[1].at("error").get<std::string>().find("elastic window"), std::string::npos) << rows;
+}
+
 }  // namespace
 }  // namespace demcal
