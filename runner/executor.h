@@ -20,6 +20,16 @@ struct PointJob {
   // HDF5 file (snapshot_capture.h); the runner later adds the series to it.
   solver::SnapshotSchedule snapshots;
   std::string snapshot_path;
+  // Where the point's series file goes (the runner has made its folder); empty: the executor
+  // returns the series in the result and the runner writes the file. When set, an executor
+  // may write the file itself under a temporary name beside it (PointCompletion::series_file):
+  // the runner renames it into place and commits the row after the rename.
+  std::string series_path;
+  bool sync_series = false;         // fdatasync the series file before reporting it
+  // The point's checkpoint (a scenario whose Simulation can checkpoint saves it there every
+  // checkpoint_interval_s of wall time, and resumes from it when it exists); empty: none.
+  std::string checkpoint_path;
+  double checkpoint_interval_s = 300.0;
 };
 
 struct PointCompletion {
@@ -33,11 +43,15 @@ struct PointCompletion {
   bool retry = false;
   // The host the point ran on, for its provenance; empty: this host.
   std::string host{};
+  // The series, already written by the worker to this temporary file (complete; synced if the
+  // job asked); the result's series are then empty. Empty: the runner writes them.
+  std::string series_file;
 };
 
 struct PointProgress {
   std::int64_t point_id = 0;
   double simulated_time = 0.0, end_time = 0.0;
+  int checkpoints = 0;  // checkpoints the point has saved so far in this run
 };
 
 class Executor {

@@ -46,6 +46,14 @@ std::string encode_job(const PointJob& job) {
   put_string(out, job.scenario);
   put(out, job.timeout_s);
   put<std::int32_t>(out, job.threads);
+  // Where the worker puts its files (empty when rank 0 writes them) and its snapshot schedule.
+  put_string(out, job.series_path);
+  put<std::uint8_t>(out, job.sync_series ? 1 : 0);
+  put_string(out, job.checkpoint_path);
+  put(out, job.checkpoint_interval_s);
+  put<std::uint8_t>(out, static_cast<std::uint8_t>(job.snapshots.kind));
+  put(out, job.snapshots.n);
+  put_string(out, job.snapshot_path);
   put<std::uint64_t>(out, job.parameters.size());
   for (const auto& [name, value] : job.parameters) {
     put_string(out, name);
@@ -68,11 +76,17 @@ std::optional<PointJob> decode_job(std::string_view in, std::string* error) {
   PointJob job;
   std::int32_t threads = 0;
   std::uint64_t count = 0;
+  std::uint8_t sync = 0, snapshot_kind = 0;
   if (!get(in, job.point_id) || !get_string(in, job.scenario) || !get(in, job.timeout_s) || !get(in, threads) ||
-      !get(in, count)) {
+      !get_string(in, job.series_path) || !get(in, sync) || !get_string(in, job.checkpoint_path) ||
+      !get(in, job.checkpoint_interval_s) || !get(in, snapshot_kind) || !get(in, job.snapshots.n) ||
+      !get_string(in, job.snapshot_path) || !get(in, count)) {
     return fail("header");
   }
+  if (snapshot_kind > static_cast<std::uint8_t>(solver::SnapshotSchedule::Kind::kFrames)) return fail("snapshot kind");
   job.threads = threads;
+  job.sync_series = sync != 0;
+  job.snapshots.kind = static_cast<solver::SnapshotSchedule::Kind>(snapshot_kind);
   // Each parameter takes at least a name length, a tag and 8 value bytes: a corrupt count
   // cannot make the loop outrun the message.
   if (count > in.size() / 17) return fail("parameter count");

@@ -3,6 +3,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -15,6 +16,7 @@
 #include "demcal_version.h"
 #include "db/series_file.h"
 #include "db/snapshot_file.h"
+#include "runner/point_files.h"
 #include "runner/scenario_catalog.h"
 #include "runner/snapshot_capture.h"
 
@@ -29,19 +31,6 @@ using SteadyClock = std::chrono::steady_clock;
 
 double seconds_since(SteadyClock::time_point t) {
   return std::chrono::duration<double>(SteadyClock::now() - t).count();
-}
-
-std::vector<db::Series> to_db_series(const std::vector<solver::SeriesResult>& series) {
-  std::vector<db::Series> out;
-  for (const auto& s : series) {
-    db::Series d;
-    d.name = s.name;
-    for (std::size_t c = 0; c < s.columns.size(); ++c) {
-      d.columns.push_back({s.columns[c], c < s.units.size() ? s.units[c] : "", s.values.at(c)});
-    }
-    out.push_back(std::move(d));
-  }
-  return out;
 }
 
 db::Provenance to_db_provenance(const solver::ScenarioProvenance& p, const std::string& settings_json,
@@ -77,6 +66,10 @@ class ProgressReporter {
   void report(const db::StateCounts& counts, const RunSummary& summary, int running,
               const std::map<std::int64_t, PointProgress>& long_points, bool force) {
     if (!force && seconds_since(last_) < (options_.progress_bar ? 0.2 : options_.progress_interval_s)) return;
+    // An idle runner (`work` waiting for submissions) reports once, not every interval.
+    const std::array<std::int64_t, 4> state{counts.done, counts.failed, counts.total(), running};
+    if (running == 0 && state == last_state_ && !force) return;
+    last_state_ = state;
     last_ = SteadyClock::now();
     const double elapsed = seconds_since(start_);
     const std::int64_t finished_here = summary.done + summary.failed + summary.cached;
@@ -118,6 +111,7 @@ class ProgressReporter {
   SteadyClock::time_point start_ = SteadyClock::now();
   SteadyClock::time_point last_ = SteadyClock::now() - std::chrono::hours(1);
   bool bar_drawn_ = false;
+  std::array<std::int64_t, 4> last_state_{-1, -1, -1, -1};
 };
 
 }  // namespace
@@ -139,6 +133,8 @@ RunSummary run_queue(db::Store& store, Executor& executor, const solver::Scenari
     db::PointRow row;
     SteadyClock::time_point last_heartbeat;
     std::string snapshot_path;  // the child's snapshot file, "" without snapshots
+    std::string checkpoint_path;  // where the point checkpoints (removed once it is done)
+    bool checkpoint_recorded = false;
   };
   std::map<std::int64_t, Running> running;
   std::map<std::int64_t, PointProgress> long_points;
@@ -185,21 +181,32 @@ RunSummary run_queue(db::Store& store, Executor& executor, const solver::Scenari
     job.scenario = row.scenario;
     job.timeout_s = options.timeout_s;
     job.threads = options.threads_per_point;
+    job.sync_series = options.sync_series;
+    job.checkpoint_interval_s = options.checkpoint_interval_s;
+    auto series_place = store.series_path_for(row.study_id, row.id);
+    if (!series_place) {
+      fail_point(row, "cannot place its series file: " + series_place.error().message);
+      return true;
+    }
     if (!row.snapshots.empty()) {
       auto schedule = parse_snapshot_schedule(row.snapshots);
       if (!schedule) {
         fail_point(row, "snapshots: '" + row.snapshots + "' is neither every=N nor frames=N");
         return true;
       }
-      auto path = store.series_path_for(row.study_id, row.id);
-      if (!path) {
-        fail_point(row, "cannot place its snapshot file: " + path.error().message);
-        return true;
-      }
       job.snapshots = *schedule;
       // Named for this (the parent) process, so remove_stale_series_temporaries keeps it while
-      // this runner lives, and removes it once this runner is gone.
-      job.snapshot_path = *path + ".tmp-" + std::to_string(::getpid()) + "-snap";
+      // this runner lives, and removes it once this runner is gone. The series then go into
+      // that file by the runner (series_path stays empty), not into a worker's own file.
+      job.snapshot_path = *series_place + ".tmp-" + std::to_string(::getpid()) + "-snap";
+    } else {
+      job.series_path = *series_place;
+    }
+    // A point taken over resumes from the checkpoint its former holder recorded.
+    if (!row.checkpoint_path.empty()) {
+      job.checkpoint_path = row.checkpoint_path;
+    } else if (auto path = store.checkpoint_path_for(row.study_id, row.id)) {
+      job.checkpoint_path = *path;
     }
     std::string error;
     if (!parse_parameters_json(row.parameters_json, &job.parameters, &error)) {
@@ -214,8 +221,9 @@ RunSummary run_queue(db::Store& store, Executor& executor, const solver::Scenari
     }
     job.parameters = std::get<solver::ParameterSet>(std::move(resolved));
     const std::string snapshot_path = job.snapshot_path;
-    running[row.id] = Running{row, SteadyClock::now(), snapshot_path};
+    const std::string job_checkpoint = job.checkpoint_path;
     executor.start(std::move(job));
+    running[row.id] = Running{row, SteadyClock::now(), snapshot_path, job_checkpoint, false};
     return true;
   };
 
@@ -224,6 +232,7 @@ RunSummary run_queue(db::Store& store, Executor& executor, const solver::Scenari
     if (it == running.end()) return;
     const db::PointRow row = it->second.row;
     const std::string snapshot_path = it->second.snapshot_path;
+    const std::string checkpoint_path = it->second.checkpoint_path;
     running.erase(it);
     long_points.erase(c.point_id);
     std::error_code no_throw;
@@ -243,23 +252,35 @@ RunSummary run_queue(db::Store& store, Executor& executor, const solver::Scenari
     }
     if (auto* error = std::get_if<solver::ScenarioError>(&c.result)) {
       if (has_snapshots) std::filesystem::remove(snapshot_path, no_throw);
+      if (!c.series_file.empty()) std::filesystem::remove(c.series_file, no_throw);
       fail_point(row, error->message);
+      // A failed point starts over when retried: its checkpoint may be what failed it.
+      remove_point_checkpoint(checkpoint_path);
       return;
     }
     auto& output = std::get<solver::ScenarioOutput>(c.result);
     std::string series_path;
-    if (!output.series.empty() || has_snapshots) {
+    if (!c.series_file.empty() || !output.series.empty() || has_snapshots) {
       auto path = store.series_path_for(row.study_id, row.id);
       if (!path) {
         if (has_snapshots) std::filesystem::remove(snapshot_path, no_throw);
         fail_point(row, "cannot place its series file: " + path.error().message);
         return;
       }
-      db::SeriesWriteOptions write_options;
-      if (has_snapshots) write_options.base_file = snapshot_path;
-      if (auto s = db::write_series_file(*path, to_db_series(output.series), write_options); !s) {
-        fail_point(row, "cannot write its series file: " + s.error().message);
-        return;
+      // Renamed into place only when complete; the row that names it is committed after.
+      if (!c.series_file.empty()) {
+        if (auto s = install_series_file(c.series_file, *path, options.sync_series); !s) {
+          fail_point(row, "cannot install its series file: " + s.error().message);
+          return;
+        }
+      } else {
+        db::SeriesWriteOptions write_options;
+        write_options.sync_file = write_options.sync_directory = options.sync_series;
+        if (has_snapshots) write_options.base_file = snapshot_path;
+        if (auto s = db::write_series_file(*path, to_db_series(output.series), write_options); !s) {
+          fail_point(row, "cannot write its series file: " + s.error().message);
+          return;
+        }
       }
       series_path = *path;
       if (has_snapshots) {
@@ -287,10 +308,14 @@ RunSummary run_queue(db::Store& store, Executor& executor, const solver::Scenari
       }
       return;
     }
-    if (!row.checkpoint_path.empty()) std::filesystem::remove(row.checkpoint_path);
+    remove_point_checkpoint(checkpoint_path);
     ++summary.done;
   };
 
+  // Series temporaries of writers of this host that died mid-write (a killed runner's workers).
+  if (auto removed = db::remove_stale_series_temporaries(store.results_dir()); !removed) {
+    progress_out << "warning: " << removed.error().message << "\n";
+  }
   bool announced_stop = false;
   auto last_reclaim = SteadyClock::now() - std::chrono::hours(1);
   while (summary.fatal_error.empty()) {
@@ -344,7 +369,18 @@ RunSummary run_queue(db::Store& store, Executor& executor, const solver::Scenari
     }
     std::vector<PointProgress> progress;
     auto completions = executor.poll(0.5, &progress);
-    for (const PointProgress& p : progress) long_points[p.point_id] = p;
+    for (const PointProgress& p : progress) {
+      long_points[p.point_id] = p;
+      // The first checkpoint of a point is recorded in its row, for whoever takes it over.
+      auto it = running.find(p.point_id);
+      if (p.checkpoints > 0 && it != running.end() && !it->second.checkpoint_recorded) {
+        it->second.checkpoint_recorded = true;
+        if (auto s = store.set_checkpoint(p.point_id, worker, it->second.checkpoint_path); !s) {
+          progress_out << "warning: could not record the checkpoint of point " << p.point_id << ": "
+                       << s.error().message << "\n";
+        }
+      }
+    }
     for (PointCompletion& c : completions) store_completion(c);
     for (auto& [id, r] : running) {
       if (seconds_since(r.last_heartbeat) < options.heartbeat_s) continue;

@@ -1,5 +1,7 @@
 #include "runner/outcome_codec.h"
 
+#include "runner/job_codec.h"
+
 #include <cstring>
 #include <type_traits>
 
@@ -167,6 +169,14 @@ std::optional<solver::ScenarioResult> decode_result(std::string_view bytes, std:
   return fail("unknown tag");
 }
 
+std::string encode_checkpoint_frame() { return frame(FrameKind::kCheckpoint, {}); }
+
+std::string encode_series_file_frame(const std::string& temporary_path) {
+  return frame(FrameKind::kSeriesFile, temporary_path);
+}
+
+std::string encode_job_frame(const PointJob& job) { return frame(FrameKind::kJob, encode_job(job)); }
+
 std::string encode_progress_frame(double simulated_time, double end_time) {
   Writer w;
   w.put(simulated_time);
@@ -184,7 +194,8 @@ std::optional<DecodedFrame> take_frame(std::string& buffer, std::string* error) 
   const auto kind = static_cast<FrameKind>(static_cast<std::uint8_t>(buffer[0]));
   std::uint64_t length = 0;
   std::memcpy(&length, buffer.data() + 1, sizeof(length));
-  if (kind != FrameKind::kProgress && kind != FrameKind::kResult) {
+  if (kind != FrameKind::kProgress && kind != FrameKind::kResult && kind != FrameKind::kCheckpoint &&
+      kind != FrameKind::kSeriesFile && kind != FrameKind::kJob) {
     if (error != nullptr) *error = "malformed frame: unknown kind";
     return std::nullopt;
   }
@@ -198,9 +209,14 @@ std::optional<DecodedFrame> take_frame(std::string& buffer, std::string* error) 
       if (error != nullptr) *error = "malformed progress frame";
       return std::nullopt;
     }
-  } else {
+  } else if (kind == FrameKind::kResult) {
     f.result = decode_result(payload, error);
     if (!f.result) return std::nullopt;
+  } else if (kind == FrameKind::kSeriesFile) {
+    f.path.assign(payload);
+  } else if (kind == FrameKind::kJob) {
+    f.job = decode_job(payload, error);
+    if (!f.job) return std::nullopt;
   }
   buffer.erase(0, kHeader + length);
   return f;

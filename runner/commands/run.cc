@@ -26,6 +26,8 @@ struct RunCommandOptions {
   int threads = 0;      // 0: chosen with --jobs (runner/parallelism.h)
   bool mpi = false;     // rank 0 keeps the database, the other MPI ranks run the points
   double mpi_timeout_s = 60.0;
+  double checkpoint_interval_s = 300.0;
+  bool sync_series = false;
 };
 
 void print_summary(const RunCommandOptions& o, const RunSummary& summary) {
@@ -55,6 +57,8 @@ int run_queue_command(const RunCommandOptions& o, bool keep_waiting,
   options.keep_waiting = keep_waiting;
   options.use_cache = !o.no_cache;
   options.timeout_s = o.timeout_s;
+  options.checkpoint_interval_s = o.checkpoint_interval_s;
+  options.sync_series = o.sync_series;
   options.progress_bar = ::isatty(STDERR_FILENO) != 0;
   if (o.study > 0) {
     if (auto s = store->study(o.study); !s) {
@@ -120,6 +124,11 @@ std::shared_ptr<RunCommandOptions> add_run_options(CLI::App& sub) {
   sub.add_option("--mpi-timeout", o->mpi_timeout_s,
                  "with --mpi: seconds of silence after which a worker rank is taken as lost (default 60)");
   sub.add_flag("--no-cache", o->no_cache, "run points even when the same configuration is already done");
+  sub.add_option("--checkpoint-interval", o->checkpoint_interval_s,
+                 "seconds of wall time between checkpoints of a long point (default 300)")
+      ->check(CLI::PositiveNumber);
+  sub.add_flag("--sync-series", o->sync_series,
+               "flush each series file to disk before its row is committed (power-loss safe; slower)");
   add_format_option(sub, &o->format, {"table", "json"});
   return o;
 }

@@ -310,6 +310,12 @@ void MpiExecutor::start(PointJob job) {
     return;
   }
   job.threads = best->threads;
+  // Rank 0 writes every file (the worker's host may not see this file system): the series
+  // come back in the result; no snapshots or checkpoints on worker ranks yet.
+  job.series_path.clear();
+  job.snapshot_path.clear();
+  job.snapshots = {};
+  job.checkpoint_path.clear();
   best->points[job.point_id] = PointProgress{job.point_id, 0.0, 0.0};
   impl_->outbox.push_back({best->rank, kJob, encode_job(job)});
 }

@@ -7,6 +7,7 @@
 
 #include "solver/packing_fcc.h"
 #include "solver/packing_inflated.h"
+#include "solver/scenarios/scenario_checkpoint.h"
 
 namespace demcal::solver {
 namespace {
@@ -114,7 +115,7 @@ LoopOutcome StepLoop::run() {
   const RodParameters& rods = sim_.options().rods;
   const double floor = 1e-6 * 0.5 * rods.rod_modulus * rods.yield_strain * rods.yield_strain * 3.14159265358979 * r0 *
                        r0 * 2 * r0;
-  std::uint64_t n = 0;
+  std::uint64_t n = checkpoint != nullptr && checkpoint->resumed() ? checkpoint->loop_count() : 0;
   // Snapshots: a frame before the first step, every frame_interval steps and at the end. Off,
   // they cost one compare per step (next_frame stays at UINT64_MAX).
   const bool snapshots = context_.frames != nullptr && context_.snapshots.on();
@@ -138,7 +139,9 @@ LoopOutcome StepLoop::run() {
       const std::uint64_t gaps = std::max<std::uint64_t>(context_.snapshots.n - 1, 1);
       frame_interval = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::ceil(total / static_cast<double>(gaps))));
     }
-    next_frame = frame_interval;
+    // A run resumed from a checkpoint continues the schedule (its frames start at the resume:
+    // the frames of the killed attempt went with its temporary file).
+    next_frame = (n / frame_interval + 1) * frame_interval;
     if (!capture()) {
       out.wall_time = std::chrono::duration<double>(Clock::now() - t0).count();
       return out;
@@ -182,6 +185,7 @@ LoopOutcome StepLoop::run() {
         break;
       }
     }
+    if (checkpoint != nullptr && checkpoint->due()) (void)checkpoint->save(sim_, n);
   }
   if (snapshots && out.ok && last_frame != sim_.steps()) (void)capture();
   out.wall_time = std::chrono::duration<double>(Clock::now() - t0).count();

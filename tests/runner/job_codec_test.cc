@@ -17,6 +17,12 @@ PointJob sample() {
   job.scenario = "charpy";
   job.timeout_s = 3600.5;
   job.threads = 4;
+  job.series_path = "/results/study-1/point-7.h5";
+  job.sync_series = true;
+  job.checkpoint_path = "/results/study-1/point-7.ckpt";
+  job.checkpoint_interval_s = 12.5;
+  job.snapshots = {solver::SnapshotSchedule::Kind::kFrames, 50};
+  job.snapshot_path = "/results/study-1/point-7.h5.tmp-1-snap";
   job.parameters = {{"max_strain", 0.1 + 0.2},  // not a short decimal: its bits must survive
                     {"rod_modulus", 53.1e9},
                     {"tiny", std::numeric_limits<double>::denorm_min()},
@@ -35,6 +41,13 @@ TEST(JobCodec, RoundTripKeepsEveryBit) {
   EXPECT_EQ(back->scenario, job.scenario);
   EXPECT_EQ(back->timeout_s, job.timeout_s);
   EXPECT_EQ(back->threads, job.threads);
+  EXPECT_EQ(back->series_path, job.series_path);
+  EXPECT_EQ(back->sync_series, job.sync_series);
+  EXPECT_EQ(back->checkpoint_path, job.checkpoint_path);
+  EXPECT_EQ(back->checkpoint_interval_s, job.checkpoint_interval_s);
+  EXPECT_EQ(back->snapshots.kind, job.snapshots.kind);
+  EXPECT_EQ(back->snapshots.n, job.snapshots.n);
+  EXPECT_EQ(back->snapshot_path, job.snapshot_path);
   ASSERT_EQ(back->parameters.size(), job.parameters.size());
   for (const auto& [name, value] : job.parameters) {
     ASSERT_TRUE(back->parameters.contains(name)) << name;
