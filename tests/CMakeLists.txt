@@ -16,7 +16,9 @@ function(demcal_add_test_folder folder library)
       DEMCAL_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
       DEMCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
       DEMCAL_BINARY="$<TARGET_FILE:demcal>")
-    add_dependencies(${target} demcal)  # command-line tests run the built binary
+    if(folder STREQUAL "cli")
+      add_dependencies(${target} demcal)  # command-line tests run the built binary
+    endif()
     # Files named *_long_test.cc hold validations that run for minutes: they get the ctest
     # label 'long', which the default run leaves out (scripts/test.sh runs ctest -LE long).
     if(unit MATCHES "_long_test$")
