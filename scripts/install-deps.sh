@@ -16,6 +16,7 @@ packages=(
   libhdf5-dev            # db: per-point time series (HDF5 1.10)
   libgtest-dev           # tests: GoogleTest
   libcli11-dev           # runner: the demcal command line
+  clang-14 libclang-rt-14-dev libomp-14-dev  # CI: libFuzzer targets (scripts/fuzz.sh), TSan with libomp + Archer (scripts/tsan.sh)
 )
 
 if [ "${1:-}" = "--print" ]; then
