@@ -39,6 +39,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const std::string m = r.error().message();
     if (r.error().rule.empty()) fail("a refusal without a rule");
     if (m.rfind("fuzz.json", 0) != 0) fail("a refusal that does not name the file");
+    if (m.find('\n') != std::string::npos) fail("a refusal of more than one line");
     return 0;
   }
   const Study& study = r.value();

@@ -106,6 +106,28 @@ bool shift_decimal(std::string_view number, int exp10, double* out) {
   return ec == std::errc() && p == text.data() + text.size();
 }
 
+// `text` as a message may quote it: control bytes escaped (a newline would break the one-line
+// reason; found by fuzz/units_fuzzer) and at most 64 bytes.
+std::string shown(std::string_view text) {
+  std::string out;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (i == 64) {
+      out += "...";
+      break;
+    }
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c < 0x20 || c == 0x7f) {
+      static constexpr char kHex[] = "0123456789abcdef";
+      out += "\\x";
+      out += kHex[c >> 4];
+      out += kHex[c & 15];
+    } else {
+      out += text[i];
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 std::optional<UnitValue> parse_unit_value(std::string_view text, std::string* error) {
@@ -121,12 +143,12 @@ std::optional<UnitValue> parse_unit_value(std::string_view text, std::string* er
   if (*begin == '+') ++begin;  // from_chars refuses a leading '+', people write it
   const auto [ptr, ec] = std::from_chars(begin, end, number);
   if (ec == std::errc::result_out_of_range) {
-    return fail("'" + std::string(text) + "' is out of the range of a double");
+    return fail("'" + shown(text) + "' is out of the range of a double");
   }
   if (ec != std::errc() || ptr == begin) {
-    return fail("'" + std::string(text) + "' does not start with a number");
+    return fail("'" + shown(text) + "' does not start with a number");
   }
-  if (!std::isfinite(number)) return fail("'" + std::string(text) + "' is not a finite number");
+  if (!std::isfinite(number)) return fail("'" + shown(text) + "' is not a finite number");
   const std::string_view unit = trim(std::string_view(ptr, static_cast<std::size_t>(end - ptr)));
   if (unit.empty()) return UnitValue{number, ""};
   const UnitRow* row = find_row(unit);
@@ -136,17 +158,19 @@ std::optional<UnitValue> parse_unit_value(std::string_view text, std::string* er
       if (!known.empty()) known += ", ";
       known += r.symbol;
     }
-    return fail("unknown unit '" + std::string(unit) + "' in '" + std::string(text) + "' (known: " + known + ")");
+    return fail("unknown unit '" + shown(unit) + "' in '" + shown(text) + "' (known: " + known + ")");
   }
   double value = number;
   if (row->exp10 != 0) {
     const std::string_view digits(begin, static_cast<std::size_t>(ptr - begin));
     if (!shift_decimal(digits, row->exp10, &value) || !std::isfinite(value)) {
-      return fail("'" + std::string(text) + "' is out of the range of a double");
+      return fail("'" + shown(text) + "' is out of the range of a double");
     }
   }
   if (row->multiplier != 1.0) value *= row->multiplier;
   if (row->divisor != 1.0) value /= row->divisor;
+  // "1e308 h" is finite as written but not in seconds (found by fuzz/units_fuzzer).
+  if (!std::isfinite(value)) return fail("'" + shown(text) + "' is out of the range of a double in SI units");
   return UnitValue{value, std::string(row->dimension)};
 }
 
