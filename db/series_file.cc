@@ -227,6 +227,11 @@ Status write_series_file(const std::string& path, const std::vector<Series>& ser
         return make_db_error(DbErrorKind::invalid_argument,
                              "series '" + name + "': two columns are both named '" + column + "'");
       }
+      if (c.values.size() > kMaxSeriesRows) {
+        return make_db_error(DbErrorKind::invalid_argument,
+                             "series '" + name + "': column '" + column + "' has " + std::to_string(c.values.size()) +
+                                 " values, more than the limit " + std::to_string(kMaxSeriesRows) + " of a series");
+      }
       if (c.values.size() != s.columns.front().values.size()) {
         return make_db_error(DbErrorKind::invalid_argument,
                              "series '" + name + "': column '" + column + "' has " + std::to_string(c.values.size()) +
@@ -317,6 +322,11 @@ Result<Series> read_series(const std::string& path, const std::string& name) {
     }
     hsize_t n = 0;
     H5Sget_simple_extent_dims(space.get(), &n, nullptr);
+    // A damaged or foreign file may claim any length: never allocate beyond what a writer writes.
+    if (n > kMaxSeriesRows) {
+      return corrupt(path, where + " claims " + std::to_string(n) + " values, more than the limit " +
+                               std::to_string(kMaxSeriesRows) + " of a series");
+    }
     SeriesColumn c;
     c.name = column;
     c.values.resize(static_cast<std::size_t>(n));

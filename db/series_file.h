@@ -8,6 +8,7 @@
 // over `path` only when complete, so a reader sees the old file, the new one, or none.
 // Readers turn every HDF5 failure (truncated, corrupt, missing) into a DbError (kind corrupt
 // or io); HDF5's own printing to stderr is silenced.
+#include <cstddef>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -26,6 +27,11 @@ struct Series {
   std::string name;                  // e.g. "cutting_force"
   std::vector<SeriesColumn> columns; // columns[0] is the abscissa (time); equal lengths
 };
+
+// The longest column a series may have (80 MB of doubles); the writer refuses a longer one
+// (invalid_argument) and the reader a file that claims one (corrupt) before allocating.
+// The scenarios sample at most about 4000 rows per series.
+inline constexpr std::size_t kMaxSeriesRows = 10000000;
 
 struct SeriesWriteOptions {
   // fdatasync the temporary file before the rename (default on): after a power loss the

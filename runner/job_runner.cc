@@ -209,14 +209,27 @@ RunSummary run_queue(db::Store& store, Executor& executor, const solver::Scenari
     }
     auto& output = std::get<solver::ScenarioOutput>(c.result);
     std::string series_path;
+    // A results folder that cannot take the file (unwritable, disk full) is not the point's
+    // fault: the runner stops with the reason and puts the point back, so a later run
+    // resumes once the folder is fixed. A series the writer refuses is the point's fault.
+    auto stop_on_folder = [&](const std::string& what) {
+      summary.fatal_error = "cannot store the series file of point " + std::to_string(row.id) + ": " + what;
+      if (auto s = store.release(row.id, worker); !s) {
+        progress_out << "warning: could not put point " << row.id << " back: " << s.error().message << "\n";
+      }
+    };
     if (!output.series.empty()) {
       auto path = store.series_path_for(row.study_id, row.id);
       if (!path) {
-        fail_point(row, "cannot place its series file: " + path.error().message);
+        stop_on_folder(path.error().message);
         return;
       }
       if (auto s = db::write_series_file(*path, to_db_series(output.series)); !s) {
-        fail_point(row, "cannot write its series file: " + s.error().message);
+        if (s.error().kind == db::DbErrorKind::io) {
+          stop_on_folder(s.error().message);
+        } else {
+          fail_point(row, "cannot write its series file: " + s.error().message);
+        }
         return;
       }
       series_path = *path;
@@ -231,6 +244,7 @@ RunSummary run_queue(db::Store& store, Executor& executor, const solver::Scenari
                      << status.error().message << ")\n";
       } else {
         summary.fatal_error = status.error().message;
+        (void)store.release(row.id, worker);  // back in the queue if the store still takes it
       }
       if (!series_path.empty()) std::filesystem::remove(series_path);
       return;

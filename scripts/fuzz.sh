@@ -78,7 +78,7 @@ for t in "${targets[@]}"; do
     echo "fuzz.sh: $t: fuzzing for $seconds s; log $build_dir/$t.log, findings in $artifacts" >&2
     # -fork would survive findings, but keep the run simple: stop at the first finding so it
     # is fixed and kept before fuzzing on.
-    if ! "$exe" "${limits[@]}" -max_total_time="$seconds" -print_final_stats=1 \
+    if ! "$exe" "${limits[@]}" -dict="$root/fuzz/$t.dict" -max_total_time="$seconds" -print_final_stats=1 \
         -artifact_prefix="$artifacts/" "$corpus" >"$build_dir/$t.log" 2>&1; then
       echo "fuzz.sh: $t: FINDING; see $build_dir/$t.log and $artifacts" >&2
       status=1

@@ -117,6 +117,11 @@ struct Calibration {
 struct Limits {
   std::size_t max_points = 100000;  // a sweep expanding to more points is refused
 };
+// Bounds no study file can raise (docs/reliability.md, Limits): limits.max_points above
+// kMaxPointsCeiling is refused (a million points expand to some 1 GiB and as many rows), and
+// load_study refuses a file larger than kMaxStudyFileBytes before reading it.
+inline constexpr std::size_t kMaxPointsCeiling = 1000000;
+inline constexpr std::size_t kMaxStudyFileBytes = 16u << 20;
 
 struct Study {
   std::string file;         // the name messages use (as given to parse_study)

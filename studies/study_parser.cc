@@ -1,6 +1,7 @@
 #include "studies/study_parser.h"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <set>
@@ -759,6 +760,11 @@ Study Parser::parse(const Json& root) {
     check_keys(l, "limits", {"max_points"});
     if (l.contains("max_points")) {
       study.limits.max_points = static_cast<std::size_t>(integer(l["max_points"], "limits.max_points", 1));
+      if (study.limits.max_points > kMaxPointsCeiling) {
+        refuse("limits.max_points", std::to_string(study.limits.max_points) + " is above the maximum " +
+                                        std::to_string(kMaxPointsCeiling) +
+                                        " (split the study: a service limit, not a study setting)");
+      }
     }
     max_points_ = study.limits.max_points;
   }
@@ -882,6 +888,14 @@ Result<Study> parse_study(std::string_view text, std::string_view file, const Ca
 Result<Study> load_study(const std::string& path, const Catalog& catalog) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return StudyError{path, "", "cannot open the file for reading", 0, 0};
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(path, ec);
+  if (!ec && size > kMaxStudyFileBytes) {
+    return StudyError{path, "",
+                      std::to_string(size) + " bytes, larger than the " + std::to_string(kMaxStudyFileBytes) +
+                          " bytes a study file may have",
+                      0, 0};
+  }
   std::ostringstream content;
   content << in.rdbuf();
   if (in.bad()) return StudyError{path, "", "cannot read the file", 0, 0};

@@ -63,6 +63,18 @@ std::variant<PackedBlock, ScenarioError> pack_box(const ParamValues& v, const Bo
   const std::string packing = v.choice("packing").empty() ? "fcc" : v.choice("packing");
   PackedBlock out;
   out.packing = packing;
+  // Refused before anything is allocated: a 1 m specimen of 1 um spheres would ask for
+  // some 1e17 particles. Both packings fill at most the fcc fraction.
+  {
+    const double volume = (box.x1 - box.x0) * (box.y1 - box.y0) * (box.z1 - box.z0);
+    const double estimate = volume * kFccPackingFraction / (4.0 / 3.0 * 3.14159265358979323846 * r * r * r);
+    if (!(estimate <= static_cast<double>(kMaxParticles))) {
+      return refuse({"particle_radius", "workpiece_length", "workpiece_width", "workpiece_height"},
+                    "particle_radius = " + num(r) + " in this specimen gives about " + num(estimate) +
+                        " particles, more than the limit " + std::to_string(kMaxParticles) +
+                        " (docs/reliability.md); use larger spheres or a smaller specimen");
+    }
+  }
   if (packing == "fcc") {
     const double a = fcc_lattice_constant(r);
     const double sx = box.x1 - box.x0, sy = box.y1 - box.y0, sz = box.z1 - box.z0;
@@ -107,9 +119,27 @@ LoopOutcome StepLoop::run() {
   const std::uint64_t interval = std::max<std::uint64_t>(check_interval, 1);
   const double tolerance = sim_.options().divergence_tolerance;
   std::uint64_t n = 0;
+  // A run of more than kMaxSteps steps is refused up front when end_time says so, and stopped
+  // there otherwise (a stop condition that never comes true).
+  const double dt = sim_.time_step();
+  if (end_time_ > 0 && dt > 0 && (end_time_ - sim_.time()) / dt > static_cast<double>(kMaxSteps)) {
+    out.ok = false;
+    out.error.kind = ScenarioError::Kind::kRefusedParameters;
+    out.error.message = "end_time " + num(end_time_) + " s at a time step of " + num(dt) + " s is " +
+                        num((end_time_ - sim_.time()) / dt) + " steps, more than the limit " +
+                        std::to_string(kMaxSteps) + " (docs/reliability.md); use larger spheres or a shorter run";
+    return out;
+  }
   while (true) {
     if (end_time_ > 0 && sim_.time() >= end_time_ * (1.0 - 1e-12)) {
       out.stop_reason = "end_time";
+      break;
+    }
+    if (n >= kMaxSteps) {
+      out.ok = false;
+      out.error.kind = ScenarioError::Kind::kInternal;
+      out.error.message = "stopped after the step limit " + std::to_string(kMaxSteps) + " at t = " +
+                          num(sim_.time()) + " s without reaching its stop condition (docs/reliability.md)";
       break;
     }
     sim_.step();

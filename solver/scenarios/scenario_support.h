@@ -4,6 +4,7 @@
 // cancel flag and progress callback and watches for divergence, and the provenance record.
 // Internal to solver/scenarios/ (the runner sees scenario.h and scenario_registry.h only).
 #include <chrono>
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -48,6 +49,12 @@ struct PackedBlock {
   // bonding only the touching ones gives under 6 rods per sphere: a floppy network.
   double gap_tolerance = 1e-3;
 };
+
+// The most particles one packed block may hold (some 2 GiB with its rods and neighbour
+// lists); pack_box refuses a larger one by name before allocating.
+inline constexpr std::size_t kMaxParticles = 2000000;
+// The most steps one StepLoop runs (at a microsecond a step, some twelve days).
+inline constexpr std::uint64_t kMaxSteps = 1000000000;
 
 // Fills `box` with spheres of particle_radius by the chosen packing. fcc: the lattice from
 // the box's lower corner (packing_fcc.h). Refuses a box thinner than one lattice cell.

@@ -168,6 +168,23 @@ TEST_F(ReadOnlyQuery, MissingDatabaseIsAnErrorAndIsNotCreated) {
   EXPECT_FALSE(std::filesystem::exists(missing));
 }
 
+TEST_F(ReadOnlyQuery, OtherRoutesToAWriteAreRefused) {
+  // Checkpoints and optimize write the main file; query_only = 0 and temp_store would lift a
+  // guard; savepoints and a CTE in front of a write, a virtual table in temp, a schema-qualified
+  // writable_schema and the CLI-only file functions.
+  for (const char* sql : {"PRAGMA wal_checkpoint(TRUNCATE)", "PRAGMA optimize", "PRAGMA query_only = 0",
+                          "PRAGMA temp_store = MEMORY", "PRAGMA main.writable_schema = 1", "PRAGMA incremental_vacuum",
+                          "SAVEPOINT s", "WITH x AS (SELECT 1) INSERT INTO results SELECT 1, 'x', 1.0, 'm' FROM x",
+                          "CREATE VIRTUAL TABLE temp.v USING fts5(x)", "SELECT writefile('" "x.bin" "', 'y')",
+                          "SELECT readfile('/etc/passwd')", "DETACH DATABASE temp", "PRAGMA temp.journal_mode = OFF",
+                          "INSERT INTO temp.sqlite_master VALUES ('table', 't', 't', 0, 'CREATE TABLE t(x)')"}) {
+    const DbError e = expect_refused(sql);
+    EXPECT_TRUE(e.kind == DbErrorKind::denied || e.kind == DbErrorKind::sqlite) << sql << ": " << e.message;
+    EXPECT_FALSE(e.message.empty()) << sql;
+  }
+  EXPECT_FALSE(std::filesystem::exists("x.bin"));
+}
+
 TEST_F(ReadOnlyQuery, DatabaseStaysIntactAfterAllAttempts) {
   for (const char* sql : {"ATTACH ':memory:' AS m", "PRAGMA writable_schema = 1", "SELECT load_extension('x')",
                           "CREATE TEMP TRIGGER x AFTER DELETE ON points BEGIN SELECT 1; END"}) {
