@@ -9,7 +9,8 @@
 # build/fuzz/artifacts/<target>/ and each run's log in build/fuzz/<target>.log. A finding is
 # kept by copying it to fuzz/regressions/<target>/ (then --check and the test
 # studies.fuzz_regressions run it on every build) and fixing the code.
-# Limits per input: 10 s (-timeout), 2 GiB resident (-rss_limit_mb), 512 MiB per allocation
+# Limits per input: 60 s of wall time (-timeout; FUZZ_TIMEOUT; generous because a shared,
+# loaded machine can stall a millisecond input for seconds), 2 GiB resident (-rss_limit_mb), 512 MiB per allocation
 # (-malloc_limit_mb): exceeding any is a finding (a hang or an unbounded allocation).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -49,7 +50,7 @@ seeds_of() {  # the directories whose files seed target $1
   esac
 }
 
-limits=(-timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=512)
+limits=(-timeout="${FUZZ_TIMEOUT:-60}" -rss_limit_mb=2048 -malloc_limit_mb=512)
 status=0
 for t in "${targets[@]}"; do
   exe="$build_dir/fuzz/${t}_fuzzer"

@@ -5,6 +5,9 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <hdf5.h>
+
+#include <filesystem>
 #include <fstream>
 
 #include "db_test_support.h"
@@ -193,6 +196,53 @@ TEST(SeriesFile, MissingSeriesIsNotFound) {
   Result<Series> r = read_series(path, "temperature");
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.error().kind, DbErrorKind::not_found);
+}
+
+}  // namespace
+}  // namespace demcal::db
+
+namespace demcal::db {
+namespace {
+
+// Limits (docs/reliability.md): the writer refuses a column longer than kMaxSeriesRows, and a
+// file that claims one (a damaged or foreign file: one chunked dataset of 2^31 doubles that
+// occupies a few KiB on disk) is corrupt, refused before 16 GiB are allocated.
+TEST(SeriesFileLimits, AColumnLongerThanTheLimitIsRefusedOnWriting) {
+  TempDir dir;
+  Series s{"long", {{"time", "s", std::vector<double>(kMaxSeriesRows + 1, 0.0)}}};
+  const Status st = write_series_file(dir.file("long.h5"), {s});
+  ASSERT_FALSE(st.ok());
+  EXPECT_EQ(st.error().kind, DbErrorKind::invalid_argument);
+  EXPECT_NE(st.error().message.find("more than the limit " + std::to_string(kMaxSeriesRows)), std::string::npos)
+      << st.error().message;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("long.h5")));
+}
+
+TEST(SeriesFileLimits, AFileClaimingAHugeColumnIsCorruptNotAnAllocation) {
+  TempDir dir;
+  const std::string path = dir.file("huge.h5");
+  {
+    hid_t file = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    ASSERT_GE(file, 0);
+    hid_t group = H5Gcreate2(file, "big", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    const hsize_t dims[1] = {hsize_t{1} << 31};
+    hid_t space = H5Screate_simple(1, dims, nullptr);
+    hid_t plist = H5Pcreate(H5P_DATASET_CREATE);
+    const hsize_t chunk[1] = {1024};
+    H5Pset_chunk(plist, 1, chunk);
+    hid_t dataset = H5Dcreate2(group, "time", H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, plist, H5P_DEFAULT);
+    ASSERT_GE(dataset, 0);
+    H5Dclose(dataset);
+    H5Pclose(plist);
+    H5Sclose(space);
+    H5Gclose(group);
+    H5Fclose(file);
+  }
+  ASSERT_LT(std::filesystem::file_size(path), 1u << 20);
+  Result<Series> r = read_series(path, "big");
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().kind, DbErrorKind::corrupt);
+  EXPECT_NE(r.error().message.find("more than the limit"), std::string::npos) << r.error().message;
 }
 
 }  // namespace
