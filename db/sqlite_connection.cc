@@ -2,6 +2,8 @@
 
 #include <sqlite3.h>
 
+#include <cstring>
+
 namespace demcal::db {
 namespace {
 
@@ -11,6 +13,10 @@ DbError make_error(sqlite3* db, int rc, const std::string& what) {
   e.code = primary;
   e.retryable = primary == SQLITE_BUSY || primary == SQLITE_LOCKED;
   e.message = what + ": " + (db != nullptr ? sqlite3_errmsg(db) : sqlite3_errstr(rc));
+  // "disk I/O error" alone does not say that the disk is full: name the system's reason.
+  if (db != nullptr && (primary == SQLITE_FULL || primary == SQLITE_IOERR) && sqlite3_system_errno(db) != 0) {
+    e.message += std::string(": ") + std::strerror(sqlite3_system_errno(db));
+  }
   if (primary == SQLITE_FULL || primary == SQLITE_IOERR) {
     e.message += " (is the disk full or the database folder not writable?)";
   }

@@ -3,6 +3,7 @@
 #include <sqlite3.h>
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 namespace demcal::db {
@@ -14,6 +15,10 @@ DbError statement_error(sqlite3* db, int rc, sqlite3_stmt* stmt) {
   e.code = primary;
   e.retryable = primary == SQLITE_BUSY || primary == SQLITE_LOCKED;
   e.message = std::string(db != nullptr ? sqlite3_errmsg(db) : sqlite3_errstr(rc));
+  // "disk I/O error" alone does not say that the disk is full: name the system's reason.
+  if (db != nullptr && (primary == SQLITE_FULL || primary == SQLITE_IOERR) && sqlite3_system_errno(db) != 0) {
+    e.message += std::string(": ") + std::strerror(sqlite3_system_errno(db));
+  }
   if (stmt != nullptr) {
     const char* sql = sqlite3_sql(stmt);
     if (sql != nullptr) e.message += " (SQL: " + std::string(sql).substr(0, 160) + ")";

@@ -232,10 +232,13 @@ TEST_F(Faults, DatabaseOfANewerSchemaIsRefusedByEveryCommandAndStaysByteIdentica
     EXPECT_NE(r.output.find("newer than this demcal"), std::string::npos) << command << ": " << r.output;
     EXPECT_EQ(read_bytes(db_), before) << command << " changed the file";
   }
+  // No refused command even created the write-ahead log.
+  EXPECT_FALSE(fs::exists(db_ + "-wal"));
   // The read-only query path may read it (it cannot write anything), but must not change it.
+  // (SQLite's reader of a WAL-mode file creates an empty -wal and the -shm index beside it.)
   (void)demcal("query \"SELECT count(*) FROM points\"");
   EXPECT_EQ(read_bytes(db_), before) << "query changed the file";
-  EXPECT_FALSE(fs::exists(db_ + "-wal"));
+  if (fs::exists(db_ + "-wal")) EXPECT_EQ(fs::file_size(db_ + "-wal"), 0u);
 }
 
 TEST_F(Faults, TwoHundredConcurrentSubmitsAndEightRunnersLoseAndDuplicateNothing) {

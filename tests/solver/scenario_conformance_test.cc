@@ -105,7 +105,9 @@ TEST_P(EveryScenario, RunsItsQuickPresetClosesItsEnergyBookAndRepeatsBitForBit) 
   ASSERT_TRUE(std::holds_alternative<ScenarioOutput>(first)) << std::get<ScenarioError>(first).message;
   const auto& a = std::get<ScenarioOutput>(first);
   for (const auto& [name, unit] : scenario->results()) {
-    const auto it = std::find_if(a.scalars.begin(), a.scalars.end(), [&](const ScalarResult& s) { return s.name == name; });
+    // Captured by copy: clang 14 (scripts/tsan.sh) cannot capture a structured binding.
+    const auto it = std::find_if(a.scalars.begin(), a.scalars.end(),
+                                 [wanted = name](const ScalarResult& s) { return s.name == wanted; });
     ASSERT_NE(it, a.scalars.end()) << "declared result missing: " << name;
     EXPECT_EQ(it->unit, unit) << name;
     EXPECT_TRUE(std::isfinite(it->value)) << name;
