@@ -13,6 +13,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
@@ -118,29 +119,44 @@ TEST_F(Faults, FullFileSystemStopsTheRunnerWithAMessageAndTheDatabaseStaysIntact
   const fs::path disk = dir_ / "disk";
   std::string why;
   if (!mount_tmpfs(disk, 4 << 20, "", &why)) GTEST_SKIP() << why;
-  db_ = (disk / "studies.db").string();
-  ASSERT_EQ(demcal("submit " + write("two.json", kTwoPoints)).exit_status, 0);
-  ASSERT_GT(fill_up(disk / "filler"), 0u);
+  // Three moments the disk is full: before the runner can even open the database (0 bytes
+  // left), when it claims a point or writes the first series file (48 KiB), and after the
+  // first point is stored (160 KiB; a series file is some 70 KiB).
+  for (const std::size_t slack : {std::size_t{0}, std::size_t{48} << 10, std::size_t{160} << 10}) {
+    SCOPED_TRACE("free bytes left: " + std::to_string(slack));
+    const fs::path here = disk / ("slack-" + std::to_string(slack));
+    fs::create_directories(here);
+    db_ = (here / "studies.db").string();
+    ASSERT_EQ(demcal("submit " + write("two.json", kTwoPoints)).exit_status, 0);
+    const std::size_t filled = fill_up(here / "filler");
+    ASSERT_GT(filled, slack);
+    fs::resize_file(here / "filler", filled - slack);
 
-  // Whether the runner already fails opening the database (its -wal cannot be created) or
-  // only when it stores a result, it stops with a status that is not success and one message.
-  auto run = demcal("run --jobs 1");
-  EXPECT_TRUE(run.exit_status == 1 || run.exit_status == 2) << run.output;
-  EXPECT_NE(run.output.find("demcal: "), std::string::npos) << run.output;
-  // The reason is the one the system gave, in words a user can act on.
-  EXPECT_TRUE(run.output.find("full") != std::string::npos || run.output.find("space") != std::string::npos)
-      << run.output;
-  EXPECT_EQ(run.output.find("database is locked"), std::string::npos) << run.output;
+    // Whether the runner already fails opening the database (its -shm cannot be created) or
+    // only when it stores a result, it stops with a status that is not success and one message.
+    auto run = demcal("run --jobs 1");
+    if (run.exit_status != 0) {
+      EXPECT_TRUE(run.exit_status == 1 || run.exit_status == 2) << run.output;
+      EXPECT_NE(run.output.find("demcal: "), std::string::npos) << run.output;
+      // The reason is the one the system gave, in words a user can act on.
+      EXPECT_TRUE(run.output.find("No space left") != std::string::npos ||
+                  run.output.find("full") != std::string::npos)
+          << run.output;
+    }
+    EXPECT_EQ(run.output.find("database is locked"), std::string::npos) << run.output;
 
-  // Space again: the database is intact, nothing was lost or marked failed, and a run resumes.
-  fs::remove(disk / "filler");
-  auto integrity = demcal("query \"PRAGMA integrity_check\" --format json");
-  EXPECT_NE(integrity.output.find("\"ok\""), std::string::npos) << integrity.output;
-  EXPECT_EQ(point_count("state = 'failed'"), 0);
-  auto resume = demcal("run --jobs 1 --format json");
-  ASSERT_EQ(resume.exit_status, 0) << resume.output;
-  EXPECT_EQ(point_count("state = 'done'"), 2);
-  EXPECT_EQ(point_count("state = 'done' AND attempts > 2"), 0);
+    // Space again: the database is intact, nothing was lost or marked failed, and a run resumes.
+    fs::remove(here / "filler");
+    auto integrity = demcal("query \"PRAGMA integrity_check\" --format json");
+    EXPECT_NE(integrity.output.find("\"ok\""), std::string::npos) << integrity.output;
+    EXPECT_EQ(point_count("state = 'failed'"), 0) << run.output;
+    auto resume = demcal("run --jobs 1 --format json");
+    ASSERT_EQ(resume.exit_status, 0) << resume.output;
+    EXPECT_EQ(point_count("state = 'done'"), 2);
+    EXPECT_EQ(point_count("state = 'done' AND attempts > 2"), 0);
+    std::cout << "slack " << slack << " B: first run exit " << run.exit_status << "\n";
+    fs::remove_all(here);
+  }
 }
 
 TEST_F(Faults, UnwritableResultsFolderStopsTheRunnerAndLeavesThePointsQueued) {

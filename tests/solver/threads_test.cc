@@ -1,0 +1,52 @@
+// Every registered scenario's quick preset, a few hundred steps, on one and on four OpenMP
+// threads: the same steps, the same result names, and numbers that agree to round-off
+// (simulation_options.h: results depend on the thread count only at round-off). This is also
+// the test that gives scripts/tsan.sh real threads in the rods, contact, heat and mesh loops.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "solver/scenarios/scenario_registry.h"
+
+namespace demcal::solver {
+namespace {
+
+ScenarioResult run(const std::string& name, int threads) {
+  const ScenarioEntry* entry = ScenarioRegistry::builtin().find(name);
+  EXPECT_NE(entry, nullptr);
+  auto scenario = entry->factory();
+  // 2 us of simulated time: some hundreds of steps at the quick presets' time steps.
+  auto resolved = resolve_parameters(*scenario, "quick", {{"end_time", 2e-6}});
+  EXPECT_TRUE(std::holds_alternative<ParameterSet>(resolved));
+  RunContext context;
+  context.threads = threads;
+  return scenario->run(std::get<ParameterSet>(resolved), context);
+}
+
+class EveryScenarioThreads : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(EveryScenarioThreads, FourThreadsAgreeWithOneToRoundOff) {
+  const ScenarioResult one = run(GetParam(), 1), four = run(GetParam(), 4);
+  ASSERT_EQ(one.index(), four.index());
+  if (const auto* e = std::get_if<ScenarioError>(&one)) {
+    // A run this short may be too short for the scenario's analysis: then both say the same.
+    EXPECT_EQ(e->kind, std::get<ScenarioError>(four).kind) << e->message;
+    return;
+  }
+  const auto& a = std::get<ScenarioOutput>(one);
+  const auto& b = std::get<ScenarioOutput>(four);
+  EXPECT_EQ(a.provenance.steps, b.provenance.steps);
+  ASSERT_EQ(a.scalars.size(), b.scalars.size());
+  for (std::size_t i = 0; i < a.scalars.size(); ++i) {
+    EXPECT_EQ(a.scalars[i].name, b.scalars[i].name);
+    const double x = a.scalars[i].value, y = b.scalars[i].value;
+    EXPECT_TRUE(std::isfinite(x) && std::isfinite(y)) << a.scalars[i].name;
+    EXPECT_LE(std::abs(x - y), 1e-6 * std::max(std::abs(x), std::abs(y)) + 1e-12) << a.scalars[i].name;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Registry, EveryScenarioThreads,
+                         ::testing::Values("tensile", "charpy", "cutting", "cutting_elastic_tool"));
+
+}  // namespace
+}  // namespace demcal::solver
