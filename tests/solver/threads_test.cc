@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
 
 #include "solver/scenarios/scenario_registry.h"
 
@@ -31,11 +32,13 @@ TEST_P(EveryScenarioThreads, FourThreadsAgreeWithOneToRoundOff) {
   if (const auto* e = std::get_if<ScenarioError>(&one)) {
     // A run this short may be too short for the scenario's analysis: then both say the same.
     EXPECT_EQ(e->kind, std::get<ScenarioError>(four).kind) << e->message;
+    std::cout << GetParam() << ": both refused the short run: " << e->message << "\n";
     return;
   }
   const auto& a = std::get<ScenarioOutput>(one);
   const auto& b = std::get<ScenarioOutput>(four);
   EXPECT_EQ(a.provenance.steps, b.provenance.steps);
+  std::cout << GetParam() << ": " << a.provenance.steps << " steps on 1 and on 4 threads\n";
   ASSERT_EQ(a.scalars.size(), b.scalars.size());
   for (std::size_t i = 0; i < a.scalars.size(); ++i) {
     EXPECT_EQ(a.scalars[i].name, b.scalars[i].name);
