@@ -254,7 +254,9 @@ TEST_F(Faults, DatabaseOfANewerSchemaIsRefusedByEveryCommandAndStaysByteIdentica
   // (SQLite's reader of a WAL-mode file creates an empty -wal and the -shm index beside it.)
   (void)demcal("query \"SELECT count(*) FROM points\"");
   EXPECT_EQ(read_bytes(db_), before) << "query changed the file";
-  if (fs::exists(db_ + "-wal")) EXPECT_EQ(fs::file_size(db_ + "-wal"), 0u);
+  if (fs::exists(db_ + "-wal")) {
+    EXPECT_EQ(fs::file_size(db_ + "-wal"), 0u);
+  }
 }
 
 TEST_F(Faults, TwoHundredConcurrentSubmitsAndEightRunnersLoseAndDuplicateNothing) {
