@@ -20,6 +20,12 @@ namespace fs = std::filesystem;
 // HDF5 prints its error stack to stderr by default; a corrupt file must be an error value,
 // not noise. The setting is per thread in a thread-safe HDF5, hence at every entry point.
 void silence_hdf5() noexcept {
+  // HDF5 1.10 closes every file still open at exit; a file whose close failed for a full disk
+  // (ENOSPC while flushing) stays in its table and made that exit-time close segfault after
+  // the runner had already reported the disk full (Faults.FullFileSystem...). Our files are
+  // all closed explicitly, so the exit-time clean-up is turned off, before HDF5 starts.
+  static const bool no_atexit = (H5dont_atexit(), true);
+  (void)no_atexit;
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   H5Eclear2(H5E_DEFAULT);
 }
@@ -34,6 +40,10 @@ std::string hdf5_reason() {
   std::string reason;
   H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, take_innermost, &reason);
   H5Eclear2(H5E_DEFAULT);
+  // HDF5's write-failure text carries a ctime() date with its newline: keep the message one line.
+  for (char& c : reason) {
+    if (c == '\n' || c == '\r') c = ' ';
+  }
   return reason.empty() ? std::string() : " (HDF5: " + reason + ")";
 }
 

@@ -125,10 +125,11 @@ TEST(StudyParser, HugeProductsAreRefusedWithoutOverflow) {
     if (!axes.empty()) axes += ",";
     axes += std::string("\"") + name + R"(": {"from": 0.02, "to": 0.04, "steps": 1000})";
   }
-  const std::string msg = refusal(R"({"name": "h", "scenario": "charpy", "limits": {"max_points": 1000000000},
+  // (limits.max_points at its ceiling, kMaxPointsCeiling: the highest a study may set.)
+  const std::string msg = refusal(R"({"name": "h", "scenario": "charpy", "limits": {"max_points": 1000000},
       "sweep": {"grid": {)" + axes + "}}}");
   EXPECT_EQ(msg, "s.json: sweep: expands to more than 18446744073709551615 points, more than the limit "
-                 "1000000000 (raise limits.max_points to allow it)");
+                 "1000000 (raise limits.max_points to allow it)");
 }
 
 TEST(StudyParser, CalibrateBlockIsReadWithDefaults) {
