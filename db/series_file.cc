@@ -20,6 +20,12 @@ namespace fs = std::filesystem;
 // HDF5 prints its error stack to stderr by default; a corrupt file must be an error value,
 // not noise. The setting is per thread in a thread-safe HDF5, hence at every entry point.
 void silence_hdf5() noexcept {
+  // HDF5 1.10 closes every file still open at exit; a file whose close failed for a full disk
+  // (ENOSPC while flushing) stays in its table and made that exit-time close segfault after
+  // the runner had already reported the disk full (Faults.FullFileSystem...). Our files are
+  // all closed explicitly, so the exit-time clean-up is turned off, before HDF5 starts.
+  static const bool no_atexit = (H5dont_atexit(), true);
+  (void)no_atexit;
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   H5Eclear2(H5E_DEFAULT);
 }
@@ -34,6 +40,10 @@ std::string hdf5_reason() {
   std::string reason;
   H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, take_innermost, &reason);
   H5Eclear2(H5E_DEFAULT);
+  // HDF5's write-failure text carries a ctime() date with its newline: keep the message one line.
+  for (char& c : reason) {
+    if (c == '\n' || c == '\r') c = ' ';
+  }
   return reason.empty() ? std::string() : " (HDF5: " + reason + ")";
 }
 
@@ -248,6 +258,11 @@ Status write_series_file_once(const std::string& path, const std::vector<Series>
         return make_db_error(DbErrorKind::invalid_argument,
                              "series '" + name + "': two columns are both named '" + column + "'");
       }
+      if (c.values.size() > kMaxSeriesRows) {
+        return make_db_error(DbErrorKind::invalid_argument,
+                             "series '" + name + "': column '" + column + "' has " + std::to_string(c.values.size()) +
+                                 " values, more than the limit " + std::to_string(kMaxSeriesRows) + " of a series");
+      }
       if (c.values.size() != s.columns.front().values.size()) {
         return make_db_error(DbErrorKind::invalid_argument,
                              "series '" + name + "': column '" + column + "' has " + std::to_string(c.values.size()) +
@@ -350,6 +365,11 @@ Result<Series> read_series(const std::string& path, const std::string& name) {
     }
     hsize_t n = 0;
     H5Sget_simple_extent_dims(space.get(), &n, nullptr);
+    // A damaged or foreign file may claim any length: never allocate beyond what a writer writes.
+    if (n > kMaxSeriesRows) {
+      return corrupt(path, where + " claims " + std::to_string(n) + " values, more than the limit " +
+                               std::to_string(kMaxSeriesRows) + " of a series");
+    }
     SeriesColumn c;
     c.name = column;
     c.values.resize(static_cast<std::size_t>(n));

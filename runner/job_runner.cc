@@ -260,17 +260,31 @@ RunSummary run_queue(db::Store& store, Executor& executor, const solver::Scenari
     }
     auto& output = std::get<solver::ScenarioOutput>(c.result);
     std::string series_path;
+    // A results folder that cannot take the file (unwritable, disk full) is not the point's
+    // fault: the runner stops with the reason and puts the point back, so a later run
+    // resumes once the folder is fixed. A series the writer refuses is the point's fault.
+    auto stop_on_folder = [&](const std::string& what) {
+      summary.fatal_error = "cannot store the series file of point " + std::to_string(row.id) + ": " + what;
+      if (auto s = store.release(row.id, worker); !s) {
+        progress_out << "warning: could not put point " << row.id << " back: " << s.error().message << "\n";
+      }
+    };
     if (!c.series_file.empty() || !output.series.empty() || has_snapshots) {
       auto path = store.series_path_for(row.study_id, row.id);
       if (!path) {
         if (has_snapshots) std::filesystem::remove(snapshot_path, no_throw);
-        fail_point(row, "cannot place its series file: " + path.error().message);
+        stop_on_folder(path.error().message);
         return;
       }
       // Renamed into place only when complete; the row that names it is committed after.
       if (!c.series_file.empty()) {
         if (auto s = install_series_file(c.series_file, *path, options.sync_series); !s) {
-          fail_point(row, "cannot install its series file: " + s.error().message);
+          std::filesystem::remove(c.series_file, no_throw);
+          if (s.error().kind == db::DbErrorKind::io) {
+            stop_on_folder(s.error().message);
+          } else {
+            fail_point(row, "cannot install its series file: " + s.error().message);
+          }
           return;
         }
       } else {
@@ -278,7 +292,12 @@ RunSummary run_queue(db::Store& store, Executor& executor, const solver::Scenari
         write_options.sync_file = write_options.sync_directory = options.sync_series;
         if (has_snapshots) write_options.base_file = snapshot_path;
         if (auto s = db::write_series_file(*path, to_db_series(output.series), write_options); !s) {
-          fail_point(row, "cannot write its series file: " + s.error().message);
+          if (has_snapshots) std::filesystem::remove(snapshot_path, no_throw);
+          if (s.error().kind == db::DbErrorKind::io) {
+            stop_on_folder(s.error().message);
+          } else {
+            fail_point(row, "cannot write its series file: " + s.error().message);
+          }
           return;
         }
       }
@@ -300,6 +319,7 @@ RunSummary run_queue(db::Store& store, Executor& executor, const solver::Scenari
                      << status.error().message << ")\n";
       } else {
         summary.fatal_error = status.error().message;
+        (void)store.release(row.id, worker);  // back in the queue if the store still takes it
       }
       if (!series_path.empty()) {
         std::error_code ec;

@@ -112,13 +112,14 @@ std::optional<DecodedFrame> read_frame(int fd, std::string& buffer) {
     }
     solver::ScenarioResult result = run_job(registry, job, context);
     // The series file is written here, so that the flushes of several workers overlap; the
-    // runner renames it into place and commits the row after the rename.
+    // runner renames it into place and commits the row after the rename. When the worker
+    // cannot write it (an unwritable or full results folder), the series go back in the result
+    // and the runner writes them itself, so that it stops with the folder's reason and puts the
+    // point back (docs/reliability.md) instead of failing a point that did nothing wrong.
     auto* output = std::get_if<solver::ScenarioOutput>(&result);
     if (output != nullptr && !output->series.empty() && !job.series_path.empty()) {
       auto temp = write_series_temporary(job.series_path, output->series, job.sync_series);
-      if (!temp) {
-        result = internal_error("cannot write its series file: " + temp.error().message);
-      } else {
+      if (temp) {
         output->series.clear();
         if (!write_all(fd, encode_series_file_frame(*temp))) ::_exit(3);
       }

@@ -22,6 +22,7 @@ packages=(
   fonts-dejavu-core      # plots and report screenshots: the font gnuplot and the page name
   libopenmpi-dev         # runner: the MPI back end (demcal run --mpi), MPI C API
   openmpi-bin            # mpirun, for the MPI tests and for running on a cluster
+  clang-14 libclang-rt-14-dev libomp-14-dev  # CI: libFuzzer targets (scripts/fuzz.sh), TSan with libomp + Archer (scripts/tsan.sh)
 )
 
 if [ "${1:-}" = "--print" ]; then
