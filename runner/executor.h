@@ -4,6 +4,7 @@
 // (the default: a crash of one point cannot take the others down) or on an MPI rank.
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "solver/scenarios/scenario.h"
@@ -47,6 +48,15 @@ struct PointCompletion {
   // job asked); the result's series are then empty. Empty: the runner writes them.
   std::string series_file;
 };
+
+// The error of a point that something outside its scenario stopped: a crash, a timeout, a
+// lost worker, a file the runner could not place.
+inline solver::ScenarioError internal_error(std::string message) {
+  solver::ScenarioError e;
+  e.kind = solver::ScenarioError::Kind::kInternal;
+  e.message = std::move(message);
+  return e;
+}
 
 struct PointProgress {
   std::int64_t point_id = 0;

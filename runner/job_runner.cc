@@ -185,8 +185,14 @@ RunSummary run_queue(db::Store& store, Executor& executor, const solver::Scenari
     job.checkpoint_interval_s = options.checkpoint_interval_s;
     auto series_place = store.series_path_for(row.study_id, row.id);
     if (!series_place) {
-      fail_point(row, "cannot place its series file: " + series_place.error().message);
-      return true;
+      // A results folder that cannot be made (read-only, full) is not the point's fault: stop
+      // with the reason and put the point back, as for a series file that cannot be stored.
+      summary.fatal_error = "cannot store the series file of point " + std::to_string(row.id) + ": " +
+                            series_place.error().message;
+      if (auto s = store.release(row.id, worker); !s) {
+        progress_out << "warning: could not put point " << row.id << " back: " << s.error().message << "\n";
+      }
+      return false;
     }
     if (!row.snapshots.empty()) {
       auto schedule = parse_snapshot_schedule(row.snapshots);

@@ -29,13 +29,6 @@ double seconds_since(SteadyClock::time_point t) {
   return std::chrono::duration<double>(SteadyClock::now() - t).count();
 }
 
-solver::ScenarioError internal_error(std::string message) {
-  solver::ScenarioError e;
-  e.kind = solver::ScenarioError::Kind::kInternal;
-  e.message = std::move(message);
-  return e;
-}
-
 // Writes all of `bytes`, retrying on EINTR and partial writes. False if the reader is gone.
 bool write_all(int fd, const std::string& bytes) {
   std::size_t done = 0;

@@ -25,13 +25,6 @@ double seconds_since(SteadyClock::time_point t) {
   return std::chrono::duration<double>(SteadyClock::now() - t).count();
 }
 
-solver::ScenarioError internal_error(std::string message) {
-  solver::ScenarioError e;
-  e.kind = solver::ScenarioError::Kind::kInternal;
-  e.message = std::move(message);
-  return e;
-}
-
 }  // namespace
 
 struct MpiExecutor::Impl {
