@@ -1,5 +1,8 @@
 #include "solver/scenarios/charpy.h"
 
+#include "solver/checkpoint_io.h"
+#include "solver/scenarios/scenario_checkpoint.h"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -118,7 +121,6 @@ ScenarioResult CharpyScenario::run(const ParameterSet& given, const RunContext& 
     }
   }
   const std::size_t striker = 2;
-  const RigidBody& hammer = sim->bodies()[striker];
 
   // Without fracture the bar is pushed between the anvils: the striker travels the height
   // plus half the span at most.
@@ -133,12 +135,35 @@ ScenarioResult CharpyScenario::run(const ParameterSet& given, const RunContext& 
   std::vector<std::uint8_t> member(sim->particles().size(), 0);
   std::fill(member.begin(), member.begin() + specimen_count, 1);
   const double min_piece = 0.1 * specimen_count;
+  // Checkpoints (RunContext::checkpoint): the samples so far, the peak, the last contact and
+  // the fracture flag go with the simulation (striker included), so a resumed run ends
+  // bit-identical. The striker is looked up after a resume, which replaces the simulation.
+  ScenarioCheckpoint checkpoint(context);
+  checkpoint.save_state = [&](std::ostream& o) {
+    checkpoint::put(o, ts), checkpoint::put(o, travel), checkpoint::put(o, force), checkpoint::put(o, absorbed);
+    checkpoint::put(o, peak), checkpoint::put(o, last_contact), checkpoint::put(o, static_cast<std::uint8_t>(fractured));
+  };
+  checkpoint.load_state = [&](std::istream& i) {
+    std::vector<double> t1, d1, f1, a1;
+    double pk = 0, lc = 0;
+    std::uint8_t fr = 0;
+    if (!(checkpoint::get(i, t1) && checkpoint::get(i, d1) && checkpoint::get(i, f1) && checkpoint::get(i, a1) &&
+          checkpoint::get(i, pk) && checkpoint::get(i, lc) && checkpoint::get(i, fr))) {
+      return false;
+    }
+    ts = std::move(t1), travel = std::move(d1), force = std::move(f1), absorbed = std::move(a1);
+    peak = pk, last_contact = lc, fractured = fr != 0;
+    return true;
+  };
+  checkpoint.resume(sim);
+  const RigidBody& hammer = sim->bodies()[striker];
   const auto absorbed_now = [&] {
     const double w = hammer.velocity().z();
     return 0.5 * mass * (v0 * v0 - w * w);
   };
 
   StepLoop loop(*sim, context, end_time);
+  loop.checkpoint = &checkpoint;
   loop.after_step = [&] {
     // The specimen's push on the striker at this step's positions (loads not yet applied).
     const double f = hammer.force.z();

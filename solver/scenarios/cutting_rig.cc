@@ -1,5 +1,8 @@
 #include "solver/scenarios/cutting_rig.h"
 
+#include "solver/checkpoint_io.h"
+#include "solver/scenarios/scenario_checkpoint.h"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -135,7 +138,8 @@ ScenarioResult run_cutting_rig(const ParamValues& v, const RunContext& context, 
     feed.velocity = Eigen::Vector3d(speed, 0, 0);
     if (auto e = sim->add_body(RigidBody::kinematic(std::move(tool_mesh), tip0, identity, feed))) return refuse(*e);
   }
-  const RigidBody& tool = sim->bodies().front();
+  // A pointer, not a reference: a resume from a checkpoint replaces the simulation.
+  const RigidBody* tool = &sim->bodies().front();
 
   // Probes (cutting_rig.h).
   std::vector<ParticleGroup> probes;
@@ -167,18 +171,56 @@ ScenarioResult run_cutting_rig(const ParamValues& v, const RunContext& context, 
 
   const double tip_z0 = tip0.z() + edge.z();
   const auto tip_position = [&](double* x, double* z) {
-    const Eigen::Vector3d at = tool.to_world(edge);
+    const Eigen::Vector3d at = tool->to_world(edge);
     *x = at.x(), *z = at.z();
   };
   double tip_x0 = 0, tip_z_start = 0;
   tip_position(&tip_x0, &tip_z_start);
 
+  // Checkpoints (RunContext::checkpoint): every sample, sum and flag of the loop goes with
+  // the simulation; the probes and the tip's start were taken from the initial state above.
+  ScenarioCheckpoint checkpoint(context);
+  checkpoint.save_state = [&](std::ostream& o) {
+    using checkpoint::put;
+    put(o, ts), put(o, travel), put(o, fc_series), put(o, fp_series), put(o, depth_series);
+    put<std::uint64_t>(o, probe_series.size());
+    for (const auto& series : probe_series) put(o, series);
+    put(o, probe_peak), put(o, fc_sum), put(o, fp_sum), put(o, window_steps), put(o, tip_drop), put(o, depth_now);
+    put(o, chip_samples_taken), put(o, chip_samples);
+  };
+  checkpoint.load_state = [&](std::istream& i) {
+    using checkpoint::get;
+    std::vector<double> t1, d1, c1, p1, z1, peak1, chip1;
+    std::uint64_t n_probes = 0;
+    double fc1 = 0, fp1 = 0, drop1 = 0, depth1 = 0;
+    std::uint64_t window1 = 0;
+    int taken1 = 0;
+    if (!(get(i, t1) && get(i, d1) && get(i, c1) && get(i, p1) && get(i, z1) && get(i, n_probes)) ||
+        n_probes != probe_series.size()) {
+      return false;
+    }
+    std::vector<std::vector<double>> probes1(n_probes);
+    for (auto& series : probes1) {
+      if (!get(i, series)) return false;
+    }
+    if (!(get(i, peak1) && get(i, fc1) && get(i, fp1) && get(i, window1) && get(i, drop1) && get(i, depth1) &&
+          get(i, taken1) && get(i, chip1))) {
+      return false;
+    }
+    ts = std::move(t1), travel = std::move(d1), fc_series = std::move(c1), fp_series = std::move(p1);
+    depth_series = std::move(z1), probe_series = std::move(probes1), probe_peak = std::move(peak1);
+    fc_sum = fc1, fp_sum = fp1, window_steps = window1, tip_drop = drop1, depth_now = depth1;
+    chip_samples_taken = taken1, chip_samples = std::move(chip1);
+    return true;
+  };
+  if (checkpoint.resume(sim)) tool = &sim->bodies().front();
   StepLoop loop(*sim, context, end_time);
+  loop.checkpoint = &checkpoint;
   loop.after_step = [&] {
     const double t = sim->time();
     const Particles& p = sim->particles();
     // The workpiece's push on the tool at this step's positions: F_c = -F_x, F_p = +F_z.
-    const double fc = -tool.force.x() / slice_width, fp = tool.force.z() / slice_width;  // per metre of width
+    const double fc = -tool->force.x() / slice_width, fp = tool->force.z() / slice_width;  // per metre of width
     double tip_x = 0, tip_z = 0;
     tip_position(&tip_x, &tip_z);
     if (elastic_tool) {

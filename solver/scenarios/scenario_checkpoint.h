@@ -45,8 +45,9 @@ class ScenarioCheckpoint {
 
   // For StepLoop: whether the interval has passed since the last checkpoint (or the start).
   [[nodiscard]] bool due() const;
-  // Writes a checkpoint now; returns an error message ("" on success). A scenario whose
-  // simulation refuses (rigid bodies) stops trying and runs on without checkpoints.
+  // Writes a checkpoint now; returns an error message ("" on success). A run whose
+  // simulation refuses to checkpoint stops trying and runs on without checkpoints. All four
+  // built-in scenarios opt in (rigid bodies are part of the Simulation's checkpoint).
   std::string save(const Simulation& sim, std::uint64_t loop_count);
 
  private:

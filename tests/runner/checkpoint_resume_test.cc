@@ -2,7 +2,8 @@
 // ends bit-identical to an uninterrupted run, with the scenario's own state (the series sampled
 // so far, the load ramp's phase) restored; through the process pool the worker is killed with
 // SIGKILL mid-run and the point resumes in a fresh worker; the runner removes the checkpoint
-// once the point is done. Tested on the quick tensile preset (no rigid bodies).
+// once the point is done. Tested on the quick presets of all four scenarios (charpy and the
+// two cutting ones with their rigid bodies).
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -22,12 +23,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
-solver::ParameterSet tensile_quick() {
-  const solver::ScenarioEntry* entry = solver::ScenarioRegistry::builtin().find("tensile");
+solver::ParameterSet quick(const std::string& name) {
+  const solver::ScenarioEntry* entry = solver::ScenarioRegistry::builtin().find(name);
   auto scenario = entry->factory();
   auto resolved = solver::resolve_parameters(*scenario, "quick", {});
   return std::get<solver::ParameterSet>(resolved);
 }
+solver::ParameterSet tensile_quick() { return quick("tensile"); }
 
 fs::path temp_dir(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() / ("demcal_ckpt_" + std::to_string(::getpid()) + "_" + name);
@@ -71,13 +73,15 @@ std::uint64_t checkpointed_step(const fs::path& checkpoint) {
   return step;
 }
 
-TEST(CheckpointResume, AStoppedRunResumesBitIdenticalWithTheScenariosState) {
+// Runs the scenario's quick preset once whole, once stopped after its fifth checkpoint, and
+// once resumed from that checkpoint: the resumed result must be the whole one, bit for bit.
+void expect_stopped_run_resumes_bit_identical(const std::string& name) {
   const auto& registry = solver::ScenarioRegistry::builtin();
-  const solver::ParameterSet parameters = tensile_quick();
-  auto scenario = registry.find("tensile")->factory();
+  const solver::ParameterSet parameters = quick(name);
+  auto scenario = registry.find(name)->factory();
   const solver::ScenarioResult uninterrupted = scenario->run(parameters, {});
 
-  const fs::path dir = temp_dir("inline");
+  const fs::path dir = temp_dir("inline_" + name);
   const fs::path path = dir / "point.ckpt";
   std::atomic<bool> cancel{false};
   int saves = 0;
@@ -108,6 +112,23 @@ TEST(CheckpointResume, AStoppedRunResumesBitIdenticalWithTheScenariosState) {
   // It did resume: its first progress report lies past the checkpoint's step.
   EXPECT_GE(first_report, static_cast<double>(step) * a.provenance.time_step * (1 - 1e-9));
   fs::remove_all(dir);
+}
+
+TEST(CheckpointResume, AStoppedRunResumesBitIdenticalWithTheScenariosState) {
+  expect_stopped_run_resumes_bit_identical("tensile");
+}
+
+// Charpy has three rigid bodies (two anvils, the free striker with its own dynamics) and
+// contact history on them at the checkpoint.
+TEST(CheckpointResume, AStoppedCharpyRunWithItsRigidBodiesResumesBitIdentical) {
+  expect_stopped_run_resumes_bit_identical("charpy");
+}
+
+// Cutting: a kinematic tool mesh on a periodic slice; the elastic tool adds the co-simulated
+// pivot's integrator state.
+TEST(CheckpointResume, AStoppedCuttingRunResumesBitIdentical) { expect_stopped_run_resumes_bit_identical("cutting"); }
+TEST(CheckpointResume, AStoppedElasticToolRunResumesBitIdentical) {
+  expect_stopped_run_resumes_bit_identical("cutting_elastic_tool");
 }
 
 TEST(CheckpointResume, AWorkerKilledMidRunResumesInAFreshWorkerBitIdentical) {
