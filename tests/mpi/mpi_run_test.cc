@@ -34,8 +34,13 @@ std::string read_text(const fs::path& p) {
 // mpirun with what a container's root needs (and no cross-memory-attach copies, which
 // containers without ptrace rights refuse), and a wall-clock limit so a hang fails the test
 // instead of the whole suite.
+// detect_leaks=0: in CI's ASan stage the ranks are ASan builds, and OpenMPI frees nothing of
+// its own at MPI_Finalize/MPI_Abort (by design), much of it from MCA components already
+// unloaded at exit, so LeakSanitizer's report has no frame to suppress by name. Leaks of
+// demcal's own code are checked by every other test; ASan's other checks stay on here.
 std::string mpirun(int ranks, const std::string& extra) {
-  return "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_btl_vader_single_copy_mechanism=none "
+  return "ASAN_OPTIONS=detect_leaks=0 OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 "
+         "OMPI_MCA_btl_vader_single_copy_mechanism=none "
          "timeout 400 " + std::string(DEMCAL_MPIEXEC) +
          " --oversubscribe " + extra + " -np " + std::to_string(ranks) + " " + DEMCAL_BINARY;
 }
