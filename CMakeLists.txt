@@ -40,7 +40,10 @@ if(DEMCAL_WERROR)
   add_compile_options(-Werror)
 endif()
 if(DEMCAL_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # -O1, as AddressSanitizer's documentation advises for reasonable speed: at -O0 (plain Debug)
+  # the Charpy scenario tests ran past their 600 s timeout in CI. Frame pointers stay, so the
+  # reports keep their stacks.
+  add_compile_options(-O1 -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(DEMCAL_TSAN)

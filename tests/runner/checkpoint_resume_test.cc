@@ -205,10 +205,13 @@ TEST(CheckpointResume, TheRunnerRecordsTheCheckpointAndRemovesItWhenThePointIsDo
 
   // First run: stopped (as by a second Ctrl-C: the worker is killed, the point put back) once
   // its checkpoint is recorded in the row.
+  // The watcher has no deadline of its own (under a sanitizer the first checkpoint comes late):
+  // it watches until it stops the run or the run ends by itself.
   std::atomic<int> stop{0};
+  std::atomic<bool> run_ended{false};
   std::thread watcher([&] {
     auto reader = db::Store::open((dir / "test.db").string());
-    for (int i = 0; i < 3000 && stop.load() == 0; ++i) {
+    while (stop.load() == 0 && !run_ended.load()) {
       if (auto row = reader->point(point); row && !row->checkpoint_path.empty()) stop = 2;
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
@@ -220,6 +223,7 @@ TEST(CheckpointResume, TheRunnerRecordsTheCheckpointAndRemovesItWhenThePointIsDo
   options.stop_requests = &stop;
   std::ostringstream progress;
   RunSummary first_run = run_queue(*store, pool, solver::ScenarioRegistry::builtin(), options, progress);
+  run_ended = true;
   watcher.join();
   ASSERT_TRUE(first_run.interrupted) << "finished before its checkpoint was recorded";
   auto row = store->point(point);
