@@ -5,6 +5,7 @@
 // (docs/validation.md, "Scenarios", has the measured figures).
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -70,7 +71,13 @@ int main(int argc, char** argv) {
       if (!series_dir.empty()) {  // one CSV per series: <dir>/<scenario>_<preset>_<series>.csv
         for (const SeriesResult& series : std::get<ScenarioOutput>(result).series) {
           const std::string path = series_dir + "/" + entry.name + "_" + preset + "_" + series.name + ".csv";
-          if (FILE* f = std::fopen(path.c_str(), "w")) {
+          std::error_code ec;
+          std::filesystem::create_directories(series_dir, ec);
+          FILE* f = std::fopen(path.c_str(), "w");
+          if (f == nullptr) {  // said, not skipped: a long paper run's series must not vanish
+            std::printf("    series %s: cannot write %s\n", series.name.c_str(), path.c_str());
+            ++failures;
+          } else {
             for (std::size_t c = 0; c < series.columns.size(); ++c) {
               std::fprintf(f, "%s%s", c ? "," : "", series.columns[c].c_str());
             }

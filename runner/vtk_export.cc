@@ -59,7 +59,7 @@ bool write_file(const fs::path& path, const std::string& bytes) {
 }
 
 std::string frame_tag(std::size_t k) {
-  char buf[16];
+  char buf[24];  // room for any size_t, so the format can never truncate
   std::snprintf(buf, sizeof buf, "%06zu", k);
   return buf;
 }
