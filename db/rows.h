@@ -151,6 +151,7 @@ struct CalibrationRow {
 struct EvaluationRow {
   std::int64_t calibration_id = 0;
   std::int64_t iteration = 0;           // 0-based objective call number, unique per calibration
+  int start = 0;                        // the start of a multi-start calibration it belongs to
   std::string parameters_json;
   std::optional<double> objective;      // empty: the evaluation failed (penalty applied upstream)
   std::string residuals_json;           // per target, as JSON text

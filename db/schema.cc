@@ -116,6 +116,12 @@ constexpr const char* kV3 = R"sql(
 ALTER TABLE points ADD COLUMN snapshots TEXT;
 )sql";
 
+// Version 4: the start of a multi-start calibration each evaluation belongs to (issue 7);
+// the evaluations of older databases, single-start ones, belong to start 0.
+constexpr const char* kV4 = R"sql(
+ALTER TABLE calibration_evaluations ADD COLUMN start INTEGER NOT NULL DEFAULT 0 CHECK (start >= 0);
+)sql";
+
 Result<int> read_int_pragma(SqliteConnection& connection, const char* sql) {
   Result<Statement> stmt = Statement::prepare(connection.handle(), sql);
   if (!stmt) return stmt.error();
@@ -164,6 +170,7 @@ const std::vector<Migration>& migrations() {
       {1, "studies, points, results, provenance, study_columns", kV1},
       {2, "calibrations, calibration_evaluations", kV2},
       {3, "points.snapshots", kV3},
+      {4, "calibration_evaluations.start", kV4},
   };
   return list;
 }

@@ -71,7 +71,7 @@ Status Store::add_evaluation(const EvaluationRow& evaluation) {
     if (!tx) return tx.error();
     Result<Statement*> s = impl_->stmt(
         "INSERT INTO calibration_evaluations (calibration_id, iteration, parameters, objective, residuals, "
-        "point_ids, created_at) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)");
+        "point_ids, created_at, start) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)");
     if (!s) return s.error();
     StatementReset reset(**s);
     (*s)->bind(1, evaluation.calibration_id);
@@ -81,6 +81,7 @@ Status Store::add_evaluation(const EvaluationRow& evaluation) {
     (*s)->bind(5, evaluation.residuals_json);
     (*s)->bind(6, ids_to_json(evaluation.point_ids));
     (*s)->bind(7, evaluation.created_at != 0 ? evaluation.created_at : impl_->now());
+    (*s)->bind(8, static_cast<std::int64_t>(evaluation.start));
     if (Status ran = (*s)->run(); !ran) {
       DbError e = ran.error();
       e.message = "cannot add evaluation " + std::to_string(evaluation.iteration) + " of calibration " +
@@ -181,7 +182,7 @@ Result<std::vector<EvaluationRow>> Store::calibration_history(std::int64_t calib
     }
     // json_each turns the stored id array back into rows, so no JSON parser is needed here.
     Result<Statement*> s = impl_->stmt(
-        "SELECT e.iteration, e.parameters, e.objective, e.residuals, e.created_at, j.value "
+        "SELECT e.iteration, e.parameters, e.objective, e.residuals, e.created_at, j.value, e.start "
         "FROM calibration_evaluations e LEFT JOIN json_each(e.point_ids) j "
         "WHERE e.calibration_id = ?1 ORDER BY e.iteration, j.key");
     if (!s) return s.error();
@@ -201,6 +202,7 @@ Result<std::vector<EvaluationRow>> Store::calibration_history(std::int64_t calib
         e.objective = (*s)->column_optional_double(2);
         e.residuals_json = (*s)->column_text(3);
         e.created_at = (*s)->column_double(4);
+        e.start = static_cast<int>((*s)->column_int(6));
         rows.push_back(std::move(e));
       }
       if (!(*s)->is_null(5)) rows.back().point_ids.push_back((*s)->column_int(5));

@@ -6,7 +6,12 @@
 #include <cmath>
 #include <exception>
 #include <limits>
+#include <condition_variable>
+#include <mutex>
 #include <set>
+#include <thread>
+
+#include "studies/sweep_sobol.h"
 
 namespace demcal::runner {
 
@@ -42,85 +47,150 @@ std::string identifiability_warning(const studies::Calibration& settings) {
 
 namespace {
 
-struct DriverState {
-  const studies::Calibration* settings = nullptr;
-  Objective* objective = nullptr;
-  const std::function<void(const IterationReport&)>* on_iteration = nullptr;
-  std::int64_t iteration = 0;
-  std::int64_t simulations = 0;
+// The accounting of one start: its penalty history, its best, its NLopt result.
+struct StartState {
+  int index = 0;
+  std::vector<double> u0;
+  std::int64_t evaluations = 0;
   double largest = 0;
   bool any_success = false;
   std::optional<double> best;
   std::vector<double> best_x;
+  std::string stop_reason;
+  bool success = false;
+  std::string error;
   bool stop_requested = false;
   std::string stop_error;
 };
 
-double objective_trampoline(unsigned n, const double* u, double* gradient, void* data) {
-  auto& s = *static_cast<DriverState*>(data);
-  (void)gradient;  // only derivative-free algorithms are accepted at submit
-  std::vector<double> x(n);
-  for (unsigned i = 0; i < n; ++i) x[i] = from_scaled(s.settings->free[i], u[i]);
-  EvaluationOutcome outcome;
-  try {
-    outcome = s.objective->evaluate(x, s.iteration);
-  } catch (const std::exception& e) {
-    outcome.objective.reset();
-    outcome.error = std::string("objective threw: ") + e.what();
-  }
-  s.simulations += outcome.simulations;
-  IterationReport report;
-  report.iteration = s.iteration++;
-  report.x = x;
-  report.outcome = &outcome;
-  double value = 0;
-  if (outcome.objective && std::isfinite(*outcome.objective)) {
-    value = *outcome.objective;
-    s.largest = s.any_success ? std::max(s.largest, value) : value;
-    s.any_success = true;
-    if (!s.best || value < *s.best) {
-      s.best = value;
-      s.best_x = x;
+// The hand-over between a start's thread and the coordinator (multi-start only).
+struct Slot {
+  enum class State { running, submitted, answered, finished };
+  State state = State::running;
+  std::vector<double> x;  // declared units, set with `submitted`
+  double value = 0;       // set with `answered`
+  bool stop = false;
+  std::condition_variable answered;
+};
+
+struct Driver {
+  const studies::Calibration* settings = nullptr;
+  Objective* objective = nullptr;
+  const std::function<void(const IterationReport&)>* on_iteration = nullptr;
+  std::vector<StartState> starts;
+  std::int64_t iteration = 0;
+  std::int64_t simulations = 0;
+  std::optional<double> best;
+  std::vector<double> best_x;
+  // Multi-start hand-over.
+  bool concurrent = false;
+  std::mutex mutex;
+  std::condition_variable submitted;
+  std::vector<std::unique_ptr<Slot>> slots;
+
+  // Books one outcome of start `s` (on the coordinating thread, in iteration order) and
+  // returns the value NLopt sees; sets *stop when the objective asked to stop.
+  double account(StartState& st, std::int64_t it, const std::vector<double>& x, EvaluationOutcome& outcome,
+                 bool* stop) {
+    simulations += outcome.simulations;
+    ++st.evaluations;
+    IterationReport report;
+    report.iteration = it;
+    report.start = st.index;
+    report.x = x;
+    report.outcome = &outcome;
+    double value = 0;
+    if (outcome.objective && std::isfinite(*outcome.objective)) {
+      value = *outcome.objective;
+      st.largest = st.any_success ? std::max(st.largest, value) : value;
+      st.any_success = true;
+      if (!st.best || value < *st.best) {
+        st.best = value;
+        st.best_x = x;
+      }
+      if (!best || value < *best) {
+        best = value;
+        best_x = x;
+      }
+    } else {
+      // The penalty follows this start's own history, so a start's path does not depend on
+      // what the other starts met.
+      value = std::max(1e6, 10.0 * st.largest);
+      report.failed = true;
     }
-  } else {
-    value = std::max(1e6, 10.0 * s.largest);
-    report.failed = true;
+    report.objective = value;
+    report.best_objective = best.value_or(value);
+    report.best_x = best ? best_x : x;
+    if (*on_iteration) (*on_iteration)(report);
+    *stop = outcome.stop;
+    if (outcome.stop) {
+      st.stop_requested = true;
+      st.stop_error = outcome.error;
+    }
+    return value;
   }
-  report.objective = value;
-  report.best_objective = s.best.value_or(value);
-  report.best_x = s.best ? s.best_x : x;
-  if (*s.on_iteration) (*s.on_iteration)(report);
-  if (outcome.stop) {
-    s.stop_requested = true;
-    s.stop_error = outcome.error;
-    throw nlopt::forced_stop();
-  }
-  return value;
+};
+
+struct StartContext {
+  Driver* driver = nullptr;
+  int index = 0;
+};
+
+std::vector<double> to_declared(const studies::Calibration& c, unsigned n, const double* u) {
+  std::vector<double> x(n);
+  for (unsigned i = 0; i < n; ++i) x[i] = from_scaled(c.free[i], u[i]);
+  return x;
 }
 
-}  // namespace
+EvaluationOutcome failed_outcome(const std::string& error) {
+  EvaluationOutcome outcome;
+  outcome.error = error;
+  return outcome;
+}
 
-CalibrationSummary run_calibration(const studies::Calibration& settings, Objective& objective,
-                                   const std::function<void(const IterationReport&)>& on_iteration) {
-  CalibrationSummary summary;
-  const unsigned n = static_cast<unsigned>(settings.free.size());
-  const nlopt_algorithm algorithm = nlopt_algorithm_from_string(settings.algorithm.c_str());
-  if (static_cast<int>(algorithm) < 0) {
-    summary.error = "calibrate.algorithm: '" + settings.algorithm + "' is not an NLopt algorithm of this build";
-    return summary;
+double objective_trampoline(unsigned n, const double* u, double* gradient, void* data) {
+  auto& ctx = *static_cast<StartContext*>(data);
+  Driver& d = *ctx.driver;
+  (void)gradient;  // only derivative-free algorithms are accepted at submit
+  std::vector<double> x = to_declared(*d.settings, n, u);
+  if (!d.concurrent) {
+    EvaluationOutcome outcome;
+    const std::int64_t it = d.iteration++;
+    try {
+      outcome = d.objective->evaluate(x, it);
+    } catch (const std::exception& e) {
+      outcome = failed_outcome(std::string("objective threw: ") + e.what());
+    }
+    bool stop = false;
+    const double value = d.account(d.starts[static_cast<std::size_t>(ctx.index)], it, x, outcome, &stop);
+    if (stop) throw nlopt::forced_stop();
+    return value;
   }
-  DriverState state;
-  state.settings = &settings;
-  state.objective = &objective;
-  state.on_iteration = &on_iteration;
-  std::vector<double> u(n);
-  for (unsigned i = 0; i < n; ++i) u[i] = to_scaled(settings.free[i], settings.free[i].start);
+  // Multi-start: hand x to the coordinator and wait for its outcome.
+  Slot& slot = *d.slots[static_cast<std::size_t>(ctx.index)];
+  std::unique_lock lock(d.mutex);
+  slot.x = std::move(x);
+  slot.state = Slot::State::submitted;
+  d.submitted.notify_one();
+  slot.answered.wait(lock, [&] { return slot.state == Slot::State::answered; });
+  slot.state = Slot::State::running;
+  if (slot.stop) throw nlopt::forced_stop();
+  return slot.value;
+}
+
+// Runs one start's NLopt optimizer to its end (on the calling thread or on its own).
+void run_start(Driver& d, StartContext& ctx, nlopt_algorithm algorithm) {
+  const studies::Calibration& settings = *d.settings;
+  StartState& st = d.starts[static_cast<std::size_t>(ctx.index)];
+  const unsigned n = static_cast<unsigned>(settings.free.size());
+  std::vector<double> u = st.u0;
   try {
+    // NLopt's random-number state is per thread: seed it on the thread that optimizes.
     nlopt::srand(settings.seed);
     nlopt::opt opt(static_cast<nlopt::algorithm>(algorithm), n);
     opt.set_lower_bounds(std::vector<double>(n, 0.0));
     opt.set_upper_bounds(std::vector<double>(n, 1.0));
-    opt.set_min_objective(objective_trampoline, &state);
+    opt.set_min_objective(objective_trampoline, &ctx);
     opt.set_maxeval(settings.max_evaluations);
     if (settings.max_time) opt.set_maxtime(*settings.max_time);
     if (settings.f_tolerance) opt.set_ftol_rel(*settings.f_tolerance);
@@ -133,8 +203,8 @@ CalibrationSummary run_calibration(const studies::Calibration& settings, Objecti
     if (settings.local_algorithm) {
       const nlopt_algorithm local_algorithm = nlopt_algorithm_from_string(settings.local_algorithm->c_str());
       if (static_cast<int>(local_algorithm) < 0) {
-        summary.error = "calibrate.local_algorithm: '" + *settings.local_algorithm + "' is not an NLopt algorithm";
-        return summary;
+        st.error = "calibrate.local_algorithm: '" + *settings.local_algorithm + "' is not an NLopt algorithm";
+        return;
       }
       nlopt::opt local(static_cast<nlopt::algorithm>(local_algorithm), n);
       local.set_xtol_rel(settings.x_tolerance.value_or(1e-4));
@@ -143,22 +213,169 @@ CalibrationSummary run_calibration(const studies::Calibration& settings, Objecti
     }
     double f = 0;
     const nlopt::result result = opt.optimize(u, f);
-    summary.success = result > 0;
-    summary.stop_reason = nlopt_result_to_string(static_cast<nlopt_result>(result));
+    st.success = result > 0;
+    st.stop_reason = nlopt_result_to_string(static_cast<nlopt_result>(result));
   } catch (const nlopt::forced_stop&) {
-    summary.stop_reason = state.stop_error.empty() ? "stopped" : "stopped: " + state.stop_error;
+    st.stop_reason = st.stop_error.empty() ? "stopped" : "stopped: " + st.stop_error;
   } catch (const nlopt::roundoff_limited&) {
-    summary.stop_reason = "ROUNDOFF_LIMITED";
-    summary.success = state.best.has_value();
+    st.stop_reason = "ROUNDOFF_LIMITED";
+    st.success = st.best.has_value();
   } catch (const std::exception& e) {
-    summary.stop_reason = std::string("NLopt failed: ") + e.what();
-    summary.error = summary.stop_reason;
+    st.stop_reason = std::string("NLopt failed: ") + e.what();
+    st.error = st.stop_reason;
   }
-  summary.evaluations = state.iteration;
-  summary.simulations = state.simulations;
-  summary.best_objective = state.best;
-  if (state.best) {
-    summary.best_x = state.best_x;
+}
+
+// The coordinator of a multi-start calibration: rounds of one x per live start.
+void coordinate(Driver& d, std::vector<StartContext>& contexts, nlopt_algorithm algorithm) {
+  const std::size_t k = d.starts.size();
+  d.concurrent = true;
+  for (std::size_t s = 0; s < k; ++s) d.slots.push_back(std::make_unique<Slot>());
+  std::vector<std::thread> threads;
+  threads.reserve(k);
+  for (std::size_t s = 0; s < k; ++s) {
+    threads.emplace_back([&d, &contexts, s, algorithm] {
+      run_start(d, contexts[s], algorithm);
+      std::lock_guard lock(d.mutex);
+      d.slots[s]->state = Slot::State::finished;
+      d.submitted.notify_one();
+    });
+  }
+  bool stop_all = false;
+  for (;;) {
+    std::vector<std::size_t> round;
+    std::vector<EvaluationRequest> batch;
+    {
+      std::unique_lock lock(d.mutex);
+      d.submitted.wait(lock, [&] {
+        for (const auto& slot : d.slots) {
+          if (slot->state != Slot::State::submitted && slot->state != Slot::State::finished) return false;
+        }
+        return true;
+      });
+      for (std::size_t s = 0; s < k; ++s) {
+        if (d.slots[s]->state != Slot::State::submitted) continue;
+        round.push_back(s);
+        batch.push_back({d.slots[s]->x, d.iteration++, static_cast<int>(s)});
+      }
+    }
+    if (round.empty()) break;
+    std::vector<EvaluationOutcome> outcomes;
+    try {
+      outcomes = d.objective->evaluate_batch(batch);
+    } catch (const std::exception& e) {
+      outcomes.assign(batch.size(), failed_outcome(std::string("objective threw: ") + e.what()));
+    }
+    if (outcomes.size() != batch.size()) {
+      outcomes.assign(batch.size(), failed_outcome("the objective returned " + std::to_string(outcomes.size()) +
+                                                   " outcomes for " + std::to_string(batch.size()) + " requests"));
+      for (auto& o : outcomes) o.stop = true;
+    }
+    std::vector<double> values(round.size());
+    for (std::size_t i = 0; i < round.size(); ++i) {
+      bool stop = false;
+      values[i] = d.account(d.starts[round[i]], batch[i].iteration, batch[i].x, outcomes[i], &stop);
+      if (stop && !stop_all) {
+        stop_all = true;
+        for (auto& st : d.starts) {
+          if (!st.stop_requested) st.stop_error = outcomes[i].error;
+        }
+      }
+    }
+    std::lock_guard lock(d.mutex);
+    for (std::size_t i = 0; i < round.size(); ++i) {
+      Slot& slot = *d.slots[round[i]];
+      slot.value = values[i];
+      slot.stop = stop_all;
+      slot.state = Slot::State::answered;
+      slot.answered.notify_one();
+    }
+  }
+  for (auto& t : threads) t.join();
+}
+
+}  // namespace
+
+std::vector<std::vector<double>> start_points(const studies::Calibration& settings) {
+  const std::size_t n = settings.free.size();
+  const std::size_t k = static_cast<std::size_t>(std::max(1, settings.starts));
+  std::vector<std::vector<double>> points;
+  std::vector<double> u0(n);
+  for (std::size_t i = 0; i < n; ++i) u0[i] = to_scaled(settings.free[i], settings.free[i].start);
+  points.push_back(std::move(u0));
+  if (k > 1) {
+    const auto sobol = studies::sobol_points(k, n, /*scramble=*/true, settings.seed);
+    for (std::size_t s = 1; s < k; ++s) points.push_back(sobol[s]);
+  }
+  return points;
+}
+
+CalibrationSummary run_calibration(const studies::Calibration& settings, Objective& objective,
+                                   const std::function<void(const IterationReport&)>& on_iteration) {
+  CalibrationSummary summary;
+  const nlopt_algorithm algorithm = nlopt_algorithm_from_string(settings.algorithm.c_str());
+  if (static_cast<int>(algorithm) < 0) {
+    summary.error = "calibrate.algorithm: '" + settings.algorithm + "' is not an NLopt algorithm of this build";
+    return summary;
+  }
+  if (settings.starts > 1 && settings.free.size() > studies::kSobolMaxDimensions) {
+    summary.error = "calibrate.starts: more than one start needs at most " +
+                    std::to_string(studies::kSobolMaxDimensions) + " free parameters";
+    return summary;
+  }
+  Driver d;
+  d.settings = &settings;
+  d.objective = &objective;
+  d.on_iteration = &on_iteration;
+  const auto points = start_points(settings);
+  std::vector<StartContext> contexts;
+  for (std::size_t s = 0; s < points.size(); ++s) {
+    StartState st;
+    st.index = static_cast<int>(s);
+    st.u0 = points[s];
+    d.starts.push_back(std::move(st));
+    contexts.push_back({&d, static_cast<int>(s)});
+  }
+  if (d.starts.size() == 1) {
+    run_start(d, contexts[0], algorithm);
+  } else {
+    coordinate(d, contexts, algorithm);
+  }
+
+  summary.evaluations = d.iteration;
+  summary.simulations = d.simulations;
+  summary.best_objective = d.best;
+  bool all_errors = true;
+  for (const StartState& st : d.starts) {
+    StartSummary s;
+    s.start = st.index;
+    if (st.index == 0) {
+      for (const auto& p : settings.free) s.initial_x.push_back(p.start);  // exactly as declared
+    } else {
+      s.initial_x = to_declared(settings, static_cast<unsigned>(st.u0.size()), st.u0.data());
+    }
+    s.best_objective = st.best;
+    s.best_x = st.best ? st.best_x : s.initial_x;
+    s.evaluations = st.evaluations;
+    s.stop_reason = st.stop_reason;
+    s.success = st.success;
+    summary.success = summary.success || st.success;
+    if (st.error.empty()) all_errors = false;
+    summary.starts.push_back(std::move(s));
+  }
+  if (all_errors) summary.error = d.starts.front().error;
+  // One reason for the whole: a stop of any start (they all stop together), else the common
+  // reason, else each start's.
+  std::string stopped, each;
+  bool same = true;
+  for (const StartSummary& s : summary.starts) {
+    if (stopped.empty() && s.stop_reason.rfind("stopped", 0) == 0) stopped = s.stop_reason;
+    if (s.stop_reason != summary.starts.front().stop_reason) same = false;
+    each += (each.empty() ? "" : "; ") + ("start " + std::to_string(s.start) + ": " + s.stop_reason);
+  }
+  summary.stop_reason = !stopped.empty() ? stopped : (same ? summary.starts.front().stop_reason : each);
+  if (d.best) {
+    summary.best_x = d.best_x;
   } else {
     for (const auto& p : settings.free) summary.best_x.push_back(p.start);
   }

@@ -20,12 +20,24 @@ namespace demcal::runner {
 
 struct IterationReport {
   std::int64_t iteration = 0;
+  int start = 0;                // which start of a multi-start calibration asked for it
   std::vector<double> x;        // declared units
   double objective = 0;         // as NLopt saw it (penalised when failed)
   bool failed = false;
   double best_objective = 0;
   std::vector<double> best_x;
   const EvaluationOutcome* outcome = nullptr;
+};
+
+// One start of a multi-start calibration (calibrate.starts; a single-start calibration has one).
+struct StartSummary {
+  int start = 0;
+  std::vector<double> initial_x;  // declared units: the declared start for start 0
+  std::vector<double> best_x;     // declared units; the initial x when nothing succeeded
+  std::optional<double> best_objective;
+  std::int64_t evaluations = 0;
+  std::string stop_reason;
+  bool success = false;
 };
 
 struct CalibrationSummary {
@@ -36,12 +48,27 @@ struct CalibrationSummary {
   std::string stop_reason;     // NLopt's result name ("XTOL_REACHED", "MAXEVAL_REACHED", ...) or our reason
   bool success = false;        // NLopt returned a positive result code
   std::string error;           // a refused setting, when NLopt would not start
+  std::vector<StartSummary> starts;  // in start order
 };
+
+// The initial points of the starts in the scaled unit box: start 0 at the declared starts,
+// start k >= 1 at row k of the scrambled Sobol' sequence seeded by calibrate.seed
+// (studies/sweep_sobol.h). Deterministic for the same settings.
+std::vector<std::vector<double>> start_points(const studies::Calibration& settings);
 
 double to_scaled(const studies::FreeParameter& p, double x);
 double from_scaled(const studies::FreeParameter& p, double u);
 
 // Runs the optimization; `on_iteration` (may be empty) sees every evaluation in order.
+//
+// With calibrate.starts = K > 1, each start is its own NLopt optimizer (the declared local
+// algorithm and stopping criteria, its own max_evaluations and penalty history) on its own
+// thread, and the calling thread coordinates them in rounds: it waits until every live start
+// has asked for its next x (or finished), evaluates those x's as one Objective::evaluate_batch
+// in start order (iteration numbers assigned in that order), hands each outcome back, and
+// repeats. The objective is only ever called from the calling thread, so the store and the
+// executor stay single-threaded, and the iterates and iteration numbers are the same on every
+// run. A stop from any outcome stops every start.
 CalibrationSummary run_calibration(const studies::Calibration& settings, Objective& objective,
                                    const std::function<void(const IterationReport&)>& on_iteration);
 

@@ -65,113 +65,145 @@ std::optional<std::int64_t> StoreObjective::point_for(const std::string& scenari
 }
 
 EvaluationOutcome StoreObjective::evaluate(const std::vector<double>& x, std::int64_t iteration) {
-  EvaluationOutcome outcome;
+  return evaluate_batch({{x, iteration, 0}}).at(0);
+}
+
+std::vector<EvaluationOutcome> StoreObjective::evaluate_batch(const std::vector<EvaluationRequest>& batch) {
   const auto& calibrate = *study_.calibrate;
-  const std::vector<studies::Experiment> experiments = studies::calibration_experiments(study_, x);
-  outcome.simulated.assign(calibrate.targets.size(), std::numeric_limits<double>::quiet_NaN());
-  outcome.residuals.assign(calibrate.targets.size(), std::numeric_limits<double>::quiet_NaN());
+  struct Pending {
+    std::vector<studies::Experiment> experiments;
+    std::vector<std::int64_t> experiment_points;  // 0: refused, no point
+  };
+  std::vector<EvaluationOutcome> outcomes(batch.size());
+  std::vector<Pending> pending(batch.size());
+  std::set<std::int64_t> to_run;  // the points this batch must run, each counted once
+  bool stop = false;
+  std::string stop_error;
 
-  std::vector<std::int64_t> experiment_points;
-  bool any_to_run = false;
-  for (const studies::Experiment& e : experiments) {
-    const solver::ScenarioEntry* entry = registry_.find(e.point.scenario);
-    if (entry == nullptr) {
-      outcome.error = "unknown scenario '" + e.point.scenario + "'";
-      outcome.stop = true;
-      return outcome;
+  // 1. The points of every request (cache, queued, or new).
+  for (std::size_t b = 0; b < batch.size() && !stop; ++b) {
+    EvaluationOutcome& outcome = outcomes[b];
+    Pending& p = pending[b];
+    p.experiments = studies::calibration_experiments(study_, batch[b].x);
+    outcome.simulated.assign(calibrate.targets.size(), std::numeric_limits<double>::quiet_NaN());
+    outcome.residuals.assign(calibrate.targets.size(), std::numeric_limits<double>::quiet_NaN());
+    for (const studies::Experiment& e : p.experiments) {
+      const solver::ScenarioEntry* entry = registry_.find(e.point.scenario);
+      if (entry == nullptr) {
+        stop = true;
+        stop_error = "unknown scenario '" + e.point.scenario + "'";
+        break;
+      }
+      const auto scenario = entry->factory();
+      auto resolved = solver::resolve_parameters(*scenario, e.point.preset.value_or(""),
+                                                 to_solver_parameters(e.point.parameters));
+      if (const auto* refused = std::get_if<solver::ScenarioError>(&resolved)) {
+        outcome.error = refused->message;  // a refused parameter set: a failed evaluation
+        p.experiment_points.push_back(0);
+        continue;
+      }
+      const studies::ParamMap full = to_study_parameters(std::get<solver::ParameterSet>(resolved));
+      const std::string parameters_json = studies::canonical_json(full);
+      const std::string hash =
+          studies::config_hash(studies::canonical_config(e.point.scenario, std::nullopt, full), cache_version(*entry));
+      bool must_run = false;
+      std::string error;
+      auto id = point_for(e.point.scenario, parameters_json, hash, &must_run, &error);
+      if (!id) {
+        stop = true;  // the store failed: nothing sensible to do but stop
+        stop_error = error;
+        break;
+      }
+      // A point another request of this batch already claimed runs once; the first claims it.
+      if (must_run && to_run.insert(*id).second) ++outcome.simulations;
+      p.experiment_points.push_back(*id);
+      outcome.point_ids.push_back(*id);
     }
-    const auto scenario = entry->factory();
-    auto resolved = solver::resolve_parameters(*scenario, e.point.preset.value_or(""),
-                                               to_solver_parameters(e.point.parameters));
-    if (const auto* refused = std::get_if<solver::ScenarioError>(&resolved)) {
-      outcome.error = refused->message;  // a refused parameter set: a failed evaluation
-      experiment_points.push_back(0);
-      continue;
-    }
-    const studies::ParamMap full = to_study_parameters(std::get<solver::ParameterSet>(resolved));
-    const std::string parameters_json = studies::canonical_json(full);
-    const std::string hash =
-        studies::config_hash(studies::canonical_config(e.point.scenario, std::nullopt, full), cache_version(*entry));
-    bool must_run = false;
-    std::string error;
-    auto id = point_for(e.point.scenario, parameters_json, hash, &must_run, &error);
-    if (!id) {
-      outcome.error = error;
-      outcome.stop = true;  // the store failed: nothing sensible to do but stop
-      return outcome;
-    }
-    any_to_run |= must_run;
-    experiment_points.push_back(*id);
-    outcome.point_ids.push_back(*id);
   }
-  if (any_to_run) {
+  auto stop_all = [&](const std::string& error) {
+    for (auto& o : outcomes) {
+      o.objective.reset();
+      o.error = error;
+      o.stop = true;
+    }
+    return outcomes;
+  };
+  if (stop) return stop_all(stop_error);
+
+  // 2. One run_queue for all of them: they run in parallel on the executor.
+  if (!to_run.empty()) {
     const RunSummary summary = run_queue(store_, executor_, registry_, run_options_, progress_);
-    outcome.simulations = summary.done + summary.failed;
+    // Solver runs beyond the batch's own points (a resumed calibration's leftovers) are
+    // counted with the first request.
+    const std::int64_t ran = summary.done + summary.failed;
+    const auto claimed = static_cast<std::int64_t>(to_run.size());
+    if (ran != claimed) outcomes.front().simulations += ran - claimed;
     if (!summary.fatal_error.empty() || summary.interrupted) {
-      outcome.error = summary.fatal_error.empty() ? "interrupted" : summary.fatal_error;
-      outcome.stop = true;
-      return outcome;
+      return stop_all(summary.fatal_error.empty() ? "interrupted" : summary.fatal_error);
     }
   }
 
-  double objective = 0;
-  bool failed = false;
-  for (std::size_t k = 0; k < experiments.size(); ++k) {
-    const std::int64_t id = experiment_points[k];
-    if (id == 0) {
-      failed = true;
-      continue;
-    }
-    auto detail = store_.show_point(id);
-    if (!detail || detail->point.state != db::PointState::done) {
-      failed = true;
-      if (detail && outcome.error.empty()) outcome.error = "point " + std::to_string(id) + ": " + detail->point.error;
-      continue;
-    }
-    for (std::size_t t : experiments[k].targets) {
-      const studies::Target& target = calibrate.targets[t];
-      bool found = false;
-      for (const auto& r : detail->results) {
-        if (r.name != target.quantity) continue;
-        found = true;
-        outcome.simulated[t] = r.value;
-        outcome.residuals[t] = r.value - target.value;
-        objective += target.residual_weight() * outcome.residuals[t] * outcome.residuals[t];
-      }
-      if (!found) {
+  // 3. Each request's objective from its points' results, and its stored row.
+  for (std::size_t b = 0; b < batch.size(); ++b) {
+    EvaluationOutcome& outcome = outcomes[b];
+    const Pending& p = pending[b];
+    double objective = 0;
+    bool failed = false;
+    for (std::size_t k = 0; k < p.experiments.size(); ++k) {
+      const std::int64_t id = p.experiment_points[k];
+      if (id == 0) {
         failed = true;
-        outcome.error = "point " + std::to_string(id) + " has no result '" + target.quantity + "'";
+        continue;
+      }
+      auto detail = store_.show_point(id);
+      if (!detail || detail->point.state != db::PointState::done) {
+        failed = true;
+        if (detail && outcome.error.empty()) outcome.error = "point " + std::to_string(id) + ": " + detail->point.error;
+        continue;
+      }
+      for (std::size_t t : p.experiments[k].targets) {
+        const studies::Target& target = calibrate.targets[t];
+        bool found = false;
+        for (const auto& r : detail->results) {
+          if (r.name != target.quantity) continue;
+          found = true;
+          outcome.simulated[t] = r.value;
+          outcome.residuals[t] = r.value - target.value;
+          objective += target.residual_weight() * outcome.residuals[t] * outcome.residuals[t];
+        }
+        if (!found) {
+          failed = true;
+          outcome.error = "point " + std::to_string(id) + " has no result '" + target.quantity + "'";
+        }
       }
     }
-  }
-  if (!failed && std::isfinite(objective)) outcome.objective = objective;
+    if (!failed && std::isfinite(objective)) outcome.objective = objective;
 
-  if (!stored_iterations_.contains(iteration)) {
-    db::EvaluationRow row;
-    row.calibration_id = calibration_id_;
-    row.iteration = iteration;
-    nlohmann::json params = nlohmann::json::object();
-    for (std::size_t i = 0; i < x.size(); ++i) params[calibrate.free[i].name] = x[i];
-    row.parameters_json = params.dump();
-    row.objective = outcome.objective;
-    nlohmann::json residuals = nlohmann::json::array();
-    for (std::size_t t = 0; t < calibrate.targets.size(); ++t) {
-      const bool ok = std::isfinite(outcome.simulated[t]);
-      residuals.push_back({{"quantity", calibrate.targets[t].quantity},
-                           {"measured", calibrate.targets[t].value},
-                           {"simulated", ok ? nlohmann::json(outcome.simulated[t]) : nlohmann::json(nullptr)},
-                           {"residual", ok ? nlohmann::json(outcome.residuals[t]) : nlohmann::json(nullptr)}});
+    const std::int64_t iteration = batch[b].iteration;
+    if (!stored_iterations_.contains(iteration)) {
+      db::EvaluationRow row;
+      row.calibration_id = calibration_id_;
+      row.iteration = iteration;
+      row.start = batch[b].start;
+      nlohmann::json params = nlohmann::json::object();
+      for (std::size_t i = 0; i < batch[b].x.size(); ++i) params[calibrate.free[i].name] = batch[b].x[i];
+      row.parameters_json = params.dump();
+      row.objective = outcome.objective;
+      nlohmann::json residuals = nlohmann::json::array();
+      for (std::size_t t = 0; t < calibrate.targets.size(); ++t) {
+        const bool ok = std::isfinite(outcome.simulated[t]);
+        residuals.push_back({{"quantity", calibrate.targets[t].quantity},
+                             {"measured", calibrate.targets[t].value},
+                             {"simulated", ok ? nlohmann::json(outcome.simulated[t]) : nlohmann::json(nullptr)},
+                             {"residual", ok ? nlohmann::json(outcome.residuals[t]) : nlohmann::json(nullptr)}});
+      }
+      row.residuals_json = residuals.dump();
+      row.point_ids = outcome.point_ids;
+      if (auto s = store_.add_evaluation(row); !s) return stop_all(s.error().message);
+      stored_iterations_.insert(iteration);
     }
-    row.residuals_json = residuals.dump();
-    row.point_ids = outcome.point_ids;
-    if (auto s = store_.add_evaluation(row); !s) {
-      outcome.error = s.error().message;
-      outcome.stop = true;
-      return outcome;
-    }
-    stored_iterations_.insert(iteration);
   }
-  return outcome;
+  return outcomes;
 }
 
 }  // namespace demcal::runner

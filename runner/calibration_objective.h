@@ -25,6 +25,10 @@ class StoreObjective final : public Objective {
                  RunOptions run_options, std::ostream& progress);
 
   EvaluationOutcome evaluate(const std::vector<double>& x, std::int64_t iteration) override;
+  // Every experiment of every request becomes a point first, then one run_queue runs them
+  // all at once (on the pool's workers or the MPI ranks), then each request's evaluation row
+  // is stored, with its start.
+  std::vector<EvaluationOutcome> evaluate_batch(const std::vector<EvaluationRequest>& batch) override;
 
  private:
   // The point for one experiment: a done point of the same configuration (cache), a point of

@@ -21,12 +21,29 @@ struct EvaluationOutcome {
   bool stop = false;                    // the objective asks the driver to stop (Ctrl-C, store failure)
 };
 
+// One evaluation of a batch: the x of one start of a multi-start calibration.
+struct EvaluationRequest {
+  std::vector<double> x;       // declared units
+  std::int64_t iteration = 0;  // 0-based, unique in the calibration
+  int start = 0;               // which start asked for it (0 for a single-start calibration)
+};
+
 class Objective {
  public:
   virtual ~Objective() = default;
   // `x` holds the free parameters in their declared units, in the calibrate block's order;
   // `iteration` is the 0-based number of this call.
   virtual EvaluationOutcome evaluate(const std::vector<double>& x, std::int64_t iteration) = 0;
+  // One round of a multi-start calibration: the next x of every live start, in start order.
+  // Returns one outcome per request, in the same order. An objective that can run the
+  // requests together (StoreObjective: every experiment of every request in one run_queue)
+  // overrides this; the default evaluates them one after another.
+  virtual std::vector<EvaluationOutcome> evaluate_batch(const std::vector<EvaluationRequest>& batch) {
+    std::vector<EvaluationOutcome> out;
+    out.reserve(batch.size());
+    for (const auto& r : batch) out.push_back(evaluate(r.x, r.iteration));
+    return out;
+  }
 };
 
 }  // namespace demcal::runner

@@ -110,7 +110,14 @@ struct Calibration {
   std::optional<double> stop_value;       // nlopt set_stopval (objective <= it stops)
   std::optional<int> population;          // nlopt set_population (CRS2, ISRES, ESCH, MLSL)
   std::uint64_t seed = 1;                 // nlopt::srand; default 1 so reruns repeat
+  // Independent local optimizations (multi-start): start 0 from the declared starts, starts
+  // 1..K-1 from scrambled Sobol' points of the scaled box (seeded by `seed`). Each start has
+  // its own budget (max_evaluations, max_time, tolerances apply per start); the starts'
+  // evaluations run together, one per live start per round. Local algorithms only.
+  int starts = 1;
 };
+
+inline constexpr int kMaxCalibrationStarts = 64;
 
 // ---- the study --------------------------------------------------------------------------
 

@@ -96,6 +96,7 @@ std::string calibration(const Calibration& c) {
   if (c.stop_value) m["stop_value"] = format_number(*c.stop_value);
   if (c.population) m["population"] = std::to_string(*c.population);
   m["seed"] = std::to_string(c.seed);
+  if (c.starts != 1) m["starts"] = std::to_string(c.starts);  // absent for one start: older canonical texts stay
   return object(m);
 }
 

@@ -535,7 +535,7 @@ Calibration Parser::calibrate(const Study& study, const ScenarioSpec& s, const J
   const std::string path = "calibrate";
   require_object(j, path);
   check_keys(j, path, {"free", "targets", "algorithm", "local_algorithm", "max_evaluations", "max_time",
-                       "f_tolerance", "x_tolerance", "stop_value", "population", "seed"});
+                       "f_tolerance", "x_tolerance", "stop_value", "population", "seed", "starts"});
   for (const char* key : {"free", "targets", "algorithm"}) {
     if (!j.contains(key)) refuse(child(path, key), "missing required key");
   }
@@ -711,6 +711,19 @@ Calibration Parser::calibrate(const Study& study, const ScenarioSpec& s, const J
     c.population = static_cast<int>(n);
   }
   if (j.contains("seed")) c.seed = static_cast<std::uint64_t>(integer(j["seed"], child(path, "seed"), 0));
+  if (j.contains("starts")) {
+    const std::string sp = child(path, "starts");
+    const std::int64_t n = integer(j["starts"], sp, 1);
+    if (n > kMaxCalibrationStarts) {
+      refuse(sp, std::to_string(n) + " is above the maximum " + std::to_string(kMaxCalibrationStarts));
+    }
+    if (n > 1 && !c.algorithm.starts_with("LN_")) {
+      refuse(sp, std::to_string(n) + " starts need a local algorithm (LN_...): " + c.algorithm +
+                     " searches the whole box itself, so several starts of it would only split its budget; "
+                     "use starts 1 with it");
+    }
+    c.starts = static_cast<int>(n);
+  }
   return c;
 }
 

@@ -171,7 +171,11 @@ int run_calibrate(const CalibrateOptions& o, MpiCluster* cluster) {
   if (const std::string w = identifiability_warning(c); !w.empty()) log << w << "\n";
   log << "calibration " << calibration_id << " (study " << study_id << "): " << c.algorithm << " on";
   for (const auto& p : c.free) log << " " << p.name;
-  log << ", at most " << c.max_evaluations << " evaluations\n";
+  if (c.starts > 1) {
+    log << ", " << c.starts << " starts run together, at most " << c.max_evaluations << " evaluations each\n";
+  } else {
+    log << ", at most " << c.max_evaluations << " evaluations\n";
+  }
 
   // The experiments of an evaluation run at once, one solver thread each (as before MPI), on
   // the worker ranks or in a local pool of at most the cores available.
@@ -209,12 +213,15 @@ int run_calibrate(const CalibrateOptions& o, MpiCluster* cluster) {
     const double per_evaluation =
         simulated_evaluations > 0 ? simulated_seconds / static_cast<double>(simulated_evaluations) : 0.0;
     const std::int64_t k = r.iteration + 1;  // iterations count from 0
-    const auto left = std::max<std::int64_t>(0, static_cast<std::int64_t>(c.max_evaluations) - k);
+    const std::int64_t budget = static_cast<std::int64_t>(c.max_evaluations) * c.starts;
+    // With several starts, one round's evaluations run together: the ETA counts rounds.
+    const auto left = std::max<std::int64_t>(0, budget - k) / c.starts;
     char line[320];
     std::snprintf(line, sizeof line, "  evaluation %3lld of %lld: objective %-12.6g best %-12.6g %5.1f s/evaluation, ETA <= %s,",
-                  static_cast<long long>(k), static_cast<long long>(c.max_evaluations), r.objective,
+                  static_cast<long long>(k), static_cast<long long>(budget), r.objective,
                   r.best_objective, per_evaluation,
                   per_evaluation > 0 ? format_eta(per_evaluation * static_cast<double>(left)).c_str() : "?");
+    if (c.starts > 1) log << "  start " << r.start << ":";
     log << line << (r.failed ? " (failed: " + r.outcome->error + ")" : "") << " at";
     for (std::size_t i = 0; i < r.x.size(); ++i) log << " " << c.free[i].name << "=" << cell_text(r.x[i]);
     if (r.outcome->simulations == 0 && !r.failed) log << " [cache]";
@@ -252,6 +259,15 @@ int run_calibrate(const CalibrateOptions& o, MpiCluster* cluster) {
     }
   }
   const Sensitivity sensitivity = estimate_sensitivity(c, samples, summary.best_x);
+  nlohmann::json starts_json = nlohmann::json::array();
+  for (const StartSummary& s : summary.starts) {
+    starts_json.push_back({{"start", s.start},
+                           {"initial", params_json(c, s.initial_x)},
+                           {"best", params_json(c, s.best_x)},
+                           {"objective", s.best_objective ? nlohmann::json(*s.best_objective) : nlohmann::json()},
+                           {"evaluations", s.evaluations},
+                           {"stop", s.stop_reason}});
+  }
   if (json) {
     nlohmann::json results = nlohmann::json::object();
     for (std::size_t t = 0; t < c.targets.size(); ++t) {
@@ -263,7 +279,8 @@ int run_calibrate(const CalibrateOptions& o, MpiCluster* cluster) {
                        {"evaluations", summary.evaluations},
                        {"simulations", summary.simulations},
                        {"results", results},
-                       {"stop", summary.stop_reason}};
+                       {"stop", summary.stop_reason},
+                       {"starts", starts_json}};
     std::cout << out.dump() << "\n";
   } else {
     std::cout << "calibration " << calibration_id << ": " << summary.evaluations << " evaluations, "
@@ -275,6 +292,17 @@ int run_calibrate(const CalibrateOptions& o, MpiCluster* cluster) {
       const auto& target = c.targets[t];
       std::cout << "  " << target.quantity << ": simulated " << cell_text(best_simulated[t]) << " " << target.unit
                 << ", measured " << cell_text(target.value) << " " << target.unit << "\n";
+    }
+    if (summary.starts.size() > 1) {
+      std::cout << "each start's best (overall best above):\n";
+      for (const StartSummary& s : summary.starts) {
+        std::cout << "  start " << s.start << ": objective "
+                  << (s.best_objective ? cell_text(*s.best_objective) : "none") << " at";
+        for (std::size_t i = 0; i < c.free.size(); ++i) std::cout << " " << c.free[i].name << " = " << cell_text(s.best_x[i]);
+        std::cout << " (from";
+        for (std::size_t i = 0; i < c.free.size(); ++i) std::cout << " " << cell_text(s.initial_x[i]);
+        std::cout << "; " << s.evaluations << " evaluations, " << s.stop_reason << ")\n";
+      }
     }
     std::cout << format_sensitivity(c, sensitivity);
   }
@@ -309,7 +337,7 @@ int run_calibration_history(const std::string& db, const std::string& id_text, c
     std::cerr << "demcal: " << history.error().message << "\n";
     return kExitUsage;
   }
-  Table table{{"iteration", "objective"}, {}};
+  Table table{{"iteration", "start", "objective"}, {}};
   std::vector<std::string> names;
   for (const auto& e : *history) {
     const auto p = nlohmann::json::parse(e.parameters_json, nullptr, false);
@@ -317,7 +345,7 @@ int run_calibration_history(const std::string& db, const std::string& id_text, c
       for (const auto& [k, v] : p.items()) names.push_back(k);
       for (const auto& n : names) table.columns.push_back(n);
     }
-    std::vector<Cell> row{e.iteration, e.objective ? Cell{*e.objective} : Cell{}};
+    std::vector<Cell> row{e.iteration, static_cast<std::int64_t>(e.start), e.objective ? Cell{*e.objective} : Cell{}};
     for (const auto& n : names) row.push_back(p.is_object() && p.contains(n) ? Cell{p[n].get<double>()} : Cell{});
     const auto r = nlohmann::json::parse(e.residuals_json, nullptr, false);
     if (r.is_array()) {
@@ -391,7 +419,7 @@ void add_calibration_command(CLI::App& sub, CommandResult& result) {
   sub.add_option("ID", *id, "the calibration id")->required();
   add_db_option(sub, db.get());
   add_format_option(sub, format.get(), {"table", "csv", "json"});
-  sub.footer("One row per evaluation: objective, parameters, simulated targets, points.\n"
+  sub.footer("One row per evaluation: its start (multi-start), objective, parameters, simulated targets, points.\n"
              "Example:\n  demcal calibration 1 --format csv > history.csv");
   sub.callback([db, format, id, &result] { result.exit_status = run_calibration_history(*db, *id, *format); });
 }

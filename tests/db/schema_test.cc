@@ -83,6 +83,47 @@ TEST(Schema, VersionOneDatabaseIsMigratedKeepingItsRows) {
   EXPECT_EQ(pragma_int(path, "PRAGMA user_version"), latest_schema_version());
 }
 
+TEST(Schema, VersionThreeEvaluationsAreMigratedToStartZero) {
+  TempDir dir;
+  const std::string path = dir.file("v3.db");
+  {
+    DbError error;
+    std::optional<SqliteConnection> conn = SqliteConnection::open(path, {}, &error);
+    ASSERT_TRUE(conn) << error.message;
+    Status migrated = migrate(*conn, 3);
+    ASSERT_TRUE(migrated.ok()) << migrated.error().message;
+    ASSERT_TRUE(conn->exec(
+        "INSERT INTO studies (name, scenario, file_name, submitted_text, canonical_json, kind, submitted_by, "
+        "submitted_at, host) VALUES ('old', 'charpy', 'old.json', '{}', '{}', 'calibration', 'u', 1, 'h');"
+        "INSERT INTO calibrations (study_id, algorithm, settings, seed, state, created_at) "
+        "VALUES (1, 'LN_BOBYQA', '{}', 1, 'done', 1);"
+        "INSERT INTO calibration_evaluations (calibration_id, iteration, parameters, objective, residuals, "
+        "point_ids, created_at) VALUES (1, 0, '{\"max_strain\":0.08}', 2.5, '[]', '[]', 1)",
+        &error))
+        << error.message;
+  }
+  EXPECT_EQ(pragma_int(path, "PRAGMA user_version"), 3);
+  Store store = testing::open_store(path);
+  EXPECT_EQ(pragma_int(path, "PRAGMA user_version"), latest_schema_version());
+  auto history = store.calibration_history(1);
+  ASSERT_TRUE(history.ok()) << history.error().message;
+  ASSERT_EQ(history->size(), 1u);
+  EXPECT_EQ((*history)[0].start, 0) << "an older evaluation belongs to the one start it had";
+  EXPECT_EQ((*history)[0].objective, 2.5);
+  // New rows keep their start.
+  EvaluationRow e;
+  e.calibration_id = 1;
+  e.iteration = 1;
+  e.start = 3;
+  e.parameters_json = "{}";
+  e.residuals_json = "[]";
+  ASSERT_TRUE(store.add_evaluation(e).ok());
+  history = store.calibration_history(1);
+  ASSERT_TRUE(history.ok());
+  ASSERT_EQ(history->size(), 2u);
+  EXPECT_EQ((*history)[1].start, 3);
+}
+
 TEST(Schema, NewerSchemaVersionIsRefusedAndTheFileIsNotModified) {
   TempDir dir;
   const std::string path = dir.file("future.db");

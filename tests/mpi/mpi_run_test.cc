@@ -304,5 +304,32 @@ TEST_F(MpiRun, ACalibrationUnderMpiEndsAtTheSameBestParameters) {
   EXPECT_EQ(points.at(0).at("attempts"), 1);
 }
 
+// Two starts (calibrate.starts, issue 7): each round's two evaluations go out together, one
+// per worker rank; the result is that of the same calibration without MPI.
+TEST_F(MpiRun, ATwoStartCalibrationUnderMpiEndsAtTheSameBestAsWithoutIt) {
+  const std::string study = write("two-starts.json", R"({
+    "name": "tensile-two-starts", "scenario": "tensile", "preset": "quick",
+    "parameters": { "workpiece_length": "6 mm" },
+    "calibrate": {
+      "free": { "rod_modulus": { "min": "30 GPa", "max": "90 GPa", "start": "35 GPa" } },
+      "targets": [ { "quantity": "youngs_modulus", "value": "40 GPa", "sigma": "1 GPa" } ],
+      "algorithm": "LN_BOBYQA", "max_evaluations": 4, "starts": 2, "seed": 1
+    }
+  })");
+  const std::string local = db("local2.db"), mpi = db("mpi2.db");
+  ASSERT_EQ(shell(std::string(DEMCAL_BINARY) + " calibrate " + study + " --jobs 2 --format json --db " + local, "local2"), 0)
+      << err("local2");
+  ASSERT_EQ(shell(mpirun(3, "") + " calibrate --mpi " + study + " --format json --db " + mpi, "mpi2"), 0) << err("mpi2");
+  const std::string ta = out("local2"), tb = out("mpi2");
+  const auto a = last_line_json(ta), b = last_line_json(tb);
+  EXPECT_EQ(a.at("best"), b.at("best")) << ta << "\n" << tb;
+  EXPECT_EQ(a.at("objective"), b.at("objective"));
+  EXPECT_EQ(a.at("evaluations"), b.at("evaluations"));
+  EXPECT_EQ(a.at("starts"), b.at("starts"));
+  ASSERT_EQ(b.at("starts").size(), 2u);
+  const auto starts = query(mpi, "SELECT count(DISTINCT start) AS n FROM calibration_evaluations");
+  EXPECT_EQ(starts.at(0).at("n"), 2);
+}
+
 }  // namespace
 }  // namespace demcal
