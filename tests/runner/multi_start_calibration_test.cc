@@ -120,7 +120,9 @@ TEST(MultiStartCalibration, EachRoundBatchesOneXPerLiveStartWithIterationsInStar
     previous_size = batch.size();
     for (std::size_t i = 0; i < batch.size(); ++i) {
       EXPECT_EQ(batch[i].iteration, next++) << "iterations are consecutive in start order";
-      if (i > 0) EXPECT_LT(batch[i - 1].start, batch[i].start) << "one x per start, in start order";
+      if (i > 0) {
+        EXPECT_LT(batch[i - 1].start, batch[i].start) << "one x per start, in start order";
+      }
       ++per_start[static_cast<std::size_t>(batch[i].start)];
     }
   }
