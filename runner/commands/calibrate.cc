@@ -214,8 +214,8 @@ int run_calibrate(const CalibrateOptions& o, MpiCluster* cluster) {
         simulated_evaluations > 0 ? simulated_seconds / static_cast<double>(simulated_evaluations) : 0.0;
     const std::int64_t k = r.iteration + 1;  // iterations count from 0
     const std::int64_t budget = static_cast<std::int64_t>(c.max_evaluations) * c.starts;
-    // With several starts, one round's evaluations run together: the ETA counts rounds.
-    const auto left = std::max<std::int64_t>(0, budget - k) / c.starts;
+    // With several starts, per_evaluation is a round's wall time shared by its evaluations.
+    const auto left = std::max<std::int64_t>(0, budget - k);
     char line[320];
     std::snprintf(line, sizeof line, "  evaluation %3lld of %lld: objective %-12.6g best %-12.6g %5.1f s/evaluation, ETA <= %s,",
                   static_cast<long long>(k), static_cast<long long>(budget), r.objective,
