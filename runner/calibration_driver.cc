@@ -271,16 +271,22 @@ void coordinate(Driver& d, std::vector<StartContext>& contexts, nlopt_algorithm 
                                                    " outcomes for " + std::to_string(batch.size()) + " requests"));
       for (auto& o : outcomes) o.stop = true;
     }
-    std::vector<double> values(round.size());
-    for (std::size_t i = 0; i < round.size(); ++i) {
-      bool stop = false;
-      values[i] = d.account(d.starts[round[i]], batch[i].iteration, batch[i].x, outcomes[i], &stop);
-      if (stop && !stop_all) {
-        stop_all = true;
-        for (auto& st : d.starts) {
-          if (!st.stop_requested) st.stop_error = outcomes[i].error;
+    std::vector<double> values(round.size(), 0.0);
+    try {
+      for (std::size_t i = 0; i < round.size(); ++i) {
+        bool stop = false;
+        values[i] = d.account(d.starts[round[i]], batch[i].iteration, batch[i].x, outcomes[i], &stop);
+        if (stop && !stop_all) {
+          stop_all = true;
+          for (auto& st : d.starts) {
+            if (!st.stop_requested) st.stop_error = outcomes[i].error;
+          }
         }
       }
+    } catch (const std::exception& e) {
+      // The progress callback failed: stop every start rather than leave threads waiting.
+      stop_all = true;
+      for (auto& st : d.starts) st.stop_error = std::string("progress report failed: ") + e.what();
     }
     std::lock_guard lock(d.mutex);
     for (std::size_t i = 0; i < round.size(); ++i) {
