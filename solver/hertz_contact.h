@@ -39,6 +39,16 @@ inline double hertz_normal_stiffness(const HertzPair& c, double overlap) {
   return 1.5 * c.stiffness * std::sqrt(overlap);
 }
 
+// The elastic Hertz force K delta^(3/2) and its energy (2/5) K delta^(5/2) between two bonded
+// spheres (ContactParameters::bonded_pairs), K = four_thirds_modulus sqrt(R*); no dashpot and
+// no tangential spring: the rod carries the pair's damping and shear.
+inline double bonded_hertz_force(double four_thirds_modulus, double r1, double r2, double overlap) {
+  return four_thirds_modulus * std::sqrt(r1 * r2 / (r1 + r2) * overlap) * overlap;
+}
+inline double bonded_hertz_energy(double four_thirds_modulus, double r1, double r2, double overlap) {
+  return 0.4 * bonded_hertz_force(four_thirds_modulus, r1, r2, overlap) * overlap;
+}
+
 struct TangentialUpdate {
   double fx, fy, fz;  // force on the first body from the tangential spring [N]
   double slip_work;   // energy dissipated by Coulomb slip in this step [J]

@@ -558,6 +558,9 @@ void Simulation::force_pass(int t) {
     double* const pending = heat_pending_.data();
     const double modulus = law.modulus, hardening = law.plastic_modulus, yield = law.yield_stress;
     const double max_strain = law.max_strain;
+    const bool bonded_hertz = options_.contact.bonded_pairs;
+    const double* __restrict radius = p.radius.data();
+    const double hertz_modulus = 4.0 / 3.0 * hertz_.effective_modulus;
     for (std::uint32_t i = a; i < b; ++i) {
       const double xi = x[i], yi = y[i], zi = z[i], vxi = vx[i], vyi = vy[i], vzi = vz[i];
       double fxi = 0, fyi = 0, fzi = 0;
@@ -594,7 +597,12 @@ void Simulation::force_pass(int t) {
         const double c = damping[r];
         const double vn = ((vx[j] - vxi) * dx + (vy[j] - vyi) * dy + (vz[j] - vzi) * dz) * inv_d;
         viscous_power += c * vn * vn;
-        const double f = (stress * area + c * vn) * inv_d;
+        double push = 0;  // Hertz between the bonded spheres (ContactParameters::bonded_pairs)
+        if (bonded_hertz) {
+          const double overlap = radius[i] + radius[j] - d;
+          if (overlap > 0) push = bonded_hertz_force(hertz_modulus, radius[i], radius[j], overlap);
+        }
+        const double f = (stress * area + c * vn - push) * inv_d;
         const double gx = f * dx, gy = f * dy, gz = f * dz;
         fxi += gx, fyi += gy, fzi += gz;
         if (j < b) {
@@ -944,6 +952,12 @@ EnergyBook Simulation::energy() const {
       const double strain = std::sqrt(dx * dx + dy * dy + dz * dz) * rods_.inv_rest_length[r] - 1.0;
       b.rod_elastic += rod_elastic_energy_density(rod_law_, strain, rods_.plastic_strain[r]) * rods_.area[r] /
                        rods_.inv_rest_length[r];
+      if (options_.contact.bonded_pairs) {
+        const double overlap = p.radius[i] + p.radius[j] - (strain + 1.0) / rods_.inv_rest_length[r];
+        if (overlap > 0) {
+          b.contact_elastic += bonded_hertz_energy(4.0 / 3.0 * hertz_.effective_modulus, p.radius[i], p.radius[j], overlap);
+        }
+      }
     }
     for (std::uint32_t k = nl_.row_start[i]; k < nl_.row_start[i + 1]; ++k) {
       const std::uint32_t j = nl_.second[k];

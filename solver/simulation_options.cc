@@ -98,6 +98,11 @@ std::optional<ParameterError> validate(const SimulationOptions& o) {
     if (!(std::isfinite(o.newmark.tolerance) && o.newmark.tolerance > 0 && o.newmark.tolerance < 1)) {
       return ParameterError{{"newmark.tolerance"}, "newmark.tolerance = " + num(o.newmark.tolerance) + ": must lie in (0, 1)"};
     }
+    if (o.contact.bonded_pairs) {
+      return ParameterError{{"integrator", "bonded_contact"},
+                            "integrator = newmark: bonded_contact must be off (the implicit step assembles rods and "
+                            "unbonded contacts only; use velocity Verlet)"};
+    }
     if (o.contact.friction != 0) {
       return ParameterError{{"integrator", "friction"},
                             "integrator = newmark: friction = " + num(o.contact.friction) +

@@ -46,6 +46,11 @@ struct ContactParameters {        // Hertz between non-bonded spheres
   double poisson_ratio = 0.3;     // [1], in [0, 0.5)
   double restitution = 1.0;       // normal coefficient of restitution, in (0, 1]
   double friction = 0.0;          // Coulomb coefficient [1], >= 0
+  // Hertz's normal force also between bonded spheres once they overlap (elastic, in parallel
+  // with the rod). Off (the chapter's eq. 4: a bonded pair feels its rod only), a rod that has
+  // yielded in compression lets its spheres interpenetrate at almost constant force, so the
+  // rod lattice is crushable in volume, unlike a metal; on, the spheres resist as solids do.
+  bool bonded_pairs = false;
 };
 
 struct HeatParameters {           // eq. (6)-(7)

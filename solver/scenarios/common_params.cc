@@ -30,6 +30,9 @@ std::vector<ParamSpec> make_table() {
       real("taylor_quinney", "", 0.9, 0, 1, "beta: share of the rods' plastic work that heats the particles"),
       real("contact_modulus", "Pa", 7e10, 1e8, 1e12, "Young's modulus of the Hertz contact between unbonded spheres and fixtures"),
       real("friction", "", 0.0, 0, 2, "Coulomb friction coefficient of the contacts"),
+      integer("bonded_contact", 0, 0, 1,
+              "1: overlapping bonded spheres also repel by Hertz (rod and contact in parallel; a crushed rod "
+              "cannot let them interpenetrate); 0: a bonded pair feels its rod only (eq. 4)"),
       // --- discretisation and run control ---
       real("particle_radius", "m", 0.4e-3, 1e-6, 5e-3, "radius of the (mono-disperse) spheres"),
       {"packing", "", ParamKind::kChoice, 0, 0, 0, {"fcc", "inflated"},

@@ -54,6 +54,7 @@ SimulationOptions material_options(const ParamValues& v, int threads) {
   set("taylor_quinney", o.heat.taylor_quinney);
   set("contact_modulus", o.contact.contact_modulus);
   set("friction", o.contact.friction);
+  o.contact.bonded_pairs = v.integer("bonded_contact") == 1;  // absent: 0, off
   set("time_step_safety", o.time_step_safety);
   o.threads = std::max(threads, 1);
   return o;

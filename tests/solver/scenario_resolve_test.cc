@@ -2,6 +2,7 @@
 
 #include "solver/scenarios/scenario.h"
 #include "solver/scenarios/scenario_registry.h"
+#include "solver/scenarios/scenario_support.h"
 
 namespace demcal::solver {
 namespace {
@@ -77,6 +78,15 @@ TEST(ScenarioRegistry, AddReplacesByNameAndFindsByName) {
   ASSERT_NE(r.find("demo"), nullptr);
   EXPECT_EQ(r.find("demo")->description, "second");
   EXPECT_EQ(r.find("nothing"), nullptr);
+}
+
+TEST(MaterialOptions, BondedContactOneSwitchesHertzOnBetweenBondedSpheresAndZeroOrAbsentLeavesItOff) {
+  ParameterSet given{{"bonded_contact", 1.0}};
+  EXPECT_TRUE(material_options(ParamValues(given), 1).contact.bonded_pairs);
+  given["bonded_contact"] = 0.0;
+  EXPECT_FALSE(material_options(ParamValues(given), 1).contact.bonded_pairs);
+  const ParameterSet none;
+  EXPECT_FALSE(material_options(ParamValues(none), 1).contact.bonded_pairs);
 }
 
 }  // namespace
