@@ -72,7 +72,7 @@ double measure(const std::string& label, const std::filesystem::path& dir, int p
   study.scenario = "nothing";
   std::vector<db::NewPoint> rows;
   for (int i = 0; i < points; ++i) {
-    rows.push_back({i, "{\"x\":" + std::to_string(i) + "}", "hash-" + std::to_string(i), ""});
+    rows.push_back({i, "{\"x\":" + std::to_string(i) + "}", "hash-" + std::to_string(i), "", ""});
   }
   if (!store->submit_study(study, rows)) std::exit(1);
   runner::RunOptions options;

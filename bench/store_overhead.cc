@@ -59,7 +59,7 @@ int run(const std::filesystem::path& base, int n, const db::SeriesWriteOptions& 
   study.submitted_text = study.canonical_json = "{}";
   std::vector<db::NewPoint> points;
   for (int i = 0; i < n; ++i) {
-    points.push_back({i, "{\"x\":" + std::to_string(i) + ",\"y\":2.5}", "hash-" + std::to_string(i), ""});
+    points.push_back({i, "{\"x\":" + std::to_string(i) + ",\"y\":2.5}", "hash-" + std::to_string(i), "", ""});
   }
   const auto t_submit = Clock::now();
   db::Result<db::SubmitReceipt> receipt = store.submit_study(study, points);
@@ -118,8 +118,8 @@ int run(const std::filesystem::path& base, int n, const db::SeriesWriteOptions& 
 int main(int argc, char** argv) {
   const std::filesystem::path base = argc > 1 ? std::filesystem::path(argv[1]) : std::filesystem::temp_directory_path();
   const int n = argc > 2 ? std::atoi(argv[2]) : 1000;
-  int rc = run(base, n, {true, true}, "file and folder flushed (default)");
-  rc |= run(base, n, {true, false}, "file flushed only");
-  rc |= run(base, n, {false, false}, "no flush");
+  int rc = run(base, n, {true, true, {}}, "file and folder flushed (default)");
+  rc |= run(base, n, {true, false, {}}, "file flushed only");
+  rc |= run(base, n, {false, false, {}}, "no flush");
   return rc;
 }

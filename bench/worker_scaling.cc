@@ -68,7 +68,7 @@ double run_sweep(const std::filesystem::path& dir, int points, int workers, doub
       first = false;
     }
     json << "}";
-    rows.push_back({i, json.str(), "scaling-" + std::to_string(i), "tensile"});
+    rows.push_back({i, json.str(), "scaling-" + std::to_string(i), "tensile", ""});
   }
   if (!store->submit_study(study, rows)) std::exit(1);
   runner::RunOptions options;

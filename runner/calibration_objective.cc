@@ -55,7 +55,7 @@ std::optional<std::int64_t> StoreObjective::point_for(const std::string& scenari
       }
     }
   }
-  auto ids = store_.add_points(study_id_, {{next_idx_++, parameters_json, config_hash, scenario}});
+  auto ids = store_.add_points(study_id_, {{next_idx_++, parameters_json, config_hash, scenario, ""}});
   if (!ids) {
     *error = ids.error().message;
     return std::nullopt;

@@ -67,7 +67,7 @@ db::Store fresh_store(const std::filesystem::path& path, int points) {
   study.name = "rank0-overhead";
   study.scenario = "nothing";
   std::vector<db::NewPoint> rows;
-  for (int i = 0; i < points; ++i) rows.push_back({i, "{\"x\":" + std::to_string(i) + "}", "hash-" + std::to_string(i), ""});
+  for (int i = 0; i < points; ++i) rows.push_back({i, "{\"x\":" + std::to_string(i) + "}", "hash-" + std::to_string(i), "", ""});
   if (!store->submit_study(study, rows)) std::exit(1);
   return std::move(store).value();
 }

@@ -25,7 +25,7 @@ double expected_value(std::int64_t idx, int r) { return 1000.0 * static_cast<dou
   Result<Store> store = Store::open(path);
   if (!store.ok()) _exit(2);
   const WorkerId me = WorkerId::current();
-  SeriesWriteOptions no_flush{false, false};  // a process crash needs no flush (the kernel keeps the pages)
+  SeriesWriteOptions no_flush{false, false, {}};  // a process crash needs no flush (the kernel keeps the pages)
   for (;;) {
     Result<std::optional<PointRow>> p = store->claim_next(me, 600);
     if (!p.ok()) _exit(3);

@@ -199,7 +199,7 @@ TEST(CheckpointResume, TheRunnerRecordsTheCheckpointAndRemovesItWhenThePointIsDo
     first = false;
   }
   json << "}";
-  auto receipt = store->submit_study(study, {{0, json.str(), "tensile-ckpt-hash", ""}});
+  auto receipt = store->submit_study(study, {{0, json.str(), "tensile-ckpt-hash", "", ""}});
   ASSERT_TRUE(receipt) << receipt.error().message;
   const std::int64_t point = receipt->point_ids.at(0);
 
