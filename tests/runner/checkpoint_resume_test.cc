@@ -244,7 +244,11 @@ TEST(CheckpointResume, TheRunnerRecordsTheCheckpointAndRemovesItWhenThePointIsDo
         << "left behind: " << e.path();
   }
   // Its results are those of an uninterrupted run.
-  const auto& a = output(solver::ScenarioRegistry::builtin().find("tensile")->factory()->run(tensile_quick(), {}));
+  // Kept in a variable: output() returns a reference into the result (ASan caught the
+  // temporary's end of life when it was passed straight in).
+  const solver::ScenarioResult reference =
+      solver::ScenarioRegistry::builtin().find("tensile")->factory()->run(tensile_quick(), {});
+  const auto& a = output(reference);
   auto detail = store->show_point(point);
   ASSERT_TRUE(detail) << detail.error().message;
   for (const auto& s : a.scalars) {
