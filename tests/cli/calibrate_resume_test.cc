@@ -17,6 +17,7 @@ namespace demcal {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::last_json_line;
 using testing::run_demcal;
 
 // Young's modulus of a short quick tensile specimen against rod_modulus: a second or so per
@@ -34,12 +35,6 @@ constexpr const char* kCalibration = R"({
     "seed": 1
   }
 })";
-
-nlohmann::json last_json_line(const std::string& text) {
-  std::string t = text;
-  while (!t.empty() && t.back() == '\n') t.pop_back();
-  return nlohmann::json::parse(t.substr(t.rfind('\n') + 1));
-}
 
 class CalibrateResume : public ::testing::Test {
  protected:

@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstdio>
+#include <nlohmann/json.hpp>
 #include <string>
 
 namespace demcal::testing {
@@ -25,6 +26,14 @@ inline CommandOutput run_demcal(const std::string& args) {
   const int status = pclose(pipe);
   result.exit_status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return result;
+}
+
+// The JSON document on the last line of a command's output (`--format json` prints its result
+// there, after any progress lines).
+inline nlohmann::json last_json_line(const std::string& text) {
+  std::string t = text;
+  while (!t.empty() && t.back() == '\n') t.pop_back();
+  return nlohmann::json::parse(t.substr(t.rfind('\n') + 1));
 }
 
 }  // namespace demcal::testing
