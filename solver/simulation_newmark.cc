@@ -217,6 +217,17 @@ bool Simulation::newmark_step() {
   const auto clock0 = std::chrono::steady_clock::now();
   Particles& p = p_;
   const std::size_t n = p.size();
+  // The unknowns are the free particles: a particle fixed or given a prescribed velocity
+  // since the workspace was made (a clamp that starts to pull) must leave them, or the step
+  // would move it by its forces instead of its velocity. O(n), against a factorisation.
+  if (newmark_) {
+    for (std::size_t i = 0; i < n; ++i) {
+      if ((p.inv_mass[i] > 0) != (newmark_->dof[i] >= 0)) {
+        newmark_.reset();
+        break;
+      }
+    }
+  }
   if (!newmark_) {
     newmark_ = std::make_unique<NewmarkWorkspace>();
     NewmarkWorkspace& w = *newmark_;

@@ -39,6 +39,11 @@ std::vector<ParamSpec> make_table() {
        "initial arrangement: fcc lattice or random inflated packing (Table 14.3)"},
       integer("seed", 1, 0, 2147483647, "seed of the random packing (unused by fcc)"),
       real("time_step_safety", "", 0.25, 0.01, 0.9, "time step as a share of the stable explicit limit"),
+      {"integrator", "", ParamKind::kChoice, 0, 0, 0, {"verlet", "newmark"},
+       "time integration: explicit velocity Verlet, or the chapter's implicit Newmark (average acceleration, "
+       "Newton + sparse LDLT; pays off for slow quasi-static loading; no friction, no bonded_contact)"},
+      real("newmark_step_factor", "", 10, 1, 1000,
+           "integrator = newmark: time step as a multiple of the explicit stable limit (time_step_safety is unused)"),
       real("end_time", "s", 0.0, 0.0, 10.0, "simulated-time limit; 0 lets the scenario stop on its own criterion"),
       // --- specimen / workpiece ---
       real("workpiece_length", "m", 0.055, 1e-4, 1.0, "specimen length (tensile: along the pull; Charpy/cutting: along x)"),

@@ -56,6 +56,10 @@ SimulationOptions material_options(const ParamValues& v, int threads) {
   set("friction", o.contact.friction);
   o.contact.bonded_pairs = v.integer("bonded_contact") == 1;  // absent: 0, off
   set("time_step_safety", o.time_step_safety);
+  if (v.choice("integrator") == "newmark") {  // absent (a scenario without the choice): Verlet
+    o.integrator = Integrator::kNewmark;
+    set("newmark_step_factor", o.newmark.step_factor);
+  }
   o.threads = std::max(threads, 1);
   return o;
 }

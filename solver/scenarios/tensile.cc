@@ -34,7 +34,7 @@ TensileScenario::TensileScenario() {
                             "density", "heat_capacity", "thermal_conductivity", "taylor_quinney", "contact_modulus",
                             "friction", "bonded_contact", "particle_radius", "packing", "seed", {"workpiece_length", 0.03},
                             {"workpiece_height", 0.006}, {"workpiece_width", 0.006}, "strain_rate",
-                            "time_step_safety", "end_time"});
+                            "time_step_safety", "integrator", "newmark_step_factor", "end_time"});
   // quick: 4 x 4 x 12 cells of the chapter's spheres, about 1,000 particles, under 2 s. The
   // thin section reads E 4% below the lattice's E[100] (free edges; 2% at the paper's 10 mm).
   presets_["quick"] = {{"particle_radius", 0.4e-3}, {"workpiece_width", 4.6e-3}, {"workpiece_height", 4.6e-3},

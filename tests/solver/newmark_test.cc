@@ -142,6 +142,23 @@ TEST(Newmark, PlasticStepsCloseTheEnergyBook) {
   EXPECT_LT(std::abs(book.balance_error()), 1e-3);
 }
 
+TEST(Newmark, AClampPrescribedAfterTheFirstStepMovesWithItsVelocity) {
+  // A clamp that starts to pull once the run is under way (the tensile scenario ramps its
+  // grip): its particles leave the implicit unknowns, so they travel exactly v h per step
+  // instead of moving by their forces.
+  SimulationOptions o = elastic_options(Integrator::kNewmark);
+  o.newmark.step_factor = 5.0;
+  Column c = vibrating_column(o, 0.0);
+  ASSERT_NE(c.sim, nullptr);
+  c.sim->step();  // the implicit workspace exists from here on
+  const double z0 = mean_top_z(c);
+  c.sim->prescribe_velocity(c.top, {0, 0, 2.0});
+  for (int k = 0; k < 20; ++k) c.sim->step();
+  const double travelled = mean_top_z(c) - z0;
+  EXPECT_NEAR(travelled, 2.0 * 20 * c.sim->time_step(), 1e-9 * c.length);
+  EXPECT_LT(std::abs(c.sim->energy().balance_error()), 1e-3);
+}
+
 TEST(Newmark, FrictionIsRefusedByName) {
   SimulationOptions o = elastic_options(Integrator::kNewmark);
   o.contact.friction = 0.3;

@@ -57,6 +57,46 @@ TEST(TensileScenario, ModulusScalesWithRodModulus) {
   EXPECT_NEAR(e2 / e1, 2.0, 0.02);
 }
 
+TEST(TensileScenario, NewmarkAtTenTimesTheExplicitLimitReadsVerletsModulus) {
+  // The chapter's implicit scheme as a study parameter: at 10x Verlet's stable step the
+  // quasi-static modulus must be the explicit run's (simulation_options.h: Newmark pays off
+  // for slow loading), and the step must really be 10x larger.
+  // A slow pull (50/s, the paper preset's rate) through the elastic window only.
+  ParameterSet slow = elastic_window(5.31e10);
+  slow["strain_rate"] = 50.0;
+  slow["end_time"] = 1.4e-4;
+  const ScenarioOutput verlet = run_tensile("quick", slow);
+  ParameterSet given = slow;
+  given["integrator"] = std::string("newmark");
+  given["newmark_step_factor"] = 10.0;
+  const ScenarioOutput newmark = run_tensile("quick", given);
+  const double ratio = scalar(newmark, "youngs_modulus") / scalar(verlet, "youngs_modulus");
+  std::printf("Newmark / Verlet modulus = %.5f, steps %lld / %lld, dt %.3e / %.3e s\n", ratio,
+              static_cast<long long>(newmark.provenance.steps),
+              static_cast<long long>(verlet.provenance.steps), newmark.provenance.time_step,
+              verlet.provenance.time_step);
+  EXPECT_NEAR(ratio, 1.0, 0.01);
+  // quick's time_step_safety is 0.4: Newmark's 10x the limit is 25x Verlet's step.
+  EXPECT_NEAR(newmark.provenance.time_step / verlet.provenance.time_step, 10.0 / 0.4, 0.01 * 25);
+  EXPECT_LT(newmark.provenance.energy_balance_error, 1e-2);
+}
+
+TEST(TensileScenario, NewmarkWithFrictionIsRefusedNamingBoth) {
+  const ScenarioEntry* entry = ScenarioRegistry::builtin().find("tensile");
+  ASSERT_NE(entry, nullptr);
+  auto scenario = entry->factory();
+  ParameterSet given = elastic_window(5.31e10);
+  given["integrator"] = std::string("newmark");
+  given["friction"] = 0.3;
+  auto resolved = resolve_parameters(*scenario, "quick", given);
+  ASSERT_TRUE(std::holds_alternative<ParameterSet>(resolved));
+  auto result = scenario->run(std::get<ParameterSet>(resolved), RunContext{});
+  ASSERT_TRUE(std::holds_alternative<ScenarioError>(result));
+  const ScenarioError& e = std::get<ScenarioError>(result);
+  EXPECT_NE(e.message.find("integrator"), std::string::npos) << e.message;
+  EXPECT_NE(e.message.find("friction"), std::string::npos) << e.message;
+}
+
 TEST(TensileScenario, QuickSpecimenYieldsHardensBreaksAndClosesItsEnergyBook) {
   const ScenarioOutput out = run_tensile("quick", {});
   const double e = scalar(out, "youngs_modulus"), yield = scalar(out, "yield_stress");
