@@ -61,6 +61,33 @@ inline double rod_elastic_energy_density(const RodLawCoefficients& c, double str
   return 0.5 * c.modulus * e * e;
 }
 
+// Work per volume that a rod takes from rest to the tensile strain eps along eq. (3):
+// 1/2 E eps^2 below yield, then sigma_y (eps - eps_y) + 1/2 k (eps - eps_y)^2 more on the
+// hardening line (k = hardening_ratio E) [J/m^3].
+inline double rupture_work_density(double modulus, double yield_strain, double hardening_ratio, double eps) {
+  if (eps <= yield_strain) return 0.5 * modulus * eps * eps;
+  const double u = eps - yield_strain;
+  return modulus * yield_strain * (0.5 * yield_strain + u) + 0.5 * hardening_ratio * modulus * u * u;
+}
+
+// Crack-band scaling of eq. (5) (Bazant and Oh, 1983): a lattice of spheres of radius r has
+// ~1/r^2 rods across a unit area of a crack, each taking A L0 w(eps_max) ~ r^3 w to rupture,
+// so its fracture energy per area goes as r w(eps_max) and a fixed max_strain makes coarse
+// specimens tougher (docs/validation.md, charpy). This returns the rupture strain at radius r
+// that keeps r w(eps) = r_ref w(eps_ref): the fracture energy of max_strain = eps_ref at the
+// reference radius r_ref. Exact inverse of rupture_work_density; eps_ref itself at r = r_ref.
+inline double scaled_rupture_strain(double modulus, double yield_strain, double hardening_ratio, double eps_ref,
+                                    double r_ref, double r) {
+  if (r == r_ref) return eps_ref;  // exactly, so a run at the reference radius is the unscaled run
+  const double w = rupture_work_density(modulus, yield_strain, hardening_ratio, eps_ref) * (r_ref / r);
+  const double w_yield = 0.5 * modulus * yield_strain * yield_strain;
+  if (w <= w_yield) return std::sqrt(2.0 * w / modulus);
+  // 1/2 k u^2 + sigma_y u - (w - w_yield) = 0 for u = eps - eps_y >= 0, in the form without
+  // cancellation (and exact for k = 0).
+  const double sigma_y = modulus * yield_strain, k = hardening_ratio * modulus, c = w - w_yield;
+  return yield_strain + 2.0 * c / (sigma_y + std::sqrt(sigma_y * sigma_y + 2.0 * k * c));
+}
+
 // Eq. (5), tension only: a rod squeezed together is taken over by the Hertz contact of its
 // spheres once broken, so breaking it in compression would change nothing physical.
 inline bool rod_breaks(const RodLawCoefficients& c, double strain) { return strain >= c.max_strain; }

@@ -24,7 +24,7 @@ constexpr double kStrikerAngle = 30;     // ISO 148-1 striker included angle [de
 }  // namespace
 
 CharpyScenario::CharpyScenario() {
-  specs_ = pick_parameters({"rod_modulus", "yield_strain", "hardening_ratio", "max_strain", "rod_damping", "density",
+  specs_ = pick_parameters({"rod_modulus", "yield_strain", "hardening_ratio", "max_strain", "max_strain_radius", "rod_damping", "density",
                             "heat_capacity", "thermal_conductivity", "taylor_quinney", "contact_modulus", "friction", "bonded_contact",
                             "particle_radius", "packing", "seed", "workpiece_length", "workpiece_height",
                             "workpiece_width", "notch_depth", "notch_angle", "span", "hammer_velocity", "hammer_mass",
@@ -86,7 +86,9 @@ ScenarioResult CharpyScenario::run(const ParameterSet& given, const RunContext& 
   }
   const auto specimen_count = static_cast<std::uint32_t>(particles.size());
 
-  SimulationOptions options = material_options(v, context.threads);
+  auto material = material_options(v, context.threads);
+  if (auto* e = std::get_if<ScenarioError>(&material)) return *e;
+  SimulationOptions options = std::get<SimulationOptions>(material);
   options.packing_fraction = block.packing_fraction;
   options.rods.gap_tolerance = block.gap_tolerance;
   ParameterError error;

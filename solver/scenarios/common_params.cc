@@ -23,6 +23,9 @@ std::vector<ParamSpec> make_table() {
       real("yield_strain", "", 0.00285, 1e-5, 0.1, "eps_0.2 of the rods: yield strain of eq. (3)"),
       real("hardening_ratio", "", 0.01, 0.0, 0.99, "k / E_rod: slope of the rods' hardening line, eq. (3)"),
       real("max_strain", "", 0.08, 1e-4, 1.0, "eps_max of eq. (5): a rod breaks at this tensile strain"),
+      real("max_strain_radius", "m", 0.0, 0.0, 5e-3,
+           "0: max_strain holds at every particle_radius (eq. 5); > 0: max_strain holds at this radius and is "
+           "scaled at others to keep the fracture energy per area (crack band: r w(eps_max) fixed)"),
       real("rod_damping", "", 0.0, 0.0, 1.0, "rod dashpot as a fraction of the critical damping of two bonded particles"),
       real("density", "kg/m^3", 2700, 100, 25000, "handbook density of the solid (the spheres get density / packing fraction)"),
       real("heat_capacity", "J/(kg K)", 900, 1, 1e4, "specific heat capacity c of eq. (6)"),

@@ -11,7 +11,7 @@ CuttingScenario::CuttingScenario() {
   // gives; cutting_speed 100 m/min as in those experiments. friction 0.3: the chapter gives no
   // tool-chip coefficient; 0.3 is dry steel on carbide's order, and without friction the cut
   // layer slides off the rake face as a block (the force then falls with depth of cut).
-  specs_ = pick_parameters({{"rod_modulus", 1.8e11}, {"yield_strain", 0.003}, "hardening_ratio", {"max_strain", 0.16},
+  specs_ = pick_parameters({{"rod_modulus", 1.8e11}, {"yield_strain", 0.003}, "hardening_ratio", {"max_strain", 0.16}, "max_strain_radius",
                             "rod_damping", {"density", 7850}, {"heat_capacity", 470}, {"thermal_conductivity", 50},
                             {"taylor_quinney", 0.9}, {"contact_modulus", 2.1e11}, {"friction", 0.3}, "bonded_contact",
                             {"particle_radius", 0.04e-3}, "packing", "seed", {"workpiece_length", 4e-3},

@@ -89,7 +89,9 @@ ScenarioResult run_cutting_rig(const ParamValues& v, const RunContext& context, 
   const std::vector<double> x_start(particles.x.begin(), particles.x.end());
   const std::vector<double> z_start(particles.z.begin(), particles.z.end());
 
-  SimulationOptions options = material_options(v, context.threads);
+  auto material = material_options(v, context.threads);
+  if (auto* e = std::get_if<ScenarioError>(&material)) return *e;
+  SimulationOptions options = std::get<SimulationOptions>(material);
   options.packing_fraction = block.packing_fraction;
   options.rods.gap_tolerance = block.gap_tolerance;
   if (periodic) options.periodic_y = period, options.periodic_y_origin = -0.25 * a;

@@ -1,5 +1,7 @@
 #include "solver/scenarios/scenario_support.h"
 
+#include "solver/rod_law.h"
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -37,7 +39,7 @@ std::variant<ParameterSet, ScenarioError> complete(const Scenario& scenario, con
   return resolve_parameters(scenario, "", given);
 }
 
-SimulationOptions material_options(const ParamValues& v, int threads) {
+std::variant<SimulationOptions, ScenarioError> material_options(const ParamValues& v, int threads) {
   SimulationOptions o;
   const auto set = [&](const char* name, double& field) {
     const double x = v.real(name);
@@ -61,6 +63,19 @@ SimulationOptions material_options(const ParamValues& v, int threads) {
     set("newmark_step_factor", o.newmark.step_factor);
   }
   o.threads = std::max(threads, 1);
+  const double r_ref = v.real("max_strain_radius"), r = v.real("particle_radius");
+  if (r_ref > 0 && r > 0) {  // absent (NaN) or 0: eq. (5) as it stands
+    const double eps = scaled_rupture_strain(o.rods.rod_modulus, o.rods.yield_strain, o.rods.hardening_ratio,
+                                             o.rods.max_strain, r_ref, r);
+    if (!(eps > o.rods.yield_strain)) {
+      return refuse({"max_strain", "max_strain_radius", "particle_radius", "yield_strain"},
+                    "max_strain = " + num(o.rods.max_strain) + " at max_strain_radius = " + num(r_ref) +
+                        " scales to a rupture strain of " + num(eps) + " at particle_radius = " + num(r) +
+                        ", not above yield_strain = " + num(o.rods.yield_strain) +
+                        ": the rods would break before they yield; use smaller spheres or a larger max_strain");
+    }
+    o.rods.max_strain = eps;
+  }
   return o;
 }
 

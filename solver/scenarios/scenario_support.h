@@ -30,8 +30,10 @@ namespace demcal::solver {
 [[nodiscard]] std::variant<ParameterSet, ScenarioError> complete(const Scenario& scenario, const ParameterSet& given);
 
 // Material, rods, contact, heat and time-step safety from the shared names; names the
-// scenario did not declare keep SimulationOptions' defaults.
-[[nodiscard]] SimulationOptions material_options(const ParamValues& v, int threads);
+// scenario did not declare keep SimulationOptions' defaults. With max_strain_radius > 0 the
+// rods' rupture strain is max_strain scaled to particle_radius (rod_law.h); refused when the
+// scaled strain does not exceed yield_strain.
+[[nodiscard]] std::variant<SimulationOptions, ScenarioError> material_options(const ParamValues& v, int threads);
 
 // An axis-aligned box of material [m] to fill with spheres.
 struct Box {

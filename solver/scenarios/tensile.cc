@@ -30,7 +30,7 @@ double mean_z(const Particles& p, const ParticleGroup& g) {
 }  // namespace
 
 TensileScenario::TensileScenario() {
-  specs_ = pick_parameters({"rod_modulus", "yield_strain", "hardening_ratio", "max_strain", {"rod_damping", 0.1},
+  specs_ = pick_parameters({"rod_modulus", "yield_strain", "hardening_ratio", "max_strain", "max_strain_radius", {"rod_damping", 0.1},
                             "density", "heat_capacity", "thermal_conductivity", "taylor_quinney", "contact_modulus",
                             "friction", "bonded_contact", "particle_radius", "packing", "seed", {"workpiece_length", 0.03},
                             {"workpiece_height", 0.006}, {"workpiece_width", 0.006}, "strain_rate",
@@ -62,7 +62,9 @@ ScenarioResult TensileScenario::run(const ParameterSet& given, const RunContext&
   auto packed = pack_box(v, {0, 0, 0, width, height, length});
   if (auto* e = std::get_if<ScenarioError>(&packed)) return *e;
   PackedBlock& block = std::get<PackedBlock>(packed);
-  SimulationOptions options = material_options(v, context.threads);
+  auto material = material_options(v, context.threads);
+  if (auto* e = std::get_if<ScenarioError>(&material)) return *e;
+  SimulationOptions options = std::get<SimulationOptions>(material);
   options.packing_fraction = block.packing_fraction;
   options.rods.gap_tolerance = block.gap_tolerance;
   ParameterError error;

@@ -108,4 +108,40 @@ TEST(RodLaw, PerfectPlasticityWithZeroHardening) {
 }
 
 }  // namespace
+
+TEST(RodLaw, RuptureWorkDensityIsTheIntegralOfTheStressOfEq3) {
+  // The closed form against the kernel itself: sigma d eps summed along a monotonic pull.
+  for (const double to : {0.5 * kYield, 2 * kYield, 0.03, kMax}) {
+    double plastic = 0, work = 0, stress = 0, integral = 0, before = 0;
+    const int n = 20000;
+    for (int s = 1; s <= n; ++s) {
+      drive(to * (s - 1) / n, to * s / n, 1, plastic, work, stress);
+      integral += 0.5 * (before + stress) * to / n;
+      before = stress;
+    }
+    EXPECT_NEAR(rupture_work_density(kE, kYield, kRatio, to) / integral, 1.0, 1e-6) << "eps " << to;
+  }
+}
+
+TEST(RodLaw, ScaledRuptureStrainKeepsTheFractureEnergyPerArea) {
+  // r w(eps_r) = r_ref w(eps_ref): the crack band scaling of rod_law.h, on both branches
+  // (coarse spheres that break before yield, fine ones far up the hardening line).
+  const double r_ref = 0.4e-3;
+  EXPECT_EQ(scaled_rupture_strain(kE, kYield, kRatio, kMax, r_ref, r_ref), kMax);
+  double previous = 1e9;
+  for (const double r : {0.04e-3, 0.1e-3, 0.4e-3, 0.7e-3, 1e-3, 5e-3, 1e-1}) {
+    const double eps = scaled_rupture_strain(kE, kYield, kRatio, kMax, r_ref, r);
+    EXPECT_NEAR(r * rupture_work_density(kE, kYield, kRatio, eps) / (r_ref * rupture_work_density(kE, kYield, kRatio, kMax)),
+                1.0, 1e-12)
+        << "r " << r;
+    EXPECT_LT(eps, previous) << "larger spheres must break earlier";
+    previous = eps;
+  }
+  EXPECT_LT(scaled_rupture_strain(kE, kYield, kRatio, kMax, r_ref, 1e-1), kYield);  // elastic branch reached
+  // Without hardening the hardening line is flat: eps grows linearly with the work.
+  const double flat = scaled_rupture_strain(kE, kYield, 0.0, kMax, r_ref, 0.5 * r_ref);
+  EXPECT_NEAR(rupture_work_density(kE, kYield, 0.0, flat), 2 * rupture_work_density(kE, kYield, 0.0, kMax),
+              1e-9 * rupture_work_density(kE, kYield, 0.0, kMax));
+}
+
 }  // namespace demcal::solver

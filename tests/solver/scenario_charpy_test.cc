@@ -52,6 +52,39 @@ TEST(CharpyScenario, AbsorbedEnergyRisesWithMaxStrainAsInFig1413) {
   }
 }
 
+TEST(CharpyScenario, MaxStrainRadiusMakesTheAbsorbedEnergyIndependentOfTheSphereSize) {
+  // The crack band scaling (rod_law.h): with a fixed max_strain the model's fracture energy
+  // grows with the sphere size (Bazant and Oh 1983; docs/validation.md, charpy); with
+  // max_strain held at a reference radius it must not. Half-width quick bars of 1 mm and
+  // 0.7 mm spheres, max_strain 0.08 meant at the paper's 0.4 mm.
+  double fixed[2], scaled[2];
+  int k = 0;
+  for (const double r : {1e-3, 0.7e-3}) {
+    const ParameterSet base{{"workpiece_width", 5e-3}, {"max_strain", 0.08}, {"particle_radius", r}};
+    ParameterSet with = base;
+    with["max_strain_radius"] = 0.4e-3;
+    fixed[k] = scalar(output(run_charpy("quick", base)), "absorbed_energy");
+    scaled[k] = scalar(output(run_charpy("quick", with)), "absorbed_energy");
+    std::printf("r = %.1f mm: %.2f J with max_strain fixed, %.2f J scaled to r = 0.4 mm\n", r * 1e3, fixed[k], scaled[k]);
+    ++k;
+  }
+  EXPECT_GT(fixed[0] / fixed[1], 1.3) << "the setting must show the size effect it removes";
+  // The scaling argument counts rods across a crack, exact for fine lattices; a 5 mm bar of
+  // 1 mm spheres is 5 layers wide, so the remainder is a quarter at most, and well below the
+  // size effect without it (measured: 21.6 / 14.3 J fixed, 6.99 / 8.64 J scaled).
+  EXPECT_NEAR(scaled[0] / scaled[1], 1.0, 0.25);
+  EXPECT_LT(std::abs(std::log(scaled[0] / scaled[1])), 0.6 * std::log(fixed[0] / fixed[1]));
+}
+
+TEST(CharpyScenario, AScaledRuptureStrainBelowYieldIsRefusedNamingTheScaling) {
+  const auto r = run_charpy("quick", {{"max_strain", 0.004}, {"max_strain_radius", 0.1e-3}});
+  ASSERT_TRUE(std::holds_alternative<ScenarioError>(r));
+  const std::string& message = std::get<ScenarioError>(r).message;
+  for (const char* name : {"max_strain", "max_strain_radius", "particle_radius", "yield_strain"}) {
+    EXPECT_NE(message.find(name), std::string::npos) << name << " in: " << message;
+  }
+}
+
 TEST(CharpyScenario, StrikerKeepsNearlyAllItsEnergyAndSlowsDown) {
   // 20 kg at 5.24 m/s carries 275 J: it absorbs a small part and leaves slower.
   const ScenarioOutput out = output(run_charpy("quick", {{"workpiece_width", 5e-3}, {"max_strain", 0.02}}));

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include "solver/rod_law.h"
+
 #include "solver/scenarios/scenario.h"
 #include "solver/scenarios/scenario_registry.h"
 #include "solver/scenarios/scenario_support.h"
@@ -80,13 +82,33 @@ TEST(ScenarioRegistry, AddReplacesByNameAndFindsByName) {
   EXPECT_EQ(r.find("nothing"), nullptr);
 }
 
+SimulationOptions options_of(const ParameterSet& given) {
+  auto o = material_options(ParamValues(given), 1);
+  EXPECT_TRUE(std::holds_alternative<SimulationOptions>(o));
+  return std::holds_alternative<SimulationOptions>(o) ? std::get<SimulationOptions>(o) : SimulationOptions{};
+}
+
 TEST(MaterialOptions, BondedContactOneSwitchesHertzOnBetweenBondedSpheresAndZeroOrAbsentLeavesItOff) {
   ParameterSet given{{"bonded_contact", 1.0}};
-  EXPECT_TRUE(material_options(ParamValues(given), 1).contact.bonded_pairs);
+  EXPECT_TRUE(options_of(given).contact.bonded_pairs);
   given["bonded_contact"] = 0.0;
-  EXPECT_FALSE(material_options(ParamValues(given), 1).contact.bonded_pairs);
-  const ParameterSet none;
-  EXPECT_FALSE(material_options(ParamValues(none), 1).contact.bonded_pairs);
+  EXPECT_FALSE(options_of(given).contact.bonded_pairs);
+  EXPECT_FALSE(options_of({}).contact.bonded_pairs);
+}
+
+TEST(MaterialOptions, MaxStrainRadiusScalesTheRuptureStrainToTheParticleRadiusAndZeroLeavesIt) {
+  const ParameterSet base{{"rod_modulus", 5.31e10}, {"yield_strain", 0.00285}, {"hardening_ratio", 0.01},
+                          {"max_strain", 0.08}, {"particle_radius", 1e-3}};
+  EXPECT_EQ(options_of(base).rods.max_strain, 0.08);
+  ParameterSet scaled = base;
+  scaled["max_strain_radius"] = 0.0;
+  EXPECT_EQ(options_of(scaled).rods.max_strain, 0.08);
+  scaled["max_strain_radius"] = 0.4e-3;
+  EXPECT_DOUBLE_EQ(options_of(scaled).rods.max_strain,
+                   scaled_rupture_strain(5.31e10, 0.00285, 0.01, 0.08, 0.4e-3, 1e-3));
+  EXPECT_LT(options_of(scaled).rods.max_strain, 0.08);  // coarser spheres break earlier
+  scaled["particle_radius"] = 0.4e-3;
+  EXPECT_EQ(options_of(scaled).rods.max_strain, 0.08);  // at the reference radius, as given
 }
 
 }  // namespace
