@@ -33,6 +33,7 @@ inline std::vector<ParamSpec> common_params() {
       real("yield_strain", "", 0.00285, 1e-5, 0.1, "rod strain at yield"),
       real("hardening_ratio", "", 0.01, 0.0, 1.0, "hardening modulus over rod modulus"),
       real("max_strain", "", 0.08, 0.001, 0.5, "rod strain at break"),
+      real("max_strain_radius", "m", 0.0, 0.0, 5e-3, "particle radius at which max_strain holds (0: every radius)"),
       real("rod_damping", "", 0.05, 0.0, 10.0, "rod damping ratio"),
       real("density", "kg/m^3", 2700, 100, 30000, "particle material density"),
       real("heat_capacity", "J/(kg K)", 900, 1, 1e5, "specific heat capacity"),
