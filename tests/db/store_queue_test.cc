@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <chrono>
 #include <iostream>
 #include <set>
 #include <thread>
@@ -78,6 +79,7 @@ TEST(StoreQueue, TwoThreadsWithTheirOwnConnectionsNeverClaimThePointTwice) {
   std::vector<std::vector<std::int64_t>> claimed(2);
   std::atomic<int> errors{0};
   std::atomic<int> ready{0};
+  std::atomic<int> first_claims{0};
   std::vector<std::thread> threads;
   for (int t = 0; t < 2; ++t) {
     threads.emplace_back([&, t] {
@@ -91,6 +93,17 @@ TEST(StoreQueue, TwoThreadsWithTheirOwnConnectionsNeverClaimThePointTwice) {
         if (!p.ok()) { ++errors; return; }
         if (!p->has_value()) return;
         claimed[t].push_back((*p)->id);
+        if (claimed[t].size() == 1) {
+          // Each thread waits (holding no lock) until the other has its first point too, so
+          // both take part whatever the scheduler does: SQLite's busy handler backs off in
+          // sleeps of up to 100 ms, and under a sanitizer one thread could otherwise drain
+          // the whole queue while the other sleeps (seen once: 0 / 500).
+          ++first_claims;
+          const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+          while (first_claims.load() < 2 && errors.load() == 0 && std::chrono::steady_clock::now() < give_up) {
+            std::this_thread::yield();
+          }
+        }
         // The "work" between claim and complete leaves the lock free part of the time, as a
         // real point does; without it one thread can win every lock race.
         std::this_thread::sleep_for(std::chrono::microseconds(200));
@@ -104,7 +117,8 @@ TEST(StoreQueue, TwoThreadsWithTheirOwnConnectionsNeverClaimThePointTwice) {
   all.insert(claimed[1].begin(), claimed[1].end());
   EXPECT_EQ(all.size(), static_cast<std::size_t>(kPoints));
   EXPECT_EQ(std::set<std::int64_t>(all.begin(), all.end()).size(), static_cast<std::size_t>(kPoints));
-  // Both took part (otherwise the test proved nothing about concurrency).
+  // Both took part (otherwise the test proved nothing about concurrency); guaranteed by the
+  // wait after the first claim, so a failure here means a claim was lost or refused.
   EXPECT_GT(claimed[0].size(), 0u);
   EXPECT_GT(claimed[1].size(), 0u);
   std::cout << "claims per thread: " << claimed[0].size() << " / " << claimed[1].size() << "\n";
