@@ -54,27 +54,62 @@ bool Channel::flush(double timeout_s) {
 }
 
 std::optional<Channel::Message> Channel::receive(int source) {
-  int flag = 0;
-  MPI_Message handle = MPI_MESSAGE_NULL;
-  MPI_Status status;
-  int rc = MPI_Improbe(source, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &handle, &status);
-  if (rc != MPI_SUCCESS) {
-    last_error_ = "MPI_Improbe: " + mpi_error_text(rc);
-    return std::nullopt;
+  // Match what has arrived and start receiving it; a bounded number per call, so that a
+  // flood from one rank cannot starve the caller.
+  for (int matched = 0; matched < 64; ++matched) {
+    int flag = 0;
+    MPI_Message handle = MPI_MESSAGE_NULL;
+    MPI_Status status;
+    int rc = MPI_Improbe(source, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &handle, &status);
+    if (rc != MPI_SUCCESS) {
+      last_error_ = "MPI_Improbe: " + mpi_error_text(rc);
+      return std::nullopt;
+    }
+    if (flag == 0) break;
+    int count = 0;
+    MPI_Get_count(&status, MPI_BYTE, &count);
+    Incoming& in = incoming_.emplace_back();
+    in.message.source = status.MPI_SOURCE;
+    in.message.tag = status.MPI_TAG;
+    in.message.bytes.resize(static_cast<std::size_t>(count > 0 ? count : 0));
+    rc = MPI_Imrecv(in.message.bytes.data(), count, MPI_BYTE, &handle, &in.request);
+    if (rc != MPI_SUCCESS) {
+      last_error_ = "MPI_Imrecv from rank " + std::to_string(in.message.source) + ": " + mpi_error_text(rc);
+      incoming_.pop_back();
+      return std::nullopt;
+    }
   }
-  if (flag == 0) return std::nullopt;
-  int count = 0;
-  MPI_Get_count(&status, MPI_BYTE, &count);
-  Message m;
-  m.source = status.MPI_SOURCE;
-  m.tag = status.MPI_TAG;
-  m.bytes.resize(static_cast<std::size_t>(count > 0 ? count : 0));
-  rc = MPI_Mrecv(m.bytes.data(), count, MPI_BYTE, &handle, &status);
-  if (rc != MPI_SUCCESS) {
-    last_error_ = "MPI_Mrecv from rank " + std::to_string(m.source) + ": " + mpi_error_text(rc);
-    return std::nullopt;
+  // The first complete message whose source has no earlier one still arriving.
+  std::set<int> waiting;
+  for (auto it = incoming_.begin(); it != incoming_.end(); ++it) {
+    if (source != MPI_ANY_SOURCE && it->message.source != source) continue;
+    if (waiting.count(it->message.source) != 0) continue;
+    int done = 0;
+    const int rc = MPI_Test(&it->request, &done, MPI_STATUS_IGNORE);
+    if (rc != MPI_SUCCESS) {
+      // The sender is gone mid-message: drop it; the heartbeats tell the rank is lost.
+      last_error_ = "MPI_Imrecv from rank " + std::to_string(it->message.source) + ": " + mpi_error_text(rc);
+      incoming_.erase(it);
+      return std::nullopt;
+    }
+    if (done == 0) {
+      waiting.insert(it->message.source);
+      continue;
+    }
+    Message m = std::move(it->message);
+    incoming_.erase(it);
+    return m;
   }
-  return m;
+  return std::nullopt;
+}
+
+Channel::~Channel() {
+  // A receive whose sender died never completes, and MPI may still own its buffer: leave
+  // those buffers allocated until the process ends rather than free memory MPI could write.
+  if (!incoming_.empty()) {
+    static auto* orphans = new std::list<Incoming>;
+    orphans->splice(orphans->end(), incoming_);
+  }
 }
 
 }  // namespace demcal::runner::mpi
