@@ -9,3 +9,6 @@ if(OpenMP_CXX_FOUND)
   target_link_libraries(demcal_solver PUBLIC OpenMP::OpenMP_CXX)
   target_compile_definitions(demcal_solver PUBLIC DEMCAL_HAVE_OPENMP=1)
 endif()
+# The rod pass's AVX2 and scalar kernels must round alike (solver/rod_pass.h): no FMA
+# contraction in either, whatever -march a build adds.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/rod_pass.cc PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

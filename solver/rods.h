@@ -4,10 +4,10 @@
 // A_ij = pi ((r_i + r_j) / 2)^2 (the chapter's arithmetic mean of the radii), rest length the
 // initial distance.
 //
-// Storage: CSR grouped by the first (smaller) particle index i, second index j > i. A loop
-// over a row sums particle i's force in registers and writes it once, scattering only the
-// j side: 1.5 times faster than a flat rod list (shared/bench/bonded-block.md), because
-// consecutive flat rods write the same particle and wait on each other's stores.
+// Storage: CSR grouped by the first (smaller) particle index i, second index j > i, so that
+// rod order is particle order: the force pass (solver/rod_pass.h) writes each rod's force on
+// its first end into a buffer in that order, and each particle then sums its own row and its
+// incoming rods without any particle being written by two rods.
 // A broken rod stays in its row, flagged, so rod indices (and each rod's plastic record)
 // stay stable for the whole run.
 #include <cstddef>

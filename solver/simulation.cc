@@ -207,7 +207,27 @@ void Simulation::allocate_scratch() {
   for (auto& s : scratch_) {
     for (auto* v : {&s.fx, &s.fy, &s.fz, &s.tx, &s.ty, &s.tz, &s.q}) v->assign(p_.size(), 0.0);
   }
+  index_rods();
   partition_rows();
+}
+
+void Simulation::index_rods() {
+  const std::size_t n = p_.size(), m = rods_.size();
+  rod_first_.resize(m);
+  incoming_start_.assign(n + 1, 0);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    for (std::uint32_t r = rods_.row_start[i]; r < rods_.row_start[i + 1]; ++r) {
+      rod_first_[r] = i;
+      ++incoming_start_[rods_.second[r] + 1];
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i) incoming_start_[i + 1] += incoming_start_[i];
+  incoming_rod_.resize(m);
+  std::vector<std::uint32_t> next(incoming_start_.begin(), incoming_start_.end() - 1);
+  for (std::uint32_t r = 0; r < m; ++r) incoming_rod_[next[rods_.second[r]]++] = r;
+  rod_force_.assign(m, Quad{});
+  position_mirror_.assign(n, Quad{});
+  velocity_mirror_.assign(n, Quad{});
 }
 
 namespace {
@@ -348,6 +368,19 @@ void Simulation::partition_rows() {
     }
     halo_end_[static_cast<std::size_t>(t)] = top;
   }
+  // A particle whose incoming rods all lie in its own thread's rows can gather as soon as the
+  // thread has computed the rows up to it; the others wait for the force barrier.
+  gather_after_barrier_.assign(static_cast<std::size_t>(threads_), 0);
+  for (int t = 0; t < threads_; ++t) {
+    const std::uint32_t a = rows_[static_cast<std::size_t>(t)], b = rows_[static_cast<std::size_t>(t) + 1];
+    std::uint32_t late = a;
+    for (std::uint32_t i = a; i < b; ++i) {
+      for (std::uint32_t k = incoming_start_[i]; k < incoming_start_[i + 1]; ++k) {
+        if (rod_first_[incoming_rod_[k]] < a) late = i + 1;
+      }
+    }
+    gather_after_barrier_[static_cast<std::size_t>(t)] = late;
+  }
 }
 
 // ---- helpers ------------------------------------------------------------------------------
@@ -445,22 +478,49 @@ void Simulation::start_book() {
 
 // ---- the time loop ---------------------------------------------------------------------------
 
+bool Simulation::torques_possible() const {
+  // Only friction (between spheres) and the meshes turn a sphere; without them every torque is
+  // zero, the angular velocities keep their values exactly, and the integrator skips them.
+  return hertz_.friction > 0 || !bodies_.empty();
+}
+
 void Simulation::kick(int t) {
   // Second half kick v(t+dt) = v(t+dt/2) + dt/2 F/m on the thread's rows; held particles have
   // zero inverse mass and inertia, so the loop needs no branch.
   const double h = 0.5 * dt_;
   Particles& p = p_;
   const std::uint32_t a = rows_[static_cast<std::size_t>(t)], b = rows_[static_cast<std::size_t>(t) + 1];
+  {
+    double* __restrict vx = p.vx.data();
+    double* __restrict vy = p.vy.data();
+    double* __restrict vz = p.vz.data();
+    const double* __restrict fx = p.fx.data();
+    const double* __restrict fy = p.fy.data();
+    const double* __restrict fz = p.fz.data();
+    const double* __restrict im = p.inv_mass.data();
+    for (std::uint32_t i = a; i < b; ++i) {
+      const double s = h * im[i];
+      vx[i] += s * fx[i], vy[i] += s * fy[i], vz[i] += s * fz[i];
+    }
+  }
+  if (!torques_possible()) return;
+  double* __restrict wx = p.wx.data();
+  double* __restrict wy = p.wy.data();
+  double* __restrict wz = p.wz.data();
+  const double* __restrict tx = p.tx.data();
+  const double* __restrict ty = p.ty.data();
+  const double* __restrict tz = p.tz.data();
+  const double* __restrict ii = inv_inertia_.data();
   for (std::uint32_t i = a; i < b; ++i) {
-    const double s = h * p.inv_mass[i], u = h * inv_inertia_[i];
-    p.vx[i] += s * p.fx[i], p.vy[i] += s * p.fy[i], p.vz[i] += s * p.fz[i];
-    p.wx[i] += u * p.tx[i], p.wy[i] += u * p.ty[i], p.wz[i] += u * p.tz[i];
+    const double u = h * ii[i];
+    wx[i] += u * tx[i], wy[i] += u * ty[i], wz[i] += u * tz[i];
   }
 }
 
 void Simulation::drift(int t) {
   // First half kick and drift of the thread's rows; the forces are zeroed on the way for the
-  // next evaluation, and the fastest speed bounds how far anything moved.
+  // next evaluation, the rod pass's mirrors refreshed, and the fastest speed bounds how far
+  // anything moved.
   const double h = 0.5 * dt_, dt = dt_;
   Particles& p = p_;
   const std::size_t a = rows_[static_cast<std::size_t>(t)], b = rows_[static_cast<std::size_t>(t) + 1];
@@ -474,15 +534,23 @@ void Simulation::drift(int t) {
   double* __restrict fy = p.fy.data();
   double* __restrict fz = p.fz.data();
   const double* __restrict im = p.inv_mass.data();
+  Quad* __restrict pos = position_mirror_.data();
+  Quad* __restrict vel = velocity_mirror_.data();
   double v2max = 0;
   for (std::size_t i = a; i < b; ++i) {
     const double s = h * im[i];
-    vx[i] += s * fx[i], vy[i] += s * fy[i], vz[i] += s * fz[i];
-    x[i] += dt * vx[i], y[i] += dt * vy[i], z[i] += dt * vz[i];
+    const double ux = vx[i] + s * fx[i], uy = vy[i] + s * fy[i], uz = vz[i] + s * fz[i];
+    const double px = x[i] + dt * ux, py = y[i] + dt * uy, pz = z[i] + dt * uz;
+    vx[i] = ux, vy[i] = uy, vz[i] = uz;
+    x[i] = px, y[i] = py, z[i] = pz;
+    pos[i] = Quad{{px, py, pz, 0.0}};
+    vel[i] = Quad{{ux, uy, uz, 0.0}};
     fx[i] = 0, fy[i] = 0, fz[i] = 0;
-    const double v2 = vx[i] * vx[i] + vy[i] * vy[i] + vz[i] * vz[i];
+    const double v2 = ux * ux + uy * uy + uz * uz;
     v2max = v2 > v2max ? v2 : v2max;
   }
+  scratch_[static_cast<std::size_t>(t)].v2max = v2max;
+  if (!torques_possible()) return;  // the torques are zero already
   double* __restrict wx = p.wx.data();
   double* __restrict wy = p.wy.data();
   double* __restrict wz = p.wz.data();
@@ -495,7 +563,21 @@ void Simulation::drift(int t) {
     wx[i] += u * tx[i], wy[i] += u * ty[i], wz[i] += u * tz[i];
     tx[i] = 0, ty[i] = 0, tz[i] = 0;
   }
-  scratch_[static_cast<std::size_t>(t)].v2max = v2max;
+}
+
+void Simulation::refresh_mirrors(std::uint32_t a, std::uint32_t b) {
+  const Particles& p = p_;
+  Quad* __restrict pos = position_mirror_.data();
+  Quad* __restrict vel = velocity_mirror_.data();
+  for (std::uint32_t i = a; i < b; ++i) {
+    pos[i] = Quad{{p.x[i], p.y[i], p.z[i], 0.0}};
+    vel[i] = Quad{{p.vx[i], p.vy[i], p.vz[i], 0.0}};
+  }
+}
+
+void Simulation::gather_rod_forces(std::uint32_t a, std::uint32_t b) {
+  solver::gather_rod_forces(rods_.row_start.data(), incoming_start_.data(), incoming_rod_.data(), rod_force_.data(), a,
+                            b, p_.fx.data(), p_.fy.data(), p_.fz.data());
 }
 
 void Simulation::update_neighbors(double moved) {
@@ -542,77 +624,34 @@ void Simulation::force_pass(int t) {
   double plastic = 0, viscous_power = 0, broken = 0, heat = 0;
   std::size_t broken_count = 0;
 
-  // Rods (eq. 3-5): row i's force is summed in registers and written once; only j scatters.
-  // The common case (intact, elastic, below max_strain) takes one predictable branch; the
-  // return mapping, breakage and plastic heat live in the rare slow path.
+  // Rods (eq. 3-5), in chunks of rows small enough that the chunk's buffer of rod forces is
+  // still in cache when its particles gather it (solver/rod_pass.h).
   const auto clock0 = Clock::now();
   {
-    const std::uint32_t* __restrict row = rods_.row_start.data();
-    const std::uint32_t* __restrict second = rods_.second.data();
-    const double* __restrict inv_len = rods_.inv_rest_length.data();
-    const double* __restrict areas = rods_.area.data();
-    const double* __restrict damping = rods_.damping.data();
-    double* __restrict plastic_strain = rods_.plastic_strain.data();
-    double* __restrict plastic_work = rods_.plastic_work.data();
-    std::uint8_t* __restrict is_broken = rods_.broken.data();
-    double* const pending = heat_pending_.data();
-    const double modulus = law.modulus, hardening = law.plastic_modulus, yield = law.yield_stress;
-    const double max_strain = law.max_strain;
-    const bool bonded_hertz = options_.contact.bonded_pairs;
-    const double* __restrict radius = p.radius.data();
-    const double hertz_modulus = 4.0 / 3.0 * hertz_.effective_modulus;
-    for (std::uint32_t i = a; i < b; ++i) {
-      const double xi = x[i], yi = y[i], zi = z[i], vxi = vx[i], vyi = vy[i], vzi = vz[i];
-      double fxi = 0, fyi = 0, fzi = 0;
-      const std::uint32_t r_end = row[i + 1];
-      for (std::uint32_t r = row[i]; r < r_end; ++r) {
-        if (is_broken[r]) continue;
-        const std::uint32_t j = second[r];
-        const double dx = x[j] - xi, dy = per.image(y[j] - yi), dz = z[j] - zi;
-        const double d = std::sqrt(dx * dx + dy * dy + dz * dz);
-        const double inv_l0 = inv_len[r];
-        const double strain = d * inv_l0 - 1.0;
-        const double area = areas[r];
-        const double ep = plastic_strain[r];
-        double stress = modulus * (strain - ep);
-        if (std::abs(stress - hardening * ep) > yield || strain >= max_strain) [[unlikely]] {
-          if (rod_breaks(law, strain)) {
-            is_broken[r] = 1;
-            ++broken_count;
-            broken += rod_elastic_energy_density(law, strain, ep) * area / inv_l0;
-            continue;
-          }
-          const RodStressUpdate u = solver::rod_stress(law, strain, ep);
-          stress = u.stress;
-          plastic_strain[r] = u.plastic_strain;
-          const double w = u.plastic_work * area / inv_l0;
-          plastic_work[r] += w;
-          plastic += w;
-          const double q = beta_half * w;
-          heat += 2.0 * q;
-          pending[i] += q;
-          if (j < b) pending[j] += q; else hq[j] += q;
-        }
-        const double inv_d = 1.0 / d;
-        const double c = damping[r];
-        const double vn = ((vx[j] - vxi) * dx + (vy[j] - vyi) * dy + (vz[j] - vzi) * dz) * inv_d;
-        viscous_power += c * vn * vn;
-        double push = 0;  // Hertz between the bonded spheres (ContactParameters::bonded_pairs)
-        if (bonded_hertz) {
-          const double overlap = radius[i] + radius[j] - d;
-          if (overlap > 0) push = bonded_hertz_force(hertz_modulus, radius[i], radius[j], overlap);
-        }
-        const double f = (stress * area + c * vn - push) * inv_d;
-        const double gx = f * dx, gy = f * dy, gz = f * dz;
-        fxi += gx, fyi += gy, fzi += gz;
-        if (j < b) {
-          fx[j] -= gx, fy[j] -= gy, fz[j] -= gz;
-        } else {
-          hfx[j] -= gx, hfy[j] -= gy, hfz[j] -= gz;
-        }
-      }
-      fx[i] += fxi, fy[i] += fyi, fz[i] += fzi;
+    RodPass pass;
+    pass.pos = position_mirror_.data(), pass.vel = velocity_mirror_.data();
+    pass.first = rod_first_.data(), pass.second = rods_.second.data();
+    pass.inv_rest_length = rods_.inv_rest_length.data(), pass.area = rods_.area.data();
+    pass.damping = rods_.damping.data(), pass.radius = p.radius.data();
+    pass.plastic_strain = rods_.plastic_strain.data(), pass.plastic_work = rods_.plastic_work.data();
+    pass.broken = rods_.broken.data();
+    pass.g = rod_force_.data();
+    pass.pending_heat = heat_pending_.data(), pass.halo_heat = hq, pass.own_end = b;
+    pass.law = law, pass.periodic = per;
+    pass.bonded_hertz = options_.contact.bonded_pairs;
+    pass.hertz_modulus = 4.0 / 3.0 * hertz_.effective_modulus;
+    pass.taylor_quinney_half = beta_half;
+    RodPassSums sums;
+    const std::uint32_t early = gather_after_barrier_[static_cast<std::size_t>(t)];
+    constexpr std::uint32_t kChunkRows = 128;
+    for (std::uint32_t c0 = a; c0 < b;) {
+      const std::uint32_t c1 = std::min(b, c0 + kChunkRows);
+      rod_forces(pass, rods_.row_start[c0], rods_.row_start[c1], sums);
+      gather_rod_forces(std::max(c0, early), c1);
+      c0 = c1;
     }
+    plastic = sums.plastic, viscous_power = sums.viscous_power, broken = sums.broken, heat = sums.heat;
+    broken_count = sums.broken_count;
   }
   if (t == 0) phases_.rods += seconds_since(clock0);
 
@@ -723,11 +762,16 @@ void Simulation::reduce_halo(int t) {
 }
 
 void Simulation::compute_forces(bool and_step) {
-  // One parallel region per step: drift; (barrier) the neighbour check on thread 0;
-  // (barrier) forces; (barrier) each thread adds the halos of the lower threads into its rows
-  // and, when no rigid body has to add its contacts first, kicks them.
+  // One parallel region per step: drift; (barrier) the neighbour check on thread 0, with a
+  // barrier after it only when the list may have to be rebuilt (then the rows move too);
+  // forces; (barrier) each thread adds the halos of the lower threads into its rows and, when
+  // no rigid body has to add its contacts first, kicks them.
   const bool kick_here = and_step && bodies_.empty();
   double kick_seconds = 0;
+  // Read here, outside the region: thread 0 writes both inside it.
+  const double bound_before = displacement_bound_;
+  const bool rebuild_requested = rebuild_requested_;
+  const double half_skin = 0.5 * nl_.skin();
   for_each_thread(threads_, [&](int t) {
     [[maybe_unused]] const bool parallel = threads_ > 1;
     if (and_step) {
@@ -738,15 +782,31 @@ void Simulation::compute_forces(bool and_step) {
 #pragma omp barrier
       }
 #endif
+      // Every thread finds the same bound from the same maxima, so each knows whether this is
+      // a quiet step, one that cannot rebuild (update_neighbors' own test, evaluated alike).
+      double v2max = 0;
+      for (const ThreadScratch& s : scratch_) v2max = std::max(v2max, s.v2max);
+      const double moved = std::sqrt(v2max) * dt_;
+      const bool quiet = !rebuild_requested && !(bound_before + moved > half_skin);
       if (t == 0) {
         phases_.integration += seconds_since(t0);
-        if (!bodies_.empty()) move_bodies();
+        if (!bodies_.empty()) move_bodies();  // the meshes only: force_pass does not read them
         const auto t1 = Clock::now();
-        double v2max = 0;
-        for (const ThreadScratch& s : scratch_) v2max = std::max(v2max, s.v2max);
-        update_neighbors(std::sqrt(v2max) * dt_);
+        if (quiet) {
+          displacement_bound_ = bound_before + moved;
+        } else {
+          update_neighbors(moved);
+        }
         phases_.neighbor += seconds_since(t1);
       }
+#ifdef DEMCAL_HAVE_OPENMP
+      if (parallel && !quiet) {
+#pragma omp barrier
+      }
+#endif
+    }
+    if (!and_step) {  // the drift refreshes the mirrors on a step; here nothing did
+      refresh_mirrors(rows_[static_cast<std::size_t>(t)], rows_[static_cast<std::size_t>(t) + 1]);
 #ifdef DEMCAL_HAVE_OPENMP
       if (parallel) {
 #pragma omp barrier
@@ -760,6 +820,7 @@ void Simulation::compute_forces(bool and_step) {
     }
 #endif
     const auto t0 = Clock::now();
+    gather_rod_forces(rows_[static_cast<std::size_t>(t)], gather_after_barrier_[static_cast<std::size_t>(t)]);
     reduce_halo(t);
     if (kick_here) kick(t);
     if (t == 0) kick_seconds = seconds_since(t0);
@@ -1045,6 +1106,7 @@ double Simulation::bytes_per_particle() const {
     total += bytes(*v);
   }
   total += bytes(p.flags) + bytes(held_temperature_) + bytes(rods_.row_start) + bytes(nl_.row_start);
+  total += bytes(incoming_start_) + bytes(position_mirror_) + bytes(velocity_mirror_);
   total += 3.0 * static_cast<double>(p.size() * sizeof(double));  // neighbour list's build positions
   for (const ThreadScratch& s : scratch_) {
     for (const auto* v : {&s.fx, &s.fy, &s.fz, &s.tx, &s.ty, &s.tz, &s.q}) total += bytes(*v);
@@ -1052,6 +1114,9 @@ double Simulation::bytes_per_particle() const {
   return total / static_cast<double>(p.size());
 }
 
-double Simulation::bytes_per_rod() const { return static_cast<double>(Rods::kBytesPerRod); }
+double Simulation::bytes_per_rod() const {
+  // Rods' own arrays and the rod pass's: first end, incoming index, the force buffer.
+  return static_cast<double>(Rods::kBytesPerRod + 2 * sizeof(std::uint32_t) + sizeof(Quad));
+}
 
 }  // namespace demcal::solver

@@ -41,6 +41,7 @@
 #include "solver/particles.h"
 #include "solver/periodic.h"
 #include "solver/rod_law.h"
+#include "solver/rod_pass.h"
 #include "solver/rigid_body.h"
 #include "solver/rods.h"
 #include "solver/run_report.h"
@@ -172,8 +173,14 @@ class Simulation {
   void update_neighbors(double moved);
   void move_bodies();
   void force_pass(int t);
+  // Particles [a, b) add their rods' forces from the per-rod buffer (the second half of the
+  // rod pass, solver/rod_pass.h): their own rows' g, less their incoming rods' g.
+  void gather_rod_forces(std::uint32_t a, std::uint32_t b);
+  void refresh_mirrors(std::uint32_t a, std::uint32_t b);
+  void index_rods();
   void reduce_halo(int t);
   void kick(int t);
+  [[nodiscard]] bool torques_possible() const;
   void heat_pass(double h);
   // The implicit step (simulation_newmark.cc): Newton on Newmark's average-acceleration
   // equations; false when it did not converge (solver_failure_ says why).
@@ -212,6 +219,16 @@ class Simulation {
   std::vector<std::uint32_t> rows_;      // thread t owns rows [rows_[t], rows_[t+1])
   std::vector<std::uint32_t> halo_end_;  // thread t scatters into [rows_[t+1], halo_end_[t])
   std::vector<ThreadScratch> scratch_;
+  // The rod pass's arrays (solver/rod_pass.h): the first end of each rod, the incoming rods
+  // of each particle (CSR, in rod order), each rod's force on its first end, and the Quad
+  // mirrors of positions and velocities.
+  std::vector<std::uint32_t> rod_first_;
+  std::vector<std::uint32_t> incoming_start_, incoming_rod_;
+  std::vector<Quad> rod_force_;
+  std::vector<Quad> position_mirror_, velocity_mirror_;
+  // Thread t gathers the rods of particles [rows_[t], gather_after_barrier_[t]) only after the
+  // force barrier: they have incoming rods in a lower thread's rows.
+  std::vector<std::uint32_t> gather_after_barrier_;
 
   // accumulated energy terms [J]
   double plastic_ = 0, viscous_ = 0, friction_ = 0, broken_energy_ = 0, external_ = 0;
