@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "solver/packing_fcc.h"
+#include "solver/rod_pass.h"
 #include "solver/simulation.h"
 
 using namespace demcal::solver;
@@ -91,7 +92,8 @@ Result run_once(int threads, std::uint64_t steps, bool lean) {
   std::printf("energy: start %.5e J, end %.5e J (%+.3f %%), plastic %.3e J, broken rods %zu, neighbour builds %llu, stop %s\n",
               e0, e1, 100 * (e1 / e0 - 1), rep.energy.plastic, rep.broken_rods,
               static_cast<unsigned long long>(rep.neighbor_builds), std::string(to_string(rep.reason)).c_str());
-  std::printf("memory: %.1f bytes per particle, %.1f bytes per rod\n", sim->bytes_per_particle(), sim->bytes_per_rod());
+  std::printf("memory: %.1f bytes per particle, %.1f bytes per rod; rod kernel %s\n", sim->bytes_per_particle(),
+              sim->bytes_per_rod(), rod_kernel_name());
   std::fflush(stdout);
   Result res;
   res.rate = rate;
