@@ -49,7 +49,12 @@ inline void rod_full(const RodPass& p, std::uint32_t r, RodPassSums& s) {
     const double q = p.taylor_quinney_half * w;
     s.heat += 2.0 * q;
     p.pending_heat[i] += q;
-    if (j < p.own_end) p.pending_heat[j] += q; else p.halo_heat[j] += q;
+    if (j < p.own_end) {
+      p.pending_heat[j] += q;
+    } else {
+      p.halo_heat[j] += q;
+      s.halo_written = true;
+    }
   }
   const double inv_d = 1.0 / d;
   const double c = p.damping[r];

@@ -39,6 +39,7 @@ struct RodPassSums {
   double broken = 0;         // elastic energy of the rods broken in the step [J]
   double heat = 0;           // plastic heat booked in the step [J]
   std::size_t broken_count = 0;
+  bool halo_written = false;  // some heat went to halo_heat
 };
 
 struct RodPass {

@@ -10,6 +10,7 @@
 #include <numbers>
 #include <sstream>
 #include <string>
+#include <thread>
 
 #ifdef DEMCAL_HAVE_OPENMP
 #include <omp.h>
@@ -30,16 +31,52 @@ std::string num(double v) {
   return s.str();
 }
 
-template <class F>
-void for_each_thread(int threads, F&& f) {
+// A barrier of the enclosing parallel region (orphaned: it binds to the region that calls).
+void thread_barrier([[maybe_unused]] bool parallel) {
 #ifdef DEMCAL_HAVE_OPENMP
-  if (threads > 1) {
-#pragma omp parallel num_threads(threads)
-    f(omp_get_thread_num());
-    return;
+  if (parallel) {
+#pragma omp barrier
   }
 #endif
+}
+
+// Spins until another thread's counter reaches target (it is about to, as a rule); yields
+// when it does not, so that more threads than cores still make progress.
+void wait_for_count(const std::atomic<std::uint64_t>& counter, std::uint64_t target) {
+  for (int spins = 0; counter.load(std::memory_order_acquire) < target; ++spins) {
+    if (spins < 2000) {
+#if defined(__x86_64__) || defined(__i386__)
+      __builtin_ia32_pause();
+#endif
+    } else {
+      std::this_thread::yield();
+    }
+  }
+}
+
+// Runs f(t) for every t < threads, each on a thread of its own, and returns true; or, when
+// OpenMP gives a smaller team (nested in another parallel region, OMP_THREAD_LIMIT,
+// OMP_DYNAMIC), runs nothing and returns false with the team's size in *team. A time step's f
+// holds barriers and flags that need every t at once: it cannot run on fewer threads.
+template <class F>
+bool for_each_thread(int threads, int* team, F&& f) {
+#ifdef DEMCAL_HAVE_OPENMP
+  if (threads > 1) {
+    bool whole = true;
+#pragma omp parallel num_threads(threads)
+    {
+      if (omp_get_num_threads() == threads) {
+        f(omp_get_thread_num());
+      } else if (omp_get_thread_num() == 0) {
+        whole = false, *team = omp_get_num_threads();
+      }
+    }
+    return whole;
+  }
+#endif
+  *team = threads;
   for (int t = 0; t < threads; ++t) f(t);
+  return true;
 }
 
 }  // namespace
@@ -203,12 +240,17 @@ void Simulation::allocate_scratch() {
 #ifndef DEMCAL_HAVE_OPENMP
   threads_ = 1;
 #endif
+  size_thread_scratch();
+  index_rods();
+  partition_rows();
+}
+
+void Simulation::size_thread_scratch() {
   scratch_.assign(static_cast<std::size_t>(threads_), ThreadScratch{});
+  ready_ = std::make_unique<ReadyFlag[]>(static_cast<std::size_t>(threads_));
   for (auto& s : scratch_) {
     for (auto* v : {&s.fx, &s.fy, &s.fz, &s.tx, &s.ty, &s.tz, &s.q}) v->assign(p_.size(), 0.0);
   }
-  index_rods();
-  partition_rows();
 }
 
 void Simulation::index_rods() {
@@ -358,6 +400,11 @@ void Simulation::partition_rows() {
     rows_[static_cast<std::size_t>(t)] = static_cast<std::uint32_t>(i);
   }
   rows_[static_cast<std::size_t>(threads_)] = static_cast<std::uint32_t>(n);
+  // The halos start clear: force_pass clears only the range it scattered into.
+  for (ThreadScratch& s : scratch_) {
+    for (auto* v : {&s.fx, &s.fy, &s.fz, &s.tx, &s.ty, &s.tz, &s.q}) std::fill(v->begin(), v->end(), 0.0);
+    s.halo_dirty = false;
+  }
   halo_end_.assign(static_cast<std::size_t>(threads_), 0);
   for (int t = 0; t < threads_; ++t) {
     const std::uint32_t end = rows_[static_cast<std::size_t>(t) + 1];
@@ -368,18 +415,29 @@ void Simulation::partition_rows() {
     }
     halo_end_[static_cast<std::size_t>(t)] = top;
   }
-  // A particle whose incoming rods all lie in its own thread's rows can gather as soon as the
-  // thread has computed the rows up to it; the others wait for the force barrier.
-  gather_after_barrier_.assign(static_cast<std::size_t>(threads_), 0);
+  // The rows whose rods reach past the thread's rows (into a higher thread's) and the rows
+  // that wait for a lower thread's rods (solver/simulation.h, late_gather_end_).
+  boundary_start_.assign(static_cast<std::size_t>(threads_), 0);
+  late_gather_end_.assign(static_cast<std::size_t>(threads_), 0);
   for (int t = 0; t < threads_; ++t) {
     const std::uint32_t a = rows_[static_cast<std::size_t>(t)], b = rows_[static_cast<std::size_t>(t) + 1];
+    std::uint32_t first_leaving = b;
+    for (std::uint32_t i = a; i < b && first_leaving == b; ++i) {
+      for (std::uint32_t r = rods_.row_start[i]; r < rods_.row_start[i + 1]; ++r) {
+        if (rods_.second[r] >= b) {
+          first_leaving = i;
+          break;
+        }
+      }
+    }
+    boundary_start_[static_cast<std::size_t>(t)] = first_leaving;
     std::uint32_t late = a;
     for (std::uint32_t i = a; i < b; ++i) {
       for (std::uint32_t k = incoming_start_[i]; k < incoming_start_[i + 1]; ++k) {
         if (rod_first_[incoming_rod_[k]] < a) late = i + 1;
       }
     }
-    gather_after_barrier_[static_cast<std::size_t>(t)] = late;
+    late_gather_end_[static_cast<std::size_t>(t)] = late;
   }
 }
 
@@ -467,7 +525,7 @@ void Simulation::start_book() {
   // The first step fixes E_0: initial conditions set until now belong to it.
   started_ = true;
   temperature0_.assign(p_.temperature.begin(), p_.temperature.end());
-  if (options_.mechanics) compute_forces(false);
+  if (options_.mechanics) evaluate_forces();
   plastic_ = viscous_ = friction_ = broken_energy_ = external_ = heat_generated_ = heat_through_held_ = 0;
   for (double& q : heat_pending_) q = 0;
   for (double& w : rods_.plastic_work) w = 0;
@@ -610,9 +668,14 @@ void Simulation::force_pass(int t) {
   double* const hfy = s.fy.data();
   double* const hfz = s.fz.data();
   double* const hq = s.q.data();
-  for (std::uint32_t k = b; k < halo_end; ++k) {
-    s.fx[k] = s.fy[k] = s.fz[k] = s.tx[k] = s.ty[k] = s.tz[k] = s.q[k] = 0;
+  // Outside [b, halo_end) the halo is always zero (partition_rows clears it); inside, only a
+  // pass that scattered into it leaves anything to clear. A bonded solid, as a rule, does not.
+  if (s.halo_dirty) {
+    for (std::uint32_t k = b; k < halo_end; ++k) {
+      s.fx[k] = s.fy[k] = s.fz[k] = s.tx[k] = s.ty[k] = s.tz[k] = s.q[k] = 0;
+    }
   }
+  bool halo_written = false;
   const double* const x = p.x.data();
   const double* const y = p.y.data();
   const double* const z = p.z.data();
@@ -623,6 +686,9 @@ void Simulation::force_pass(int t) {
   const double beta_half = options_.heat.enabled ? 0.5 * options_.heat.taylor_quinney : 0.0;
   double plastic = 0, viscous_power = 0, broken = 0, heat = 0;
   std::size_t broken_count = 0;
+
+  const std::uint32_t late = late_gather_end_[static_cast<std::size_t>(t)];
+  const std::uint32_t boundary = boundary_start_[static_cast<std::size_t>(t)];
 
   // Rods (eq. 3-5), in chunks of rows small enough that the chunk's buffer of rod forces is
   // still in cache when its particles gather it (solver/rod_pass.h).
@@ -642,16 +708,21 @@ void Simulation::force_pass(int t) {
     pass.hertz_modulus = 4.0 / 3.0 * hertz_.effective_modulus;
     pass.taylor_quinney_half = beta_half;
     RodPassSums sums;
-    const std::uint32_t early = gather_after_barrier_[static_cast<std::size_t>(t)];
+    // The boundary rows first, so that the higher threads never wait for them; then the rest
+    // chunk by chunk, each gathered while its buffer is in cache; then the boundary's gather.
+    if (boundary < b) rod_forces(pass, rods_.row_start[boundary], rods_.row_start[b], sums);
+    ready_[static_cast<std::size_t>(t)].boundary_passes.fetch_add(1, std::memory_order_release);
     constexpr std::uint32_t kChunkRows = 128;
-    for (std::uint32_t c0 = a; c0 < b;) {
-      const std::uint32_t c1 = std::min(b, c0 + kChunkRows);
+    for (std::uint32_t c0 = a; c0 < boundary;) {
+      const std::uint32_t c1 = std::min(boundary, c0 + kChunkRows);
       rod_forces(pass, rods_.row_start[c0], rods_.row_start[c1], sums);
-      gather_rod_forces(std::max(c0, early), c1);
+      gather_rod_forces(std::max(c0, late), c1);
       c0 = c1;
     }
+    gather_rod_forces(std::max(boundary, late), b);
     plastic = sums.plastic, viscous_power = sums.viscous_power, broken = sums.broken, heat = sums.heat;
     broken_count = sums.broken_count;
+    halo_written = halo_written || sums.halo_written;
   }
   if (t == 0) phases_.rods += seconds_since(clock0);
 
@@ -732,11 +803,22 @@ void Simulation::force_pass(int t) {
         } else {
           hfx[j] -= gx, hfy[j] -= gy, hfz[j] -= gz;
           htx[j] += qjx, hty[j] += qjy, htz[j] += qjz;
+          halo_written = true;
         }
       }
     }
   }
   if (t == 0) phases_.contacts += seconds_since(clock1);
+
+  // The particles with incoming rods from lower threads, once those threads' boundary rods
+  // are done: every thread makes the same number of force passes, so its own count is the
+  // one to wait for. They are done long since, as a rule: each thread computes them first.
+  if (late > a) {
+    const std::uint64_t pass_count = ready_[static_cast<std::size_t>(t)].boundary_passes.load(std::memory_order_relaxed);
+    for (int u = 0; u < t; ++u) wait_for_count(ready_[static_cast<std::size_t>(u)].boundary_passes, pass_count);
+    gather_rod_forces(a, late);
+  }
+  s.halo_dirty = halo_written;
   s.plastic = plastic;
   s.viscous = viscous_power * dt_ + contact_viscous;
   s.friction = friction;
@@ -751,6 +833,7 @@ void Simulation::reduce_halo(int t) {
   Particles& p = p_;
   for (int u = 0; u < t; ++u) {
     const ThreadScratch& s = scratch_[static_cast<std::size_t>(u)];
+    if (!s.halo_dirty) continue;
     const std::uint32_t lo = std::max(a, rows_[static_cast<std::size_t>(u) + 1]);
     const std::uint32_t hi = std::min(b, halo_end_[static_cast<std::size_t>(u)]);
     for (std::uint32_t k = lo; k < hi; ++k) {
@@ -761,71 +844,8 @@ void Simulation::reduce_halo(int t) {
   }
 }
 
-void Simulation::compute_forces(bool and_step) {
-  // One parallel region per step: drift; (barrier) the neighbour check on thread 0, with a
-  // barrier after it only when the list may have to be rebuilt (then the rows move too);
-  // forces; (barrier) each thread adds the halos of the lower threads into its rows and, when
-  // no rigid body has to add its contacts first, kicks them.
-  const bool kick_here = and_step && bodies_.empty();
-  double kick_seconds = 0;
-  // Read here, outside the region: thread 0 writes both inside it.
-  const double bound_before = displacement_bound_;
-  const bool rebuild_requested = rebuild_requested_;
-  const double half_skin = 0.5 * nl_.skin();
-  for_each_thread(threads_, [&](int t) {
-    [[maybe_unused]] const bool parallel = threads_ > 1;
-    if (and_step) {
-      const auto t0 = Clock::now();
-      drift(t);
-#ifdef DEMCAL_HAVE_OPENMP
-      if (parallel) {
-#pragma omp barrier
-      }
-#endif
-      // Every thread finds the same bound from the same maxima, so each knows whether this is
-      // a quiet step, one that cannot rebuild (update_neighbors' own test, evaluated alike).
-      double v2max = 0;
-      for (const ThreadScratch& s : scratch_) v2max = std::max(v2max, s.v2max);
-      const double moved = std::sqrt(v2max) * dt_;
-      const bool quiet = !rebuild_requested && !(bound_before + moved > half_skin);
-      if (t == 0) {
-        phases_.integration += seconds_since(t0);
-        if (!bodies_.empty()) move_bodies();  // the meshes only: force_pass does not read them
-        const auto t1 = Clock::now();
-        if (quiet) {
-          displacement_bound_ = bound_before + moved;
-        } else {
-          update_neighbors(moved);
-        }
-        phases_.neighbor += seconds_since(t1);
-      }
-#ifdef DEMCAL_HAVE_OPENMP
-      if (parallel && !quiet) {
-#pragma omp barrier
-      }
-#endif
-    }
-    if (!and_step) {  // the drift refreshes the mirrors on a step; here nothing did
-      refresh_mirrors(rows_[static_cast<std::size_t>(t)], rows_[static_cast<std::size_t>(t) + 1]);
-#ifdef DEMCAL_HAVE_OPENMP
-      if (parallel) {
-#pragma omp barrier
-      }
-#endif
-    }
-    force_pass(t);
-#ifdef DEMCAL_HAVE_OPENMP
-    if (parallel) {
-#pragma omp barrier
-    }
-#endif
-    const auto t0 = Clock::now();
-    gather_rod_forces(rows_[static_cast<std::size_t>(t)], gather_after_barrier_[static_cast<std::size_t>(t)]);
-    reduce_halo(t);
-    if (kick_here) kick(t);
-    if (t == 0) kick_seconds = seconds_since(t0);
-  });
-  phases_.integration += kick_seconds;
+void Simulation::fold_thread_sums() {
+  // The step's energy terms from the threads' force passes, in thread order.
   for (const ThreadScratch& s : scratch_) {
     plastic_ += s.plastic, viscous_ += s.viscous, friction_ += s.friction, broken_energy_ += s.broken;
     heat_generated_ += s.heat;
@@ -834,16 +854,142 @@ void Simulation::compute_forces(bool and_step) {
       rebuild_requested_ = true;  // the broken pairs must enter the contact search
     }
   }
-  if (!bodies_.empty()) {
-    const auto t0 = Clock::now();
-    mesh_pass();
-    phases_.meshes += seconds_since(t0);
-    if (and_step) {
-      const auto t1 = Clock::now();
-      for_each_thread(threads_, [&](int t) { kick(t); });
-      phases_.integration += seconds_since(t1);
-    }
+}
+
+double Simulation::external_power_share(int t) const {
+  // update_external_power() over the prescribed particles in thread t's rows, in list order.
+  const std::uint32_t a = rows_[static_cast<std::size_t>(t)], b = rows_[static_cast<std::size_t>(t) + 1];
+  double power = 0;
+  for (auto it = std::lower_bound(prescribed_.begin(), prescribed_.end(), a); it != prescribed_.end() && *it < b; ++it) {
+    const std::uint32_t i = *it;
+    power -= p_.fx[i] * p_.vx[i] + p_.fy[i] * p_.vy[i] + p_.fz[i] * p_.vz[i] + p_.tx[i] * p_.wx[i] +
+             p_.ty[i] * p_.wy[i] + p_.tz[i] * p_.wz[i];
   }
+  return power;
+}
+
+void Simulation::fold_external_power() {
+  // The trapezoid of the power over the last step, from the threads' shares in thread order.
+  double power = 0;
+  for (const ThreadScratch& s : scratch_) power += s.external_power;
+  external_ += 0.5 * dt_ * (external_power_ + power);
+  external_power_ = power;
+}
+
+template <class F>
+void Simulation::on_each_thread(F&& f) {
+  // A smaller team than asked for: the rows are dealt out again to the threads there are.
+  int team = threads_;
+  while (!for_each_thread(threads_, &team, f)) adopt_thread_count(team);
+}
+
+void Simulation::adopt_thread_count(int threads) {
+  threads_ = std::max(threads, 1);
+  size_thread_scratch();
+  partition_rows();
+}
+
+void Simulation::evaluate_forces() {
+  // The forces of the present state without a step (a run's first evaluation): nothing
+  // drifted, so the rod pass's mirrors are refreshed first.
+  on_each_thread([&](int t) {
+    const bool parallel = threads_ > 1;
+    const std::size_t ts = static_cast<std::size_t>(t);
+    refresh_mirrors(rows_[ts], rows_[ts + 1]);
+    thread_barrier(parallel);
+    force_pass(t);
+    thread_barrier(parallel);
+    reduce_halo(t);
+  });
+  fold_thread_sums();
+  if (!bodies_.empty()) mesh_pass();
+}
+
+void Simulation::verlet_steps(std::uint64_t n) {
+  // n velocity-Verlet steps in one parallel region, so that the threads meet only where the
+  // data demands it: a region costs about two barriers (bench/openmp_sync). Per step: drift;
+  // (barrier) the neighbour check on thread 0, with a barrier after it only when the list may
+  // have to be rebuilt (then the rows move too); forces, whose rods wait for a lower thread
+  // only through its ready flag (force_pass); (barrier) each thread adds the lower threads'
+  // halos into its rows, when they wrote any, and kicks them. Meshes add a serial pass before
+  // the kick, between two barriers; a heat step runs the conduction on thread 0 between two
+  // more. Every thread keeps its own copy of the neighbour decision's inputs, computed alike
+  // from the same data, so none reads what thread 0 writes between two barriers. The
+  // prescribed particles' power is summed per thread and folded in at the next barrier, in
+  // thread order.
+  const bool meshes = !bodies_.empty();
+  const bool prescribed = !prescribed_.empty();
+  const bool heat = options_.heat.enabled;
+  const double half_skin = 0.5 * nl_.skin();
+  const std::uint64_t step0 = step_;
+  bool power_due = false;  // thread 0's: the last step's power shares are not folded in yet
+  on_each_thread([&](int t) {
+    const bool parallel = threads_ > 1;
+    const std::size_t ts = static_cast<std::size_t>(t);
+    double bound = displacement_bound_;
+    bool requested = rebuild_requested_;
+    for (std::uint64_t k = 0; k < n; ++k) {
+      const auto t0 = Clock::now();
+      drift(t);
+      thread_barrier(parallel);
+      if (t == 0 && power_due) fold_external_power(), power_due = false;
+      double v2max = 0;
+      for (const ThreadScratch& s : scratch_) v2max = std::max(v2max, s.v2max);
+      const double moved = std::sqrt(v2max) * dt_;
+      // A quiet step is one that cannot rebuild: update_neighbors' own test, evaluated alike.
+      const bool quiet = !requested && !(bound + moved > half_skin);
+      if (t == 0) {
+        phases_.integration += seconds_since(t0);
+        if (meshes) move_bodies();  // the meshes only: force_pass does not read them
+        const auto t1 = Clock::now();
+        if (quiet) {
+          displacement_bound_ = bound + moved;
+        } else {
+          update_neighbors(moved);
+        }
+        phases_.neighbor += seconds_since(t1);
+      }
+      if (quiet) {
+        bound += moved;
+      } else {
+        thread_barrier(parallel);
+        bound = displacement_bound_, requested = rebuild_requested_;
+      }
+      force_pass(t);
+      thread_barrier(parallel);
+      const auto t2 = Clock::now();
+      reduce_halo(t);
+      if (!meshes) kick(t);
+      for (const ThreadScratch& s : scratch_) requested = requested || s.broken_count > 0;
+      if (t == 0) fold_thread_sums();
+      if (meshes) {
+        thread_barrier(parallel);
+        if (t == 0) {
+          const auto t3 = Clock::now();
+          mesh_pass();
+          phases_.meshes += seconds_since(t3);
+        }
+        thread_barrier(parallel);
+        kick(t);
+      }
+      if (prescribed) scratch_[ts].external_power = external_power_share(t);
+      if (t == 0) {
+        phases_.integration += seconds_since(t2);
+        time_ += dt_;
+        ++step_;
+        power_due = prescribed;
+      }
+      if (heat && (step0 + k + 1) % static_cast<std::uint64_t>(heat_interval_) == 0) {
+        thread_barrier(parallel);
+        if (t == 0) {
+          if (power_due) fold_external_power(), power_due = false;
+          heat_passes();
+        }
+        thread_barrier(parallel);
+      }
+    }
+  });
+  if (power_due) fold_external_power();  // the last step's, once every thread has left the region
 }
 
 void Simulation::heat_pass(double h) {
@@ -901,27 +1047,34 @@ void Simulation::move_bodies() {
   phases_.meshes += seconds_since(t0);
 }
 
-void Simulation::step() {
+void Simulation::heat_passes() {
+  const auto t0 = Clock::now();
+  const double h = dt_ * heat_interval_ / heat_substeps_;
+  for (int k = 0; k < heat_substeps_; ++k) heat_pass(h);
+  phases_.heat += seconds_since(t0);
+}
+
+void Simulation::step() { advance(1); }
+
+void Simulation::advance(std::uint64_t n) {
+  if (n == 0) return;
   if (!started_) start_book();
-  if (options_.mechanics) {
-    const double power_before = external_power_;
-    if (options_.integrator == Integrator::kNewmark) {
-      if (!newmark_step()) return;  // state left at the start of the step; run() stops
-    } else {
-      compute_forces(true);
-    }
-    const auto t0 = Clock::now();
-    update_external_power();
-    external_ += 0.5 * dt_ * (power_before + external_power_);
-    phases_.integration += seconds_since(t0);
+  if (options_.mechanics && options_.integrator == Integrator::kVelocityVerlet) {
+    verlet_steps(n);
+    return;
   }
-  time_ += dt_;
-  ++step_;
-  if (options_.heat.enabled && step_ % static_cast<std::uint64_t>(heat_interval_) == 0) {
-    const auto t0 = Clock::now();
-    const double h = dt_ * heat_interval_ / heat_substeps_;
-    for (int k = 0; k < heat_substeps_; ++k) heat_pass(h);
-    phases_.heat += seconds_since(t0);
+  for (std::uint64_t k = 0; k < n && solver_failure_.empty(); ++k) {
+    if (options_.mechanics) {  // the implicit step
+      const double power_before = external_power_;
+      if (!newmark_step()) return;  // state left at the start of the step; run() stops
+      const auto t0 = Clock::now();
+      update_external_power();
+      external_ += 0.5 * dt_ * (power_before + external_power_);
+      phases_.integration += seconds_since(t0);
+    }
+    time_ += dt_;
+    ++step_;
+    if (options_.heat.enabled && step_ % static_cast<std::uint64_t>(heat_interval_) == 0) heat_passes();
   }
 }
 
@@ -943,7 +1096,17 @@ RunReport Simulation::run(const RunControl& control) {
       report.reason = StopReason::kMaxSteps;
       break;
     }
-    step();
+    // The steps up to the next check (or the end) go in one call, one parallel region.
+    const std::uint64_t done = step_ - first;
+    std::uint64_t batch = interval - done % interval;
+    if (control.max_steps > 0) batch = std::min(batch, control.max_steps - done);
+    if (control.end_time > 0) {  // the same sums as the steps', so the same step stops
+      double t = time_;
+      std::uint64_t k = 0;
+      while (k < batch && !(t >= control.end_time * (1.0 - 1e-12))) t += dt_, ++k;
+      batch = k;
+    }
+    advance(batch);
     if (!solver_failure_.empty()) {
       report.reason = StopReason::kDivergedSolver;
       report.message = solver_failure_;
@@ -996,40 +1159,58 @@ RunReport Simulation::run(const RunControl& control) {
 // ---- probes -----------------------------------------------------------------------------------
 
 EnergyBook Simulation::energy() const {
+  // Each thread sums its rows (particles, and the rods and pairs listed from them); the
+  // partial sums are added in thread order, so the book is the same for the same threads.
   const PeriodicY per = periodic_y();
-  EnergyBook b;
+  struct Part {
+    double kinetic = 0, rotational = 0, heat = 0, rod_elastic = 0, contact_elastic = 0;
+  };
+  std::vector<Part> parts(static_cast<std::size_t>(threads_));  // one allocation per check, not per step
   const Particles& p = p_;
-  const std::size_t n = p.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    b.kinetic += 0.5 * p.mass[i] * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i]);
-    b.rotational += 0.5 * p.inertia[i] * (p.wx[i] * p.wx[i] + p.wy[i] * p.wy[i] + p.wz[i] * p.wz[i]);
-    b.heat += p.heat_capacity[i] * (p.temperature[i] - temperature0_[i]) + heat_pending_[i];
-  }
-  for (std::uint32_t i = 0; i < n; ++i) {
-    for (std::uint32_t r = rods_.row_start[i]; r < rods_.row_start[i + 1]; ++r) {
-      if (rods_.broken[r]) continue;
-      const std::uint32_t j = rods_.second[r];
-      const double dx = p.x[j] - p.x[i], dy = per.image(p.y[j] - p.y[i]), dz = p.z[j] - p.z[i];
-      const double strain = std::sqrt(dx * dx + dy * dy + dz * dz) * rods_.inv_rest_length[r] - 1.0;
-      b.rod_elastic += rod_elastic_energy_density(rod_law_, strain, rods_.plastic_strain[r]) * rods_.area[r] /
-                       rods_.inv_rest_length[r];
-      if (options_.contact.bonded_pairs) {
-        const double overlap = p.radius[i] + p.radius[j] - (strain + 1.0) / rods_.inv_rest_length[r];
-        if (overlap > 0) {
-          b.contact_elastic += bonded_hertz_energy(4.0 / 3.0 * hertz_.effective_modulus, p.radius[i], p.radius[j], overlap);
+  const auto sum_rows = [&](int t) {
+    Part& b = parts[static_cast<std::size_t>(t)];
+    const std::uint32_t lo = rows_[static_cast<std::size_t>(t)], hi = rows_[static_cast<std::size_t>(t) + 1];
+    for (std::uint32_t i = lo; i < hi; ++i) {
+      b.kinetic += 0.5 * p.mass[i] * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i]);
+      b.rotational += 0.5 * p.inertia[i] * (p.wx[i] * p.wx[i] + p.wy[i] * p.wy[i] + p.wz[i] * p.wz[i]);
+      b.heat += p.heat_capacity[i] * (p.temperature[i] - temperature0_[i]) + heat_pending_[i];
+    }
+    for (std::uint32_t i = lo; i < hi; ++i) {
+      for (std::uint32_t r = rods_.row_start[i]; r < rods_.row_start[i + 1]; ++r) {
+        if (rods_.broken[r]) continue;
+        const std::uint32_t j = rods_.second[r];
+        const double dx = p.x[j] - p.x[i], dy = per.image(p.y[j] - p.y[i]), dz = p.z[j] - p.z[i];
+        const double strain = std::sqrt(dx * dx + dy * dy + dz * dz) * rods_.inv_rest_length[r] - 1.0;
+        b.rod_elastic += rod_elastic_energy_density(rod_law_, strain, rods_.plastic_strain[r]) * rods_.area[r] /
+                         rods_.inv_rest_length[r];
+        if (options_.contact.bonded_pairs) {
+          const double overlap = p.radius[i] + p.radius[j] - (strain + 1.0) / rods_.inv_rest_length[r];
+          if (overlap > 0) {
+            b.contact_elastic += bonded_hertz_energy(4.0 / 3.0 * hertz_.effective_modulus, p.radius[i], p.radius[j], overlap);
+          }
         }
       }
+      for (std::uint32_t k = nl_.row_start[i]; k < nl_.row_start[i + 1]; ++k) {
+        const std::uint32_t j = nl_.second[k];
+        const double dx = p.x[j] - p.x[i], dy = per.image(p.y[j] - p.y[i]), dz = p.z[j] - p.z[i];
+        const double overlap = p.radius[i] + p.radius[j] - std::sqrt(dx * dx + dy * dy + dz * dz);
+        if (overlap <= 0) continue;
+        const HertzPair c = hertz_.pair(p.radius[i], p.radius[j], p.inv_mass[i], p.inv_mass[j]);
+        const double kt = hertz_.tangential_ratio * hertz_normal_stiffness(c, overlap);
+        b.contact_elastic += hertz_normal_energy(c, overlap) +
+                             0.5 * kt * (nl_.sx[k] * nl_.sx[k] + nl_.sy[k] * nl_.sy[k] + nl_.sz[k] * nl_.sz[k]);
+      }
     }
-    for (std::uint32_t k = nl_.row_start[i]; k < nl_.row_start[i + 1]; ++k) {
-      const std::uint32_t j = nl_.second[k];
-      const double dx = p.x[j] - p.x[i], dy = per.image(p.y[j] - p.y[i]), dz = p.z[j] - p.z[i];
-      const double overlap = p.radius[i] + p.radius[j] - std::sqrt(dx * dx + dy * dy + dz * dz);
-      if (overlap <= 0) continue;
-      const HertzPair c = hertz_.pair(p.radius[i], p.radius[j], p.inv_mass[i], p.inv_mass[j]);
-      const double kt = hertz_.tangential_ratio * hertz_normal_stiffness(c, overlap);
-      b.contact_elastic += hertz_normal_energy(c, overlap) +
-                           0.5 * kt * (nl_.sx[k] * nl_.sx[k] + nl_.sy[k] * nl_.sy[k] + nl_.sz[k] * nl_.sz[k]);
-    }
+  };
+  // No barriers in here: on a smaller team than asked for, the rows are summed one after another.
+  int team = threads_;
+  if (!for_each_thread(threads_, &team, sum_rows)) {
+    for (int t = 0; t < threads_; ++t) sum_rows(t);
+  }
+  EnergyBook b;
+  for (const Part& part : parts) {
+    b.kinetic += part.kinetic, b.rotational += part.rotational, b.heat += part.heat;
+    b.rod_elastic += part.rod_elastic, b.contact_elastic += part.contact_elastic;
   }
   b.contact_elastic += mesh_elastic_;
   b.plastic = plastic_;

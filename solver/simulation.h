@@ -24,6 +24,7 @@
 // the particles is external work; the mesh dashpots and slip go to viscous and friction work,
 // the slip's heat share into the particles' temperature.
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <limits>
@@ -93,6 +94,9 @@ class Simulation {
 
   // --- time loop ------------------------------------------------------------------------
   void step();
+  // n steps as one call: the same result as n calls of step(), bit for bit, with the threads
+  // kept in one parallel region (run() advances from one check to the next this way).
+  void advance(std::uint64_t n);
   RunReport run(const RunControl& control);
 
   // --- checkpoints ------------------------------------------------------------------------
@@ -159,16 +163,27 @@ class Simulation {
 
  private:
   Simulation();  // defined where NewmarkWorkspace is complete (simulation_newmark.cc)
-  struct ThreadScratch {
+  struct alignas(64) ThreadScratch {  // one per thread, on cache lines of its own
     std::vector<double> fx, fy, fz, tx, ty, tz, q;  // halo, indexed by particle
     double plastic = 0, viscous = 0, friction = 0, broken = 0, heat = 0, v2max = 0;
+    double external_power = 0;  // the prescribed particles' share in the thread's rows [W]
+    bool halo_dirty = false;    // the last force pass wrote into the halo (else it is all zero)
     std::size_t broken_count = 0;
   };
 
   std::optional<ParameterError> set_up();
   void derive_laws();
   void allocate_scratch();
-  void compute_forces(bool and_step);
+  template <class F>
+  void on_each_thread(F&& f);
+  void adopt_thread_count(int threads);
+  void size_thread_scratch();
+  void evaluate_forces();
+  void verlet_steps(std::uint64_t n);
+  void fold_thread_sums();
+  [[nodiscard]] double external_power_share(int t) const;
+  void fold_external_power();
+  void heat_passes();
   void drift(int t);
   void update_neighbors(double moved);
   void move_bodies();
@@ -226,9 +241,15 @@ class Simulation {
   std::vector<std::uint32_t> incoming_start_, incoming_rod_;
   std::vector<Quad> rod_force_;
   std::vector<Quad> position_mirror_, velocity_mirror_;
-  // Thread t gathers the rods of particles [rows_[t], gather_after_barrier_[t]) only after the
-  // force barrier: they have incoming rods in a lower thread's rows.
-  std::vector<std::uint32_t> gather_after_barrier_;
+  // Thread t's particles [rows_[t], late_gather_end_[t]) have incoming rods in a lower
+  // thread's rows: they gather last, once every lower thread has published its boundary rods,
+  // rows [boundary_start_[u], rows_[u+1]) (the only rows whose rods leave u's rows), which
+  // each thread computes first in its force pass and announces through its ready flag.
+  std::vector<std::uint32_t> late_gather_end_, boundary_start_;
+  struct alignas(64) ReadyFlag {
+    std::atomic<std::uint64_t> boundary_passes{0};  // force passes whose boundary rods are done
+  };
+  std::unique_ptr<ReadyFlag[]> ready_;
 
   // accumulated energy terms [J]
   double plastic_ = 0, viscous_ = 0, friction_ = 0, broken_energy_ = 0, external_ = 0;

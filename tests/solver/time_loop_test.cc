@@ -1,0 +1,190 @@
+// The time loop's threading: run() advances many steps in one parallel region, and the
+// threads meet at barriers and ready flags instead of a region per step (simulation.cc,
+// verlet_steps). Whatever the batching, the result must be the one of stepping one at a time,
+// bit for bit; and forces that one thread scatters into another thread's rows must arrive.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <tuple>
+
+#include "solver/mesh.h"
+#include "solver/packing_fcc.h"
+#include "solver/rigid_body.h"
+#include "solver/simulation.h"
+
+#ifdef DEMCAL_HAVE_OPENMP
+#include <omp.h>
+#endif
+
+namespace demcal::solver {
+namespace {
+
+// A block hit by a cluster (rods yield and break, contacts with friction, heat), one face
+// driven at a prescribed velocity and, optionally, a rigid plate rising under it.
+std::unique_ptr<Simulation> busy_block(int threads, bool plate) {
+  const double r = 0.4e-3, a = fcc_lattice_constant(r);
+  Particles p;
+  add_fcc_block(p, {.radius = r, .size_x = 3 * a, .size_y = 3 * a, .size_z = 4 * a});
+  const std::size_t target = p.size();
+  add_fcc_block(p, {.radius = r, .size_x = a, .size_y = a, .size_z = a, .origin_x = a, .origin_y = a,
+                    .origin_z = 4 * a + 2.2 * r});
+  SimulationOptions o;
+  o.rods.rod_damping = 0.05;
+  o.rods.max_strain = 0.01;
+  o.contact.friction = 0.3;
+  o.contact.restitution = 0.7;
+  o.heat.max_interval = 7;  // several heat steps in the run
+  o.threads = threads;
+  ParameterError error;
+  auto sim = Simulation::create(std::move(p), o, &error);
+  EXPECT_NE(sim, nullptr) << error.message();
+  ParticleGroup cluster;
+  for (std::uint32_t i = static_cast<std::uint32_t>(target); i < sim->particles().size(); ++i) cluster.push_back(i);
+  sim->set_velocity(cluster, {5.0, 0, -150.0});
+  sim->prescribe_velocity(sim->select([](double x, double, double z) { return x < 1e-4 && z < 4e-3; }), {0, 0, -2.0});
+  if (plate) {
+    const auto e = sim->add_body(RigidBody::kinematic(make_rectangle(4 * a, 4 * a), Eigen::Vector3d(1.5 * a, 1.5 * a, -1.3 * r),
+                                                      Eigen::Matrix3d::Identity(),
+                                                      KinematicMotion{Eigen::Vector3d(0, 0, 20.0), Eigen::Vector3d::Zero()}));
+    EXPECT_FALSE(e.has_value()) << e->message();
+  }
+  return sim;
+}
+
+void expect_same_state(const Simulation& a, const Simulation& b) {
+  EXPECT_EQ(a.steps(), b.steps());
+  EXPECT_EQ(a.time(), b.time());
+  EXPECT_EQ(a.particles().x, b.particles().x);
+  EXPECT_EQ(a.particles().z, b.particles().z);
+  EXPECT_EQ(a.particles().vx, b.particles().vx);
+  EXPECT_EQ(a.particles().vz, b.particles().vz);
+  EXPECT_EQ(a.particles().wy, b.particles().wy);
+  EXPECT_EQ(a.particles().fz, b.particles().fz);
+  EXPECT_EQ(a.particles().temperature, b.particles().temperature);
+  EXPECT_EQ(a.rods().plastic_strain, b.rods().plastic_strain);
+  EXPECT_EQ(a.rods().broken, b.rods().broken);
+  EXPECT_EQ(a.neighbors().builds(), b.neighbors().builds());
+  const EnergyBook ea = a.energy(), eb = b.energy();
+  EXPECT_EQ(ea.kinetic, eb.kinetic);
+  EXPECT_EQ(ea.rod_elastic, eb.rod_elastic);
+  EXPECT_EQ(ea.contact_elastic, eb.contact_elastic);
+  EXPECT_EQ(ea.plastic, eb.plastic);
+  EXPECT_EQ(ea.viscous, eb.viscous);
+  EXPECT_EQ(ea.friction, eb.friction);
+  EXPECT_EQ(ea.external_work, eb.external_work);
+  EXPECT_EQ(ea.heat, eb.heat);
+}
+
+class TimeLoopBatching : public ::testing::TestWithParam<std::tuple<int, bool>> {};
+
+TEST_P(TimeLoopBatching, ManyStepsInOneCallAreBitIdenticalToOneStepAtATime) {
+  const auto [threads, plate] = GetParam();
+  constexpr int kSteps = 700;
+  auto batched = busy_block(threads, plate), single = busy_block(threads, plate), checked = busy_block(threads, plate);
+  batched->advance(kSteps);
+  for (int s = 0; s < kSteps; ++s) single->step();
+  RunControl c;
+  c.max_steps = kSteps;
+  c.check_interval = 97;  // batches that do not divide the run, and a last short one
+  const RunReport rep = checked->run(c);
+  ASSERT_TRUE(rep.ok()) << rep.message;
+  // The run reaches every path of the loop: breakage, contacts with friction, neighbour
+  // rebuilds, heat steps, the prescribed face's work and, with the plate, the mesh pass.
+  EXPECT_GT(single->broken_rods(), 0u);
+  EXPECT_GT(single->energy().friction, 0.0);
+  EXPECT_GT(single->neighbors().builds(), 2u);
+  EXPECT_NE(single->energy().external_work, 0.0);
+  EXPECT_GT(single->energy().heat, 0.0);
+  if (plate) {
+    EXPECT_NE(single->bodies()[0].load_work(), 0.0);
+  }
+  expect_same_state(*batched, *single);
+  expect_same_state(*checked, *single);
+}
+
+INSTANTIATE_TEST_SUITE_P(ThreadsAndPlate, TimeLoopBatching,
+                         ::testing::Combine(::testing::Values(1, 2, 3), ::testing::Bool()));
+
+#ifdef DEMCAL_HAVE_OPENMP
+TEST(TimeLoopThreads, ASmallerTeamThanAskedForRunsOnTheThreadsThereAre) {
+  // Nested in another parallel region, a region gets one thread (max-active-levels 1): a
+  // run asked for two must then run as a one-thread run, not wait for a thread that never
+  // comes, and not leave half the rows unmoved.
+  const int levels = omp_get_max_active_levels();
+  omp_set_max_active_levels(1);
+  auto reference = busy_block(1, true);
+  RunControl c;
+  c.max_steps = 300;
+  ASSERT_TRUE(reference->run(c).ok());
+  std::unique_ptr<Simulation> nested;
+  RunReport rep;
+#pragma omp parallel num_threads(2)
+  {
+#pragma omp master
+    {
+      nested = busy_block(2, true);
+      rep = nested->run(c);
+    }
+  }
+  omp_set_max_active_levels(levels);
+  ASSERT_TRUE(rep.ok()) << rep.message;
+  EXPECT_EQ(rep.threads, 1);
+  expect_same_state(*nested, *reference);
+}
+#endif
+
+// Two blocks side by side in index order, the second thrown at the first: every contact
+// between them joins a lower row to a higher one, so with several threads the contact forces
+// cross from one thread's rows into another's halo and back.
+std::unique_ptr<Simulation> two_blocks(int threads, std::size_t* first_block) {
+  const double r = 0.4e-3, a = fcc_lattice_constant(r);
+  Particles p;
+  *first_block = add_fcc_block(p, {.radius = r, .size_x = 3 * a, .size_y = 3 * a, .size_z = 5 * a});
+  add_fcc_block(p, {.radius = r, .size_x = 3 * a, .size_y = 3 * a, .size_z = 5 * a, .origin_x = 3 * a + 2.1 * r});
+  SimulationOptions o;
+  o.contact.friction = 0.2;
+  o.threads = threads;
+  ParameterError error;
+  auto sim = Simulation::create(std::move(p), o, &error);
+  EXPECT_NE(sim, nullptr) << error.message();
+  ParticleGroup second;
+  for (std::uint32_t i = static_cast<std::uint32_t>(*first_block); i < sim->particles().size(); ++i) second.push_back(i);
+  sim->set_velocity(second, {-20.0, 0, 0});
+  RunControl c;
+  c.max_steps = 1500;
+  const RunReport rep = sim->run(c);
+  EXPECT_TRUE(rep.ok()) << rep.message;
+  return sim;
+}
+
+double momentum_x(const Particles& p, std::size_t from, std::size_t to) {
+  double m = 0;
+  for (std::size_t i = from; i < to; ++i) m += p.mass[i] * p.vx[i];
+  return m;
+}
+
+TEST(TimeLoopHalo, ContactForcesBetweenTwoThreadsRowsReachBothSides) {
+  std::size_t n1 = 0;
+  auto one = two_blocks(1, &n1);
+  const Particles& q = one->particles();
+  double thrown_mass = 0;
+  for (std::size_t i = n1; i < q.size(); ++i) thrown_mass += q.mass[i];
+  const double start = -20.0 * thrown_mass;  // all of it in the second block at t = 0
+  // The collision happened: the first block was pushed back, the second slowed down.
+  ASSERT_LT(momentum_x(q, 0, n1), 0.1 * start);
+  ASSERT_GT(momentum_x(q, n1, q.size()), 0.9 * start);
+  for (int threads : {2, 3}) {
+    std::size_t n = 0;
+    auto many = two_blocks(threads, &n);
+    const Particles& p = many->particles();
+    // Newton's third law across the threads: no force lost in a halo.
+    EXPECT_NEAR(momentum_x(p, 0, p.size()) / start, 1.0, 1e-12) << threads << " threads";
+    double worst = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) worst = std::max(worst, std::abs(p.x[i] - q.x[i]));
+    EXPECT_LT(worst / 6e-3, 1e-9) << threads << " threads";
+  }
+  EXPECT_NEAR(momentum_x(q, 0, q.size()) / start, 1.0, 1e-12);
+}
+
+}  // namespace
+}  // namespace demcal::solver
