@@ -8,6 +8,7 @@
 #include <fstream>
 #include <unistd.h>
 
+#include "impact_fixture.h"
 #include "solver/mesh.h"
 #include "solver/packing_fcc.h"
 #include "solver/rigid_body.h"
@@ -16,28 +17,10 @@
 namespace demcal::solver {
 namespace {
 
-SimulationOptions impact_options() {
-  SimulationOptions o;
-  o.rods.rod_damping = 0.05;
-  o.rods.max_strain = 0.01;
-  o.contact.friction = 0.3;
-  o.contact.restitution = 0.7;
-  return o;
-}
+using testing::impact_options;
 
 std::unique_ptr<Simulation> impact_block() {
-  const double r = 0.4e-3, a = fcc_lattice_constant(r);
-  Particles p;
-  add_fcc_block(p, {.radius = r, .size_x = 3 * a, .size_y = 3 * a, .size_z = 4 * a});
-  const std::size_t target = p.size();
-  add_fcc_block(p, {.radius = r, .size_x = a, .size_y = a, .size_z = a, .origin_x = a, .origin_y = a,
-                    .origin_z = 4 * a + 2.2 * r});
-  ParameterError error;
-  auto sim = Simulation::create(std::move(p), impact_options(), &error);
-  EXPECT_NE(sim, nullptr) << error.message();
-  ParticleGroup cluster;
-  for (std::uint32_t i = static_cast<std::uint32_t>(target); i < sim->particles().size(); ++i) cluster.push_back(i);
-  sim->set_velocity(cluster, {5.0, 0, -150.0});
+  auto sim = testing::impact_block(impact_options());
   sim->prescribe_velocity(sim->select([](double, double, double z) { return z < 1e-4; }), {0.1, 0, 0});
   return sim;
 }

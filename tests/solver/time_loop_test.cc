@@ -7,6 +7,7 @@
 #include <cmath>
 #include <tuple>
 
+#include "impact_fixture.h"
 #include "solver/mesh.h"
 #include "solver/packing_fcc.h"
 #include "solver/rigid_body.h"
@@ -23,24 +24,10 @@ namespace {
 // driven at a prescribed velocity and, optionally, a rigid plate rising under it.
 std::unique_ptr<Simulation> busy_block(int threads, bool plate) {
   const double r = 0.4e-3, a = fcc_lattice_constant(r);
-  Particles p;
-  add_fcc_block(p, {.radius = r, .size_x = 3 * a, .size_y = 3 * a, .size_z = 4 * a});
-  const std::size_t target = p.size();
-  add_fcc_block(p, {.radius = r, .size_x = a, .size_y = a, .size_z = a, .origin_x = a, .origin_y = a,
-                    .origin_z = 4 * a + 2.2 * r});
-  SimulationOptions o;
-  o.rods.rod_damping = 0.05;
-  o.rods.max_strain = 0.01;
-  o.contact.friction = 0.3;
-  o.contact.restitution = 0.7;
+  SimulationOptions o = testing::impact_options();
   o.heat.max_interval = 7;  // several heat steps in the run
   o.threads = threads;
-  ParameterError error;
-  auto sim = Simulation::create(std::move(p), o, &error);
-  EXPECT_NE(sim, nullptr) << error.message();
-  ParticleGroup cluster;
-  for (std::uint32_t i = static_cast<std::uint32_t>(target); i < sim->particles().size(); ++i) cluster.push_back(i);
-  sim->set_velocity(cluster, {5.0, 0, -150.0});
+  auto sim = testing::impact_block(o);
   sim->prescribe_velocity(sim->select([](double x, double, double z) { return x < 1e-4 && z < 4e-3; }), {0, 0, -2.0});
   if (plate) {
     const auto e = sim->add_body(RigidBody::kinematic(make_rectangle(4 * a, 4 * a), Eigen::Vector3d(1.5 * a, 1.5 * a, -1.3 * r),
