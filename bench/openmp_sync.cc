@@ -1,5 +1,5 @@
 // What one step of the solver's threading costs with no work in it: an OpenMP parallel region
-// with two barriers (the shape of Simulation::compute_forces on a quiet step), and one barrier
+// with two barriers (what a step cost when it opened its own region), and one barrier
 // inside a region that stays open, on this machine and with this OpenMP's wait policy. The
 // bonded-block step is some hundreds of microseconds, so this says which share of it the
 // synchronisation takes (docs/validation.md).

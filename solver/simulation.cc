@@ -515,10 +515,7 @@ void Simulation::hold_temperature(std::span<const std::uint32_t> group, double t
 }
 
 void Simulation::update_external_power() {
-  double power = 0;
-  for (std::uint32_t i : prescribed_) power -= p_.fx[i] * p_.vx[i] + p_.fy[i] * p_.vy[i] + p_.fz[i] * p_.vz[i] +
-                                               p_.tx[i] * p_.wx[i] + p_.ty[i] * p_.wy[i] + p_.tz[i] * p_.wz[i];
-  external_power_ = power;
+  external_power_ = external_power_of(0, static_cast<std::uint32_t>(p_.size()));
 }
 
 void Simulation::start_book() {
@@ -856,9 +853,8 @@ void Simulation::fold_thread_sums() {
   }
 }
 
-double Simulation::external_power_share(int t) const {
-  // update_external_power() over the prescribed particles in thread t's rows, in list order.
-  const std::uint32_t a = rows_[static_cast<std::size_t>(t)], b = rows_[static_cast<std::size_t>(t) + 1];
+double Simulation::external_power_of(std::uint32_t a, std::uint32_t b) const {
+  // -sum F . v over the prescribed particles in [a, b), in list order (prescribed_ is sorted).
   double power = 0;
   for (auto it = std::lower_bound(prescribed_.begin(), prescribed_.end(), a); it != prescribed_.end() && *it < b; ++it) {
     const std::uint32_t i = *it;
@@ -972,7 +968,7 @@ void Simulation::verlet_steps(std::uint64_t n) {
         thread_barrier(parallel);
         kick(t);
       }
-      if (prescribed) scratch_[ts].external_power = external_power_share(t);
+      if (prescribed) scratch_[ts].external_power = external_power_of(rows_[ts], rows_[ts + 1]);
       if (t == 0) {
         phases_.integration += seconds_since(t2);
         time_ += dt_;
@@ -1162,7 +1158,7 @@ EnergyBook Simulation::energy() const {
   // Each thread sums its rows (particles, and the rods and pairs listed from them); the
   // partial sums are added in thread order, so the book is the same for the same threads.
   const PeriodicY per = periodic_y();
-  struct Part {
+  struct alignas(64) Part {  // a cache line per thread: the sums are stored as they grow
     double kinetic = 0, rotational = 0, heat = 0, rod_elastic = 0, contact_elastic = 0;
   };
   std::vector<Part> parts(static_cast<std::size_t>(threads_));  // one allocation per check, not per step

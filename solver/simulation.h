@@ -166,7 +166,7 @@ class Simulation {
   struct alignas(64) ThreadScratch {  // one per thread, on cache lines of its own
     std::vector<double> fx, fy, fz, tx, ty, tz, q;  // halo, indexed by particle
     double plastic = 0, viscous = 0, friction = 0, broken = 0, heat = 0, v2max = 0;
-    double external_power = 0;  // the prescribed particles' share in the thread's rows [W]
+    double external_power = 0;  // external_power_of the thread's rows [W]
     bool halo_dirty = false;    // the last force pass wrote into the halo (else it is all zero)
     std::size_t broken_count = 0;
   };
@@ -181,7 +181,7 @@ class Simulation {
   void evaluate_forces();
   void verlet_steps(std::uint64_t n);
   void fold_thread_sums();
-  [[nodiscard]] double external_power_share(int t) const;
+  [[nodiscard]] double external_power_of(std::uint32_t a, std::uint32_t b) const;
   void fold_external_power();
   void heat_passes();
   void drift(int t);
