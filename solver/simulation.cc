@@ -439,6 +439,22 @@ void Simulation::partition_rows() {
     }
     late_gather_end_[static_cast<std::size_t>(t)] = late;
   }
+  // Where each thread turns to its boundary rods: halfway through its other rods.
+  boundary_turn_.assign(static_cast<std::size_t>(threads_), 0);
+  for (int t = 0; t < threads_; ++t) {
+    const std::uint32_t a = rows_[static_cast<std::size_t>(t)], boundary = boundary_start_[static_cast<std::size_t>(t)];
+    const std::uint32_t half = rods_.row_start[a] + (rods_.row_start[boundary] - rods_.row_start[a]) / 2;
+    std::uint32_t turn = a;
+    while (turn < boundary && rods_.row_start[turn] < half) ++turn;
+    boundary_turn_[static_cast<std::size_t>(t)] = turn;
+  }
+  // Listed pairs across the rows make the contact pass write into halos, which costs the time
+  // loop two barriers per step (verlet_steps); a bonded solid, as a rule, has none.
+  crossing_pairs_ = 0;
+  for (int t = 0; t < threads_; ++t) {
+    const std::uint32_t a = rows_[static_cast<std::size_t>(t)], b = rows_[static_cast<std::size_t>(t) + 1];
+    for (std::uint32_t k = nl_.row_start[a]; k < nl_.row_start[b]; ++k) crossing_pairs_ += nl_.second[k] >= b ? 1 : 0;
+  }
 }
 
 // ---- helpers ------------------------------------------------------------------------------
@@ -572,13 +588,11 @@ void Simulation::kick(int t) {
   }
 }
 
-void Simulation::drift(int t) {
-  // First half kick and drift of the thread's rows; the forces are zeroed on the way for the
-  // next evaluation, the rod pass's mirrors refreshed, and the fastest speed bounds how far
-  // anything moved.
+double Simulation::drift_rows(std::uint32_t a, std::uint32_t b) {
+  // First half kick and drift of rows [a, b); the forces are zeroed on the way for the next
+  // evaluation and the rod pass's mirrors refreshed. Returns the largest squared speed.
   const double h = 0.5 * dt_, dt = dt_;
   Particles& p = p_;
-  const std::size_t a = rows_[static_cast<std::size_t>(t)], b = rows_[static_cast<std::size_t>(t) + 1];
   double* __restrict x = p.x.data();
   double* __restrict y = p.y.data();
   double* __restrict z = p.z.data();
@@ -604,20 +618,37 @@ void Simulation::drift(int t) {
     const double v2 = ux * ux + uy * uy + uz * uz;
     v2max = v2 > v2max ? v2 : v2max;
   }
-  scratch_[static_cast<std::size_t>(t)].v2max = v2max;
-  if (!torques_possible()) return;  // the torques are zero already
-  double* __restrict wx = p.wx.data();
-  double* __restrict wy = p.wy.data();
-  double* __restrict wz = p.wz.data();
-  double* __restrict tx = p.tx.data();
-  double* __restrict ty = p.ty.data();
-  double* __restrict tz = p.tz.data();
-  const double* __restrict ii = inv_inertia_.data();
-  for (std::size_t i = a; i < b; ++i) {
-    const double u = h * ii[i];
-    wx[i] += u * tx[i], wy[i] += u * ty[i], wz[i] += u * tz[i];
-    tx[i] = 0, ty[i] = 0, tz[i] = 0;
+  return v2max;
+}
+
+void Simulation::drift(int t, int slot) {
+  // The thread's rows drift, those that lower threads' rods read first (they are the rows
+  // that gather late), so that those threads wait as little as possible for them; the
+  // fastest speed bounds how far anything moved.
+  const std::size_t ts = static_cast<std::size_t>(t);
+  const std::uint32_t a = rows_[ts], late = late_gather_end_[ts], b = rows_[ts + 1];
+  ReadyFlag& ready = ready_[ts];
+  double v2max = drift_rows(a, late);
+  ready.reach_drifts.fetch_add(1, std::memory_order_release);
+  v2max = std::max(v2max, drift_rows(late, b));
+  scratch_[ts].step[slot].v2max = v2max;
+  if (torques_possible()) {  // else the torques are zero already
+    const double h = 0.5 * dt_;
+    Particles& p = p_;
+    double* __restrict wx = p.wx.data();
+    double* __restrict wy = p.wy.data();
+    double* __restrict wz = p.wz.data();
+    double* __restrict tx = p.tx.data();
+    double* __restrict ty = p.ty.data();
+    double* __restrict tz = p.tz.data();
+    const double* __restrict ii = inv_inertia_.data();
+    for (std::size_t i = a; i < b; ++i) {
+      const double u = h * ii[i];
+      wx[i] += u * tx[i], wy[i] += u * ty[i], wz[i] += u * tz[i];
+      tx[i] = 0, ty[i] = 0, tz[i] = 0;
+    }
   }
+  ready.drifts.fetch_add(1, std::memory_order_release);
 }
 
 void Simulation::refresh_mirrors(std::uint32_t a, std::uint32_t b) {
@@ -641,6 +672,7 @@ void Simulation::update_neighbors(double moved) {
   const double half_skin = 0.5 * nl_.skin();
   if (rebuild_requested_ || displacement_bound_ > half_skin) {
     if (rebuild_requested_ || nl_.needs_rebuild(p_)) {
+      flush_heat_halos();  // before the rows move
       nl_.build(p_, rods_, nl_.skin(), periodic_y());
       partition_rows();
       displacement_bound_ = 0;
@@ -652,44 +684,19 @@ void Simulation::update_neighbors(double moved) {
   }
 }
 
-void Simulation::force_pass(int t) {
-  const PeriodicY per = periodic_y();
-  ThreadScratch& s = scratch_[static_cast<std::size_t>(t)];
-  const std::uint32_t a = rows_[static_cast<std::size_t>(t)], b = rows_[static_cast<std::size_t>(t) + 1];
-  const std::uint32_t halo_end = halo_end_[static_cast<std::size_t>(t)];
-  Particles& p = p_;
-  double* const fx = p.fx.data();
-  double* const fy = p.fy.data();
-  double* const fz = p.fz.data();
-  double* const hfx = s.fx.data();
-  double* const hfy = s.fy.data();
-  double* const hfz = s.fz.data();
-  double* const hq = s.q.data();
-  // Outside [b, halo_end) the halo is always zero (partition_rows clears it); inside, only a
-  // pass that scattered into it leaves anything to clear. A bonded solid, as a rule, does not.
-  if (s.halo_dirty) {
-    for (std::uint32_t k = b; k < halo_end; ++k) {
-      s.fx[k] = s.fy[k] = s.fz[k] = s.tx[k] = s.ty[k] = s.tz[k] = s.q[k] = 0;
-    }
-  }
-  bool halo_written = false;
-  const double* const x = p.x.data();
-  const double* const y = p.y.data();
-  const double* const z = p.z.data();
-  const double* const vx = p.vx.data();
-  const double* const vy = p.vy.data();
-  const double* const vz = p.vz.data();
-  const RodLawCoefficients law = rod_law_;
-  const double beta_half = options_.heat.enabled ? 0.5 * options_.heat.taylor_quinney : 0.0;
-  double plastic = 0, viscous_power = 0, broken = 0, heat = 0;
-  std::size_t broken_count = 0;
-
-  const std::uint32_t late = late_gather_end_[static_cast<std::size_t>(t)];
-  const std::uint32_t boundary = boundary_start_[static_cast<std::size_t>(t)];
-
+RodPassSums Simulation::rod_pass(int t) {
   // Rods (eq. 3-5), in chunks of rows small enough that the chunk's buffer of rod forces is
-  // still in cache when its particles gather it (solver/rod_pass.h).
+  // still in cache when its particles gather it (solver/rod_pass.h). The rods read positions
+  // and velocities only, through the mirrors, so they need no other thread's rows but those
+  // that their boundary rods reach, which the higher threads drift first.
+  const std::size_t ts = static_cast<std::size_t>(t);
+  ThreadScratch& s = scratch_[ts];
+  const std::uint32_t a = rows_[ts], b = rows_[ts + 1];
+  const std::uint32_t late = late_gather_end_[ts], boundary = boundary_start_[ts], turn = boundary_turn_[ts];
+  Particles& p = p_;
+  const double beta_half = options_.heat.enabled ? 0.5 * options_.heat.taylor_quinney : 0.0;
   const auto clock0 = Clock::now();
+  RodPassSums sums;
   {
     RodPass pass;
     pass.pos = position_mirror_.data(), pass.vel = velocity_mirror_.data();
@@ -699,29 +706,78 @@ void Simulation::force_pass(int t) {
     pass.plastic_strain = rods_.plastic_strain.data(), pass.plastic_work = rods_.plastic_work.data();
     pass.broken = rods_.broken.data();
     pass.g = rod_force_.data();
-    pass.pending_heat = heat_pending_.data(), pass.halo_heat = hq, pass.own_end = b;
-    pass.law = law, pass.periodic = per;
+    pass.pending_heat = heat_pending_.data(), pass.halo_heat = s.q.data(), pass.own_end = b;
+    pass.law = rod_law_, pass.periodic = periodic_y();
     pass.bonded_hertz = options_.contact.bonded_pairs;
     pass.hertz_modulus = 4.0 / 3.0 * hertz_.effective_modulus;
     pass.taylor_quinney_half = beta_half;
-    RodPassSums sums;
-    // The boundary rows first, so that the higher threads never wait for them; then the rest
-    // chunk by chunk, each gathered while its buffer is in cache; then the boundary's gather.
-    if (boundary < b) rod_forces(pass, rods_.row_start[boundary], rods_.row_start[b], sums);
-    ready_[static_cast<std::size_t>(t)].boundary_passes.fetch_add(1, std::memory_order_release);
+    // The boundary rows (whose rods reach a higher thread's rows) once the higher threads have
+    // drifted the rows they reach; announced, for the higher threads' late gather.
+    const auto boundary_rods = [&] {
+      if (boundary < b) {
+        const std::uint64_t drifts = ready_[ts].reach_drifts.load(std::memory_order_relaxed);
+        for (int u = t + 1; u < threads_; ++u) wait_for_count(ready_[static_cast<std::size_t>(u)].reach_drifts, drifts);
+        rod_forces(pass, rods_.row_start[boundary], rods_.row_start[b], sums);
+      }
+      ready_[ts].boundary_passes.fetch_add(1, std::memory_order_release);
+    };
+    // The other rows chunk by chunk, each gathered while its buffer is in cache, with the
+    // boundary's rods halfway (boundary_turn_); then the boundary's gather.
     constexpr std::uint32_t kChunkRows = 128;
+    bool boundary_done = false;
     for (std::uint32_t c0 = a; c0 < boundary;) {
+      if (!boundary_done && c0 >= turn) boundary_rods(), boundary_done = true;
       const std::uint32_t c1 = std::min(boundary, c0 + kChunkRows);
       rod_forces(pass, rods_.row_start[c0], rods_.row_start[c1], sums);
       gather_rod_forces(std::max(c0, late), c1);
       c0 = c1;
     }
+    if (!boundary_done) boundary_rods();
     gather_rod_forces(std::max(boundary, late), b);
-    plastic = sums.plastic, viscous_power = sums.viscous_power, broken = sums.broken, heat = sums.heat;
-    broken_count = sums.broken_count;
-    halo_written = halo_written || sums.halo_written;
   }
+  // The particles with incoming rods from lower threads, once those threads' boundary rods
+  // are done. Until they are, the lower threads do not drift these rows again either: the
+  // next drift of this thread waits on nothing, so it is this wait that keeps the lower
+  // threads' boundary rods from reading rows that have moved on.
+  if (late > a) {
+    const std::uint64_t passes = ready_[ts].boundary_passes.load(std::memory_order_relaxed);
+    for (int u = 0; u < t; ++u) wait_for_count(ready_[static_cast<std::size_t>(u)].boundary_passes, passes);
+    gather_rod_forces(a, late);
+  }
+  if (sums.halo_written) s.heat_halo_dirty = true;
   if (t == 0) phases_.rods += seconds_since(clock0);
+  return sums;
+}
+
+void Simulation::contact_pass(int t, int slot, const RodPassSums& rods) {
+  // Hertz contacts between listed, non-bonded pairs; then the step's sums of the thread.
+  const PeriodicY per = periodic_y();
+  const std::size_t ts = static_cast<std::size_t>(t);
+  ThreadScratch& s = scratch_[ts];
+  const std::uint32_t a = rows_[ts], b = rows_[ts + 1];
+  const std::uint32_t halo_end = halo_end_[ts];
+  Particles& p = p_;
+  double* const fx = p.fx.data();
+  double* const fy = p.fy.data();
+  double* const fz = p.fz.data();
+  double* const hfx = s.fx.data();
+  double* const hfy = s.fy.data();
+  double* const hfz = s.fz.data();
+  double* const hq = s.q.data();
+  // Outside [b, halo_end) the force halo is always zero (partition_rows clears it); inside,
+  // only a pass that scattered into it leaves anything to clear (the higher threads added it
+  // into their rows before this pass: verlet_steps). The heat halo waits for flush_heat_halos.
+  if (s.halo_dirty) {
+    for (std::uint32_t k = b; k < halo_end; ++k) s.fx[k] = s.fy[k] = s.fz[k] = s.tx[k] = s.ty[k] = s.tz[k] = 0;
+  }
+  bool halo_written = false, heat_halo_written = false;
+  const double* const x = p.x.data();
+  const double* const y = p.y.data();
+  const double* const z = p.z.data();
+  const double* const vx = p.vx.data();
+  const double* const vy = p.vy.data();
+  const double* const vz = p.vz.data();
+  double heat = rods.heat;
 
   // Hertz contacts between listed, non-bonded pairs.
   const auto clock1 = Clock::now();
@@ -785,7 +841,12 @@ void Simulation::force_pass(int t) {
           const double qh = friction_heat_half * tu.slip_work;
           heat += 2.0 * qh;
           heat_pending_[i] += qh;
-          if (j < b) heat_pending_[j] += qh; else hq[j] += qh;
+          if (j < b) {
+            heat_pending_[j] += qh;
+          } else {
+            hq[j] += qh;
+            heat_halo_written = true;
+          }
           gx += tu.fx, gy += tu.fy, gz += tu.fz;
           // torque on i: (ri n) x F_t; on j: (-rj n) x (-F_t) = rj n x F_t
           const double cx = ny * tu.fz - nz * tu.fy, cy = nz * tu.fx - nx * tu.fz, cz = nx * tu.fy - ny * tu.fx;
@@ -806,22 +867,15 @@ void Simulation::force_pass(int t) {
     }
   }
   if (t == 0) phases_.contacts += seconds_since(clock1);
-
-  // The particles with incoming rods from lower threads, once those threads' boundary rods
-  // are done: every thread makes the same number of force passes, so its own count is the
-  // one to wait for. They are done long since, as a rule: each thread computes them first.
-  if (late > a) {
-    const std::uint64_t pass_count = ready_[static_cast<std::size_t>(t)].boundary_passes.load(std::memory_order_relaxed);
-    for (int u = 0; u < t; ++u) wait_for_count(ready_[static_cast<std::size_t>(u)].boundary_passes, pass_count);
-    gather_rod_forces(a, late);
-  }
   s.halo_dirty = halo_written;
-  s.plastic = plastic;
-  s.viscous = viscous_power * dt_ + contact_viscous;
-  s.friction = friction;
-  s.broken = broken;
-  s.broken_count = broken_count;
-  s.heat = heat;
+  if (heat_halo_written) s.heat_halo_dirty = true;
+  StepSums& out = s.step[slot];
+  out.plastic = rods.plastic;
+  out.viscous = rods.viscous_power * dt_ + contact_viscous;
+  out.friction = friction;
+  out.broken = rods.broken;
+  out.broken_count = rods.broken_count;
+  out.heat = heat;
 }
 
 void Simulation::reduce_halo(int t) {
@@ -836,14 +890,33 @@ void Simulation::reduce_halo(int t) {
     for (std::uint32_t k = lo; k < hi; ++k) {
       p.fx[k] += s.fx[k], p.fy[k] += s.fy[k], p.fz[k] += s.fz[k];
       p.tx[k] += s.tx[k], p.ty[k] += s.ty[k], p.tz[k] += s.tz[k];
-      heat_pending_[k] += s.q[k];
     }
   }
 }
 
-void Simulation::fold_thread_sums() {
+void Simulation::flush_heat_halos() {
+  // The heat that the threads booked on other threads' rows, into the pending heat, in
+  // thread order; only where no thread is running (the heat is read at heat steps, by
+  // energy() and by checkpoints, all after this), and before the rows move.
+  for (std::size_t u = 0; u < scratch_.size(); ++u) {
+    ThreadScratch& s = scratch_[u];
+    if (!s.heat_halo_dirty) continue;
+    for (std::uint32_t k = rows_[u + 1]; k < halo_end_[u]; ++k) heat_pending_[k] += s.q[k], s.q[k] = 0;
+    s.heat_halo_dirty = false;
+  }
+}
+
+void Simulation::wait_for_drifts(int t) const {
+  const std::uint64_t drifts = ready_[static_cast<std::size_t>(t)].drifts.load(std::memory_order_relaxed);
+  for (int u = 0; u < threads_; ++u) {
+    if (u != t) wait_for_count(ready_[static_cast<std::size_t>(u)].drifts, drifts);
+  }
+}
+
+void Simulation::fold_thread_sums(int slot) {
   // The step's energy terms from the threads' force passes, in thread order.
-  for (const ThreadScratch& s : scratch_) {
+  for (const ThreadScratch& t : scratch_) {
+    const StepSums& s = t.step[slot];
     plastic_ += s.plastic, viscous_ += s.viscous, friction_ += s.friction, broken_energy_ += s.broken;
     heat_generated_ += s.heat;
     if (s.broken_count > 0) {
@@ -864,10 +937,10 @@ double Simulation::external_power_of(std::uint32_t a, std::uint32_t b) const {
   return power;
 }
 
-void Simulation::fold_external_power() {
+void Simulation::fold_external_power(int slot) {
   // The trapezoid of the power over the last step, from the threads' shares in thread order.
   double power = 0;
-  for (const ThreadScratch& s : scratch_) power += s.external_power;
+  for (const ThreadScratch& s : scratch_) power += s.step[slot].external_power;
   external_ += 0.5 * dt_ * (external_power_ + power);
   external_power_ = power;
 }
@@ -888,76 +961,100 @@ void Simulation::adopt_thread_count(int threads) {
 void Simulation::evaluate_forces() {
   // The forces of the present state without a step (a run's first evaluation): nothing
   // drifted, so the rod pass's mirrors are refreshed first.
+  const int slot = static_cast<int>(step_ & 1);
   on_each_thread([&](int t) {
     const bool parallel = threads_ > 1;
     const std::size_t ts = static_cast<std::size_t>(t);
     refresh_mirrors(rows_[ts], rows_[ts + 1]);
     thread_barrier(parallel);
-    force_pass(t);
+    const RodPassSums rods = rod_pass(t);
+    contact_pass(t, slot, rods);
     thread_barrier(parallel);
     reduce_halo(t);
   });
-  fold_thread_sums();
+  fold_thread_sums(slot);
+  flush_heat_halos();
   if (!bodies_.empty()) mesh_pass();
 }
 
 void Simulation::verlet_steps(std::uint64_t n) {
-  // n velocity-Verlet steps in one parallel region, so that the threads meet only where the
-  // data demands it: a region costs about two barriers (bench/openmp_sync). Per step: drift;
-  // (barrier) the neighbour check on thread 0, with a barrier after it only when the list may
-  // have to be rebuilt (then the rows move too); forces, whose rods wait for a lower thread
-  // only through its ready flag (force_pass); (barrier) each thread adds the lower threads'
-  // halos into its rows, when they wrote any, and kicks them. Meshes add a serial pass before
-  // the kick, between two barriers; a heat step runs the conduction on thread 0 between two
-  // more. Every thread keeps its own copy of the neighbour decision's inputs, computed alike
-  // from the same data, so none reads what thread 0 writes between two barriers. The
-  // prescribed particles' power is summed per thread and folded in at the next barrier, in
-  // thread order.
+  // n velocity-Verlet steps in one parallel region. The threads meet only where the data
+  // demands it: a region costs about two barriers (bench/openmp_sync), and each barrier costs
+  // a thread every delay that the other threads met since the last one. Per step:
+  //  - drift, the rows that lower threads' rods read first (drift);
+  //  - rods, behind two flags: a thread's boundary rods wait for the higher threads to have
+  //    drifted what they reach, its late gather for the lower threads' boundary rods
+  //    (rod_pass). So a thread may run up to about half a step ahead of its neighbours;
+  //  - the neighbour decision, from every thread's largest drift speed: each waits until
+  //    every other has drifted (the rods do not read the list, so this comes late and rarely
+  //    waits). A rebuild takes two barriers and moves the rows, all rods being done;
+  //  - contacts, then the kick. Only listed pairs across the rows (crossing_pairs_) or meshes
+  //    make the threads meet at a barrier before the decision and another after the
+  //    contacts, where each adds the lower threads' halos into its rows; meshes add a
+  //    serial pass before the kick between two more;
+  //  - a heat step runs the conduction on thread 0 between two barriers.
+  // Thread 0 folds a step's sums into the book at the next step's decision (or at a heat
+  // step, or after the region), in thread order. Two slots of sums are enough: a thread
+  // writes step k's sums (but its drift speed) only after its decision of step k, which
+  // waits until every other thread has drifted for step k, that is, has finished step k-1
+  // and read everything of step k-2. Every thread keeps its own copy of the neighbour
+  // decision's inputs, computed alike from the same data, and reads nothing that thread 0
+  // writes but between two barriers.
   const bool meshes = !bodies_.empty();
   const bool prescribed = !prescribed_.empty();
   const bool heat = options_.heat.enabled;
   const double half_skin = 0.5 * nl_.skin();
   const std::uint64_t step0 = step_;
-  bool power_due = false;  // thread 0's: the last step's power shares are not folded in yet
+  bool fold_due = false;  // thread 0's: the last step's sums are not in the book yet
+  const auto fold_step = [&](int slot) {
+    fold_thread_sums(slot);
+    if (prescribed) fold_external_power(slot);
+  };
   on_each_thread([&](int t) {
     const bool parallel = threads_ > 1;
     const std::size_t ts = static_cast<std::size_t>(t);
     double bound = displacement_bound_;
     bool requested = rebuild_requested_;
     for (std::uint64_t k = 0; k < n; ++k) {
+      const int slot = static_cast<int>((step0 + k) & 1), last = slot ^ 1;
       const auto t0 = Clock::now();
-      drift(t);
-      thread_barrier(parallel);
-      if (t == 0 && power_due) fold_external_power(), power_due = false;
+      drift(t, slot);
+      if (t == 0) phases_.integration += seconds_since(t0);
+      const RodPassSums rods = rod_pass(t);
+      const auto t1 = Clock::now();
+      if (meshes || crossing_pairs_ > 0) {
+        thread_barrier(parallel);
+      } else {
+        wait_for_drifts(t);
+      }
+      if (t == 0 && fold_due) fold_step(last), fold_due = false;
       double v2max = 0;
-      for (const ThreadScratch& s : scratch_) v2max = std::max(v2max, s.v2max);
+      for (const ThreadScratch& s : scratch_) v2max = std::max(v2max, s.step[slot].v2max);
+      if (k > 0) {  // rods broken in the last step enter the contact search
+        for (const ThreadScratch& s : scratch_) requested = requested || s.step[last].broken_count > 0;
+      }
       const double moved = std::sqrt(v2max) * dt_;
       // A quiet step is one that cannot rebuild: update_neighbors' own test, evaluated alike.
       const bool quiet = !requested && !(bound + moved > half_skin);
       if (t == 0) {
-        phases_.integration += seconds_since(t0);
-        if (meshes) move_bodies();  // the meshes only: force_pass does not read them
-        const auto t1 = Clock::now();
-        if (quiet) {
-          displacement_bound_ = bound + moved;
-        } else {
-          update_neighbors(moved);
-        }
-        phases_.neighbor += seconds_since(t1);
+        if (meshes) move_bodies();  // the meshes only: the force passes do not read them
+        if (quiet) displacement_bound_ = bound + moved;
       }
       if (quiet) {
         bound += moved;
       } else {
         thread_barrier(parallel);
+        if (t == 0) update_neighbors(moved);
+        thread_barrier(parallel);
         bound = displacement_bound_, requested = rebuild_requested_;
       }
-      force_pass(t);
-      thread_barrier(parallel);
+      if (t == 0) phases_.neighbor += seconds_since(t1);
+      contact_pass(t, slot, rods);
       const auto t2 = Clock::now();
-      reduce_halo(t);
-      if (!meshes) kick(t);
-      for (const ThreadScratch& s : scratch_) requested = requested || s.broken_count > 0;
-      if (t == 0) fold_thread_sums();
+      if (meshes || crossing_pairs_ > 0) {
+        thread_barrier(parallel);
+        reduce_halo(t);
+      }
       if (meshes) {
         thread_barrier(parallel);
         if (t == 0) {
@@ -966,26 +1063,28 @@ void Simulation::verlet_steps(std::uint64_t n) {
           phases_.meshes += seconds_since(t3);
         }
         thread_barrier(parallel);
-        kick(t);
       }
-      if (prescribed) scratch_[ts].external_power = external_power_of(rows_[ts], rows_[ts + 1]);
+      kick(t);
+      if (prescribed) scratch_[ts].step[slot].external_power = external_power_of(rows_[ts], rows_[ts + 1]);
       if (t == 0) {
         phases_.integration += seconds_since(t2);
         time_ += dt_;
         ++step_;
-        power_due = prescribed;
+        fold_due = true;
       }
       if (heat && (step0 + k + 1) % static_cast<std::uint64_t>(heat_interval_) == 0) {
         thread_barrier(parallel);
         if (t == 0) {
-          if (power_due) fold_external_power(), power_due = false;
+          fold_step(slot), fold_due = false;
+          flush_heat_halos();
           heat_passes();
         }
         thread_barrier(parallel);
       }
     }
   });
-  if (power_due) fold_external_power();  // the last step's, once every thread has left the region
+  if (fold_due) fold_step(static_cast<int>((step_ - 1) & 1));  // the last step's, once every thread has left
+  flush_heat_halos();
 }
 
 void Simulation::heat_pass(double h) {

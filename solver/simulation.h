@@ -163,12 +163,21 @@ class Simulation {
 
  private:
   Simulation();  // defined where NewmarkWorkspace is complete (simulation_newmark.cc)
-  struct alignas(64) ThreadScratch {  // one per thread, on cache lines of its own
-    std::vector<double> fx, fy, fz, tx, ty, tz, q;  // halo, indexed by particle
-    double plastic = 0, viscous = 0, friction = 0, broken = 0, heat = 0, v2max = 0;
-    double external_power = 0;  // external_power_of the thread's rows [W]
-    bool halo_dirty = false;    // the last force pass wrote into the halo (else it is all zero)
+  // A thread's share of one step: its energy terms [J], its rows' external power [W] and
+  // their largest squared drift speed [m^2/s^2].
+  struct StepSums {
+    double plastic = 0, viscous = 0, friction = 0, broken = 0, heat = 0;
+    double external_power = 0, v2max = 0;
     std::size_t broken_count = 0;
+  };
+  struct alignas(64) ThreadScratch {  // one per thread, on cache lines of its own
+    std::vector<double> fx, fy, fz, tx, ty, tz;  // halo forces and torques, indexed by particle
+    std::vector<double> q;                       // halo heat [J], indexed by particle
+    // By the step's parity: the other threads read a step's sums while this thread is on
+    // the next step already (verlet_steps says why two are enough).
+    StepSums step[2];
+    bool halo_dirty = false;       // the last contact pass wrote forces into the halo
+    bool heat_halo_dirty = false;  // q holds heat that flush_heat_halos has not moved yet
   };
 
   std::optional<ParameterError> set_up();
@@ -180,14 +189,20 @@ class Simulation {
   void size_thread_scratch();
   void evaluate_forces();
   void verlet_steps(std::uint64_t n);
-  void fold_thread_sums();
+  void fold_thread_sums(int slot);
   [[nodiscard]] double external_power_of(std::uint32_t a, std::uint32_t b) const;
-  void fold_external_power();
+  void fold_external_power(int slot);
   void heat_passes();
-  void drift(int t);
+  void drift(int t, int slot);
+  [[nodiscard]] double drift_rows(std::uint32_t a, std::uint32_t b);
   void update_neighbors(double moved);
   void move_bodies();
-  void force_pass(int t);
+  // A force evaluation in two parts: the rods (which do not read the neighbour list, so
+  // they run before the neighbour decision), then the listed contacts and the step's sums.
+  [[nodiscard]] RodPassSums rod_pass(int t);
+  void contact_pass(int t, int slot, const RodPassSums& rods);
+  void wait_for_drifts(int t) const;
+  void flush_heat_halos();
   // Particles [a, b) add their rods' forces from the per-rod buffer (the second half of the
   // rod pass, solver/rod_pass.h): their own rows' g, less their incoming rods' g.
   void gather_rod_forces(std::uint32_t a, std::uint32_t b);
@@ -245,9 +260,17 @@ class Simulation {
   // thread's rows: they gather last, once every lower thread has published its boundary rods,
   // rows [boundary_start_[u], rows_[u+1]) (the only rows whose rods leave u's rows), which
   // each thread computes first in its force pass and announces through its ready flag.
-  std::vector<std::uint32_t> late_gather_end_, boundary_start_;
+  // A thread computes its boundary rods once it is halfway through the rest, at row
+  // boundary_turn_[t], so that it may run up to half a rod pass ahead of or behind its
+  // neighbours before either waits for the other.
+  std::vector<std::uint32_t> late_gather_end_, boundary_start_, boundary_turn_;
+  std::size_t crossing_pairs_ = 0;  // listed pairs whose two particles lie in different threads' rows
+  // Counters that the threads raise (release) and wait on (acquire). Every thread drifts and
+  // evaluates as often as every other, so its own count is the one to wait for.
   struct alignas(64) ReadyFlag {
     std::atomic<std::uint64_t> boundary_passes{0};  // force passes whose boundary rods are done
+    std::atomic<std::uint64_t> reach_drifts{0};     // drifts of the rows that lower threads' rods read
+    std::atomic<std::uint64_t> drifts{0};           // drifts of all the thread's rows
   };
   std::unique_ptr<ReadyFlag[]> ready_;
 
