@@ -4,7 +4,9 @@
 // bit for bit; and forces that one thread scatters into another thread's rows must arrive.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 #include <tuple>
 
 #include "impact_fixture.h"
@@ -171,6 +173,54 @@ TEST(TimeLoopHalo, ContactForcesBetweenTwoThreadsRowsReachBothSides) {
     EXPECT_LT(worst / 6e-3, 1e-9) << threads << " threads";
   }
   EXPECT_NEAR(momentum_x(q, 0, q.size()) / start, 1.0, 1e-12);
+}
+
+
+// A bonded bar pulled along its length until its rods yield: the plastic heat of the rods
+// that join two threads' rows is booked on the higher thread's particles through the lower
+// thread's halo, which waits there until a heat step (simulation.cc, flush_heat_halos). No
+// listed pairs, so the threads run on flags alone.
+std::unique_ptr<Simulation> pulled_bar(int threads) {
+  const double r = 0.4e-3, a = fcc_lattice_constant(r);
+  Particles p;
+  add_fcc_block(p, {.radius = r, .size_x = 2 * a, .size_y = 2 * a, .size_z = 8 * a});
+  SimulationOptions o;
+  o.rods.max_strain = 0.5;  // yield, harden, never break
+  o.heat.max_interval = 50;
+  o.threads = threads;
+  ParameterError error;
+  auto sim = Simulation::create(std::move(p), o, &error);
+  EXPECT_NE(sim, nullptr) << error.message();
+  sim->fix(sim->select([&](double, double, double z) { return z < 0.1 * a; }));
+  sim->prescribe_velocity(sim->select([&](double, double, double z) { return z > 7.4 * a; }), {0, 0, 4.0});
+  RunControl c;
+  c.max_steps = 2000;
+  c.check_interval = 333;
+  const RunReport rep = sim->run(c);
+  EXPECT_TRUE(rep.ok()) << rep.message;
+  return sim;
+}
+
+TEST(TimeLoopHeat, PlasticHeatOfRodsAcrossTwoThreadsRowsIsBookedOnBothEnds) {
+  auto one = pulled_bar(1);
+  const EnergyBook e1 = one->energy();
+  ASSERT_GT(e1.plastic, 0.0);
+  ASSERT_GT(e1.heat_generated, 0.0);
+  EXPECT_EQ(one->neighbors().second.size(), 0u);  // no contacts: the flags-only loop
+  const std::vector<double>& t1 = one->particles().temperature;
+  const double rise = *std::max_element(t1.begin(), t1.end()) - *std::min_element(t1.begin(), t1.end());
+  ASSERT_GT(rise, 0.0);
+  for (int threads : {1, 2, 3}) {
+    auto many = pulled_bar(threads);
+    const EnergyBook e = many->energy();
+    // Every joule of plastic heat is in some particle (or still pending): none left in a halo.
+    EXPECT_NEAR(e.heat / e.heat_generated, 1.0, 1e-12) << threads << " threads";
+    EXPECT_NEAR(e.plastic / e1.plastic, 1.0, 1e-9) << threads << " threads";
+    const std::vector<double>& t = many->particles().temperature;
+    double worst = 0;
+    for (std::size_t i = 0; i < t.size(); ++i) worst = std::max(worst, std::abs(t[i] - t1[i]));
+    EXPECT_LT(worst / rise, 1e-9) << threads << " threads";
+  }
 }
 
 }  // namespace
