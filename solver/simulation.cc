@@ -400,7 +400,7 @@ void Simulation::partition_rows() {
     rows_[static_cast<std::size_t>(t)] = static_cast<std::uint32_t>(i);
   }
   rows_[static_cast<std::size_t>(threads_)] = static_cast<std::uint32_t>(n);
-  // The halos start clear: force_pass clears only the range it scattered into.
+  // The halos start clear: contact_pass clears only the range it scattered into.
   for (ThreadScratch& s : scratch_) {
     for (auto* v : {&s.fx, &s.fy, &s.fz, &s.tx, &s.ty, &s.tz, &s.q}) std::fill(v->begin(), v->end(), 0.0);
     s.halo_dirty = false;

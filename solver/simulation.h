@@ -259,7 +259,7 @@ class Simulation {
   // Thread t's particles [rows_[t], late_gather_end_[t]) have incoming rods in a lower
   // thread's rows: they gather last, once every lower thread has published its boundary rods,
   // rows [boundary_start_[u], rows_[u+1]) (the only rows whose rods leave u's rows), which
-  // each thread computes first in its force pass and announces through its ready flag.
+  // each thread computes in its rod pass (at boundary_turn_) and announces through its ready flag.
   // A thread computes its boundary rods once it is halfway through the rest, at row
   // boundary_turn_[t], so that it may run up to half a rod pass ahead of or behind its
   // neighbours before either waits for the other.
