@@ -29,12 +29,21 @@ CharpyScenario::CharpyScenario() {
                             "particle_radius", "packing", "seed", "workpiece_length", "workpiece_height",
                             "workpiece_width", "notch_depth", "notch_angle", "span", "hammer_velocity", "hammer_mass",
                             "time_step_safety", "end_time"});
-  // quick: the full-size specimen with 1 mm spheres (about 1,400 particles): coarse, but the
-  // bar, notch and span keep their size, so the absorbed energy stays of the real order and a
-  // calibration of max_strain can reach 6.99 J on it.
-  presets_["quick"] = {{"particle_radius", 1e-3}, {"time_step_safety", 0.7}};
-  // paper: Table 14.3's regular specimen (r = 0.4 mm, about 16,000 particles in 10 x 10 x 55 mm).
-  presets_["paper"] = {{"particle_radius", 0.4e-3}, {"time_step_safety", 0.5}};
+  // Both presets break the bar as the chapter's does: beam bonds with bonded Hertz (the
+  // chapter's central rods fold it about a pin joint and never separate it; docs/validation.md,
+  // charpy, issue 17), and max_strain meant at the paper's 0.4 mm spheres (crack band scaling),
+  // so a max_strain calibrated on quick carries over to paper. Beam bonds need half the rods'
+  // time_step_safety for an energy book within 1e-3 (their yield and breaks are not smooth).
+  // quick: the full-size specimen with 1 mm spheres (1,240 particles): coarse, but the bar,
+  // notch and span keep their size, and with the scaling it absorbs the paper bar's energy
+  // within 10 % at max_strain 0.07-0.09.
+  presets_["quick"] = {{"particle_radius", 1e-3},        {"time_step_safety", 0.35},
+                       {"bond_model", std::string("beam")}, {"bonded_contact", 1.0},
+                       {"max_strain_radius", 0.4e-3}};
+  // paper: Table 14.3's regular specimen (r = 0.4 mm, 15,642 particles in 10 x 10 x 55 mm).
+  presets_["paper"] = {{"particle_radius", 0.4e-3},       {"time_step_safety", 0.25},
+                       {"bond_model", std::string("beam")}, {"bonded_contact", 1.0},
+                       {"max_strain_radius", 0.4e-3}};
   results_ = {{"absorbed_energy", "J"},
               {"absorbed_energy_book", "J"},
               {"peak_force", "N"},

@@ -26,6 +26,17 @@ double scalar(const ScenarioOutput& out, const std::string& name) {
   return 0;
 }
 
+// The chapter's own model on the quick bar: central rods (eq. 3-5), no Hertz between bonded
+// spheres, max_strain at every radius, and the rods' time_step_safety; the presets use beam
+// bonds with bonded Hertz and the crack band scaling instead (charpy.cc).
+ParameterSet chapters_rods(ParameterSet given) {
+  given["bond_model"] = std::string("rod");
+  given["bonded_contact"] = 0.0;
+  given.try_emplace("max_strain_radius", 0.0);
+  given["time_step_safety"] = 0.7;
+  return given;
+}
+
 ScenarioOutput output(const std::variant<ScenarioOutput, ScenarioError>& r) {
   if (auto* e = std::get_if<ScenarioError>(&r)) {
     ADD_FAILURE() << e->message;
@@ -34,8 +45,12 @@ ScenarioOutput output(const std::variant<ScenarioOutput, ScenarioError>& r) {
   return std::get<ScenarioOutput>(r);
 }
 
-TEST(CharpyScenario, AbsorbedEnergyRisesWithMaxStrainAsInFig1413) {
+TEST(CharpyScenario, PresetBarBreaksAndItsEnergyRisesWithMaxStrainAsInFig1413) {
   // The quick specimen at half its width: the trend survives and the run takes half as long.
+  // The preset's beam bonds carry a moment across the last row of spheres under the striker
+  // and break at their extreme fibre (solver/beam_bonds.h), so the bar falls into two pieces
+  // as the chapter's does; the energy book still closes (docs/validation.md, charpy, has the
+  // full-width and paper figures).
   double previous = 0;
   for (double max_strain : {0.07, 0.08, 0.09}) {
     const ScenarioOutput out = output(run_charpy("quick", {{"max_strain", max_strain}, {"workpiece_width", 5e-3}}));
@@ -43,38 +58,11 @@ TEST(CharpyScenario, AbsorbedEnergyRisesWithMaxStrainAsInFig1413) {
     std::printf("max_strain %.2f: absorbed %.3f J, peak %.0f N, broken %g, fractured %g, energy error %.1e\n",
                 max_strain, absorbed, scalar(out, "peak_force"), scalar(out, "broken_rods"), scalar(out, "fractured"),
                 out.provenance.energy_balance_error);
-    EXPECT_GT(absorbed, previous) << max_strain;
-    EXPECT_LT(out.provenance.energy_balance_error, 0.01);
-    // The striker's kinetic-energy loss is the work its contact force did: the energy book's
-    // external work on the specimen, to round-off of the leapfrog pairing (charpy.h).
-    EXPECT_NEAR(scalar(out, "absorbed_energy_book") / absorbed, 1.0, 1e-6);
-    previous = absorbed;
-  }
-}
-
-TEST(CharpyScenario, BeamBondsSeparateTheBarThatTheChaptersRodsOnlyFold) {
-  // With central-force rods the last row of spheres under the striker is a pin joint: the
-  // bar folds and is pushed between the anvils, even when its rods are almost brittle
-  // (max_strain 1.1 times yield_strain). Beam bonds carry a moment across that row and break
-  // at their extreme fibre (solver/beam_bonds.h), so the bar falls into two pieces; the
-  // energy book still closes and the absorbed energy still rises with max_strain. Half-width
-  // quick bars (docs/validation.md, charpy, has the full-width and paper figures).
-  const ParameterSet half{{"workpiece_width", 5e-3}};
-  ParameterSet brittle_rods = half;
-  brittle_rods["max_strain"] = 0.0032;
-  const ScenarioOutput rods = output(run_charpy("quick", brittle_rods));
-  EXPECT_EQ(scalar(rods, "fractured"), 0.0) << "rods that fail in tension only cannot cut the last row";
-  double previous = 0;
-  for (double max_strain : {0.07, 0.09}) {
-    ParameterSet beams = half;
-    beams["bond_model"] = std::string("beam"), beams["bonded_contact"] = 1.0, beams["max_strain"] = max_strain;
-    const ScenarioOutput out = output(run_charpy("quick", beams));
-    const double absorbed = scalar(out, "absorbed_energy");
-    std::printf("beam, max_strain %.2f: absorbed %.3f J, broken %g, fractured %g, energy error %.1e\n", max_strain,
-                absorbed, scalar(out, "broken_rods"), scalar(out, "fractured"), out.provenance.energy_balance_error);
     EXPECT_EQ(scalar(out, "fractured"), 1.0) << max_strain;
     EXPECT_GT(absorbed, previous) << max_strain;
-    EXPECT_LT(out.provenance.energy_balance_error, 0.01);
+    EXPECT_LT(out.provenance.energy_balance_error, 1e-3);
+    // The striker's kinetic-energy loss is the work its contact force did: the energy book's
+    // external work on the specimen, to round-off of the leapfrog pairing (charpy.h).
     EXPECT_NEAR(scalar(out, "absorbed_energy_book") / absorbed, 1.0, 1e-6);
     // The energy split adds up to what the striker lost, to the book's own balance.
     const double split = scalar(out, "plastic_work_broken_bonds") + scalar(out, "plastic_work_intact_bonds") +
@@ -85,28 +73,47 @@ TEST(CharpyScenario, BeamBondsSeparateTheBarThatTheChaptersRodsOnlyFold) {
   }
 }
 
+TEST(CharpyScenario, TheChaptersRodsFoldTheBarEvenWhenAlmostBrittle) {
+  // With central-force rods the last row of spheres under the striker is a pin joint: the
+  // bar folds and is pushed between the anvils, even when its rods break at 1.1 times
+  // yield_strain. This is why the presets use beam bonds.
+  ParameterSet brittle_rods = chapters_rods({{"workpiece_width", 5e-3}});
+  brittle_rods["max_strain"] = 0.0032;
+  const ScenarioOutput rods = output(run_charpy("quick", brittle_rods));
+  EXPECT_EQ(scalar(rods, "fractured"), 0.0) << "rods that fail in tension only cannot cut the last row";
+  EXPECT_GT(scalar(rods, "broken_rods"), 0.0);
+  EXPECT_NEAR(scalar(rods, "absorbed_energy_book") / scalar(rods, "absorbed_energy"), 1.0, 1e-6);
+}
+
 TEST(CharpyScenario, MaxStrainRadiusMakesTheAbsorbedEnergyIndependentOfTheSphereSize) {
   // The crack band scaling (rod_law.h): with a fixed max_strain the model's fracture energy
   // grows with the sphere size (Bazant and Oh 1983; docs/validation.md, charpy); with
   // max_strain held at a reference radius it must not. Half-width quick bars of 1 mm and
-  // 0.7 mm spheres, max_strain 0.08 meant at the paper's 0.4 mm.
-  double fixed[2], scaled[2];
-  int k = 0;
-  for (const double r : {1e-3, 0.7e-3}) {
-    const ParameterSet base{{"workpiece_width", 5e-3}, {"max_strain", 0.08}, {"particle_radius", r}};
-    ParameterSet with = base;
-    with["max_strain_radius"] = 0.4e-3;
-    fixed[k] = scalar(output(run_charpy("quick", base)), "absorbed_energy");
-    scaled[k] = scalar(output(run_charpy("quick", with)), "absorbed_energy");
-    std::printf("r = %.1f mm: %.2f J with max_strain fixed, %.2f J scaled to r = 0.4 mm\n", r * 1e3, fixed[k], scaled[k]);
-    ++k;
+  // 0.7 mm spheres, max_strain 0.08 meant at the paper's 0.4 mm, for the chapter's rods and
+  // for the presets' beam bonds.
+  for (const bool beams : {false, true}) {
+    double fixed[2], scaled[2];
+    int k = 0;
+    for (const double r : {1e-3, 0.7e-3}) {
+      ParameterSet base{{"workpiece_width", 5e-3}, {"max_strain", 0.08}, {"particle_radius", r}, {"max_strain_radius", 0.0}};
+      if (!beams) base = chapters_rods(base);
+      ParameterSet with = base;
+      with["max_strain_radius"] = 0.4e-3;
+      fixed[k] = scalar(output(run_charpy("quick", base)), "absorbed_energy");
+      scaled[k] = scalar(output(run_charpy("quick", with)), "absorbed_energy");
+      std::printf("%s, r = %.1f mm: %.2f J with max_strain fixed, %.2f J scaled to r = 0.4 mm\n", beams ? "beam" : "rod",
+                  r * 1e3, fixed[k], scaled[k]);
+      ++k;
+    }
+    // The setting must show the size effect it removes (measured 1.51 for rods, 1.24 for beams).
+    EXPECT_GT(fixed[0] / fixed[1], beams ? 1.15 : 1.3) << (beams ? "beam" : "rod");
+    // The scaling argument counts bonds across a crack, exact for fine lattices; a 5 mm bar of
+    // 1 mm spheres is 5 layers wide, so the remainder is a quarter at most, and well below the
+    // size effect without it (measured: rods 21.6 / 14.3 J fixed, 6.99 / 8.64 J scaled; beams
+    // 2.18 / 1.76 J fixed, 0.94 / 0.94 J scaled).
+    EXPECT_NEAR(scaled[0] / scaled[1], 1.0, 0.25) << (beams ? "beam" : "rod");
+    EXPECT_LT(std::abs(std::log(scaled[0] / scaled[1])), 0.6 * std::log(fixed[0] / fixed[1])) << (beams ? "beam" : "rod");
   }
-  EXPECT_GT(fixed[0] / fixed[1], 1.3) << "the setting must show the size effect it removes";
-  // The scaling argument counts rods across a crack, exact for fine lattices; a 5 mm bar of
-  // 1 mm spheres is 5 layers wide, so the remainder is a quarter at most, and well below the
-  // size effect without it (measured: 21.6 / 14.3 J fixed, 6.99 / 8.64 J scaled).
-  EXPECT_NEAR(scaled[0] / scaled[1], 1.0, 0.25);
-  EXPECT_LT(std::abs(std::log(scaled[0] / scaled[1])), 0.6 * std::log(fixed[0] / fixed[1]));
 }
 
 TEST(CharpyScenario, AScaledRuptureStrainBelowYieldIsRefusedNamingTheScaling) {

@@ -45,10 +45,13 @@ TEST(PaperPresets, TensileModulusIsTheLatticesE100) {
   EXPECT_LT(out.provenance.energy_balance_error, 0.01);
 }
 
-TEST(PaperPresets, CharpyRegularSpecimenClosesItsBooks) {
+TEST(PaperPresets, CharpyRegularSpecimenBreaksAndClosesItsBooks) {
+  // The preset's beam bonds separate Table 14.3's bar into two pieces, as the chapter's does
+  // (docs/validation.md, charpy); their book closes to 1e-3 at the preset's time_step_safety.
   const ScenarioOutput out = run_paper("charpy");
   EXPECT_NEAR(scalar(out, "absorbed_energy_book") / scalar(out, "absorbed_energy"), 1.0, 1e-6);
-  EXPECT_LT(out.provenance.energy_balance_error, 0.01);
+  EXPECT_EQ(scalar(out, "fractured"), 1.0);
+  EXPECT_LT(out.provenance.energy_balance_error, 1e-3);
   std::printf("  absorbed / measured 6.99 J = %.3f\n", scalar(out, "absorbed_energy") / 6.99);
 }
 

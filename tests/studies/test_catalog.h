@@ -33,7 +33,7 @@ inline std::vector<ParamSpec> common_params() {
   const ParamSpec packing = choice("packing", {"fcc", "inflated"}, "particle packing of the specimen");
   ParamSpec seed = real("seed", "", 1, 0, 2147483647, "random seed of packing and perturbations");
   seed.kind = ParamSpec::Kind::Integer;
-  // As the real scenarios declare them (charpy-beam-table-14-3-paper.json uses both).
+  // As the real scenarios declare them (table-14-3-paper.json sets them through the preset; charpy-plus-cutting.json sets both).
   const ParamSpec bond_model = choice("bond_model", {"rod", "beam"}, "rod: axial force only; beam: also bending and twist");
   ParamSpec bonded_contact = real("bonded_contact", "", 0, 0, 1, "1: bonded spheres also repel by Hertz");
   bonded_contact.kind = ParamSpec::Kind::Integer;
