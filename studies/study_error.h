@@ -2,7 +2,8 @@
 // The studies library's one error type and its Result. A refused study file is ONE message
 // that names the file, the JSON path of the offending value and the rule it breaks:
 //   "bad.json: sweep.grid.max_strain[2]: 1.5 is above the maximum 0.5 of max_strain"
-//   "bad.json:3:14: JSON syntax error: ..."   (syntax errors carry line and column instead)
+//   "bad.json:3:14: scenario: JSON syntax error ..."   (JSON the parser refuses carries the line
+//   and column too, and the path where it is known)
 // No exception leaves this library: nlohmann-json's are caught where they are thrown.
 #include <cstddef>
 #include <string>
@@ -15,7 +16,7 @@ struct StudyError {
   std::string file;       // the name the caller gave for the text (usually its path)
   std::string json_path;  // "sweep.grid.max_strain[2]"; empty for whole-document errors
   std::string rule;       // "1.5 is above the maximum 0.5 of max_strain"
-  std::size_t line = 0;   // 1-based, only for JSON syntax errors (0: not applicable)
+  std::size_t line = 0;   // 1-based, only for JSON that the parser refuses (0: not applicable)
   std::size_t column = 0; // 1-based, in bytes, only with line
 
   // "file[:line:column]: [json_path: ]rule"

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "studies/expansion.h"
+#include "studies/json_failure.h"
 #include "studies/nlopt_algorithms.h"
 #include "studies/point.h"
 #include "studies/sweep_sobol.h"
@@ -26,12 +27,6 @@ using Json = nlohmann::ordered_json;
 struct Refusal {
   StudyError error;
 };
-
-std::string child(const std::string& path, std::string_view key) {
-  return path.empty() ? std::string(key) : path + "." + std::string(key);
-}
-
-std::string element(const std::string& path, std::size_t i) { return path + "[" + std::to_string(i) + "]"; }
 
 std::string type_name(const Json& j) {
   switch (j.type()) {
@@ -867,23 +862,6 @@ class DuplicateKeyFinder {
   std::vector<Frame> stack_;
 };
 
-// nlohmann reports the 1-based byte position of the last character it read.
-StudyError syntax_error(std::string_view text, const std::string& file, const nlohmann::json::parse_error& e) {
-  const std::size_t at = std::min<std::size_t>(e.byte == 0 ? 0 : e.byte - 1, text.size());
-  std::size_t line = 1;
-  std::size_t line_start = 0;
-  for (std::size_t i = 0; i < at; ++i) {
-    if (text[i] == '\n') {
-      ++line;
-      line_start = i + 1;
-    }
-  }
-  std::string what = e.what();
-  const std::size_t syntax = what.find("syntax error");
-  std::string rule = syntax == std::string::npos ? what : what.substr(syntax);
-  return StudyError{file, "", "JSON " + rule, line, at - line_start + 1};
-}
-
 }  // namespace
 
 Result<Study> parse_study(std::string_view text, std::string_view file, const Catalog& catalog) {
@@ -892,15 +870,10 @@ Result<Study> parse_study(std::string_view text, std::string_view file, const Ca
   DuplicateKeyFinder duplicates;
   try {
     root = Json::parse(text.begin(), text.end(), duplicates.callback());
-  } catch (const nlohmann::json::parse_error& e) {
-    return syntax_error(text, file_name, e);
   } catch (const nlohmann::json::exception& e) {
-    // out_of_range.406, a number beyond a double ("1e400"): nlohmann gives no position.
-    std::string what = e.what();
-    if (const std::size_t end = what.find("] "); what.starts_with("[json.exception") && end != std::string::npos) {
-      what = what.substr(end + 2);
-    }
-    return StudyError{file_name, "", "JSON " + what, 0, 0};
+    // A syntax error, or a number beyond a double ("1e400", out_of_range.406): described by
+    // a second reading that knows the position and the key.
+    return json_failure(text, file_name, e.what());
   }
   if (duplicates.path) {
     return StudyError{file_name, *duplicates.path, "key given twice in one object (JSON would keep only the last)", 0, 0};

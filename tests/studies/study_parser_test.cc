@@ -179,6 +179,24 @@ TEST(StudyParser, EveryRefusalIsOneLineNamingFilePathAndRule) {
             "s.json:4:1: JSON syntax error while parsing object key - unexpected '}'; expected string literal");
 }
 
+// Issue 21: a number beyond a double said only "JSON number overflow parsing '1e999'",
+// with neither the place nor the key.
+TEST(StudyParser, NumberOverflowNamesLineColumnAndKey) {
+  EXPECT_EQ(refusal("{\"name\": \"x\", \"scenario\": \"charpy\",\n  \"parameters\": {\"particle_radius\": 1e999}}"),
+            "s.json:2:37: parameters.particle_radius: JSON number overflow parsing '1e999'");
+  EXPECT_EQ(refusal("1e999"), "s.json:1:1: JSON number overflow parsing '1e999'");  // no key to name
+}
+
+TEST(StudyParser, SyntaxErrorNamesTheKeyWhoseValueIsBroken) {
+  EXPECT_EQ(
+      refusal("{\"name\": \"x\", \"scenario\": chrapy}"),
+      "s.json:1:27: scenario: JSON syntax error while parsing value - invalid literal; last read: '\"scenario\": c'");
+  // After a complete value the object, not its last key, is where reading stopped.
+  EXPECT_EQ(
+      refusal("{\"name\": \"x\", \"sweep\": {\"grid\": {\"max_strain\": [0.07] \"x\": 1}}}"),
+      "s.json:1:57: sweep.grid: JSON syntax error while parsing object - unexpected string literal; expected '}'");
+}
+
 TEST(LoadStudy, MissingFileIsAnErrorValue) {
   const Catalog catalog = testing::test_catalog();
   Result<Study> r = load_study("/nonexistent/dir/study.json", catalog);
