@@ -138,7 +138,7 @@ double Parser::positive_number(const Json& j, const std::string& path, std::stri
     x = j.get<double>();
   } else if (j.is_string() && !dimension.empty()) {
     std::string why;
-    auto v = parse_unit_value(j.get<std::string>(), &why);
+    auto v = parse_unit_value(j.get<std::string>(), &why, dimension);
     if (!v) refuse(path, why);
     if (!v->dimension.empty() && v->dimension != dimension) {
       refuse(path, "'" + j.get<std::string>() + "' is " + a_or_an(v->dimension) + ", expected " +
@@ -173,11 +173,14 @@ double Parser::number_in_unit(const Json& j, const std::string& unit, const std:
   if (j.is_number() && !j.is_boolean()) return j.get<double>();
   if (!j.is_string()) refuse(path, "expected a number or a string with a unit, got " + type_name(j));
   const std::string text = j.get<std::string>();
+  const std::optional<UnitInfo> declared = find_unit(unit);
+  // A unit typo is answered with the units of what the value is for (a dimensionless value
+  // takes only "%").
+  const std::string expected = !declared ? "" : declared->dimension.empty() ? "ratio" : declared->dimension;
   std::string why;
-  auto v = parse_unit_value(text, &why);
+  auto v = parse_unit_value(text, &why, expected);
   if (!v) refuse(path, why);
   if (v->dimension.empty()) return v->value;
-  const std::optional<UnitInfo> declared = find_unit(unit);
   if (!declared) {
     refuse(path, "'" + text + "': " + what + " is declared in '" + unit + "', which has no conversions; write a bare number");
   }

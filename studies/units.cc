@@ -5,6 +5,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "studies/catalog.h"
+
 namespace demcal::studies {
 namespace {
 
@@ -128,9 +130,44 @@ std::string shown(std::string_view text) {
   return out;
 }
 
+// What follows "unknown unit 'X' in 'T'": the likeliest meant symbol among those of the
+// dimension the value is for (all symbols when it is not known), or those symbols listed
+// ("length units: m, cm, mm, um, µm, nm").
+// Units are short, so the distance of a typo is 1 to several symbols at once ("mn": m, mm,
+// nm); the one of the typo's own length wins (a slip of a finger, not a dropped prefix),
+// then the earlier in the table, the more common spelling.
+std::string unknown_unit_hint(std::string_view unit, std::string_view dimension) {
+  const std::size_t limit = std::max<std::size_t>(2, unit.size() / 3);
+  const UnitRow* best = nullptr;
+  std::size_t best_distance = 0;
+  std::size_t best_length_gap = 0;
+  std::string listed;
+  for (const UnitRow& row : kUnits) {
+    if (!dimension.empty() && row.dimension != dimension) continue;
+    if (!listed.empty()) listed += ", ";
+    listed += row.symbol;
+    const std::size_t d = edit_distance(unit, row.symbol);
+    const std::size_t gap =
+        unit.size() > row.symbol.size() ? unit.size() - row.symbol.size() : row.symbol.size() - unit.size();
+    if (d <= limit && (best == nullptr || d < best_distance || (d == best_distance && gap < best_length_gap))) {
+      best = &row;
+      best_distance = d;
+      best_length_gap = gap;
+    }
+  }
+  if (best != nullptr) return "did you mean '" + std::string(best->symbol) + "'?";
+  if (listed.empty() || dimension.empty()) {
+    // No symbol of that dimension (a parameter in a unit without conversions): all of them.
+    if (!dimension.empty()) return unknown_unit_hint(unit, "");
+    return "known: " + listed;
+  }
+  return std::string(dimension) + " units: " + listed;
+}
+
 }  // namespace
 
-std::optional<UnitValue> parse_unit_value(std::string_view text, std::string* error) {
+std::optional<UnitValue> parse_unit_value(std::string_view text, std::string* error,
+                                          std::string_view expected_dimension) {
   auto fail = [&](std::string why) -> std::optional<UnitValue> {
     if (error != nullptr) *error = std::move(why);
     return std::nullopt;
@@ -153,12 +190,8 @@ std::optional<UnitValue> parse_unit_value(std::string_view text, std::string* er
   if (unit.empty()) return UnitValue{number, ""};
   const UnitRow* row = find_row(unit);
   if (row == nullptr) {
-    std::string known;
-    for (const UnitRow& r : kUnits) {
-      if (!known.empty()) known += ", ";
-      known += r.symbol;
-    }
-    return fail("unknown unit '" + shown(unit) + "' in '" + shown(text) + "' (known: " + known + ")");
+    return fail("unknown unit '" + shown(unit) + "' in '" + shown(text) + "' (" +
+                unknown_unit_hint(unit, expected_dimension) + ")");
   }
   double value = number;
   if (row->exp10 != 0) {

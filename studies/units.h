@@ -17,7 +17,12 @@ struct UnitValue {
 // for text that is not a finite number followed by a known unit.
 // Powers of ten are applied to the decimal text ("0.2 mm" reads as 0.2e-3), so a value
 // written with a prefix is the same double as the same value written in SI.
-std::optional<UnitValue> parse_unit_value(std::string_view text, std::string* error = nullptr);
+// `expected_dimension` (the dimension of what the value is for, "" when not known) only
+// shapes the message for an unknown unit: the nearest symbol of that dimension is suggested
+// ("unknown unit 'mn' in '0.2 mn' (did you mean 'mm'?)"), else that dimension's symbols are
+// listed; without a dimension the nearest of all symbols, else all of them.
+std::optional<UnitValue> parse_unit_value(std::string_view text, std::string* error = nullptr,
+                                          std::string_view expected_dimension = "");
 
 struct UnitInfo {
   std::string dimension;  // as UnitValue::dimension; "" for "1" and "" (dimensionless)

@@ -37,6 +37,23 @@ TEST(Units, UnknownUnitIsRefusedWithTheKnownOnesListed) {
   EXPECT_NE(error.find("mm"), std::string::npos) << error;
 }
 
+// Issue 21: "0.2 mn" listed all 50 symbols of every dimension.
+TEST(Units, UnknownUnitSuggestsTheNearestOfTheExpectedDimension) {
+  std::string error;
+  EXPECT_FALSE(parse_unit_value("0.2 mn", &error, "length"));
+  EXPECT_EQ(error, "unknown unit 'mn' in '0.2 mn' (did you mean 'mm'?)");
+  EXPECT_FALSE(parse_unit_value("5 mn", &error, "time"));
+  EXPECT_EQ(error, "unknown unit 'mn' in '5 mn' (did you mean 'ms'?)");
+  EXPECT_FALSE(parse_unit_value("53.1 Gpa", &error, "pressure"));
+  EXPECT_EQ(error, "unknown unit 'Gpa' in '53.1 Gpa' (did you mean 'GPa'?)");
+}
+
+TEST(Units, UnknownUnitFarFromAnyListsOnlyTheExpectedDimension) {
+  std::string error;
+  EXPECT_FALSE(parse_unit_value("0.4 inch", &error, "length"));
+  EXPECT_EQ(error, "unknown unit 'inch' in '0.4 inch' (length units: m, cm, mm, um, µm, nm)");
+}
+
 TEST(Units, TextWithoutANumberIsRefused) {
   std::string error;
   EXPECT_FALSE(parse_unit_value("mm", &error));
