@@ -37,18 +37,37 @@ std::optional<db::Store> open_store_or_report(const std::string& path, bool must
   return std::move(store).value();
 }
 
-std::string cell_text(const Cell& cell) {
+std::string number_text(double v, Digits digits) {
+  char buf[32];
+  // to_chars, not printf's %g: the same text in every locale.
+  const auto r = digits == Digits::shown ? std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 6)
+                                         : std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+std::string cell_text(const Cell& cell, Digits digits) {
   struct Visitor {
+    Digits digits;
     std::string operator()(std::monostate) const { return ""; }
-    std::string operator()(double v) const {
-      char buf[32];
-      const auto r = std::to_chars(buf, buf + sizeof buf, v);
-      return std::string(buf, r.ptr);
-    }
+    std::string operator()(double v) const { return number_text(v, digits); }
     std::string operator()(std::int64_t v) const { return std::to_string(v); }
     std::string operator()(const std::string& v) const { return v; }
   };
-  return std::visit(Visitor{}, cell);
+  return std::visit(Visitor{digits}, cell);
+}
+
+std::string shown_json(const nlohmann::json& value) {
+  if (value.is_number_integer()) return value.dump();
+  if (value.is_number()) return number_text(value.get<double>(), Digits::shown);
+  return value.dump();
+}
+
+std::string shown_parameters(const std::string& parameters_json) {
+  const auto j = nlohmann::json::parse(parameters_json, nullptr, /*allow_exceptions=*/false);
+  if (!j.is_object()) return parameters_json;
+  std::string text;
+  for (const auto& [name, value] : j.items()) text += (text.empty() ? "" : " ") + name + "=" + shown_json(value);
+  return text;
 }
 
 namespace {
@@ -90,7 +109,7 @@ void print_table(std::ostream& out, const Table& table, const std::string& forma
     for (std::size_t c = 0; c < table.columns.size(); ++c) out << (c ? "," : "") << csv_quote(table.columns[c]);
     out << "\n";
     for (const auto& row : table.rows) {
-      for (std::size_t c = 0; c < row.size(); ++c) out << (c ? "," : "") << csv_quote(cell_text(row[c]));
+      for (std::size_t c = 0; c < row.size(); ++c) out << (c ? "," : "") << csv_quote(cell_text(row[c], Digits::exact));
       out << "\n";
     }
     return;
@@ -101,7 +120,7 @@ void print_table(std::ostream& out, const Table& table, const std::string& forma
   for (const auto& row : table.rows) {
     std::vector<std::string> line;
     for (std::size_t c = 0; c < row.size() && c < width.size(); ++c) {
-      line.push_back(cell_text(row[c]));
+      line.push_back(cell_text(row[c], Digits::shown));
       width[c] = std::max(width[c], line.back().size());
     }
     text.push_back(std::move(line));

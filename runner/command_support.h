@@ -1,7 +1,8 @@
 #pragma once
 // What the commands share: where the database is, opening it with a message a user can act
-// on, and printing tables as aligned text, CSV or JSON (`--format`).
+// on, how numbers are written, and printing tables as aligned text, CSV or JSON (`--format`).
 #include <CLI/CLI.hpp>
+#include <nlohmann/json_fwd.hpp>
 
 #include <cstdint>
 #include <iosfwd>
@@ -35,8 +36,22 @@ struct Table {
   std::vector<std::vector<Cell>> rows;
 };
 
-std::string cell_text(const Cell& cell);  // numbers in their shortest round-trip form
-// format: "table" (aligned columns), "csv" (RFC 4180 quoting) or "json" (a list of objects).
+// How numbers are written, in one place for every command and the report. For people
+// (aligned tables, `show`, the calibration summary, the report page): 6 significant digits,
+// "34.2559", so that columns stay narrow and the digits that mean something are the ones
+// shown (a DEM result is not known to 17 digits). For programs (csv, json, the report's sort
+// keys): the shortest text that reads back as the same double, "34.255909613505544".
+enum class Digits { shown, exact };
+std::string number_text(double v, Digits digits);  // "inf", "-inf", "nan" for those
+std::string cell_text(const Cell& cell, Digits digits);
+// A JSON value as a person reads it: a number as number_text(shown) (an integer whole),
+// anything else as its JSON text. For parameter values in `show` and the tables.
+std::string shown_json(const nlohmann::json& value);
+// {"max_strain":0.082345234,"yield_strain":0.003} -> "max_strain=0.0823452 yield_strain=0.003";
+// text that is not a JSON object is returned as it is.
+std::string shown_parameters(const std::string& parameters_json);
+// format: "table" (aligned columns, numbers shown), "csv" (RFC 4180 quoting) or "json" (a
+// list of objects); csv and json keep every number exact.
 void print_table(std::ostream& out, const Table& table, const std::string& format);
 
 // "12" -> 12; else prints "demcal: <what> '<text>' is not an id" and returns nullopt.

@@ -37,14 +37,13 @@ std::string html(const std::string& s) {
   return out;
 }
 
-std::string number(double v) { return std::isfinite(v) ? cell_text(Cell{v}) : ""; }
+// A number a person reads (command_support's Digits::shown); empty if not finite.
+std::string number(double v) { return std::isfinite(v) ? number_text(v, Digits::shown) : ""; }
 
-// A table cell with a number: shown to 6 significant digits, sorted by the full value.
+// A table cell with a number: shown to 6 significant digits, sorted by the exact value.
 std::string number_cell(double v) {
   if (!std::isfinite(v)) return "<td></td>";
-  char shown[32];
-  std::snprintf(shown, sizeof shown, "%.6g", v);
-  return "<td data-value=\"" + number(v) + "\">" + shown + "</td>";
+  return "<td data-value=\"" + number_text(v, Digits::exact) + "\">" + number(v) + "</td>";
 }
 
 // Renders the plot to a temporary SVG and returns it ready to inline (no XML prologue), or a
@@ -216,7 +215,8 @@ std::string build_report(db::Store& store, const ReportOptions& options, std::st
         page << "<h2 id=\"calibration-" << c.id << "\">Calibration " << c.id << " (" << html(c.algorithm) << ", "
              << db::to_string(c.state) << ")</h2>\n<dl class=\"meta\"><dt>best objective</dt><dd>"
              << (c.best_objective ? number(*c.best_objective) : "none") << "</dd><dt>best parameters</dt><dd>"
-             << html(c.best_parameters_json) << "</dd><dt>stop</dt><dd>" << html(c.stop_reason) << "</dd></dl>\n";
+             << html(shown_parameters(c.best_parameters_json)) << "</dd><dt>stop</dt><dd>" << html(c.stop_reason)
+             << "</dd></dl>\n";
         auto history = store.calibration_history(c.id);
         if (!history || history->empty()) continue;
         // The evaluation with the best objective: its residuals hold measured and simulated.
@@ -284,8 +284,8 @@ std::string build_report(db::Store& store, const ReportOptions& options, std::st
     for (const auto& n : fixed) {
       const auto& v = parameters[0][n];
       page << "<tr><td class=\"text\">" << html(n) << "</td><td>"
-           << html(v.is_number() ? number(v.get<double>()) : v.is_string() ? v.get<std::string>() : v.dump())
-           << "</td><td class=\"text\">" << html(parameter_unit(study->scenario, n)) << "</td></tr>\n";
+           << html(v.is_string() ? v.get<std::string>() : shown_json(v)) << "</td><td class=\"text\">"
+           << html(parameter_unit(study->scenario, n)) << "</td></tr>\n";
     }
     page << "</tbody></table></details>\n";
   }

@@ -223,7 +223,8 @@ int run_calibrate(const CalibrateOptions& o, MpiCluster* cluster) {
                   per_evaluation > 0 ? format_eta(per_evaluation * static_cast<double>(left)).c_str() : "?");
     if (c.starts > 1) log << "  start " << r.start << ":";
     log << line << (r.failed ? " (failed: " + r.outcome->error + ")" : "") << " at";
-    for (std::size_t i = 0; i < r.x.size(); ++i) log << " " << c.free[i].name << "=" << cell_text(r.x[i]);
+    for (std::size_t i = 0; i < r.x.size(); ++i)
+      log << " " << c.free[i].name << "=" << number_text(r.x[i], Digits::shown);
     if (r.outcome->simulations == 0 && !r.failed) log << " [cache]";
     log << "\n";
     if (!r.failed && r.objective <= r.best_objective) {
@@ -286,21 +287,25 @@ int run_calibrate(const CalibrateOptions& o, MpiCluster* cluster) {
     std::cout << "calibration " << calibration_id << ": " << summary.evaluations << " evaluations, "
               << summary.simulations << " simulations run, stopped: " << summary.stop_reason << "\n";
     std::cout << "best parameters:";
-    for (std::size_t i = 0; i < c.free.size(); ++i) std::cout << " " << c.free[i].name << " = " << cell_text(summary.best_x[i]);
-    std::cout << "\nobjective: " << (summary.best_objective ? cell_text(*summary.best_objective) : "none") << "\n";
+    for (std::size_t i = 0; i < c.free.size(); ++i)
+      std::cout << " " << c.free[i].name << " = " << number_text(summary.best_x[i], Digits::shown);
+    std::cout << "\nobjective: "
+              << (summary.best_objective ? number_text(*summary.best_objective, Digits::shown) : "none") << "\n";
     for (std::size_t t = 0; t < c.targets.size(); ++t) {
       const auto& target = c.targets[t];
-      std::cout << "  " << target.quantity << ": simulated " << cell_text(best_simulated[t]) << " " << target.unit
-                << ", measured " << cell_text(target.value) << " " << target.unit << "\n";
+      std::cout << "  " << target.quantity << ": simulated " << number_text(best_simulated[t], Digits::shown) << " "
+                << target.unit << ", measured " << number_text(target.value, Digits::shown) << " " << target.unit
+                << "\n";
     }
     if (summary.starts.size() > 1) {
       std::cout << "each start's best (overall best above):\n";
       for (const StartSummary& s : summary.starts) {
         std::cout << "  start " << s.start << ": objective "
-                  << (s.best_objective ? cell_text(*s.best_objective) : "none") << " at";
-        for (std::size_t i = 0; i < c.free.size(); ++i) std::cout << " " << c.free[i].name << " = " << cell_text(s.best_x[i]);
+                  << (s.best_objective ? number_text(*s.best_objective, Digits::shown) : "none") << " at";
+        for (std::size_t i = 0; i < c.free.size(); ++i)
+          std::cout << " " << c.free[i].name << " = " << number_text(s.best_x[i], Digits::shown);
         std::cout << " (from";
-        for (std::size_t i = 0; i < c.free.size(); ++i) std::cout << " " << cell_text(s.initial_x[i]);
+        for (std::size_t i = 0; i < c.free.size(); ++i) std::cout << " " << number_text(s.initial_x[i], Digits::shown);
         std::cout << "; " << s.evaluations << " evaluations, " << s.stop_reason << ")\n";
       }
     }
@@ -321,7 +326,9 @@ int run_calibrations(const std::string& db, const std::string& format) {
   Table table{{"calibration", "study", "algorithm", "state", "best_objective", "best", "stop"}, {}};
   for (const auto& c : *list) {
     table.rows.push_back({c.id, c.study_id, c.algorithm, std::string(db::to_string(c.state)),
-                          c.best_objective ? Cell{*c.best_objective} : Cell{}, c.best_parameters_json, c.stop_reason});
+                          c.best_objective ? Cell{*c.best_objective} : Cell{},
+                          format == "table" ? shown_parameters(c.best_parameters_json) : c.best_parameters_json,
+                          c.stop_reason});
   }
   print_table(std::cout, table, format);
   return kExitOk;

@@ -64,6 +64,7 @@ int run_results(const ResultsOptions& o) {
     for (const auto& p : parameter_names) {
       const auto& j = parameters[i];
       if (!j.is_object() || !j.contains(p)) cells.emplace_back(std::monostate{});
+      else if (j[p].is_number_integer()) cells.emplace_back(j[p].get<std::int64_t>());
       else if (j[p].is_number()) cells.emplace_back(j[p].get<double>());
       else cells.emplace_back(j[p].is_string() ? j[p].get<std::string>() : j[p].dump());
     }

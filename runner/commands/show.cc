@@ -80,16 +80,18 @@ int run_show(const ShowOptions& o) {
   std::cout << "parameters:\n";
   const auto params = nlohmann::json::parse(p.parameters_json, nullptr, false);
   if (params.is_object()) {
-    for (const auto& [k, v] : params.items()) std::cout << "  " << k << " = " << v.dump() << "\n";
+    for (const auto& [k, v] : params.items()) std::cout << "  " << k << " = " << shown_json(v) << "\n";
   }
   std::cout << "results:\n";
-  for (const auto& r : detail->results) std::cout << "  " << r.name << " = " << cell_text(r.value) << " " << r.unit << "\n";
+  for (const auto& r : detail->results)
+    std::cout << "  " << r.name << " = " << number_text(r.value, Digits::shown) << " " << r.unit << "\n";
   if (detail->provenance) {
     const auto& v = *detail->provenance;
     std::cout << "provenance:\n  demcal " << v.demcal_version << " (commit " << v.git_commit << ") on " << v.host
-              << "\n  " << v.particle_count << " particles, " << v.rod_count << " rods, dt = " << cell_text(v.dt)
-              << " s, " << v.steps << " steps, wall " << cell_text(v.wall_time_s) << " s\n  energy-balance error "
-              << cell_text(v.energy_error) << ", stopped: " << v.stop_reason << "\n";
+              << "\n  " << v.particle_count << " particles, " << v.rod_count
+              << " rods, dt = " << number_text(v.dt, Digits::shown) << " s, " << v.steps << " steps, wall "
+              << number_text(v.wall_time_s, Digits::shown) << " s\n  energy-balance error "
+              << number_text(v.energy_error, Digits::shown) << ", stopped: " << v.stop_reason << "\n";
   }
   std::cout << "series:";
   for (const auto& s : series) std::cout << " " << s;
