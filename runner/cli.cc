@@ -17,7 +17,9 @@ int run_cli(int argc, char** argv) {
   CLI::App app{"demcal: parameter studies and calibration of a DEM model of metal cutting.\n"
                "Run 'demcal COMMAND --help' for a command's options and an example."};
   app.set_version_flag("--version", version_line());
-  app.require_subcommand(1);
+  // At most one command; none prints the help below (exit 0, as --help does): a bare
+  // `demcal` is a newcomer asking what it can do, not a usage error.
+  app.require_subcommand(0, 1);
   app.fallthrough(false);
 
   CommandResult result;
@@ -37,6 +39,10 @@ int run_cli(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     app.exit(e);
     return kExitUsage;  // CLI11 uses its own codes; demcal promises 2 for any usage error
+  }
+  if (app.get_subcommands().empty()) {
+    std::cout << app.help();
+    return kExitOk;
   }
   return result.exit_status;
 }

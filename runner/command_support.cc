@@ -23,12 +23,14 @@ void add_format_option(CLI::App& sub, std::string* format, const std::vector<std
   sub.add_option("--format", *format, "output format")->check(CLI::IsMember(choices))->capture_default_str();
 }
 
+bool database_exists_or_report(const std::string& path) {
+  if (path == ":memory:" || std::filesystem::exists(path)) return true;
+  std::cerr << "demcal: no database at '" << path << "' (submit a study first, or name one with --db or DEMCAL_DB)\n";
+  return false;
+}
+
 std::optional<db::Store> open_store_or_report(const std::string& path, bool must_exist) {
-  if (must_exist && path != ":memory:" && !std::filesystem::exists(path)) {
-    std::cerr << "demcal: no database at '" << path
-              << "' (submit a study first, or name one with --db or DEMCAL_DB)\n";
-    return std::nullopt;
-  }
+  if (must_exist && !database_exists_or_report(path)) return std::nullopt;
   auto store = db::Store::open(path);
   if (!store) {
     std::cerr << "demcal: " << store.error().message << "\n";

@@ -24,6 +24,10 @@ void add_db_option(CLI::App& sub, std::string* db_path);
 // Adds `--format` with the given choices (the first is the default).
 void add_format_option(CLI::App& sub, std::string* format, const std::vector<std::string>& choices);
 
+// True if there is a database file at `path` (or it is ":memory:"); else prints the one
+// message every command gives for a missing database and returns false.
+bool database_exists_or_report(const std::string& path);
+
 // Opens the store; on failure prints "demcal: <message>" to stderr and returns nullopt.
 // `must_exist`: refuse (instead of creating) a database file that is not there.
 std::optional<db::Store> open_store_or_report(const std::string& path, bool must_exist);

@@ -34,6 +34,13 @@ int run_plot(const PlotOptions& o) {
                                          : study ? study_plot(*store, *id, o.x, o.y, o.color)
                                                  : calibration_plot(*store, *id);
   if (const auto* e = std::get_if<std::string>(&plot)) {
+    // A bare ID is a calibration's; when there is none but there is a study of that id, the
+    // user most likely wanted the study's plot and left out its axes.
+    if (!point && !study && !store->calibration(*id) && store->study(*id)) {
+      std::cerr << "demcal plot: " << o.id << " is a study, not a calibration: a study plot needs --x PARAM and --y "
+                << "RESULT ('demcal results " << o.id << "' lists its columns)\n";
+      return kExitUsage;
+    }
     std::cerr << "demcal: " << *e << "\n";
     return kExitUsage;
   }

@@ -14,7 +14,11 @@ struct QueryOptions {
 };
 
 int run_query(const QueryOptions& o) {
-  auto r = db::run_read_only_query(resolve_db_path(o.db), o.sql);
+  // A read-only open of a missing file is SQLite's "unable to open database file"; say
+  // what the other commands say instead.
+  const std::string path = resolve_db_path(o.db);
+  if (!database_exists_or_report(path)) return kExitUsage;
+  auto r = db::run_read_only_query(path, o.sql);
   if (!r) {
     std::cerr << "demcal: " << r.error().message << "\n";
     return kExitUsage;
