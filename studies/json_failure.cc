@@ -22,6 +22,15 @@ std::string rule_of(const std::string& what) {
   return what;
 }
 
+// The path into a pathological nesting ("[[[[..." over megabytes) or under a huge key would
+// make the one-line message as long as the file: its tail, where the failure is, is kept.
+constexpr std::size_t kMaxPathBytes = 160;
+
+std::string shortened(const std::string& path) {
+  if (path.size() <= kMaxPathBytes) return path;
+  return "..." + path.substr(path.size() - (kMaxPathBytes - 3));
+}
+
 bool is_number_byte(char c) {
   return (c >= '0' && c <= '9') || c == '-' || c == '+' || c == '.' || c == 'e' || c == 'E';
 }
@@ -141,7 +150,7 @@ StudyError json_failure(std::string_view text, const std::string& file, const st
       line_start = i + 1;
     }
   }
-  return StudyError{file, f.json_path, "JSON " + f.rule, line, at - line_start + 1};
+  return StudyError{file, shortened(f.json_path), "JSON " + f.rule, line, at - line_start + 1};
 }
 
 }  // namespace demcal::studies

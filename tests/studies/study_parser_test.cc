@@ -197,6 +197,15 @@ TEST(StudyParser, SyntaxErrorNamesTheKeyWhoseValueIsBroken) {
       "s.json:1:57: sweep.grid: JSON syntax error while parsing object - unexpected string literal; expected '}'");
 }
 
+// The path of a failure 100 000 lists deep would be 300 kB on the one line of the message.
+TEST(StudyParser, SyntaxErrorDeepInNestedListsKeepsThePathShort) {
+  const std::string message = refusal(std::string(100000, '['));
+  EXPECT_LT(message.size(), 400u) << message.substr(0, 400);
+  EXPECT_EQ(message.rfind("s.json:1:100001: ...", 0), 0u) << message.substr(0, 400);
+  EXPECT_NE(message.find("[0][0]: JSON syntax error while parsing value - unexpected end of input"), std::string::npos)
+      << message.substr(0, 400);
+}
+
 TEST(LoadStudy, MissingFileIsAnErrorValue) {
   const Catalog catalog = testing::test_catalog();
   Result<Study> r = load_study("/nonexistent/dir/study.json", catalog);
