@@ -13,7 +13,7 @@ using Json = nlohmann::ordered_json;
 
 // nlohmann's messages start "[json.exception.parse_error.101] parse error at line 4, column
 // 39: syntax error ..." or "[json.exception.out_of_range.406] number overflow ...": the
-// position is given by the message's prefix, so only the rule after it is kept.
+// StudyError carries the position itself, so only the rule after the prefix is kept.
 std::string rule_of(const std::string& what) {
   if (const std::size_t syntax = what.find("syntax error"); syntax != std::string::npos) return what.substr(syntax);
   if (const std::size_t end = what.find("] "); what.starts_with("[json.exception") && end != std::string::npos) {
