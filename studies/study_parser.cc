@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "studies/expansion.h"
+#include "studies/json_failure.h"
 #include "studies/nlopt_algorithms.h"
 #include "studies/point.h"
 #include "studies/sweep_sobol.h"
@@ -26,12 +27,6 @@ using Json = nlohmann::ordered_json;
 struct Refusal {
   StudyError error;
 };
-
-std::string child(const std::string& path, std::string_view key) {
-  return path.empty() ? std::string(key) : path + "." + std::string(key);
-}
-
-std::string element(const std::string& path, std::size_t i) { return path + "[" + std::to_string(i) + "]"; }
 
 std::string type_name(const Json& j) {
   switch (j.type()) {
@@ -143,7 +138,7 @@ double Parser::positive_number(const Json& j, const std::string& path, std::stri
     x = j.get<double>();
   } else if (j.is_string() && !dimension.empty()) {
     std::string why;
-    auto v = parse_unit_value(j.get<std::string>(), &why);
+    auto v = parse_unit_value(j.get<std::string>(), &why, dimension);
     if (!v) refuse(path, why);
     if (!v->dimension.empty() && v->dimension != dimension) {
       refuse(path, "'" + j.get<std::string>() + "' is " + a_or_an(v->dimension) + ", expected " +
@@ -178,11 +173,14 @@ double Parser::number_in_unit(const Json& j, const std::string& unit, const std:
   if (j.is_number() && !j.is_boolean()) return j.get<double>();
   if (!j.is_string()) refuse(path, "expected a number or a string with a unit, got " + type_name(j));
   const std::string text = j.get<std::string>();
+  const std::optional<UnitInfo> declared = find_unit(unit);
+  // A unit typo is answered with the units of what the value is for (a dimensionless value
+  // takes only "%").
+  const std::string expected = !declared ? "" : declared->dimension.empty() ? "ratio" : declared->dimension;
   std::string why;
-  auto v = parse_unit_value(text, &why);
+  auto v = parse_unit_value(text, &why, expected);
   if (!v) refuse(path, why);
   if (v->dimension.empty()) return v->value;
-  const std::optional<UnitInfo> declared = find_unit(unit);
   if (!declared) {
     refuse(path, "'" + text + "': " + what + " is declared in '" + unit + "', which has no conversions; write a bare number");
   }
@@ -867,23 +865,6 @@ class DuplicateKeyFinder {
   std::vector<Frame> stack_;
 };
 
-// nlohmann reports the 1-based byte position of the last character it read.
-StudyError syntax_error(std::string_view text, const std::string& file, const nlohmann::json::parse_error& e) {
-  const std::size_t at = std::min<std::size_t>(e.byte == 0 ? 0 : e.byte - 1, text.size());
-  std::size_t line = 1;
-  std::size_t line_start = 0;
-  for (std::size_t i = 0; i < at; ++i) {
-    if (text[i] == '\n') {
-      ++line;
-      line_start = i + 1;
-    }
-  }
-  std::string what = e.what();
-  const std::size_t syntax = what.find("syntax error");
-  std::string rule = syntax == std::string::npos ? what : what.substr(syntax);
-  return StudyError{file, "", "JSON " + rule, line, at - line_start + 1};
-}
-
 }  // namespace
 
 Result<Study> parse_study(std::string_view text, std::string_view file, const Catalog& catalog) {
@@ -892,15 +873,10 @@ Result<Study> parse_study(std::string_view text, std::string_view file, const Ca
   DuplicateKeyFinder duplicates;
   try {
     root = Json::parse(text.begin(), text.end(), duplicates.callback());
-  } catch (const nlohmann::json::parse_error& e) {
-    return syntax_error(text, file_name, e);
   } catch (const nlohmann::json::exception& e) {
-    // out_of_range.406, a number beyond a double ("1e400"): nlohmann gives no position.
-    std::string what = e.what();
-    if (const std::size_t end = what.find("] "); what.starts_with("[json.exception") && end != std::string::npos) {
-      what = what.substr(end + 2);
-    }
-    return StudyError{file_name, "", "JSON " + what, 0, 0};
+    // A syntax error, or a number beyond a double ("1e400", out_of_range.406): described by
+    // a second reading that knows the position and the key.
+    return json_failure(text, file_name, e.what());
   }
   if (duplicates.path) {
     return StudyError{file_name, *duplicates.path, "key given twice in one object (JSON would keep only the last)", 0, 0};
