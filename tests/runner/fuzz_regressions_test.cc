@@ -60,7 +60,9 @@ TEST(FuzzRegressions, EveryStudyInputIsAcceptedOrRefusedWithAMessage) {
     EXPECT_FALSE(studies::canonical_json(*r).empty());
     const std::size_t n = studies::count_points(*r);
     EXPECT_LE(n, r->limits.max_points);
-    if (n <= 2000) EXPECT_EQ(studies::expand(*r).size(), n);
+    if (n <= 2000) {
+      EXPECT_EQ(studies::expand(*r).size(), n);
+    }
   }
 }
 
