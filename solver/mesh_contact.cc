@@ -24,6 +24,9 @@ std::optional<ParameterError> validate(const MeshContactLaw& law) {
   if (!(law.friction >= 0) || !std::isfinite(law.friction)) {
     return ParameterError{{"friction"}, "friction = " + std::to_string(law.friction) + " must be >= 0"};
   }
+  if (!(law.rolling_friction >= 0) || !std::isfinite(law.rolling_friction)) {
+    return ParameterError{{"rolling_friction"}, "rolling_friction = " + std::to_string(law.rolling_friction) + " must be >= 0"};
+  }
   if (!(law.friction_heat_fraction >= 0 && law.friction_heat_fraction <= 1)) {
     return ParameterError{{"friction_heat_fraction"}, "friction_heat_fraction = " +
                                                           std::to_string(law.friction_heat_fraction) +
@@ -181,7 +184,20 @@ MeshContactStepEnergy MeshContacts::accumulate(Particles& p, std::vector<RigidBo
       }
       const Eigen::Vector3d f = f_normal * nw + f_t;
       p.fx[i] += f.x(), p.fy[i] += f.y(), p.fz[i] += f.z();
-      const Eigen::Vector3d torque = lever.cross(f);
+      Eigen::Vector3d torque = lever.cross(f);
+      if (law.rolling_friction > 0 && dt > 0) {
+        // Rolling resistance against the spin relative to the body, never more than the
+        // torque that stops it in this step (I |w_rel| / dt), so it cannot reverse it.
+        const Eigen::Vector3d w_rel = w_i - body.angular_velocity();
+        const double spin = w_rel.norm();
+        if (spin > 0) {
+          const double m_roll = std::min(law.rolling_friction * r * f_normal, p.inertia[i] * spin / dt);
+          const Eigen::Vector3d m = (m_roll / spin) * w_rel;
+          torque -= m;
+          body.torque += m;  // the pair's reaction: a couple, no force
+          slip_work += m_roll * spin * dt;
+        }
+      }
       p.tx[i] += torque.x(), p.ty[i] += torque.y(), p.tz[i] += torque.z();
       body.add_load(-f, qw);
       if (law.friction_heat_fraction > 0 && dt > 0) p.heat_rate[i] += law.friction_heat_fraction * slip_work / dt;

@@ -13,6 +13,13 @@
 //   tangent  spring k_t = 2 (1 - nu)/(2 - nu) * 2 E* sqrt(R delta) (Mindlin, no-slip) on the
 //            accumulated tangential displacement, capped by Coulomb |F_t| <= mu F_n; the slip
 //            dissipates mu F_n |slip|. No tangential dashpot.
+//   rolling  a torque against the sphere's spin relative to the body, of size mu_r R F_n
+//            (rolling resistance of the constant-torque kind: Ai et al. 2011's model A),
+//            capped at the torque that would stop that relative spin within the step, so
+//            that it damps the spin to rest and never reverses it. Its work is dissipated
+//            and counted with the slip. mu_r = 0 (the default) leaves the spin free: the
+//            chapter's central rods carry no torque, so then a sphere that the body's
+//            friction drags rolls instead of sliding (docs/validation.md, cutting).
 //
 // Which contact: one per (particle, body), at the point of the whole mesh nearest to the
 // centre (closest point on each candidate triangle, Ericson's regions, then the smallest
@@ -45,6 +52,7 @@ struct MeshContactLaw {
   double restitution = 1.0;       // [1], in (0, 1]
   double friction = 0.0;          // [1], Coulomb mu >= 0
   double friction_heat_fraction = 0.0;  // [1] in [0, 1]: share of slip work added to the particle's heat_rate
+  double rolling_friction = 0.0;  // [1], mu_r >= 0: rolling torque mu_r R F_n against the relative spin
 };
 
 // Refuses a law outside the ranges above, naming the field.
@@ -54,7 +62,7 @@ struct MeshContactLaw {
 [[nodiscard]] double mesh_damping_for_restitution(double restitution);
 
 struct MeshContactStepEnergy {
-  double friction_work = 0;   // [J] dissipated by Coulomb slip this step
+  double friction_work = 0;   // [J] dissipated by Coulomb slip and rolling resistance this step
   double damping_work = 0;    // [J] dissipated by the normal dashpot this step
   double elastic_energy = 0;  // [J] stored in the mesh contacts now (normal + tangential springs)
   std::size_t contacts = 0;   // active (particle, body) contacts

@@ -179,7 +179,7 @@ void Simulation::derive_laws() {
   // The same law between a sphere and a rigid triangle; the mesh code puts the heated share
   // of the slip into heat_rate, which mesh_pass() moves into the pending heat.
   mesh_law_ = {o.contact.contact_modulus, o.contact.poisson_ratio, o.contact.restitution, o.contact.friction,
-               o.heat.enabled ? o.heat.friction_heat_share : 0.0};
+               o.heat.enabled ? o.heat.friction_heat_share : 0.0, o.contact.rolling_friction};
 }
 
 void Simulation::allocate_scratch() {

@@ -38,6 +38,7 @@ std::optional<ParameterError> validate(const SimulationOptions& o) {
       non_negative("gap_tolerance", o.rods.gap_tolerance),
       positive("contact_modulus", o.contact.contact_modulus),
       non_negative("friction", o.contact.friction),
+      non_negative("rolling_friction", o.contact.rolling_friction),
       unit_interval("taylor_quinney", o.heat.taylor_quinney),
       unit_interval("friction_heat_share", o.heat.friction_heat_share),
       positive("heat.time_step_safety", o.heat.time_step_safety),
@@ -101,6 +102,11 @@ std::optional<ParameterError> validate(const SimulationOptions& o) {
       return ParameterError{{"integrator", "bond_model"},
                             "integrator = newmark: bond_model must be rod (the implicit step assembles the rods' axial "
                             "forces only; use velocity Verlet for beam bonds)"};
+    }
+    if (o.contact.rolling_friction != 0) {
+      return ParameterError{{"integrator", "rolling_friction"},
+                            "integrator = newmark: rolling_friction = " + num(o.contact.rolling_friction) +
+                                " must be 0 (the implicit step has no contact torques; use velocity Verlet)"};
     }
     if (o.contact.friction != 0) {
       return ParameterError{{"integrator", "friction"},

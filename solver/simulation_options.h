@@ -52,6 +52,9 @@ struct ContactParameters {        // Hertz between non-bonded spheres
   double poisson_ratio = 0.3;     // [1], in [0, 0.5)
   double restitution = 1.0;       // normal coefficient of restitution, in (0, 1]
   double friction = 0.0;          // Coulomb coefficient [1], >= 0
+  // Rolling resistance mu_r [1] >= 0 of the sphere-fixture contacts (mesh_contact.h): a torque
+  // mu_r R F_n against a sphere's spin relative to the fixture. 0: the spin is free.
+  double rolling_friction = 0.0;
   // Hertz's normal force also between bonded spheres once they overlap (elastic, in parallel
   // with the rod). Off (the chapter's eq. 4: a bonded pair feels its rod only), a rod that has
   // yielded in compression lets its spheres interpenetrate at almost constant force, so the

@@ -33,6 +33,10 @@ std::vector<ParamSpec> make_table() {
       real("taylor_quinney", "", 0.9, 0, 1, "beta: share of the rods' plastic work that heats the particles"),
       real("contact_modulus", "Pa", 7e10, 1e8, 1e12, "Young's modulus of the Hertz contact between unbonded spheres and fixtures"),
       real("friction", "", 0.0, 0, 2, "Coulomb friction coefficient of the contacts"),
+      real("rolling_friction", "", 0.0, 0, 2,
+           "rolling resistance mu_r of the spheres' contacts with the fixtures (tool, anvils, striker): a torque mu_r r F_n against a "
+           "sphere's spin relative to the fixture (not in the chapter; 0: the spin is free, and a sphere the fixture's friction "
+           "drags rolls instead of sliding)"),
       integer("bonded_contact", 0, 0, 1,
               "1: overlapping bonded spheres also repel by Hertz (rod and contact in parallel; a crushed rod "
               "cannot let them interpenetrate); 0: a bonded pair feels its rod only (eq. 4)"),

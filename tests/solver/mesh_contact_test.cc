@@ -293,6 +293,57 @@ TEST(MeshContacts, SlidingSphereDeceleratesAtMuG) {
   EXPECT_NEAR(w.p.wy[0] * kR / w.p.vx[0], 1.0, 0.02);  // rolling: w r = v
 }
 
+TEST(MeshContacts, RollingSphereDeceleratesAtFiveSeventhsOfMuRGAndStopsWithoutRollingBack) {
+  // A rolling resistance torque M = mu_r R m g on a sphere that rolls without slipping:
+  // m a = -F_t, I a / R = F_t R - M with I = 2/5 m R^2 give a = -(5/7) mu_r g, so it stops
+  // after v0 / a, and all of its kinetic energy 7/10 m v0^2 goes into the contact's
+  // dissipation. After that it stays at rest (the torque never reverses the spin).
+  const double mu = 0.3, mu_r = 0.05, v0 = 0.02, dt = 2e-6;
+  World w = FrictionWorld(mu);
+  w.law.rolling_friction = mu_r;
+  w.p.vx[0] = v0, w.p.wy[0] = v0 / kR;
+  w.forces(dt);
+  const double a = 5.0 / 7.0 * mu_r * 9.81, t_stop = v0 / a;
+  const double kinetic0 = 0.7 * w.p.mass[0] * v0 * v0;
+  double t = 0, dissipated = 0, v_a = 0, t_a = 0;
+  while (t < 0.75 * t_stop) {
+    w.step(dt);
+    t += dt;
+    dissipated += w.last.friction_work + w.last.damping_work;
+    if (t_a == 0 && t >= 0.25 * t_stop) t_a = t, v_a = w.p.vx[0];
+  }
+  const double decel = (v_a - w.p.vx[0]) / (t - t_a);
+  std::cout << "[ figure ] rolling deceleration / (5/7 mu_r g) = " << decel / a << "\n";
+  EXPECT_NEAR(decel / a, 1.0, 0.02);
+  EXPECT_NEAR(w.p.wy[0] * kR / w.p.vx[0], 1.0, 0.02) << "it rolls: the Coulomb limit holds the contact";
+  while (t < 1.5 * t_stop) {
+    w.step(dt);
+    t += dt;
+    dissipated += w.last.friction_work + w.last.damping_work;
+  }
+  EXPECT_LT(std::abs(w.p.vx[0]), 1e-3 * v0) << "at rest, not rolling back";
+  EXPECT_LT(std::abs(w.p.wy[0]) * kR, 1e-3 * v0);
+  // The energy it had went into the contact's dissipation (the normal spring's small ringing aside).
+  EXPECT_NEAR(dissipated / kinetic0, 1.0, 0.02);
+  // The rolling torque's reaction on the plane: a couple, so force and moment still balance.
+  w.forces(dt);
+  const Vector3d x(w.p.x[0], w.p.y[0], w.p.z[0]), f(w.p.fx[0], w.p.fy[0], w.p.fz[0]);
+  const Vector3d moment = x.cross(f - w.p.mass[0] * w.gravity) + Vector3d(w.p.tx[0], w.p.ty[0], w.p.tz[0]);
+  const RigidBody& plane = w.bodies.front();
+  EXPECT_LT((moment + plane.torque + plane.position().cross(plane.force)).norm(), 1e-12 * moment.norm() + 1e-15);
+}
+
+TEST(MeshContacts, WithoutRollingResistanceARollingSphereKeepsRolling) {
+  // The chapter's spheres: no torque resists a spin, so a sphere rolling on the plane keeps
+  // its speed (what lets a chip's spheres roll on the rake face instead of sliding).
+  const double v0 = 0.02, dt = 2e-6;
+  World w = FrictionWorld(0.3);
+  w.p.vx[0] = v0, w.p.wy[0] = v0 / kR;
+  w.forces(dt);
+  for (int n = 0; n < 20000; ++n) w.step(dt);
+  EXPECT_NEAR(w.p.vx[0] / v0, 1.0, 1e-3);
+}
+
 TEST(MeshContacts, SphereSticksBelowTheCoulombLimitAndSlidesAbove) {
   const double mu = 0.5, dt = 2e-6;
   for (const double fraction : {0.4, 1.4}) {
@@ -335,6 +386,10 @@ TEST(MeshContacts, RefusesLawOutsideItsRanges) {
   EXPECT_EQ(e->names, std::vector<std::string>{"poisson_ratio"});
   law.poisson_ratio = 0.3;
   EXPECT_FALSE(validate(law).has_value());
+  law.rolling_friction = -0.1;
+  e = validate(law);
+  ASSERT_TRUE(e.has_value());
+  EXPECT_EQ(e->names, std::vector<std::string>{"rolling_friction"});
 }
 
 }  // namespace
