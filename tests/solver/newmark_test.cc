@@ -169,5 +169,13 @@ TEST(Newmark, FrictionIsRefusedByName) {
             "springs; use velocity Verlet)");
 }
 
+TEST(Newmark, RollingFrictionIsRefusedByName) {
+  SimulationOptions o = elastic_options(Integrator::kNewmark);
+  o.contact.rolling_friction = 0.2;
+  const auto e = validate(o);
+  ASSERT_TRUE(e.has_value());
+  EXPECT_EQ(e->names, (std::vector<std::string>{"integrator", "rolling_friction"}));
+}
+
 }  // namespace
 }  // namespace demcal::solver
