@@ -4,8 +4,10 @@
 // time split by phase; checks that it ran the same problem as LAMMPS (counts, no rod
 // broken, energy within 1 % of its start).
 //
-//   bonded_block [--threads 1,2] [--steps 12000] [--lean]
+//   bonded_block [--threads 1,2] [--steps 12000] [--lean] [--beam]
 //   --lean also times the run with plasticity, heat and the energy checks switched off.
+//   --beam joins the spheres by beam bonds (bond_model = beam, solver/beam_bonds.h) instead of
+//   rods: the same problem with the beam pass, which runs on thread 0 alone, in every step.
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -28,7 +30,7 @@ struct Result {
   bool same_problem = false;
 };
 
-Result run_once(int threads, std::uint64_t steps, bool lean) {
+Result run_once(int threads, std::uint64_t steps, bool lean, bool beam) {
   Particles p;
   const std::size_t n = add_fcc_block(p, FccBlock{});
   SimulationOptions o;
@@ -39,6 +41,7 @@ Result run_once(int threads, std::uint64_t steps, bool lean) {
   o.rods.hardening_ratio = 0.01;
   o.rods.max_strain = lean ? 2.0 : 0.08;
   o.rods.rod_damping = 0;
+  o.rods.bond_model = beam ? BondModel::kBeam : BondModel::kRod;
   o.contact.contact_modulus = 7e10;
   o.contact.poisson_ratio = 0.3;
   o.heat.enabled = !lean;
@@ -76,8 +79,8 @@ Result run_once(int threads, std::uint64_t steps, bool lean) {
   const double rate = static_cast<double>(n) * static_cast<double>(rep.steps_run) / rep.wall_seconds;
   const PhaseTimes& ph = rep.phases;
   std::fflush(stdout);
-  std::printf("== %s, %d thread%s, %llu steps, dt %.4e s\n", lean ? "lean (no plasticity, no heat)" : "full rod law",
-              threads, threads > 1 ? "s" : "", static_cast<unsigned long long>(rep.steps_run), rep.time_step);
+  std::printf("== %s%s, %d thread%s, %llu steps, dt %.4e s\n", lean ? "lean (no plasticity, no heat)" : "full rod law",
+              beam ? ", beam bonds" : "", threads, threads > 1 ? "s" : "", static_cast<unsigned long long>(rep.steps_run), rep.time_step);
   if (lean) {
     std::printf("lean particle-steps/s: %.4e\n", rate);
   } else {
@@ -107,7 +110,7 @@ Result run_once(int threads, std::uint64_t steps, bool lean) {
 int main(int argc, char** argv) {
   std::vector<int> threads{1, 2};
   std::uint64_t steps = 12000;
-  bool lean = false;
+  bool lean = false, beam = false;
   for (int a = 1; a < argc; ++a) {
     if (std::strcmp(argv[a], "--threads") == 0 && a + 1 < argc) {
       threads.clear();
@@ -121,18 +124,20 @@ int main(int argc, char** argv) {
       steps = std::strtoull(argv[++a], nullptr, 10);
     } else if (std::strcmp(argv[a], "--lean") == 0) {
       lean = true;
+    } else if (std::strcmp(argv[a], "--beam") == 0) {
+      beam = true;
     } else {
-      std::fprintf(stderr, "usage: bonded_block [--threads 1,2] [--steps 12000] [--lean]\n");
+      std::fprintf(stderr, "usage: bonded_block [--threads 1,2] [--steps 12000] [--lean] [--beam]\n");
       return 2;
     }
   }
   bool ok = true;
   std::vector<double> rates;
   for (int t : threads) {
-    const Result r = run_once(t, steps, false);
+    const Result r = run_once(t, steps, false, beam);
     ok = ok && r.same_problem;
     rates.push_back(r.rate);
-    if (lean) run_once(t, steps, true);
+    if (lean) run_once(t, steps, true, beam);
   }
   if (rates.size() > 1) std::printf("speed-up %d vs %d threads: %.2f\n", threads.back(), threads.front(), rates.back() / rates.front());
   return ok ? 0 : 1;
