@@ -1,8 +1,9 @@
 // Wall time and particle count of each scenario preset (issue 4, "Speed"). Prints one line per
-// run; asserts nothing. Usage: scenario_presets [--only NAME] [--threads N] [--series DIR] [name=value ...]
-// [preset ...] (default preset: quick); name=value overrides a parameter of the preset (a
-// number, or a choice such as packing=inflated). The paper presets run for minutes each
-// (docs/validation.md, "Scenarios", has the measured figures).
+// run; asserts nothing. Usage: scenario_presets [--only NAME] [--threads N] [--series DIR]
+// [--digits D] [name=value ...] [preset ...] (default preset: quick); name=value overrides a
+// parameter of the preset (a number, or a choice such as packing=inflated); --digits prints the
+// scalar results with D significant digits (default 6; 17 compares two builds bit for bit). The
+// paper presets run for minutes each (docs/validation.md, "Scenarios", has the measured figures).
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -15,7 +16,7 @@ int main(int argc, char** argv) {
   using namespace demcal::solver;
   std::vector<std::string> presets;
   std::string only, series_dir;
-  int threads = 1;
+  int threads = 1, digits = 6;
   ParameterSet given;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
@@ -25,6 +26,8 @@ int main(int argc, char** argv) {
       series_dir = argv[++i];
     } else if (arg == "--threads" && i + 1 < argc) {
       threads = std::atoi(argv[++i]);
+    } else if (arg == "--digits" && i + 1 < argc) {
+      digits = std::atoi(argv[++i]);
     } else if (const auto eq = arg.find('='); eq != std::string::npos) {
       const std::string value = arg.substr(eq + 1);
       char* end = nullptr;
@@ -66,7 +69,7 @@ int main(int argc, char** argv) {
       std::printf("%-22s %-6s %10lld %8lld %10lld %9.2f %10.2e  %s\n", entry.name.c_str(), preset.c_str(), p.particles,
                   p.rods, p.steps, p.wall_time, p.energy_balance_error, p.stop_reason.c_str());
       for (const ScalarResult& s : std::get<ScenarioOutput>(result).scalars) {
-        std::printf("    %s = %.6g %s\n", s.name.c_str(), s.value, s.unit.c_str());
+        std::printf("    %s = %.*g %s\n", s.name.c_str(), digits, s.value, s.unit.c_str());
       }
       if (!series_dir.empty()) {  // one CSV per series: <dir>/<scenario>_<preset>_<series>.csv
         for (const SeriesResult& series : std::get<ScenarioOutput>(result).series) {
