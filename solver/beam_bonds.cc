@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <istream>
+#include <limits>
 #include <numbers>
 #include <ostream>
 
@@ -30,6 +31,10 @@ inline V3 rotate(double w, V3 q, V3 v, bool conj = false) {
 }
 
 inline V3 get3(const std::vector<double>* a, std::size_t r) { return {a[0][r], a[1][r], a[2][r]}; }
+// |g| > limit, without the square root where |g|^2 is clearly below limit^2 (2 % margin,
+// far above rounding): the same decision, as sqrt is monotone.
+inline bool exceeds(V3 g, double limit) { return dot(g, g) > 0.98 * limit * limit && norm(g) > limit; }
+inline bool same(V3 a, V3 b) { return a.x == b.x && a.y == b.y && a.z == b.z; }
 inline void put3(std::vector<double>* a, std::size_t r, V3 v) { a[0][r] = v.x, a[1][r] = v.y, a[2][r] = v.z; }
 
 }  // namespace
@@ -43,7 +48,8 @@ struct BeamBonds::Ends {
   double wi, wj;   // scalar parts
 };
 
-BeamBonds::Ends BeamBonds::ends(const Particles& p, const PeriodicY& periodic, std::uint32_t i,
+// Inlined: called once per bond per step, and its result is better kept in registers.
+[[gnu::always_inline]] inline BeamBonds::Ends BeamBonds::ends(const Particles& p, const PeriodicY& periodic, std::uint32_t i,
                                 std::uint32_t j, std::size_t r) const {
   Ends e;
   const V3 d{p.x[j] - p.x[i], periodic.image(p.y[j] - p.y[i]), p.z[j] - p.z[i]};
@@ -164,6 +170,8 @@ BeamPassSums BeamBonds::apply(Particles& p, Rods& rods, const Quad* g, const Rod
                               double bonded_hertz_modulus) {
   BeamPassSums sums;
   if (dt > 0) turn_orientations(p, dt);
+  // Below this bound on eps_1 a bond cannot break (0.1 % margin for the bound's rounding).
+  const double clear_strain = law.max_strain > 0 ? 0.999 * law.max_strain : -std::numeric_limits<double>::infinity();
   const std::uint32_t n = static_cast<std::uint32_t>(p.size());
   for (std::uint32_t i = 0; i < n; ++i) {
     for (std::uint32_t r = rods.row_start[i]; r < rods.row_start[i + 1]; ++r) {
@@ -174,6 +182,16 @@ BeamPassSums BeamBonds::apply(Particles& p, Rods& rods, const Quad* g, const Rod
       const double c = bend_[r], kt = twist_[r];
       V3 theta_i = cross(nn, e.ei), theta_j = cross(e.ej, nn);
       double s = dot(nn, cross(e.ti, e.tj));
+      // The failure check below rotates the original tangents and twist references n0, -n0,
+      // t0, t0 into the world; an end that has never turned plastically still holds them in
+      // its sphere, so their rotations are those ends() just made (the same operations on the
+      // same numbers), taken before a return below replaces them.
+      const V3 n0 = get3(n0_, r), t0 = get3(t0_, r);
+      const V3 ei_body = get3(ei_, r), ej_body = get3(ej_, r), ti_body = get3(ti_, r), tj_body = get3(tj_, r);
+      const V3 n0_i = same(ei_body, n0) ? e.ei : rotate(e.wi, e.qi, n0);
+      const V3 n0_j = same(ej_body, -1.0 * n0) ? e.ej : rotate(e.wj, e.qj, -1.0 * n0);
+      const V3 t0_i = same(ti_body, t0) ? e.ti : rotate(e.wi, e.qi, t0);
+      const V3 t0_j = same(tj_body, t0) ? e.tj : rotate(e.wj, e.qj, t0);
       // Broken by the rod pass in this step (eq. 5 in tension): the beam part goes with it.
       const bool broken_by_rod = rods.broken[r] != 0;
       double work = 0;  // the yield load times the plastic increment, as along the path (rod_law.h)
@@ -183,7 +201,8 @@ BeamPassSums BeamBonds::apply(Particles& p, Rods& rods, const Quad* g, const Rod
         const double my = moment_yield_[r];
         bool returned = false;
         const V3 gi = c * (2.0 * theta_i + theta_j);
-        if (const double m = norm(gi); m > my) {
+        if (exceeds(gi, my)) {
+          const double m = norm(gi);
           const V3 before = theta_i;
           theta_i = 0.5 * ((my / (m * c)) * gi - theta_j);
           work += my * norm(before - theta_i);
@@ -192,7 +211,8 @@ BeamPassSums BeamBonds::apply(Particles& p, Rods& rods, const Quad* g, const Rod
           returned = true;
         }
         const V3 gj = c * (2.0 * theta_j + theta_i);
-        if (const double m = norm(gj); m > my) {
+        if (exceeds(gj, my)) {
+          const double m = norm(gj);
           const V3 before = theta_j;
           theta_j = 0.5 * ((my / (m * c)) * gj - theta_i);
           work += my * norm(before - theta_j);
@@ -220,16 +240,19 @@ BeamPassSums BeamBonds::apply(Particles& p, Rods& rods, const Quad* g, const Rod
         }
       }
       // Eq. (5) at the extreme fibre, from the original tangents and twist references.
-      const V3 n0 = get3(n0_, r), t0 = get3(t0_, r);
-      const V3 total_i = cross(nn, rotate(e.wi, e.qi, n0)), total_j = cross(rotate(e.wj, e.qj, -1.0 * n0), nn);
+      const V3 total_i = cross(nn, n0_i), total_j = cross(n0_j, nn);
       const double inv_l0 = rods.inv_rest_length[r];
-      const double curvature =
-          2.0 * inv_l0 * std::max(norm(2.0 * total_i + total_j), norm(2.0 * total_j + total_i));
-      const double s_total = dot(nn, cross(rotate(e.wi, e.qi, t0), rotate(e.wj, e.qj, t0)));
+      // max(|a|, |b|) as sqrt(max(a.a, b.b)): a correctly rounded sqrt is monotone, so the same bits.
+      const V3 ki = 2.0 * total_i + total_j, kj = 2.0 * total_j + total_i;
+      const double curvature = 2.0 * inv_l0 * std::sqrt(std::max(dot(ki, ki), dot(kj, kj)));
+      const double s_total = dot(nn, cross(t0_i, t0_j));
       const double strain = e.length * inv_l0 - 1.0;
       const double fibre = strain + radius_[r] * curvature;
       const double shear = std::abs(s_total) * radius_[r] * inv_l0;
-      const double principal = 0.5 * fibre + std::sqrt(0.25 * fibre * fibre + 0.25 * shear * shear);
+      // eps_1 <= (eps_f + |eps_f| + gamma) / 2; well below max_strain (rounding included) the
+      // square root cannot decide the break and is not taken.
+      const bool over_strain = !(0.5 * fibre + 0.5 * std::abs(fibre) + 0.5 * shear < clear_strain) &&
+                               0.5 * fibre + std::sqrt(0.25 * fibre * fibre + 0.25 * shear * shear) >= law.max_strain;
       // Loads: the exact gradients of U (beam_bonds.h).
       const V3 gi = c * (2.0 * theta_i + theta_j), gj = c * (2.0 * theta_j + theta_i);
       const double ts = kt * s;
@@ -244,7 +267,7 @@ BeamPassSums BeamBonds::apply(Particles& p, Rods& rods, const Quad* g, const Rod
       // would get elastic energy from nowhere, unless that law acts on it already (bonded
       // Hertz). So without bonded Hertz a bond bent while crushed waits until it opens.
       const double overlap = p.radius[i] + p.radius[j] - e.length;
-      const bool breaks = !broken_by_rod && principal >= law.max_strain && (overlap <= 0 || bonded_hertz_modulus > 0);
+      const bool breaks = !broken_by_rod && over_strain && (overlap <= 0 || bonded_hertz_modulus > 0);
       if (broken_by_rod || breaks) {
         // No load this step, as the rod pass applies none to a rod it breaks. The axial force
         // left out: the one the rod pass would have applied (broken by it), or the one it
