@@ -12,3 +12,5 @@ endif()
 # The rod pass's AVX2 and scalar kernels must round alike (solver/rod_pass.h): no FMA
 # contraction in either, whatever -march a build adds.
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/rod_pass.cc PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+# Likewise the beam pass's AVX2 and baseline clones (solver/beam_bonds.cc).
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/beam_bonds.cc PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

@@ -165,7 +165,10 @@ inline double beam_energy(double bend, double twist, V3 theta_i, V3 theta_j, dou
 
 }  // namespace
 
-BeamPassSums BeamBonds::apply(Particles& p, Rods& rods, const Quad* g, const RodLawCoefficients& law,
+// An AVX2 clone beside the baseline one, picked at load time: the loop is scalar either way,
+// but VEX's three-operand forms spare it most register copies (~5 %). No FMA in either clone
+// (target avx2 does not imply fma), so both round alike.
+__attribute__((target_clones("avx2", "default"))) BeamPassSums BeamBonds::apply(Particles& p, Rods& rods, const Quad* g, const RodLawCoefficients& law,
                               const PeriodicY& periodic, double dt, double taylor_quinney_half, double* pending_heat,
                               double bonded_hertz_modulus) {
   BeamPassSums sums;
