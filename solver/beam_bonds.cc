@@ -34,7 +34,7 @@ inline V3 get3(const std::vector<double>* a, std::size_t r) { return {a[0][r], a
 // |g| > limit, without the square root where |g|^2 is clearly below limit^2 (2 % margin,
 // far above rounding): the same decision, as sqrt is monotone.
 inline bool exceeds(V3 g, double limit) { return dot(g, g) > 0.98 * limit * limit && norm(g) > limit; }
-inline bool same(V3 a, V3 b) { return a.x == b.x && a.y == b.y && a.z == b.z; }
+inline bool same(V3 a, V3 b) { return (a.x == b.x) & (a.y == b.y) & (a.z == b.z); }  // no branch
 inline void put3(std::vector<double>* a, std::size_t r, V3 v) { a[0][r] = v.x, a[1][r] = v.y, a[2][r] = v.z; }
 
 }  // namespace
@@ -175,11 +175,9 @@ __attribute__((target_clones("avx2", "default"))) BeamPassSums BeamBonds::apply(
   if (dt > 0) turn_orientations(p, dt);
   // Below this bound on eps_1 a bond cannot break (0.1 % margin for the bound's rounding).
   const double clear_strain = law.max_strain > 0 ? 0.999 * law.max_strain : -std::numeric_limits<double>::infinity();
-  const std::uint32_t n = static_cast<std::uint32_t>(p.size());
-  for (std::uint32_t i = 0; i < n; ++i) {
-    for (std::uint32_t r = rods.row_start[i]; r < rods.row_start[i + 1]; ++r) {
-      if (!alive_[r]) continue;
-      const std::uint32_t j = rods.second[r];
+  // One bond, whatever its state: plastic returns, breaks, then its loads.
+  const auto bond = [&](std::uint32_t i, std::uint32_t j, std::uint32_t r) {
+    {
       Ends e = ends(p, periodic, i, j, r);
       const V3 nn = e.n;
       const double c = bend_[r], kt = twist_[r];
@@ -301,12 +299,100 @@ __attribute__((target_clones("avx2", "default"))) BeamPassSums BeamBonds::apply(
           ++sums.broken_count;
         }
         alive_[r] = 0;
-        continue;
+        return;
       }
       p.fx[i] += f.x, p.fy[i] += f.y, p.fz[i] += f.z;
       p.fx[j] -= f.x, p.fy[j] -= f.y, p.fz[j] -= f.z;
       p.tx[i] += torque_i.x, p.ty[i] += torque_i.y, p.tz[i] += torque_i.z;
       p.tx[j] += torque_j.x, p.ty[j] += torque_j.y, p.tz[j] += torque_j.z;
+    }
+  };
+  // Most bonds in a step neither yield nor come near max_strain, and have never turned
+  // plastically (their vectors in the spheres are still n0, -n0, t0, t0). Their loads come
+  // from a loop over a batch of bonds that has no branch, no store into the particles and no
+  // dependence between bonds, so the compiler vectorises it and the core overlaps its
+  // bonds' latencies (square root, division); the same operations in the same order as in
+  // bond(), so the same bits. A bond that fails any of these tests goes through bond(),
+  // which decides as before; the particles get the loads in bond order either way.
+  constexpr std::uint32_t kBatch = 64;
+  std::uint64_t owner[kBatch], other[kBatch];  // i and j (64-bit: the vectoriser's gather indices)
+  unsigned char quiet[kBatch];
+  double load[9][kBatch];  // f on i, the torque on i, the torque on j
+  const std::uint32_t n = static_cast<std::uint32_t>(p.size());
+  const std::uint32_t* const row_start = rods.row_start.data();
+  const std::uint32_t* const second = rods.second.data();
+  const std::uint8_t* const rod_broken = rods.broken.data();
+  const double* const inv_rest_length = rods.inv_rest_length.data();
+  const double *const x = p.x.data(), *const y = p.y.data(), *const z = p.z.data();
+  const double *const qw = qw_.data(), *const qx = qx_.data(), *const qy = qy_.data(), *const qz = qz_.data();
+  const double *const bend = bend_.data(), *const twist = twist_.data(), *const radius = radius_.data();
+  const double *const moment_yield = moment_yield_.data(), *const twist_yield = twist_yield_.data();
+  const double *const eix = ei_[0].data(), *const eiy = ei_[1].data(), *const eiz = ei_[2].data();
+  const double *const ejx = ej_[0].data(), *const ejy = ej_[1].data(), *const ejz = ej_[2].data();
+  const double *const tix = ti_[0].data(), *const tiy = ti_[1].data(), *const tiz = ti_[2].data();
+  const double *const tjx = tj_[0].data(), *const tjy = tj_[1].data(), *const tjz = tj_[2].data();
+  const double *const n0x = n0_[0].data(), *const n0y = n0_[1].data(), *const n0z = n0_[2].data();
+  const double *const t0x = t0_[0].data(), *const t0y = t0_[1].data(), *const t0z = t0_[2].data();
+  const bool periodic_on = periodic.on();
+  const double period = periodic_on ? periodic.length : 1.0;
+  std::uint32_t row = 0;
+  for (std::uint32_t r0 = row_start[0]; r0 < row_start[n]; r0 += kBatch) {
+    const std::uint32_t count = std::min(kBatch, row_start[n] - r0);
+    for (std::uint32_t k = 0; k < count; ++k) {
+      while (r0 + k >= row_start[row + 1]) ++row;
+      owner[k] = row, other[k] = second[r0 + k];
+    }
+    for (std::uint32_t k = 0; k < count; ++k) {
+      const std::uint64_t r = std::uint64_t{r0} + k, i = owner[k], j = other[k];
+      const V3 ei_body{eix[r], eiy[r], eiz[r]}, ej_body{ejx[r], ejy[r], ejz[r]};
+      const V3 ti_body{tix[r], tiy[r], tiz[r]}, tj_body{tjx[r], tjy[r], tjz[r]};
+      const V3 n0{n0x[r], n0y[r], n0z[r]}, t0{t0x[r], t0y[r], t0z[r]};
+      // ends()
+      const double dy = y[j] - y[i];  // PeriodicY::image, its test a select rather than a branch
+      const double dy_image = dy - period * std::nearbyint(dy / period);
+      const V3 d{x[j] - x[i], periodic_on ? dy_image : dy, z[j] - z[i]};
+      const double length = norm(d);
+      const V3 nn = (1.0 / length) * d;
+      const double wi = qw[i], wj = qw[j];
+      const V3 qi{qx[i], qy[i], qz[i]}, qj{qx[j], qy[j], qz[j]};
+      const V3 ei = rotate(wi, qi, ei_body), ej = rotate(wj, qj, ej_body);
+      const V3 ti = rotate(wi, qi, ti_body), tj = rotate(wj, qj, tj_body);
+      // bond(): no return, the failure check from the same vectors (they are n0, -n0, t0, t0)
+      const double c = bend[r], kt = twist[r], my = moment_yield[r];
+      const V3 theta_i = cross(nn, ei), theta_j = cross(ej, nn);
+      const double s = dot(nn, cross(ti, tj));
+      const V3 gi = c * (2.0 * theta_i + theta_j), gj = c * (2.0 * theta_j + theta_i);
+      const V3 ki = 2.0 * theta_i + theta_j, kj = 2.0 * theta_j + theta_i;
+      const double inv_l0 = inv_rest_length[r];
+      const double curvature = 2.0 * inv_l0 * std::sqrt(std::max(dot(ki, ki), dot(kj, kj)));
+      const double strain = length * inv_l0 - 1.0;
+      const double fibre = strain + radius[r] * curvature;
+      const double shear = std::abs(s) * radius[r] * inv_l0;
+      quiet[k] = static_cast<unsigned char>(
+          (rod_broken[r] == 0) & same(ei_body, n0) & same(ej_body, -1.0 * n0) & same(ti_body, t0) &
+          same(tj_body, t0) & !(dot(gi, gi) > 0.98 * my * my) & !(dot(gj, gj) > 0.98 * my * my) &
+          !(kt * std::abs(s) > twist_yield[r]) & (0.5 * fibre + 0.5 * std::abs(fibre) + 0.5 * shear < clear_strain));
+      const double ts = kt * s;
+      const V3 torque_i = -1.0 * (dot(nn, ei) * gi - dot(gi, ei) * nn) - ts * (dot(nn, ti) * tj - dot(ti, tj) * nn);
+      const V3 torque_j = -1.0 * (dot(gj, ej) * nn - dot(ej, nn) * gj) - ts * (dot(ti, tj) * nn - dot(nn, tj) * ti);
+      const V3 du_dn = cross(ei, gi) + cross(gj, ej) + ts * cross(ti, tj);
+      const V3 f = (1.0 / length) * (du_dn - dot(du_dn, nn) * nn);
+      load[0][k] = f.x, load[1][k] = f.y, load[2][k] = f.z;
+      load[3][k] = torque_i.x, load[4][k] = torque_i.y, load[5][k] = torque_i.z;
+      load[6][k] = torque_j.x, load[7][k] = torque_j.y, load[8][k] = torque_j.z;
+    }
+    for (std::uint32_t k = 0; k < count; ++k) {
+      const std::uint32_t r = r0 + k;
+      if (!alive_[r]) continue;
+      const auto i = static_cast<std::uint32_t>(owner[k]), j = static_cast<std::uint32_t>(other[k]);
+      if (!quiet[k]) {
+        bond(i, j, r);
+        continue;
+      }
+      p.fx[i] += load[0][k], p.fy[i] += load[1][k], p.fz[i] += load[2][k];
+      p.fx[j] -= load[0][k], p.fy[j] -= load[1][k], p.fz[j] -= load[2][k];
+      p.tx[i] += load[3][k], p.ty[i] += load[4][k], p.tz[i] += load[5][k];
+      p.tx[j] += load[6][k], p.ty[j] += load[7][k], p.tz[j] += load[8][k];
     }
   }
   return sums;
