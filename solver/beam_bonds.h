@@ -43,7 +43,12 @@
 // The pass runs on one thread, after the contacts (Simulation puts it beside the mesh pass,
 // between two barriers); it first turns every sphere's orientation by its half-step angular
 // velocity over the step (the rotational drift), then adds its forces and torques straight
-// into the particles. The rod pass, the solver's hot AVX2 loop, stays as it is.
+// into the particles. It takes the bonds in batches of 64: a branch-free loop, vectorised in
+// the pass's AVX2 clone, computes the loads of the batch's quiet bonds (never turned
+// plastically, below their yield loads, clear of max_strain); then, bond after bond, a quiet
+// bond's loads are added and any other bond goes through the full path (returns, failure,
+// loads). The same operations in the same order either way, so the same bits as one bond at
+// a time (beam_bonds.cc). The rod pass, the solver's hot AVX2 loop, stays as it is.
 //
 // Units: SI; strains [1], rotations [rad], forces [N], moments [N m], energies [J].
 #include <cstddef>
