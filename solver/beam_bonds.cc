@@ -165,9 +165,11 @@ inline double beam_energy(double bend, double twist, V3 theta_i, V3 theta_j, dou
 
 }  // namespace
 
-// An AVX2 clone beside the baseline one, picked at load time: the loop is scalar either way,
-// but VEX's three-operand forms spare it most register copies (~5 %). No FMA in either clone
-// (target avx2 does not imply fma), so both round alike.
+// An AVX2 clone beside the baseline one, picked at load time: its batch loop below vectorises
+// four bonds wide (with gathers), the baseline's two wide at most, and the rest is spared
+// register copies by VEX's three-operand forms. No FMA in either clone (target avx2 does not
+// imply fma; -ffp-contract=off), so both round alike: the Charpy quick preset gives the same
+// 17 digits with either.
 __attribute__((target_clones("avx2", "default"))) BeamPassSums BeamBonds::apply(Particles& p, Rods& rods, const Quad* g, const RodLawCoefficients& law,
                               const PeriodicY& periodic, double dt, double taylor_quinney_half, double* pending_heat,
                               double bonded_hertz_modulus) {
