@@ -84,9 +84,19 @@ int run_scenarios(const ScenariosOptions& o) {
   print_table(std::cout, params, "table");
   std::cout << "\nresults:";
   for (const auto& [name, unit] : scenario->results()) std::cout << " " << name << (unit.empty() ? "" : " [" + unit + "]");
-  std::cout << "\npresets:";
-  for (const auto& [name, values] : scenario->presets()) std::cout << " " << name;
-  std::cout << "\n";
+  // Each preset with the values it sets (the defaults above fill the rest), so that a user
+  // sees what "quick" means before running it: the Charpy presets' bond model, for one.
+  std::cout << "\npresets (values they set over the defaults):\n";
+  for (const auto& [name, values] : scenario->presets()) {
+    std::cout << "  " << name << ":";
+    const char* separator = " ";
+    for (const auto& [k, value] : values) {
+      const auto* number = std::get_if<double>(&value);
+      std::cout << separator << k << " = " << (number ? number_text(*number, Digits::shown) : std::get<std::string>(value));
+      separator = ", ";
+    }
+    std::cout << "\n";
+  }
   return kExitOk;
 }
 

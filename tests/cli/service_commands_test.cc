@@ -177,6 +177,17 @@ TEST_F(ServiceCommands, ScenariosDescribeListsDeclaredParameters) {
   EXPECT_EQ(run_demcal("scenarios --describe tensil").exit_status, 2);
 }
 
+TEST_F(ServiceCommands, ScenariosDescribeShowsWhatEachPresetSets) {
+  // Not only the presets' names: their values, so that "quick" is not a surprise.
+  auto r = run_demcal("scenarios --describe charpy");
+  ASSERT_EQ(r.exit_status, 0) << r.output;
+  EXPECT_NE(r.output.find("  paper: bond_model = beam, bonded_contact = 1, max_strain_radius = 0.0004, "
+                          "particle_radius = 0.0004, time_step_safety = 0.25\n"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("  quick: bond_model = beam,"), std::string::npos) << r.output;
+}
+
 // Four tensile points of different rod moduli (no two share a cache entry).
 constexpr const char* kFourPoints = R"({
   "name": "tensile-four",
