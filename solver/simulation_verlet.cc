@@ -259,6 +259,7 @@ void Simulation::verlet_steps(std::uint64_t n) {
       if (t == 0) phases_.neighbor += seconds_since(t1);
       contact_pass(t, slot, rods);
       const auto t2 = Clock::now();
+      double serial = 0;  // thread 0's beam and mesh passes, booked as rods and meshes, not integration
       if (meshes || crossing_pairs_ > 0) {
         thread_barrier(parallel);
         reduce_halo(t);
@@ -266,17 +267,19 @@ void Simulation::verlet_steps(std::uint64_t n) {
       if (meshes || beams) {  // the serial passes, on thread 0 between two barriers
         thread_barrier(parallel);
         if (t == 0) {
+          const auto t_serial = Clock::now();
           if (beams) beam_pass(slot, dt_);
           const auto t3 = Clock::now();
           if (meshes) mesh_pass();
           phases_.meshes += seconds_since(t3);
+          serial = seconds_since(t_serial);
         }
         thread_barrier(parallel);
       }
       kick(t);
       if (prescribed) scratch_[ts].step[slot].external_power = external_power_of(rows_[ts], rows_[ts + 1]);
       if (t == 0) {
-        phases_.integration += seconds_since(t2);
+        phases_.integration += seconds_since(t2) - serial;
         time_ += dt_;
         ++step_;
         fold_due = true;
