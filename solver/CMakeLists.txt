@@ -16,5 +16,11 @@ set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/rod_pass.cc PROPERTIES C
 # vectorises with -fno-math-errno (sqrt's result is the same; errno is not set) and
 # -fno-trapping-math (the same values; the compiler may compute the periodic image's division
 # where the source selects it away, as floating-point exceptions are not trapped anyway).
+# The batch loop's quiet-bond test combines its conditions with & on purpose (no branches, so
+# it vectorises); clang would warn about each, so that one warning is off for this file.
+set(demcal_beam_options "-ffp-contract=off;-fno-math-errno;-fno-trapping-math")
+if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  list(APPEND demcal_beam_options "-Wno-bitwise-instead-of-logical")
+endif()
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/beam_bonds.cc PROPERTIES COMPILE_OPTIONS
-                            "-ffp-contract=off;-fno-math-errno;-fno-trapping-math")
+                            "${demcal_beam_options}")

@@ -169,8 +169,15 @@ inline double beam_energy(double bend, double twist, V3 theta_i, V3 theta_j, dou
 // four bonds wide (with gathers), the baseline's two wide at most, and the rest is spared
 // register copies by VEX's three-operand forms. No FMA in either clone (target avx2 does not
 // imply fma; -ffp-contract=off), so both round alike: the Charpy quick preset gives the same
-// 17 digits with either.
-__attribute__((target_clones("avx2", "default"))) BeamPassSums BeamBonds::apply(Particles& p, Rods& rods, const Quad* g, const RodLawCoefficients& law,
+// 17 digits with either. GCC only: clang 14 emits a multiversioned function's dispatcher
+// only in the translation units that call it, so the call in simulation_passes.cc would not
+// link (the TSan and fuzz builds use clang); there the baseline pass is built alone.
+#if defined(__GNUC__) && !defined(__clang__)
+#define DEMCAL_BEAM_PASS_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define DEMCAL_BEAM_PASS_CLONES
+#endif
+DEMCAL_BEAM_PASS_CLONES BeamPassSums BeamBonds::apply(Particles& p, Rods& rods, const Quad* g, const RodLawCoefficients& law,
                               const PeriodicY& periodic, double dt, double taylor_quinney_half, double* pending_heat,
                               double bonded_hertz_modulus) {
   BeamPassSums sums;
