@@ -163,6 +163,22 @@ inline double beam_energy(double bend, double twist, V3 theta_i, V3 theta_j, dou
   return bend * (dot(theta_i, theta_i) + dot(theta_i, theta_j) + dot(theta_j, theta_j)) + 0.5 * twist * s * s;
 }
 
+// The bond's loads, the exact gradients of U (beam_bonds.h), from its world vectors, the
+// bending gradients g = dU/dtheta, the twist moment k_t s and the length: the force on i (-f
+// on j) and the torques on both ends. One definition for the batch loop and the full path,
+// so both give the same bits.
+struct BeamLoads {
+  V3 f, torque_i, torque_j;
+};
+[[gnu::always_inline]] inline BeamLoads beam_loads(V3 nn, V3 ei, V3 ej, V3 ti, V3 tj, V3 gi, V3 gj, double ts, double length) {
+  BeamLoads l;
+  l.torque_i = -1.0 * (dot(nn, ei) * gi - dot(gi, ei) * nn) - ts * (dot(nn, ti) * tj - dot(ti, tj) * nn);
+  l.torque_j = -1.0 * (dot(gj, ej) * nn - dot(ej, nn) * gj) - ts * (dot(ti, tj) * nn - dot(nn, tj) * ti);
+  const V3 du_dn = cross(ei, gi) + cross(gj, ej) + ts * cross(ti, tj);
+  l.f = (1.0 / length) * (du_dn - dot(du_dn, nn) * nn);
+  return l;
+}
+
 }  // namespace
 
 // An AVX2 clone beside the baseline one, picked at load time: its batch loop below vectorises
@@ -266,13 +282,7 @@ DEMCAL_BEAM_PASS_CLONES BeamPassSums BeamBonds::apply(Particles& p, Rods& rods, 
       // Loads: the exact gradients of U (beam_bonds.h).
       const V3 gi = c * (2.0 * theta_i + theta_j), gj = c * (2.0 * theta_j + theta_i);
       const double ts = kt * s;
-      const V3 ti = e.ti, tj = e.tj;
-      const V3 torque_i = -1.0 * (dot(nn, e.ei) * gi - dot(gi, e.ei) * nn) -
-                          ts * (dot(nn, ti) * tj - dot(ti, tj) * nn);
-      const V3 torque_j = -1.0 * (dot(gj, e.ej) * nn - dot(e.ej, nn) * gj) -
-                          ts * (dot(ti, tj) * nn - dot(nn, tj) * ti);
-      const V3 du_dn = cross(e.ei, gi) + cross(gj, e.ej) + ts * cross(ti, tj);
-      const V3 f = (1.0 / e.length) * (du_dn - dot(du_dn, nn) * nn);  // on i; -f on j
+      const auto [f, torque_i, torque_j] = beam_loads(nn, e.ei, e.ej, e.ti, e.tj, gi, gj, ts, e.length);
       // A broken pair meets the Hertz law of unbonded spheres: handed over at an overlap it
       // would get elastic energy from nowhere, unless that law acts on it already (bonded
       // Hertz). So without bonded Hertz a bond bent while crushed waits until it opens.
@@ -382,10 +392,7 @@ DEMCAL_BEAM_PASS_CLONES BeamPassSums BeamBonds::apply(Particles& p, Rods& rods, 
           same(tj_body, t0) & !(dot(gi, gi) > 0.98 * my * my) & !(dot(gj, gj) > 0.98 * my * my) &
           !(kt * std::abs(s) > twist_yield[r]) & (0.5 * fibre + 0.5 * std::abs(fibre) + 0.5 * shear < clear_strain));
       const double ts = kt * s;
-      const V3 torque_i = -1.0 * (dot(nn, ei) * gi - dot(gi, ei) * nn) - ts * (dot(nn, ti) * tj - dot(ti, tj) * nn);
-      const V3 torque_j = -1.0 * (dot(gj, ej) * nn - dot(ej, nn) * gj) - ts * (dot(ti, tj) * nn - dot(nn, tj) * ti);
-      const V3 du_dn = cross(ei, gi) + cross(gj, ej) + ts * cross(ti, tj);
-      const V3 f = (1.0 / length) * (du_dn - dot(du_dn, nn) * nn);
+      const auto [f, torque_i, torque_j] = beam_loads(nn, ei, ej, ti, tj, gi, gj, ts, length);
       load[0][k] = f.x, load[1][k] = f.y, load[2][k] = f.z;
       load[3][k] = torque_i.x, load[4][k] = torque_i.y, load[5][k] = torque_i.z;
       load[6][k] = torque_j.x, load[7][k] = torque_j.y, load[8][k] = torque_j.z;
