@@ -4,6 +4,16 @@
 include(GoogleTest)
 find_package(GTest REQUIRED)
 
+# A test's time limit: 600 s in a plain build. Instrumented builds run the same work 5-15
+# times slower (ASan+UBSan at -O1, TSan), and the end-to-end calibration on the quick Charpy
+# bar (53 s in Release) ran past 600 s under ASan in CI (stop 23), so there the limit is
+# 1800 s: it is there to catch a hang, not to time the instrumentation.
+if(DEMCAL_SANITIZE OR DEMCAL_TSAN OR DEMCAL_FUZZ)
+  set(demcal_test_timeout 1800)
+else()
+  set(demcal_test_timeout 600)
+endif()
+
 function(demcal_add_test_folder folder library)
   file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cc)
   foreach(source IN LISTS test_sources)
@@ -25,7 +35,7 @@ function(demcal_add_test_folder folder library)
     if(unit MATCHES "_long_test$")
       gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 3600 LABELS long)
     else()
-      gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+      gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${demcal_test_timeout})
     endif()
   endforeach()
 endfunction()
