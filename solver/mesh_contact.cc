@@ -122,6 +122,7 @@ MeshContactStepEnergy MeshContacts::accumulate(Particles& p, std::vector<RigidBo
       // Nearest point of the mesh, by signed distance (see the header).
       double best = r;  // only signed distances below the radius touch
       Eigen::Vector3d best_q = Eigen::Vector3d::Zero(), best_n = Eigen::Vector3d::Zero();
+      int best_t = -1;
       for (const int t : candidates_) {
         const Eigen::Vector3d& nt = mesh.normals[static_cast<std::size_t>(t)];
         const ClosestPoint cp = closest_point_on_triangle(cb, mesh.vertex(t, 0), mesh.vertex(t, 1), mesh.vertex(t, 2));
@@ -138,7 +139,7 @@ MeshContactStepEnergy MeshContacts::accumulate(Particles& p, std::vector<RigidBo
           s = len;
           normal = d / len;
         }
-        if (s < best) best = s, best_q = cp.point, best_n = normal;
+        if (s < best) best = s, best_q = cp.point, best_n = normal, best_t = cp.feature == TriangleFeature::kFace ? t : -1;
       }
       while (cursor < previous_.size() &&
              (previous_[cursor].body < b || (previous_[cursor].body == b && previous_[cursor].particle < i))) {
@@ -199,7 +200,7 @@ MeshContactStepEnergy MeshContacts::accumulate(Particles& p, std::vector<RigidBo
         }
       }
       p.tx[i] += torque.x(), p.ty[i] += torque.y(), p.tz[i] += torque.z();
-      body.add_load(-f, qw);
+      body.add_contact_load(best_t, -f_normal * nw, -f_t, qw);
       if (law.friction_heat_fraction > 0 && dt > 0) p.heat_rate[i] += law.friction_heat_fraction * slip_work / dt;
 
       energy.friction_work += slip_work;

@@ -44,6 +44,7 @@ RigidBody RigidBody::kinematic(Mesh mesh, const Eigen::Vector3d& position, const
                                const KinematicMotion& motion) {
   RigidBody b;
   b.mesh_ = std::move(mesh);
+  b.size_triangle_loads();
   b.kind_ = BodyMotion::kKinematic;
   b.position0_ = b.position_ = position;
   b.rotation0_ = b.rotation_ = rotation;
@@ -55,6 +56,7 @@ RigidBody RigidBody::translating(Mesh mesh, const Eigen::Vector3d& position, con
                                  const TranslatingMotion& motion) {
   RigidBody b;
   b.mesh_ = std::move(mesh);
+  b.size_triangle_loads();
   b.kind_ = BodyMotion::kTranslating;
   b.position0_ = b.position_ = position;
   b.rotation0_ = b.rotation_ = rotation;
@@ -70,6 +72,7 @@ RigidBody RigidBody::pivoting(Mesh mesh, const Eigen::Vector3d& position, const 
                               const PivotMotion& motion) {
   RigidBody b;
   b.mesh_ = std::move(mesh);
+  b.size_triangle_loads();
   b.kind_ = BodyMotion::kPivoting;
   b.position0_ = position;
   b.rotation0_ = rotation;
@@ -78,6 +81,11 @@ RigidBody RigidBody::pivoting(Mesh mesh, const Eigen::Vector3d& position, const 
   b.oscillator_ = {motion.stiffness, motion.damping, motion.inertia, motion.angle, motion.angular_rate, 0, 0};
   b.place();
   return b;
+}
+
+void RigidBody::size_triangle_loads() {
+  triangle_normal_load.assign(mesh_.size(), Eigen::Vector3d::Zero());
+  triangle_friction_load.assign(mesh_.size(), Eigen::Vector3d::Zero());
 }
 
 std::optional<ParameterError> RigidBody::validate() const {
@@ -282,6 +290,9 @@ bool RigidBody::load(std::istream& in, RigidBody* body) {
   // finalize() recomputes normals and the triangle grid from the same vertices in the same
   // order, so they come out identical to the saved body's.
   b.mesh_.finalize();
+  // The per-triangle split is not saved: the next step's move_bodies() clears it before the
+  // contacts fill it again, and only results read between those use it.
+  b.size_triangle_loads();
   ok = get_eigen(in, b.position0_) && get_eigen(in, b.position_) && get_eigen(in, b.rotation0_) &&
        get_eigen(in, b.rotation_) && get(in, b.time_);
   ok = ok && get_eigen(in, b.kinematic_.velocity) && get_eigen(in, b.kinematic_.angular_velocity);

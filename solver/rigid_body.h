@@ -21,6 +21,7 @@
 #include <Eigen/Geometry>
 #include <iosfwd>
 #include <optional>
+#include <vector>
 
 #include "solver/mesh.h"
 #include "solver/parameter_error.h"
@@ -103,7 +104,30 @@ class RigidBody {
     force += f;
     torque += (world_point - position_).cross(f);
   }
-  void clear_loads() noexcept { force.setZero(), torque.setZero(); }
+  // The same loads split by where the contact point lies, into the normal part and the
+  // tangential (friction) part [N, world frame]: inside a triangle (triangle_*_load, sized to
+  // the mesh), or on an edge or a vertex of the mesh (edge_*_load, where the normal is not a
+  // face's). A result that needs the load on one face of the body (the cutting tool's rake
+  // face: how much of its friction the chip mobilises) sums that face's triangles.
+  std::vector<Eigen::Vector3d> triangle_normal_load, triangle_friction_load;
+  Eigen::Vector3d edge_normal_load = Eigen::Vector3d::Zero(), edge_friction_load = Eigen::Vector3d::Zero();
+  // add_load(normal_part + friction_part, world_point), also booked on `triangle`, or on the
+  // edges when triangle < 0.
+  void add_contact_load(int triangle, const Eigen::Vector3d& normal_part, const Eigen::Vector3d& friction_part,
+                        const Eigen::Vector3d& world_point) {
+    add_load(normal_part + friction_part, world_point);
+    if (triangle < 0) {
+      edge_normal_load += normal_part, edge_friction_load += friction_part;
+    } else {
+      triangle_normal_load[static_cast<std::size_t>(triangle)] += normal_part;
+      triangle_friction_load[static_cast<std::size_t>(triangle)] += friction_part;
+    }
+  }
+  void clear_loads() noexcept {
+    force.setZero(), torque.setZero(), edge_normal_load.setZero(), edge_friction_load.setZero();
+    for (auto& l : triangle_normal_load) l.setZero();
+    for (auto& l : triangle_friction_load) l.setZero();
+  }
 
   // Moves the body over dt [s] under the loads now summed (call once per particle step,
   // after the contact forces, before clear_loads()).
@@ -140,6 +164,7 @@ class RigidBody {
 
  private:
   void place();
+  void size_triangle_loads();
 
   Mesh mesh_;
   BodyMotion kind_ = BodyMotion::kKinematic;

@@ -24,11 +24,7 @@ CuttingScenario::CuttingScenario() {
                        {"workpiece_height", 1.3e-3}, {"cutting_speed", 20.0}, {"time_step_safety", 0.7}};
   // paper: the chapter's spheres in a 4 mm long workpiece at 100 m/min.
   presets_["paper"] = {{"particle_radius", 0.04e-3}, {"workpiece_length", 4e-3}, {"cutting_speed", 1.667}};
-  results_ = {{"cutting_force", "N/m"}, {"passive_force", "N/m"}, {"cutting_force_at_width", "N"},
-              {"passive_force_at_width", "N"}, {"steady_window_start", "m"}, {"steady_window_end", "m"},
-              {"chip_thickness", "m"}, {"chip_compression", ""}, {"chip_largest_piece_share", ""},
-              {"max_temperature_rise", "K"}};
-  for (const std::string& name : probe_result_names()) results_.emplace_back(name, "K");
+  results_ = cutting_rig_results();
 }
 
 ScenarioResult CuttingScenario::run(const ParameterSet& given, const RunContext& context) const {

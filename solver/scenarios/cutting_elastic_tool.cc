@@ -27,11 +27,7 @@ CuttingElasticToolScenario::CuttingElasticToolScenario() {
                        {"workpiece_height", 1.3e-3}, {"cutting_speed", 20.0}, {"time_step_safety", 0.7},
                        {"tool_mass", 3.5e-3}, {"support_frequency", 1200.0}};
   presets_["paper"] = {{"particle_radius", 0.04e-3}, {"workpiece_length", 4e-3}, {"cutting_speed", 1.667}};
-  results_ = {{"cutting_force", "N/m"}, {"passive_force", "N/m"}, {"cutting_force_at_width", "N"},
-              {"passive_force_at_width", "N"}, {"steady_window_start", "m"}, {"steady_window_end", "m"},
-              {"chip_thickness", "m"}, {"chip_compression", ""}, {"chip_largest_piece_share", ""},
-              {"max_temperature_rise", "K"}};
-  for (const std::string& name : probe_result_names()) results_.emplace_back(name, "K");
+  results_ = cutting_rig_results();
   results_.emplace_back("tool_tip_drop", "m");
   results_.emplace_back("final_depth_of_cut", "m");
 }

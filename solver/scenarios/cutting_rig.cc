@@ -36,6 +36,18 @@ std::vector<std::string> probe_result_names() {
   return names;
 }
 
+std::vector<std::pair<std::string, std::string>> cutting_rig_results() {
+  std::vector<std::pair<std::string, std::string>> results = {
+      {"cutting_force", "N/m"}, {"passive_force", "N/m"}, {"cutting_force_at_width", "N"},
+      {"passive_force_at_width", "N"}, {"steady_window_start", "m"}, {"steady_window_end", "m"},
+      {"chip_thickness", "m"}, {"chip_compression", ""}, {"chip_largest_piece_share", ""},
+      {"rake_face_normal_force", "N/m"}, {"rake_face_friction_force", "N/m"}, {"rake_face_friction_ratio", ""},
+      {"rake_face_slip_share", ""}, {"rake_face_passive_force", "N/m"}, {"edge_flank_passive_force", "N/m"},
+      {"max_temperature_rise", "K"}};
+  for (const std::string& name : probe_result_names()) results.emplace_back(name, "K");
+  return results;
+}
+
 ScenarioResult run_cutting_rig(const ParamValues& v, const RunContext& context, bool elastic_tool) {
   const double r = v.real("particle_radius");
   const double length = v.real("workpiece_length"), height = v.real("workpiece_height"),
@@ -160,6 +172,17 @@ ScenarioResult run_cutting_rig(const ParamValues& v, const RunContext& context, 
   const std::uint64_t sample_every = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(end_time / dt) / 2000);
   const double window_lo = 0.25 * length, window_hi = 0.75 * length;
 
+  // The tool's loads split by face (cutting_rig.h): the rake face's triangles are those whose
+  // outward normal is the rake face's; every other triangle is the edge's or the flank's.
+  std::vector<int> rake_triangles, other_triangles;
+  for (std::size_t t = 0; t < tool->mesh().size(); ++t) {
+    const Eigen::Vector3d& n = tool->mesh().normals[t];
+    (n.x() * std::cos(alpha) + n.z() * std::sin(alpha) > 1 - 1e-9 ? rake_triangles : other_triangles)
+        .push_back(static_cast<int>(t));
+  }
+  double rake_normal_sum = 0, rake_friction_sum = 0, rake_fp_sum = 0, other_fp_sum = 0;
+  std::vector<double> slip_samples;
+
   std::vector<double> ts, travel, fc_series, fp_series, depth_series;
   std::vector<std::vector<double>> probe_series(probes.size());
   std::vector<double> probe_peak(probes.size(), 0.0);
@@ -189,6 +212,7 @@ ScenarioResult run_cutting_rig(const ParamValues& v, const RunContext& context, 
     for (const auto& series : probe_series) put(o, series);
     put(o, probe_peak), put(o, fc_sum), put(o, fp_sum), put(o, window_steps), put(o, tip_drop), put(o, depth_now);
     put(o, chip_samples_taken), put(o, chip_samples);
+    put(o, rake_normal_sum), put(o, rake_friction_sum), put(o, rake_fp_sum), put(o, other_fp_sum), put(o, slip_samples);
   };
   checkpoint.load_state = [&](std::istream& i) {
     using checkpoint::get;
@@ -197,6 +221,8 @@ ScenarioResult run_cutting_rig(const ParamValues& v, const RunContext& context, 
     double fc1 = 0, fp1 = 0, drop1 = 0, depth1 = 0;
     std::uint64_t window1 = 0;
     int taken1 = 0;
+    double rn1 = 0, rf1 = 0, rp1 = 0, op1 = 0;
+    std::vector<double> slip1;
     if (!(get(i, t1) && get(i, d1) && get(i, c1) && get(i, p1) && get(i, z1) && get(i, n_probes)) ||
         n_probes != probe_series.size()) {
       return false;
@@ -206,13 +232,14 @@ ScenarioResult run_cutting_rig(const ParamValues& v, const RunContext& context, 
       if (!get(i, series)) return false;
     }
     if (!(get(i, peak1) && get(i, fc1) && get(i, fp1) && get(i, window1) && get(i, drop1) && get(i, depth1) &&
-          get(i, taken1) && get(i, chip1))) {
+          get(i, taken1) && get(i, chip1) && get(i, rn1) && get(i, rf1) && get(i, rp1) && get(i, op1) && get(i, slip1))) {
       return false;
     }
     ts = std::move(t1), travel = std::move(d1), fc_series = std::move(c1), fp_series = std::move(p1);
     depth_series = std::move(z1), probe_series = std::move(probes1), probe_peak = std::move(peak1);
     fc_sum = fc1, fp_sum = fp1, window_steps = window1, tip_drop = drop1, depth_now = depth1;
     chip_samples_taken = taken1, chip_samples = std::move(chip1);
+    rake_normal_sum = rn1, rake_friction_sum = rf1, rake_fp_sum = rp1, other_fp_sum = op1, slip_samples = std::move(slip1);
     return true;
   };
   if (checkpoint.resume(sim)) tool = &sim->bodies().front();
@@ -229,7 +256,25 @@ ScenarioResult run_cutting_rig(const ParamValues& v, const RunContext& context, 
       tip_drop = std::max(tip_drop, tip_z0 - tip_z);
       depth_now = h + (tip_z0 - tip_z);
     }
-    if (tip_x >= window_lo && tip_x <= window_hi) fc_sum += fc, fp_sum += fp, ++window_steps;
+    if (tip_x >= window_lo && tip_x <= window_hi) {
+      fc_sum += fc, fp_sum += fp, ++window_steps;
+      const Eigen::Vector3d n_rake = tool->rotation() * Eigen::Vector3d(nrx, 0, nrz);
+      const Eigen::Vector3d up_rake = tool->rotation() * Eigen::Vector3d(drx, 0, drz);
+      Eigen::Vector3d normal_load = Eigen::Vector3d::Zero(), friction_load = Eigen::Vector3d::Zero();
+      for (const int t : rake_triangles) {
+        normal_load += tool->triangle_normal_load[static_cast<std::size_t>(t)];
+        friction_load += tool->triangle_friction_load[static_cast<std::size_t>(t)];
+      }
+      double other_fz = tool->edge_normal_load.z() + tool->edge_friction_load.z();
+      for (const int t : other_triangles) {
+        other_fz += tool->triangle_normal_load[static_cast<std::size_t>(t)].z() +
+                    tool->triangle_friction_load[static_cast<std::size_t>(t)].z();
+      }
+      rake_normal_sum += -normal_load.dot(n_rake) / slice_width;
+      rake_friction_sum += friction_load.dot(up_rake) / slice_width;
+      rake_fp_sum += (normal_load + friction_load).z() / slice_width;
+      other_fp_sum += other_fz / slice_width;
+    }
     if (chip_samples_taken < kChipSamples &&
         tip_x >= window_lo + (window_hi - window_lo) * chip_samples_taken / (kChipSamples - 1)) {
       ++chip_samples_taken;
@@ -241,6 +286,23 @@ ScenarioResult run_cutting_rig(const ParamValues& v, const RunContext& context, 
         if (along >= 0 && along <= rake_length && normal > 0) d.push_back(normal);
       }
       if (!d.empty()) chip_samples.push_back(percentile(d, 0.95) + r);
+      // Slip on the rake face (cutting_rig.h): the touching spheres' contact points against
+      // their centres, both along the face and relative to the tool.
+      const Eigen::Vector3d n_rake = tool->rotation() * Eigen::Vector3d(nrx, 0, nrz);
+      const Eigen::Vector3d up_rake = tool->rotation() * Eigen::Vector3d(drx, 0, drz);
+      double centre_speed = 0, contact_speed = 0;
+      for (std::uint32_t i = 0; i < workpiece; ++i) {
+        if (z_start[i] <= z_top - h || x_start[i] >= tip_x) continue;
+        const double ex = p.x[i] - tip_x, ez = p.z[i] - tip_z;
+        const double along = ex * drx + ez * drz, normal = ex * nrx + ez * nrz;
+        if (!(along >= 0 && along <= rake_length && normal > 0 && normal < r)) continue;
+        const Eigen::Vector3d c(p.x[i], p.y[i], p.z[i]);
+        const Eigen::Vector3d v = Eigen::Vector3d(p.vx[i], p.vy[i], p.vz[i]) - tool->velocity_at(c);
+        const Eigen::Vector3d w(p.wx[i], p.wy[i], p.wz[i]);
+        centre_speed += v.dot(up_rake);
+        contact_speed += (v + w.cross(-r * n_rake)).dot(up_rake);
+      }
+      if (std::abs(centre_speed) > 0) slip_samples.push_back(contact_speed / centre_speed);
     }
     if (sim->steps() % sample_every != 0) return;
     ts.push_back(t);
@@ -273,6 +335,8 @@ ScenarioResult run_cutting_rig(const ParamValues& v, const RunContext& context, 
   const double largest_share = chip_count > 0 ? static_cast<double>(pieces.front()) / static_cast<double>(chip_count) : 0.0;
   const double fc_mean = window_steps > 0 ? fc_sum / static_cast<double>(window_steps) : 0.0;
   const double fp_mean = window_steps > 0 ? fp_sum / static_cast<double>(window_steps) : 0.0;
+  const double per_step = window_steps > 0 ? 1.0 / static_cast<double>(window_steps) : 0.0;
+  const double rake_normal = rake_normal_sum * per_step, rake_friction = rake_friction_sum * per_step;
 
   ScenarioOutput out;
   out.provenance = provenance_of(*sim, outcome);
@@ -285,6 +349,12 @@ ScenarioResult run_cutting_rig(const ParamValues& v, const RunContext& context, 
                  {"chip_thickness", chip_thickness, "m"},
                  {"chip_compression", chip_thickness / h, ""},
                  {"chip_largest_piece_share", largest_share, ""},
+                 {"rake_face_normal_force", rake_normal, "N/m"},
+                 {"rake_face_friction_force", rake_friction, "N/m"},
+                 {"rake_face_friction_ratio", rake_normal > 0 ? rake_friction / rake_normal : 0.0, ""},
+                 {"rake_face_slip_share", percentile(slip_samples, 0.5), ""},
+                 {"rake_face_passive_force", rake_fp_sum * per_step, "N/m"},
+                 {"edge_flank_passive_force", other_fp_sum * per_step, "N/m"},
                  {"max_temperature_rise", max_rise, "K"}};
   for (std::size_t k = 0; k < probes.size(); ++k) out.scalars.push_back({probe_name(kProbeDepths[k]), probe_peak[k], "K"});
   if (elastic_tool) {

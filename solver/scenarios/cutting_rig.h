@@ -28,6 +28,17 @@
 // chip_compression = chip_thickness / depth_of_cut;
 // chip_largest_piece_share = the share of the cut layer's spheres (behind the tip at the end)
 // held together by intact rods in one piece.
+// The tool's loads by face (the diagnosis of the passive force's sign, docs/validation.md
+// "cutting"): over the steady window, the mean load through the rake face's triangles split
+// into its normal part (rake_face_normal_force, the chip's pressure) and its friction along
+// the face, positive up the face as the sliding chip drags it (rake_face_friction_force;
+// their ratio is the friction the chip mobilises, mu when every contact slips), and the
+// passive force split into what goes through the rake face and what goes through the edge
+// and flank (every other triangle, and every contact on an edge or a vertex of the mesh:
+// the sharp cutting edge, the rake face's top edge). rake_face_slip_share: at each chip sample, for the cut layer's
+// spheres touching the rake face, the summed speed of their contact points up the face
+// relative to the tool over that of their centres; the median over the samples. 1: they
+// slide; 0: they roll on the face without slipping (then the friction is not mobilised).
 // Temperatures: probes are the workpiece spheres within 0.75 a of the points at x = L/2, y =
 // mid-width and 0.04, 0.17, 0.43, 0.56, 0.7, 1.0 mm below the top envelope, followed with the
 // material (the chapter's probes in the chip move with it); each probe reports its largest
@@ -52,6 +63,10 @@ namespace demcal::solver {
 inline constexpr double kProbeDepths[] = {0.04e-3, 0.17e-3, 0.43e-3, 0.56e-3, 0.7e-3, 1.0e-3};
 // Result names of the probes: "temperature_rise_0.04mm", ...
 [[nodiscard]] std::vector<std::string> probe_result_names();
+
+// The scalar results both cutting scenarios report, with their units, in the order
+// run_cutting_rig() gives them (the elastic tool's two follow).
+[[nodiscard]] std::vector<std::pair<std::string, std::string>> cutting_rig_results();
 
 [[nodiscard]] ScenarioResult run_cutting_rig(const ParamValues& values, const RunContext& context, bool elastic_tool);
 

@@ -256,6 +256,36 @@ TEST(MeshContacts, ReactionOnTheBodyIsMinusTheForceOnTheParticles) {
   EXPECT_LT((moment + body_m).norm(), 1e-12 * moment.norm() + 1e-15);
 }
 
+TEST(MeshContacts, ContactLoadsSplitByFaceAddUpToTheBodysForce) {
+  // The split (normal + friction, by triangle or on an edge) of the body's loads, which
+  // results use to name the force on one face of a tool, loses nothing: it sums to body.force.
+  World w;
+  w.law.friction = 0.4;
+  Mesh cyl;
+  ASSERT_FALSE(make_cylinder(0.005, 0.01, 24, &cyl).has_value());
+  w.bodies.push_back(StaticBody(std::move(cyl)));
+  unsigned state = 11;
+  auto u = [&state] { state = state * 1664525u + 1013904223u; return (state >> 8) / double(1 << 24) - 0.5; };
+  for (int k = 0; k < 200; ++k) {
+    const Vector3d x = Vector3d(u(), u(), u()).normalized() * (0.0055 + 0.001 * u());
+    const std::size_t i = w.p.add(x.x(), x.y(), x.z(), kR, kRho, 0, 0);
+    w.p.vx[i] = u(), w.p.vy[i] = u(), w.p.vz[i] = u(), w.p.wx[i] = 100 * u();
+  }
+  w.forces(1e-7);
+  w.forces(1e-7);  // a second step, so the tangential springs have a stretch
+  ASSERT_GT(w.last.contacts, 20u);
+  const RigidBody& b = w.bodies.front();
+  ASSERT_EQ(b.triangle_normal_load.size(), b.mesh().size());
+  Vector3d sum = b.edge_normal_load + b.edge_friction_load, friction = b.edge_friction_load;
+  for (std::size_t t = 0; t < b.mesh().size(); ++t) sum += b.triangle_normal_load[t] + b.triangle_friction_load[t];
+  for (const Vector3d& f : b.triangle_friction_load) friction += f;
+  EXPECT_LT((sum - b.force).norm(), 1e-12 * b.force.norm());
+  EXPECT_GT(friction.norm(), 0.0);
+  EXPECT_GT(b.edge_normal_load.norm(), 0.0) << "the cylinder's facets meet at edges some spheres touch";
+  w.bodies.front().clear_loads();
+  for (const Vector3d& f : w.bodies.front().triangle_normal_load) EXPECT_EQ(f.norm(), 0.0);
+}
+
 // Softer spheres for the friction tests, so a resting contact needs few steps.
 World FrictionWorld(double mu) {
   World w;
@@ -287,6 +317,11 @@ TEST(MeshContacts, SlidingSphereDeceleratesAtMuG) {
   std::cout.precision(6);
   std::cout << "[ figure ] sliding deceleration / (mu g) = " << decel / (mu * 9.81) - 1 << " (ratio - 1)\n";
   EXPECT_NEAR(decel / (mu * 9.81), 1.0, 0.02);
+  // While it slips, the plane's friction load is mu times its normal load, along the slip.
+  const RigidBody& plane = w.bodies.front();
+  Vector3d normal = plane.edge_normal_load, friction = plane.edge_friction_load;
+  for (std::size_t t = 0; t < plane.mesh().size(); ++t) normal += plane.triangle_normal_load[t], friction += plane.triangle_friction_load[t];
+  EXPECT_NEAR(friction.x() / -normal.z(), mu, 1e-9) << "the sphere drags the plane along +x";
   for (int n = 0; n < static_cast<int>(t_slip / dt); ++n) w.step(dt);  // past the end of slip
   std::cout << "[ figure ] final rolling speed / v0 = " << w.p.vx[0] / v0 << " (5/7 = 0.714)\n";
   EXPECT_NEAR(w.p.vx[0] / v0, 5.0 / 7.0, 0.02);

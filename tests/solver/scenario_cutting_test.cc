@@ -4,6 +4,9 @@
 // cutting moment (section 14.3.2.7: b_e F_c > w_e F_p).
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <numbers>
+
 #include "solver/scenarios/scenario_registry.h"
 
 namespace demcal::solver {
@@ -39,7 +42,22 @@ TEST(CuttingScenario, CuttingForceGrowsWithDepthOfCut) {
     EXPECT_GT(fc, previous) << h;
     EXPECT_LT(std::get<ScenarioOutput>(r).provenance.energy_balance_error, 0.01);
     previous = fc;
+    // The passive force split by face loses nothing, and the rake face's friction stays
+    // within Coulomb's bound (the preset's friction 0.3).
+    const double fp = scalar(r, "passive_force");
+    EXPECT_NEAR(scalar(r, "rake_face_passive_force") + scalar(r, "edge_flank_passive_force"), fp, 1e-9 * std::abs(fc));
+    EXPECT_GT(scalar(r, "rake_face_normal_force"), 0);
+    EXPECT_LE(std::abs(scalar(r, "rake_face_friction_ratio")), 0.3 + 1e-12);
   }
+}
+
+TEST(CuttingScenario, AFrictionlessRakeFaceCarriesItsNormalPressureOnly) {
+  // Without friction the rake face's load is its pressure along its normal (cos a, 0, sin a):
+  // its share of the passive force is -sin(a) times that pressure, a = the 8 degree rake.
+  const auto r = run("cutting", {{"friction", 0.0}, {"depth_of_cut", 0.3e-3}});
+  EXPECT_EQ(scalar(r, "rake_face_friction_force"), 0.0);
+  EXPECT_NEAR(scalar(r, "rake_face_passive_force") / scalar(r, "rake_face_normal_force"),
+              -std::sin(8.0 * std::numbers::pi / 180), 1e-9);
 }
 
 TEST(CuttingScenario, PlasticWorkHeatsTheChipMoreThanTheDeepMaterial) {
