@@ -81,6 +81,7 @@ struct HertzLaw {
   double tangential_ratio;   // k_t / k_n = 2 (1 - nu) / (2 - nu)
   double damping_alpha;      // alpha of the dashpot for the wanted restitution
   double friction;           // Coulomb mu [1]
+  double rolling_friction = 0.0;  // mu_r [1] of the rolling torque mu_r R* F_n (simulation_options.h)
 
   // Coefficients of one sphere pair of radii r1, r2 [m] and masses m1, m2 [kg] (a zero
   // inverse mass stands for an immovable particle).

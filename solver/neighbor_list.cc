@@ -14,9 +14,10 @@ void NeighborList::build(const Particles& p, const Rods& rods, double skin, cons
   ++builds_;
   old_row_start_.swap(row_start), old_second_.swap(second);
   old_sx_.swap(sx), old_sy_.swap(sy), old_sz_.swap(sz);
+  old_rx_.swap(rx), old_ry_.swap(ry), old_rz_.swap(rz);
   const bool have_old = old_row_start_.size() == n + 1;
   row_start.assign(n + 1, 0);
-  second.clear(), sx.clear(), sy.clear(), sz.clear();
+  second.clear(), sx.clear(), sy.clear(), sz.clear(), rx.clear(), ry.clear(), rz.clear();
   double r_max = 0;
   for (double r : p.radius) r_max = std::max(r_max, r);
   grid_.build(p, 2.0 * r_max + skin, periodic);
@@ -34,16 +35,18 @@ void NeighborList::build(const Particles& p, const Rods& rods, double skin, cons
     // the force summation order) independent of the grid's shape.
     std::sort(second.begin() + static_cast<std::ptrdiff_t>(row_begin), second.end());
     for (std::size_t s = row_begin; s < second.size(); ++s) {
-      double hx = 0, hy = 0, hz = 0;
+      double hx = 0, hy = 0, hz = 0, gx = 0, gy = 0, gz = 0;
       if (have_old) {
         for (std::uint32_t o = old_row_start_[i]; o < old_row_start_[i + 1]; ++o) {
           if (old_second_[o] == second[s]) {
             hx = old_sx_[o], hy = old_sy_[o], hz = old_sz_[o];
+            gx = old_rx_[o], gy = old_ry_[o], gz = old_rz_[o];
             break;
           }
         }
       }
       sx.push_back(hx), sy.push_back(hy), sz.push_back(hz);
+      rx.push_back(gx), ry.push_back(gy), rz.push_back(gz);
     }
     row_begin = second.size();
     row_start[i + 1] = static_cast<std::uint32_t>(row_begin);
@@ -57,13 +60,14 @@ void NeighborList::save(std::ostream& out) const {
   using checkpoint::put;
   put(out, skin_), put(out, builds_);
   put(out, row_start), put(out, second), put(out, sx), put(out, sy), put(out, sz);
+  put(out, rx), put(out, ry), put(out, rz);
   put(out, x_built_), put(out, y_built_), put(out, z_built_);
 }
 
 bool NeighborList::load(std::istream& in) {
   using checkpoint::get;
   return get(in, skin_) && get(in, builds_) && get(in, row_start) && get(in, second) && get(in, sx) && get(in, sy) &&
-         get(in, sz) && get(in, x_built_) && get(in, y_built_) && get(in, z_built_);
+         get(in, sz) && get(in, rx) && get(in, ry) && get(in, rz) && get(in, x_built_) && get(in, y_built_) && get(in, z_built_);
 }
 
 double NeighborList::max_displacement(const Particles& p) const {

@@ -35,6 +35,7 @@ class NeighborList {
   std::vector<std::uint32_t> row_start;  // CSR by first particle, size particles + 1
   std::vector<std::uint32_t> second;     // j > i
   std::vector<double> sx, sy, sz;        // tangential spring stretch per pair [m]
+  std::vector<double> rx, ry, rz;        // rolling spring per pair, sqrt(k) xi [J^(1/2)] (simulation_passes.cc)
 
   // Checkpoint: the list, its history and the positions it was built at.
   void save(std::ostream& out) const;
@@ -47,7 +48,7 @@ class NeighborList {
   std::vector<double> x_built_, y_built_, z_built_;
   // the previous list, kept to carry the contact history over
   std::vector<std::uint32_t> old_row_start_, old_second_;
-  std::vector<double> old_sx_, old_sy_, old_sz_;
+  std::vector<double> old_sx_, old_sy_, old_sz_, old_rx_, old_ry_, old_rz_;
 };
 
 }  // namespace demcal::solver

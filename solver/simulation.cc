@@ -176,6 +176,7 @@ void Simulation::derive_laws() {
   conductivity_micro_ = o.material.conductivity / o.conductivity_factor;
   rod_law_ = RodLawCoefficients::from(o.rods.rod_modulus, o.rods.yield_strain, o.rods.hardening_ratio, o.rods.max_strain);
   hertz_ = make_hertz_law(o.contact.contact_modulus, o.contact.poisson_ratio, o.contact.restitution, o.contact.friction);
+  hertz_.rolling_friction = o.contact.sphere_rolling_friction;
   // The same law between a sphere and a rigid triangle; the mesh code puts the heated share
   // of the slip into heat_rate, which mesh_pass() moves into the pending heat.
   mesh_law_ = {o.contact.contact_modulus, o.contact.poisson_ratio, o.contact.restitution, o.contact.friction,

@@ -39,6 +39,7 @@ std::optional<ParameterError> validate(const SimulationOptions& o) {
       positive("contact_modulus", o.contact.contact_modulus),
       non_negative("friction", o.contact.friction),
       non_negative("rolling_friction", o.contact.rolling_friction),
+      non_negative("sphere_rolling_friction", o.contact.sphere_rolling_friction),
       unit_interval("taylor_quinney", o.heat.taylor_quinney),
       unit_interval("friction_heat_share", o.heat.friction_heat_share),
       positive("heat.time_step_safety", o.heat.time_step_safety),
@@ -106,6 +107,11 @@ std::optional<ParameterError> validate(const SimulationOptions& o) {
     if (o.contact.rolling_friction != 0) {
       return ParameterError{{"integrator", "rolling_friction"},
                             "integrator = newmark: rolling_friction = " + num(o.contact.rolling_friction) +
+                                " must be 0 (the implicit step has no contact torques; use velocity Verlet)"};
+    }
+    if (o.contact.sphere_rolling_friction != 0) {
+      return ParameterError{{"integrator", "sphere_rolling_friction"},
+                            "integrator = newmark: sphere_rolling_friction = " + num(o.contact.sphere_rolling_friction) +
                                 " must be 0 (the implicit step has no contact torques; use velocity Verlet)"};
     }
     if (o.contact.friction != 0) {

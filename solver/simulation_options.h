@@ -55,6 +55,14 @@ struct ContactParameters {        // Hertz between non-bonded spheres
   // Rolling resistance mu_r [1] >= 0 of the sphere-fixture contacts (mesh_contact.h): a torque
   // mu_r R F_n against a sphere's spin relative to the fixture. 0: the spin is free.
   double rolling_friction = 0.0;
+  // Rolling resistance mu_r [1] >= 0 between touching (unbonded) spheres: a spring on the
+  // pair's rolling displacement (stiffness the tangential k_t, torque arm R*) that slips at the
+  // couple mu_r R* F_n (the spring-dashpot-slider model of Ai et al. 2011, without the
+  // dashpot). A spring, not the fixtures' constant torque, because a sphere has up to twelve
+  // such contacts, and twelve torques each sized to stop the spin alone would reverse it. The
+  // chapter's rods carry no torque, so without it spheres whose rods have broken roll over
+  // each other like ball bearings. 0: free.
+  double sphere_rolling_friction = 0.0;
   // Hertz's normal force also between bonded spheres once they overlap (elastic, in parallel
   // with the rod). Off (the chapter's eq. 4: a bonded pair feels its rod only), a rod that has
   // yielded in compression lets its spheres interpenetrate at almost constant force, so the

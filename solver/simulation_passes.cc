@@ -143,7 +143,7 @@ void Simulation::contact_pass(int t, int slot, const RodPassSums& rods) {
     double* const htx = s.tx.data();
     double* const hty = s.ty.data();
     double* const htz = s.tz.data();
-    const double mu = hertz_.friction;
+    const double mu = hertz_.friction, mu_r = hertz_.rolling_friction;
     const double dt = dt_;
     const double friction_heat_half = options_.heat.enabled ? 0.5 * options_.heat.friction_heat_share : 0.0;
     for (std::uint32_t i = a; i < b; ++i) {
@@ -154,6 +154,7 @@ void Simulation::contact_pass(int t, int slot, const RodPassSums& rods) {
         const double sum = p.radius[i] + p.radius[j];
         if (d2 >= sum * sum) {
           nl_.sx[k] = nl_.sy[k] = nl_.sz[k] = 0;
+          nl_.rx[k] = nl_.ry[k] = nl_.rz[k] = 0;
           continue;
         }
         const double d = std::sqrt(d2);
@@ -206,6 +207,47 @@ void Simulation::contact_pass(int t, int slot, const RodPassSums& rods) {
           const double cx = ny * tu.fz - nz * tu.fy, cy = nz * tu.fx - nx * tu.fz, cz = nx * tu.fy - ny * tu.fx;
           qx = ri * cx, qy = ri * cy, qz = ri * cz;
           qjx = rj * cx, qjy = rj * cy, qjz = rj * cz;
+        }
+        if (mu_r > 0) {
+          // Rolling resistance (simulation_options.h): a spring on the pair's rolling
+          // displacement xi, the integral of v_r = R* (w_i - w_j) x n, capped by mu_r F_n like
+          // the tangential spring; its "force" F_r = -k xi acts as the couple R* n x F_r on i
+          // and its opposite on j, so F_r . v_r is its power: elastic up to the cap, then the
+          // slip dissipates mu_r F_n |slip| (booked with the friction). k is the Mindlin k_t of
+          // the current overlap; the pair keeps eta = sqrt(k) xi, not xi, so that the stored
+          // energy |eta|^2 / 2 does not change when the overlap (and k) does: a spring whose
+          // stiffness changes under a held displacement would make or lose energy unbooked.
+          const double r_eff = p.radius[i] * p.radius[j] / sum;
+          const double wrx = p.wx[i] - p.wx[j], wry = p.wy[i] - p.wy[j], wrz = p.wz[i] - p.wz[j];
+          const double kr = hertz_.tangential_ratio * hertz_normal_stiffness(c, overlap);
+          const double root_kr = std::sqrt(kr);
+          double ex = nl_.rx[k] / root_kr, ey = nl_.ry[k] / root_kr, ez = nl_.rz[k] / root_kr;
+          const double old = std::sqrt(ex * ex + ey * ey + ez * ez);
+          const double en = ex * nx + ey * ny + ez * nz;
+          ex -= en * nx, ey -= en * ny, ez -= en * nz;
+          const double now = std::sqrt(ex * ex + ey * ey + ez * ez);
+          if (now > 0) {
+            const double keep = old / now;
+            ex *= keep, ey *= keep, ez *= keep;
+          }
+          ex += r_eff * (wry * nz - wrz * ny) * dt, ey += r_eff * (wrz * nx - wrx * nz) * dt,
+              ez += r_eff * (wrx * ny - wry * nx) * dt;
+          const TangentialUpdate ru = coulomb_tangential(kr, mu_r, fn, ex, ey, ez);  // ru.f = +k xi = -F_r
+          nl_.rx[k] = root_kr * ex, nl_.ry[k] = root_kr * ey, nl_.rz[k] = root_kr * ez;
+          // couple on i: R* n x F_r = -R* n x ru.f; on j the opposite.
+          const double cx = ny * ru.fz - nz * ru.fy, cy = nz * ru.fx - nx * ru.fz, cz = nx * ru.fy - ny * ru.fx;
+          qx -= r_eff * cx, qy -= r_eff * cy, qz -= r_eff * cz;
+          qjx += r_eff * cx, qjy += r_eff * cy, qjz += r_eff * cz;
+          friction += ru.slip_work;
+          const double qh = friction_heat_half * ru.slip_work;
+          heat += 2.0 * qh;
+          heat_pending_[i] += qh;
+          if (j < b) {
+            heat_pending_[j] += qh;
+          } else {
+            hq[j] += qh;
+            heat_halo_written = true;
+          }
         }
         fx[i] += gx, fy[i] += gy, fz[i] += gz;
         tx[i] += qx, ty[i] += qy, tz[i] += qz;

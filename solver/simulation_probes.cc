@@ -51,7 +51,8 @@ EnergyBook Simulation::energy() const {
         const HertzPair c = hertz_.pair(p.radius[i], p.radius[j], p.inv_mass[i], p.inv_mass[j]);
         const double kt = hertz_.tangential_ratio * hertz_normal_stiffness(c, overlap);
         b.contact_elastic += hertz_normal_energy(c, overlap) +
-                             0.5 * kt * (nl_.sx[k] * nl_.sx[k] + nl_.sy[k] * nl_.sy[k] + nl_.sz[k] * nl_.sz[k]);
+                             0.5 * kt * (nl_.sx[k] * nl_.sx[k] + nl_.sy[k] * nl_.sy[k] + nl_.sz[k] * nl_.sz[k]) +
+                             0.5 * (nl_.rx[k] * nl_.rx[k] + nl_.ry[k] * nl_.ry[k] + nl_.rz[k] * nl_.rz[k]);
       }
     }
   };

@@ -23,9 +23,10 @@ double seconds_since(Clock::time_point t0) { return std::chrono::duration<double
 }  // namespace
 
 bool Simulation::torques_possible() const {
-  // Only friction (between spheres) and the meshes turn a sphere; without them every torque is
-  // zero, the angular velocities keep their values exactly, and the integrator skips them.
-  return hertz_.friction > 0 || !bodies_.empty() || beams_.enabled();
+  // Only friction and rolling resistance (between spheres), the meshes and beam bonds turn a
+  // sphere; without them every torque is zero, the angular velocities keep their values
+  // exactly, and the integrator skips them.
+  return hertz_.friction > 0 || hertz_.rolling_friction > 0 || !bodies_.empty() || beams_.enabled();
 }
 
 void Simulation::kick(int t) {

@@ -37,6 +37,9 @@ std::vector<ParamSpec> make_table() {
            "rolling resistance mu_r of the spheres' contacts with the fixtures (tool, anvils, striker): a torque mu_r r F_n against a "
            "sphere's spin relative to the fixture (not in the chapter; 0: the spin is free, and a sphere the fixture's friction "
            "drags rolls instead of sliding)"),
+      real("sphere_rolling_friction", "", 0.0, 0, 2,
+           "rolling resistance mu_r between touching spheres: a torque mu_r R* F_n against their relative spin (not in the "
+           "chapter; 0: free, and spheres whose rods have broken roll over each other, since the rods carry no torque)"),
       integer("bonded_contact", 0, 0, 1,
               "1: overlapping bonded spheres also repel by Hertz (rod and contact in parallel; a crushed rod "
               "cannot let them interpenetrate); 0: a bonded pair feels its rod only (eq. 4)"),

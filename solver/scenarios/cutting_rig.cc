@@ -287,12 +287,13 @@ ScenarioResult run_cutting_rig(const ParamValues& v, const RunContext& context, 
       }
       if (!d.empty()) chip_samples.push_back(percentile(d, 0.95) + r);
       // Slip on the rake face (cutting_rig.h): the touching spheres' contact points against
-      // their centres, both along the face and relative to the tool.
+      // their centres, both along the face and relative to the tool. Every workpiece sphere
+      // counts, not only the cut layer's: the layer that touches the face comes from at and
+      // below the cutting plane (measured: the cut layer's nearest spheres lie 1.7 r off it).
       const Eigen::Vector3d n_rake = tool->rotation() * Eigen::Vector3d(nrx, 0, nrz);
       const Eigen::Vector3d up_rake = tool->rotation() * Eigen::Vector3d(drx, 0, drz);
       double centre_speed = 0, contact_speed = 0;
       for (std::uint32_t i = 0; i < workpiece; ++i) {
-        if (z_start[i] <= z_top - h || x_start[i] >= tip_x) continue;
         const double ex = p.x[i] - tip_x, ez = p.z[i] - tip_z;
         const double along = ex * drx + ez * drz, normal = ex * nrx + ez * nrz;
         if (!(along >= 0 && along <= rake_length && normal > 0 && normal < r)) continue;

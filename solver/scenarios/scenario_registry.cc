@@ -19,10 +19,12 @@ const ScenarioRegistry& ScenarioRegistry::builtin() {
     // charpy 3: the energy split among the results.
     r.add({"charpy", "Charpy V-notch impact test: a striker of its own mass breaks a notched bar on two anvils", "3",
            [] { return std::make_unique<CharpyScenario>(); }});
-    r.add({"cutting", "orthogonal cutting of a workpiece by a rigid tool at a depth of cut and cutting speed", "2",
+    // cutting 3, cutting_elastic_tool 3: the tool's load by face and the rake face's slip
+    // among the results.
+    r.add({"cutting", "orthogonal cutting of a workpiece by a rigid tool at a depth of cut and cutting speed", "3",
            [] { return std::make_unique<CuttingScenario>(); }});
     r.add({"cutting_elastic_tool",
-           "orthogonal cutting with the tool on a rotational spring-damper, co-simulated with its own integrator", "2",
+           "orthogonal cutting with the tool on a rotational spring-damper, co-simulated with its own integrator", "3",
            [] { return std::make_unique<CuttingElasticToolScenario>(); }});
     return r;
   }();

@@ -51,6 +51,7 @@ std::variant<SimulationOptions, ScenarioError> material_options(const ParamValue
   set("contact_modulus", o.contact.contact_modulus);
   set("friction", o.contact.friction);
   set("rolling_friction", o.contact.rolling_friction);
+  set("sphere_rolling_friction", o.contact.sphere_rolling_friction);
   o.contact.bonded_pairs = v.integer("bonded_contact") == 1;  // absent: 0, off
   if (v.choice("bond_model") == "beam") o.rods.bond_model = BondModel::kBeam;  // absent: the chapter's rod
   set("time_step_safety", o.time_step_safety);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "impact_fixture.h"
 #include "solver/simulation.h"
@@ -47,6 +48,36 @@ TEST(Determinism, OneAndTwoThreadsAgreeToRoundOff) {
   // far below anything physical (and a race would show as a gross difference).
   EXPECT_LT(worst / scale, 1e-9);
   EXPECT_EQ(a->broken_rods(), b->broken_rods());
+}
+
+TEST(Determinism, RollingResistanceBetweenSpheresKeepsTheBookAndTheThreadsAgreeing) {
+  // The busy block with rolling springs between the spheres as well: every joule they take
+  // booked, and one and two threads agreeing to round-off (the couples go through the torque
+  // halos).
+  const auto run = [](int threads, double mu_r = 0.3) {
+    SimulationOptions o = testing::impact_options();
+    o.contact.sphere_rolling_friction = mu_r;
+    o.threads = threads;
+    auto sim = testing::impact_block(o);
+    sim->fix(sim->select([](double, double, double z) { return z < 1e-4; }));
+    RunControl c;
+    c.max_steps = 1000;
+    const RunReport rep = sim->run(c);
+    EXPECT_TRUE(rep.ok()) << rep.message;
+    return sim;
+  };
+  auto a = run(1), b = run(2);
+  // The block's own book (its 150 m/s impact) is 1.2e-3 without them; they add under 1e-4.
+  const double with = a->energy().balance_error(), without = run(1, 0.0)->energy().balance_error();
+  std::printf("[ figure ] energy book %.3e with rolling springs, %.3e without\n", with, without);
+  EXPECT_GT(a->energy().friction, run(1, 0.0)->energy().friction);
+  EXPECT_LT(std::abs(with - without), 1e-4);
+  double worst = 0, scale = 0;
+  for (std::size_t i = 0; i < a->particles().size(); ++i) {
+    worst = std::max(worst, std::abs(a->particles().wx[i] - b->particles().wx[i]));
+    scale = std::max(scale, std::abs(a->particles().wx[i]));
+  }
+  EXPECT_LT(worst / scale, 1e-9);
 }
 
 }  // namespace

@@ -114,5 +114,69 @@ TEST(HertzContact, CoulombCapsTheTangentialForceAndBooksTheSlip) {
   EXPECT_DOUBLE_EQ(u.slip_work, 3.0 * (1e-6 - 3e-7));
 }
 
+// Rolling resistance between spheres (sphere_rolling_friction, simulation_options.h). In a
+// head-on elastic impact the normal impulse is J = m v (m* = m/2, e = 1). When the spheres
+// spin against each other fast enough that the rolling spring slips at its cap mu_r R* F_n
+// nearly all the contact long, each sphere's spin changes by mu_r R* J / I = 1.25 mu_r v / R
+// (R* = R/2, I = 2/5 m R^2); the couple leaves the linear motion as it is without it, and
+// the rotational energy it takes is booked as friction work.
+struct SpinningImpact {
+  double spin1;         // |w| of each sphere after [rad/s]
+  double speed_ratio;   // rebound over approach speed
+  double rotational_loss, friction_work, balance_error;
+};
+
+SpinningImpact spinning_impact(double mu_r, double spin) {
+  Particles p;
+  p.add(0, 0, 0, kR, 1, 0, 0);
+  p.add(2 * kR + 0.02 * kR, 0, 0, kR, 1, 0, 0);
+  p.vx[0] = 0.5, p.vx[1] = -0.5;
+  p.wz[0] = spin, p.wz[1] = -spin;
+  SimulationOptions o;
+  o.material.density = kRho;
+  o.packing_fraction = 1;
+  o.contact.contact_modulus = kE;
+  o.contact.poisson_ratio = kNu;
+  o.contact.sphere_rolling_friction = mu_r;
+  o.heat.enabled = false;
+  o.time_step = 1e-9;
+  ParameterError error;
+  auto sim = Simulation::create(std::move(p), o, &error);
+  EXPECT_NE(sim, nullptr) << error.message();
+  if (!sim) return {};
+  const Particles& q = sim->particles();
+  const double rotational0 = sim->energy().rotational;
+  while (q.x[1] - q.x[0] > 2 * kR - 1e-12) sim->step();  // approach
+  while (q.x[1] - q.x[0] < 2 * kR) sim->step();          // the contact
+  for (int k = 0; k < 10; ++k) sim->step();
+  const EnergyBook book = sim->energy();
+  return {std::abs(q.wz[0]), (q.vx[1] - q.vx[0]) / 1.0, rotational0 - book.rotational, book.friction,
+          book.balance_error()};
+}
+
+TEST(HertzContact, RollingResistanceSlowsTheSpinByMuRTimesTheImpulse) {
+  // 20,000 rad/s: a rolling speed R* 2 w = 20 m/s against 1 m/s of approach, so the spring's
+  // elastic loading (about 0.8 mu_r delta) is a fraction of a percent of the rolling path.
+  const double mu_r = 0.2, spin = 20000;
+  const SpinningImpact r = spinning_impact(mu_r, spin);
+  const double loss = 1.25 * mu_r * 1.0 / kR;  // 250 rad/s
+  std::printf("[ figure ] spin lost / closed form = %.6f\n", (spin - r.spin1) / loss);
+  EXPECT_NEAR((spin - r.spin1) / loss, 1.0, 0.01);
+  EXPECT_NEAR(r.speed_ratio, 1.0, 1e-3) << "a couple: the normal impact is unchanged";
+  EXPECT_NEAR(r.friction_work / r.rotational_loss, 1.0, 1e-3) << "the spin's energy goes to the book as friction";
+  EXPECT_LT(std::abs(r.balance_error), 1e-3);
+  const SpinningImpact free = spinning_impact(0.0, spin);
+  EXPECT_EQ(free.spin1, spin) << "without it nothing touches the spin";
+}
+
+TEST(HertzContact, RollingResistanceNeverCreatesEnergyWhenItCouldStopTheSpin) {
+  // mu_r 2 could take 2,500 rad/s of a 1,000 rad/s spin: the spring holds the spheres'
+  // relative rolling elastically instead, and gives back what it stored as they part.
+  const SpinningImpact r = spinning_impact(2.0, 1000);
+  EXPECT_LT(r.spin1, 1000.0);
+  EXPECT_GE(r.friction_work, 0.0);
+  EXPECT_LT(std::abs(r.balance_error), 1e-3);
+}
+
 }  // namespace
 }  // namespace demcal::solver
