@@ -34,6 +34,7 @@ class NearlyNothing final : public solver::Scenario {
   const std::vector<solver::ParamSpec>& parameters() const override { return specs_; }
   const std::map<std::string, solver::ParameterSet>& presets() const override { return presets_; }
   const std::vector<std::pair<std::string, std::string>>& results() const override { return results_; }
+  std::optional<solver::ScenarioError> check(const solver::ParameterSet&) const override { return std::nullopt; }
   solver::ScenarioResult run(const solver::ParameterSet& p, const solver::RunContext&) const override {
     const double x = std::get<double>(p.at("x"));
     solver::ScenarioOutput out;

@@ -344,7 +344,10 @@ int ProcessPool::running() const {
 
 void ProcessPool::start(PointJob job) {
   if (std::string error = impl_->dispatch(job); !error.empty()) {
-    impl_->immediate.push_back(PointCompletion{job.point_id, internal_error(error), 0.0, {}});
+    PointCompletion refused;
+    refused.point_id = job.point_id;
+    refused.result = internal_error(error);
+    impl_->immediate.push_back(std::move(refused));
   }
 }
 

@@ -2,10 +2,12 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
 
+#include "runner/command_support.h"
 #include "runner/scenario_catalog.h"
 #include "studies/expansion.h"
 #include "studies/study_canonical.h"
@@ -26,6 +28,23 @@ std::string read_file(const std::string& path, bool* ok) {
   text << in.rdbuf();
   *ok = static_cast<bool>(in) || in.eof();
   return text.str();
+}
+
+// "particle_radius = 0.0011, notch_depth = 0.002": the values of `names` in the set.
+std::string named_values(const solver::ParameterSet& set, const std::vector<std::string>& names) {
+  std::string out;
+  for (const std::string& name : names) {
+    const auto it = set.find(name);
+    if (it == set.end()) continue;
+    if (!out.empty()) out += ", ";
+    out += name + " = ";
+    if (const auto* x = std::get_if<double>(&it->second)) {
+      out += number_text(*x, Digits::shown);
+    } else {
+      out += std::get<std::string>(it->second);
+    }
+  }
+  return out;
 }
 
 }  // namespace
@@ -63,6 +82,13 @@ std::variant<PreparedStudy, InputError> prepare_study(const std::string& path,
     if (const auto* error = std::get_if<solver::ScenarioError>(&resolved)) {
       return InputError{path + ": point " + std::to_string(point.index) + ": " + error->message};
     }
+    // What the run would refuse before its first step (Scenario::check), so the study is
+    // refused now and not point by point after hours of running.
+    if (const auto refusal = scenario->check(std::get<solver::ParameterSet>(resolved))) {
+      return InputError{path + ": point " + std::to_string(point.index) + " (" +
+                        named_values(std::get<solver::ParameterSet>(resolved), refusal->parameters) +
+                        ") would be refused when it runs: " + refusal->message};
+    }
     const studies::ParamMap full = to_study_parameters(std::get<solver::ParameterSet>(resolved));
     PreparedPoint p;
     p.idx = static_cast<std::int64_t>(point.index);
@@ -74,6 +100,54 @@ std::variant<PreparedStudy, InputError> prepare_study(const std::string& path,
     prepared.points.push_back(std::move(p));
   }
   return prepared;
+}
+
+std::optional<InputError> check_calibration_box(const studies::Study& study, const std::string& path,
+                                                const solver::ScenarioRegistry& registry) {
+  const auto& free = study.calibrate->free;
+  const std::size_t n = free.size();
+  std::vector<double> start;
+  for (const auto& f : free) start.push_back(f.start);
+  std::vector<std::vector<double>> probes{start};
+  if (n <= 12) {
+    for (std::size_t corner = 0; corner < (std::size_t{1} << n); ++corner) {
+      std::vector<double> x;
+      for (std::size_t k = 0; k < n; ++k) x.push_back((corner >> k) & 1 ? free[k].max : free[k].min);
+      probes.push_back(std::move(x));
+    }
+  } else {
+    for (std::size_t k = 0; k < n; ++k) {
+      for (const double end : {free[k].min, free[k].max}) {
+        probes.push_back(start);
+        probes.back()[k] = end;
+      }
+    }
+  }
+  for (const std::vector<double>& x : probes) {
+    for (const studies::Experiment& e : studies::calibration_experiments(study, x)) {
+      const solver::ScenarioEntry* entry = registry.find(e.point.scenario);
+      if (entry == nullptr) return InputError{path + ": scenario: unknown scenario '" + e.point.scenario + "'"};
+      const auto scenario = entry->factory();
+      auto resolved = solver::resolve_parameters(*scenario, e.point.preset.value_or(""),
+                                                 to_solver_parameters(e.point.parameters));
+      std::string where = x == start ? "the start" : "the corner";
+      std::vector<std::string> names;
+      for (const auto& f : free) names.push_back(f.name);
+      if (const auto* error = std::get_if<solver::ScenarioError>(&resolved)) {
+        return InputError{path + ": calibrate.free: " + where + " (" + named_values(to_solver_parameters(e.point.parameters), names) +
+                          ") is refused: " + error->message};
+      }
+      const auto& set = std::get<solver::ParameterSet>(resolved);
+      if (const auto refusal = scenario->check(set)) {
+        for (const std::string& name : refusal->parameters) {
+          if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
+        }
+        return InputError{path + ": calibrate.free: " + where + " of the box (" + named_values(set, names) +
+                          ") would be refused when it runs (" + e.point.scenario + "): " + refusal->message};
+      }
+    }
+  }
+  return std::nullopt;
 }
 
 std::variant<SubmitReceiptView, InputError> store_study(db::Store& store, const PreparedStudy& study) {

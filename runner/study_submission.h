@@ -3,12 +3,14 @@
 // expanded, and every point resolved (defaults < preset < the point's values); only then is
 // anything written, in one transaction. A refused study leaves the database as it was.
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <variant>
 #include <vector>
 
 #include "db/store.h"
 #include "solver/scenarios/scenario_registry.h"
+#include "studies/study.h"
 
 namespace demcal::runner {
 
@@ -33,6 +35,14 @@ struct InputError {
 // Reads and validates the file; nothing is written.
 std::variant<PreparedStudy, InputError> prepare_study(const std::string& path,
                                                        const solver::ScenarioRegistry& registry);
+
+// A calibration's box put to the scenarios' checks (Scenario::check) before it starts: the
+// start and every corner of the free parameters' box (up to 12 free parameters; beyond, the
+// start and each parameter's two ends with the others at their starts), each experiment of
+// the targets. A refusal there would end evaluations mid-calibration, so it is refused now:
+// the message names the file, the corner's values and the rule. nullopt: none refused.
+std::optional<InputError> check_calibration_box(const studies::Study& study, const std::string& path,
+                                                const solver::ScenarioRegistry& registry);
 
 struct SubmitReceiptView {
   std::int64_t study_id = 0;

@@ -21,6 +21,7 @@
 #include "runner/parallelism.h"
 #include "runner/process_pool.h"
 #include "runner/scenario_catalog.h"
+#include "runner/study_submission.h"
 #include "studies/point.h"
 #include "studies/study_canonical.h"
 #include "studies/study_parser.h"
@@ -136,6 +137,10 @@ int run_calibrate(const CalibrateOptions& o, MpiCluster* cluster) {
     return kExitUsage;
   }
   const studies::Calibration& c = *study.calibrate;
+  if (const auto refused = check_calibration_box(study, file, registry)) {
+    std::cerr << "demcal: " << refused->message << "\n";
+    return kExitUsage;
+  }
   if (study_id == 0) {
     db::StudyRow row;
     row.name = study.name;

@@ -21,7 +21,44 @@ constexpr double kClearTime = 50e-6;     // no striker force for this long: it i
 constexpr int kFacets = 32;              // facets of the anvils' and striker's round edges
 constexpr double kStrikerAngle = 30;     // ISO 148-1 striker included angle [deg]
 
+// The specimen's and fixtures' refusals (charpy.h).
+std::optional<ScenarioError> specimen_refusal(const ParamValues& v) {
+  const double r = v.real("particle_radius");
+  const double length = v.real("workpiece_length"), height = v.real("workpiece_height");
+  const double notch = v.real("notch_depth"), span = v.real("span");
+  if (notch >= 0.5 * height) {
+    return refuse({"notch_depth", "workpiece_height"}, "notch_depth = " + num(notch) +
+                                                           " must be below half the workpiece_height = " + num(height));
+  }
+  if (notch > 0 && 2 * r > notch) {
+    return refuse({"particle_radius", "notch_depth"},
+                  "particle_radius = " + num(r) + " is too large to fill the notch: its diameter exceeds notch_depth = " +
+                      num(notch));
+  }
+  if (span + 2 * kAnvilRadius >= length) {
+    return refuse({"span", "workpiece_length"}, "span = " + num(span) + " plus the anvils' radii leaves no bearing on a " +
+                                                    num(length) + " m workpiece_length");
+  }
+  return std::nullopt;
+}
+
+// The bar's box, centred on x = 0 with a lattice plane there for fcc (charpy.h).
+Box specimen_box(const ParamValues& v) {
+  const double length = v.real("workpiece_length");
+  Box box{-0.5 * length, 0, 0, 0.5 * length, v.real("workpiece_width"), v.real("workpiece_height")};
+  if (v.choice("packing") == "fcc") {
+    const double half = 0.5 * fcc_lattice_constant(v.real("particle_radius"));
+    const double k = std::floor(0.5 * length / half);
+    box.x0 = -k * half, box.x1 = k * half * (1 + 1e-12);
+  }
+  return box;
+}
+
 }  // namespace
+
+std::optional<ScenarioError> CharpyScenario::check(const ParameterSet& given) const {
+  return check_before_run(*this, given, specimen_refusal, specimen_box);
+}
 
 CharpyScenario::CharpyScenario() {
   specs_ = pick_parameters({"rod_modulus", "yield_strain", "hardening_ratio", "max_strain", "max_strain_radius", "rod_damping", "density",
@@ -63,32 +100,13 @@ ScenarioResult CharpyScenario::run(const ParameterSet& given, const RunContext& 
   if (auto* e = std::get_if<ScenarioError>(&resolved)) return *e;
   const ParamValues v(std::get<ParameterSet>(resolved));
   const double r = v.real("particle_radius");
-  const double length = v.real("workpiece_length"), width = v.real("workpiece_width"),
-               height = v.real("workpiece_height");
+  const double height = v.real("workpiece_height");
   const double notch = v.real("notch_depth"), half_angle = 0.5 * v.real("notch_angle") * std::numbers::pi / 180;
   const double span = v.real("span");
-  if (notch >= 0.5 * height) {
-    return refuse({"notch_depth", "workpiece_height"}, "notch_depth = " + num(notch) +
-                                                           " must be below half the workpiece_height = " + num(height));
-  }
-  if (notch > 0 && 2 * r > notch) {
-    return refuse({"particle_radius", "notch_depth"},
-                  "particle_radius = " + num(r) + " is too large to fill the notch: its diameter exceeds notch_depth = " +
-                      num(notch));
-  }
-  if (span + 2 * kAnvilRadius >= length) {
-    return refuse({"span", "workpiece_length"}, "span = " + num(span) + " plus the anvils' radii leaves no bearing on a " +
-                                                    num(length) + " m workpiece_length");
-  }
+  if (auto e = specimen_refusal(v)) return *e;
 
   // Specimen, centred on x = 0 with a lattice plane there (charpy.h).
-  Box box{-0.5 * length, 0, 0, 0.5 * length, width, height};
-  if (v.choice("packing") == "fcc") {
-    const double half = 0.5 * fcc_lattice_constant(r);
-    const double k = std::floor(0.5 * length / half);
-    box.x0 = -k * half, box.x1 = k * half * (1 + 1e-12);
-  }
-  auto packed = pack_box(v, box);
+  auto packed = pack_box(v, specimen_box(v));
   if (auto* e = std::get_if<ScenarioError>(&packed)) return *e;
   PackedBlock& block = std::get<PackedBlock>(packed);
   const Particles& raw = block.particles;

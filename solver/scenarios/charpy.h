@@ -28,6 +28,7 @@ namespace demcal::solver {
 class CharpyScenario final : public DeclaredScenario {
  public:
   CharpyScenario();
+  [[nodiscard]] std::optional<ScenarioError> check(const ParameterSet& parameters) const override;
   ScenarioResult run(const ParameterSet& parameters, const RunContext& context) const override;
 };
 

@@ -38,8 +38,9 @@ std::vector<ParamSpec> make_table() {
            "sphere's spin relative to the fixture (not in the chapter; 0: the spin is free, and a sphere the fixture's friction "
            "drags rolls instead of sliding)"),
       real("sphere_rolling_friction", "", 0.0, 0, 2,
-           "rolling resistance mu_r between touching spheres: a torque mu_r R* F_n against their relative spin (not in the "
-           "chapter; 0: free, and spheres whose rods have broken roll over each other, since the rods carry no torque)"),
+           "rolling resistance mu_r between touching spheres: a spring on their relative rolling that slips at the couple "
+           "mu_r R* F_n (not in the chapter; 0: free, and spheres whose rods have broken roll over each other, since the rods "
+           "carry no torque)"),
       integer("bonded_contact", 0, 0, 1,
               "1: overlapping bonded spheres also repel by Hertz (rod and contact in parallel; a crushed rod "
               "cannot let them interpenetrate); 0: a bonded pair feels its rod only (eq. 4)"),
@@ -78,7 +79,8 @@ std::vector<ParamSpec> make_table() {
       real("depth_of_cut", "m", 0.2e-3, 1e-6, 0.01, "depth of cut h below the workpiece's top"),
       real("cutting_speed", "m/s", 1.667, 1e-3, 200, "tool feed speed along x"),
       real("width_of_cut", "m", 1e-3, 1e-6, 1.0, "width of cut the absolute forces (and the elastic tool's torque) refer to; chapter: 1 mm"),
-      integer("periodic_sides", 1, 0, 1, "1: the workpiece slice's y sides are periodic (plane strain; fcc only); 0: free"),
+      integer("periodic_sides", 1, 0, 1, "1: the workpiece slice's y sides are periodic (plane strain; fcc only; the width rounded to whole lattice cells, at least "
+              "the 2 the contact cut-off needs); 0: free"),
       real("edge_radius", "m", 0.0, 0.0, 1e-3, "cutting-edge radius of the tool (0: sharp)"),
       // --- elastically supported tool (section 14.3.2.7) ---
       real("w_e", "m", 0.02, 0, 1, "horizontal distance of the tool's pivot behind the tool tip"),

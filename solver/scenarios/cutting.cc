@@ -27,6 +27,10 @@ CuttingScenario::CuttingScenario() {
   results_ = cutting_rig_results();
 }
 
+std::optional<ScenarioError> CuttingScenario::check(const ParameterSet& given) const {
+  return check_cutting_rig(*this, given);
+}
+
 ScenarioResult CuttingScenario::run(const ParameterSet& given, const RunContext& context) const {
   auto resolved = complete(*this, given);
   if (auto* e = std::get_if<ScenarioError>(&resolved)) return *e;

@@ -9,6 +9,7 @@ namespace demcal::solver {
 class CuttingScenario final : public DeclaredScenario {
  public:
   CuttingScenario();
+  [[nodiscard]] std::optional<ScenarioError> check(const ParameterSet& parameters) const override;
   ScenarioResult run(const ParameterSet& parameters, const RunContext& context) const override;
 };
 

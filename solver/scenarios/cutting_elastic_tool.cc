@@ -32,6 +32,10 @@ CuttingElasticToolScenario::CuttingElasticToolScenario() {
   results_.emplace_back("final_depth_of_cut", "m");
 }
 
+std::optional<ScenarioError> CuttingElasticToolScenario::check(const ParameterSet& given) const {
+  return check_cutting_rig(*this, given);
+}
+
 ScenarioResult CuttingElasticToolScenario::run(const ParameterSet& given, const RunContext& context) const {
   auto resolved = complete(*this, given);
   if (auto* e = std::get_if<ScenarioError>(&resolved)) return *e;

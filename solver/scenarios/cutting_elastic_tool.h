@@ -23,6 +23,7 @@ namespace demcal::solver {
 class CuttingElasticToolScenario final : public DeclaredScenario {
  public:
   CuttingElasticToolScenario();
+  [[nodiscard]] std::optional<ScenarioError> check(const ParameterSet& parameters) const override;
   ScenarioResult run(const ParameterSet& parameters, const RunContext& context) const override;
 };
 

@@ -28,32 +28,22 @@ std::string probe_name(double depth) {
   return "temperature_rise_" + std::to_string(static_cast<int>(std::lround(depth * 1e6))) + "um";
 }
 
-}  // namespace
-
-std::vector<std::string> probe_result_names() {
-  std::vector<std::string> names;
-  for (double d : kProbeDepths) names.push_back(probe_name(d));
-  return names;
+// The tool (cutting_rig.h): 4 h + 2 r of rake face, 8 r of flank.
+CuttingToolSpec tool_spec(const ParamValues& v, double half_width) {
+  const double r = v.real("particle_radius"), h = v.real("depth_of_cut");
+  CuttingToolSpec spec;
+  spec.rake_angle = v.real("rake_angle");
+  spec.clearance_angle = v.real("clearance_angle");
+  spec.edge_radius = v.real("edge_radius");
+  spec.rake_face_length = 4 * h + 2 * r;
+  spec.flank_face_length = 8 * r;
+  spec.half_width = half_width;
+  return spec;
 }
 
-std::vector<std::pair<std::string, std::string>> cutting_rig_results() {
-  std::vector<std::pair<std::string, std::string>> results = {
-      {"cutting_force", "N/m"}, {"passive_force", "N/m"}, {"cutting_force_at_width", "N"},
-      {"passive_force_at_width", "N"}, {"steady_window_start", "m"}, {"steady_window_end", "m"},
-      {"chip_thickness", "m"}, {"chip_compression", ""}, {"chip_largest_piece_share", ""},
-      {"rake_face_normal_force", "N/m"}, {"rake_face_friction_force", "N/m"}, {"rake_face_friction_ratio", ""},
-      {"rake_face_slip_share", ""}, {"rake_face_passive_force", "N/m"}, {"edge_flank_passive_force", "N/m"},
-      {"max_temperature_rise", "K"}};
-  for (const std::string& name : probe_result_names()) results.emplace_back(name, "K");
-  return results;
-}
-
-ScenarioResult run_cutting_rig(const ParamValues& v, const RunContext& context, bool elastic_tool) {
-  const double r = v.real("particle_radius");
-  const double length = v.real("workpiece_length"), height = v.real("workpiece_height"),
-               width = v.real("workpiece_width");
-  const double h = v.real("depth_of_cut"), alpha = v.real("rake_angle") * kDeg;
-  const double speed = v.real("cutting_speed");
+// The rig's refusals before it packs (cutting_rig.h).
+std::optional<ScenarioError> rig_refusal(const ParamValues& v) {
+  const double r = v.real("particle_radius"), height = v.real("workpiece_height"), h = v.real("depth_of_cut");
   if (v.real("rake_angle") >= 90) {
     return refuse({"rake_angle"}, "rake_angle = " + num(v.real("rake_angle")) + " must be below 90 (the rake face would lie flat)");
   }
@@ -75,19 +65,73 @@ ScenarioResult run_cutting_rig(const ParamValues& v, const RunContext& context, 
     return refuse({"workpiece_height"}, "workpiece_height = " + num(height) +
                                             " must hold the deepest temperature probe (1 mm) above the held layers");
   }
-  // Periodic sides (cutting_rig.h): the width rounded to whole lattice cells, the sites of the
-  // period's upper edge left out (they are the images of those at y = 0).
+  // The edge's rounding takes edge_radius / tan(wedge / 2) of each face (mesh.h); the faces'
+  // lengths follow h and r, so say it in those.
+  const double wedge = (90.0 - v.real("rake_angle") - v.real("clearance_angle")) * kDeg;
+  const double shorter = std::min(4 * h + 2 * r, 8 * r);
+  const double edge_max = 0.5 * shorter * std::tan(0.5 * wedge);
+  if (!(v.real("edge_radius") < edge_max)) {
+    return refuse({"edge_radius", "particle_radius", "depth_of_cut"},
+                  "edge_radius = " + num(v.real("edge_radius")) + " must be below " + num(edge_max) +
+                      " m: its rounding must take less than half of the tool's shorter face (flank 8 particle_radius = " +
+                      num(8 * r) + " m, rake face 4 depth_of_cut + 2 particle_radius = " + num(4 * h + 2 * r) + " m)");
+  }
+  if (auto e = tool_spec(v, 0.5 * v.real("workpiece_width") + 2 * r).validate()) return refuse(*e);
+  return std::nullopt;
+}
+
+// Periodic sides (cutting_rig.h): the width rounded to whole lattice cells, and at least the
+// cells the contact cut-off needs (a period above twice the 2.25 r cut-off: 2 cells of
+// 2 sqrt(2) r at every radius), so that a radius sweep runs at every radius.
+double periodic_period(const ParamValues& v) {
+  const double r = v.real("particle_radius"), a = fcc_lattice_constant(r);
+  const double needed = std::floor(2 * 2.25 * r / a) + 1;
+  return std::max(needed, std::round(v.real("workpiece_width") / a)) * a;
+}
+
+// The workpiece's box; with periodic sides the sites of the period's upper edge are left out
+// (they are the images of those at y = 0).
+Box rig_box(const ParamValues& v) {
+  const bool periodic = v.integer("periodic_sides") == 1 && v.choice("packing") != "inflated";
+  const double a = fcc_lattice_constant(v.real("particle_radius"));
+  return {0, 0, 0, v.real("workpiece_length"), periodic ? periodic_period(v) - 0.25 * a : v.real("workpiece_width"),
+          v.real("workpiece_height")};
+}
+
+}  // namespace
+
+std::vector<std::string> probe_result_names() {
+  std::vector<std::string> names;
+  for (double d : kProbeDepths) names.push_back(probe_name(d));
+  return names;
+}
+
+std::optional<ScenarioError> check_cutting_rig(const Scenario& scenario, const ParameterSet& given) {
+  return check_before_run(scenario, given, rig_refusal, rig_box);
+}
+
+std::vector<std::pair<std::string, std::string>> cutting_rig_results() {
+  std::vector<std::pair<std::string, std::string>> results = {
+      {"cutting_force", "N/m"}, {"passive_force", "N/m"}, {"cutting_force_at_width", "N"},
+      {"passive_force_at_width", "N"}, {"steady_window_start", "m"}, {"steady_window_end", "m"},
+      {"chip_thickness", "m"}, {"chip_compression", ""}, {"chip_largest_piece_share", ""},
+      {"rake_face_normal_force", "N/m"}, {"rake_face_friction_force", "N/m"}, {"rake_face_friction_ratio", ""},
+      {"rake_face_slip_share", ""}, {"rake_face_passive_force", "N/m"}, {"edge_flank_passive_force", "N/m"},
+      {"max_temperature_rise", "K"}};
+  for (const std::string& name : probe_result_names()) results.emplace_back(name, "K");
+  return results;
+}
+
+ScenarioResult run_cutting_rig(const ParamValues& v, const RunContext& context, bool elastic_tool) {
+  const double r = v.real("particle_radius");
+  const double length = v.real("workpiece_length");
+  const double h = v.real("depth_of_cut"), alpha = v.real("rake_angle") * kDeg;
+  const double speed = v.real("cutting_speed");
+  if (auto e = rig_refusal(v)) return *e;
   const bool periodic = v.integer("periodic_sides") == 1 && v.choice("packing") != "inflated";
   const double a = fcc_lattice_constant(r);
-  const double period = std::max(1.0, std::round(width / a)) * a;
-  if (periodic && !(period > 2 * 2.25 * r * (1 + 1e-9))) {
-    return refuse({"workpiece_width", "particle_radius"},
-                  "workpiece_width = " + num(width) + " gives a period of " + num(period) +
-                      " m, which must exceed twice the contact cut-off 4.5 particle_radius = " + num(4.5 * r) +
-                      " m (at least " + std::to_string(static_cast<int>(std::floor(4.5 * r / a)) + 1) +
-                      " lattice cells of " + num(a) + " m)");
-  }
-  auto packed = pack_box(v, {0, 0, 0, length, periodic ? period - 0.25 * a : width, height});
+  const double period = periodic_period(v);
+  auto packed = pack_box(v, rig_box(v));
   if (auto* e = std::get_if<ScenarioError>(&packed)) return *e;
   PackedBlock& block = std::get<PackedBlock>(packed);
   Particles particles = std::move(block.particles);
@@ -97,7 +141,10 @@ ScenarioResult run_cutting_rig(const ParamValues& v, const RunContext& context, 
   double y_lo = particles.y[0], y_hi = particles.y[0];
   for (double y : particles.y) y_lo = std::min(y_lo, y), y_hi = std::max(y_hi, y);
   const double half_a = 0.5 * block.lattice_constant;
-  const double slice_width = periodic ? period : (std::round((y_hi - y_lo) / half_a) + 1) * half_a;  // cutting_rig.h
+  // cutting_rig.h; a random packing's spheres stand for the box they were packed in.
+  const double slice_width = periodic                   ? period
+                             : block.lattice_constant > 0 ? (std::round((y_hi - y_lo) / half_a) + 1) * half_a
+                                                          : v.real("workpiece_width");
   const std::vector<double> x_start(particles.x.begin(), particles.x.end());
   const std::vector<double> z_start(particles.z.begin(), particles.z.end());
 
@@ -116,15 +163,9 @@ ScenarioResult run_cutting_rig(const ParamValues& v, const RunContext& context, 
   // Tool (cutting_rig.h): a rigid triangle mesh, its lowest edge point depth_of_cut below the
   // top envelope and its tip a small gap before the workpiece's left envelope.
   const double x_left = *std::min_element(sim->particles().x.begin(), sim->particles().x.end()) - r;
-  CuttingToolSpec spec;
-  spec.rake_angle = v.real("rake_angle");
-  spec.clearance_angle = v.real("clearance_angle");
-  spec.edge_radius = v.real("edge_radius");
-  const double rake_length = 4 * h + 2 * r;
-  spec.rake_face_length = rake_length;
-  spec.flank_face_length = 8 * r;
   // Wider than the slice: with periodic sides particles may drift past the period's edges.
-  spec.half_width = 0.5 * (y_hi - y_lo) + (periodic ? 10 : 2) * r;
+  const CuttingToolSpec spec = tool_spec(v, 0.5 * (y_hi - y_lo) + (periodic ? 10 : 2) * r);
+  const double rake_length = spec.rake_face_length;
   Mesh tool_mesh;
   if (auto e = make_cutting_tool(spec, &tool_mesh)) return refuse(*e);
   const Eigen::Vector3d edge = cutting_tool_lowest_point(spec);  // body frame, origin = virtual tip

@@ -3,11 +3,12 @@
 // and `cutting_elastic_tool` (section 14.3.2.7, Fig. 14.22).
 //
 // Workpiece: workpiece_length (x) x workpiece_height (z) x workpiece_width (y) packed from the
-// origin, its two bottom (001) layers held. Its width for the per-metre forces is the number of
-// (010) sphere layers times a/2 (each layer of the fcc lattice stands for that much width, the
-// volume per sphere being a^3/4). Its sides are free: the solver has no periodic boundaries
-// yet, so the default slice is about one lattice cell wide and behaves closer to plane stress
-// than to the chapter's plane strain.
+// origin, its two bottom (001) layers held. With periodic_sides = 1 (fcc only) its y sides are
+// periodic: the width is rounded to whole lattice cells, and is at least the 2 cells the
+// contact cut-off needs at every particle_radius (so a radius sweep runs at every radius); the
+// per-metre forces are per period. With free sides the width for the per-metre forces is the
+// number of (010) sphere layers times a/2 (each layer of the fcc lattice stands for that much
+// width, the volume per sphere being a^3/4), or for the random packing the box's width.
 //
 // Tool: a rigid triangle mesh (make_cutting_tool, mesh.h) with rake_angle alpha and
 // clearance_angle gamma (rake face leaning back by alpha from +z, flank face rising by gamma
@@ -67,6 +68,9 @@ inline constexpr double kProbeDepths[] = {0.04e-3, 0.17e-3, 0.43e-3, 0.56e-3, 0.
 // The scalar results both cutting scenarios report, with their units, in the order
 // run_cutting_rig() gives them (the elastic tool's two follow).
 [[nodiscard]] std::vector<std::pair<std::string, std::string>> cutting_rig_results();
+
+// The rig's check() (Scenario::check): its geometry, the tool, the workpiece's box, the material.
+[[nodiscard]] std::optional<ScenarioError> check_cutting_rig(const Scenario& scenario, const ParameterSet& given);
 
 [[nodiscard]] ScenarioResult run_cutting_rig(const ParamValues& values, const RunContext& context, bool elastic_tool);
 

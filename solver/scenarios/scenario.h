@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <optional>
 #include <string>
 #include <variant>
 #include <vector>
@@ -112,6 +113,13 @@ class Scenario {
   [[nodiscard]] virtual const std::map<std::string, ParameterSet>& presets() const = 0;
   // Result quantities it produces: name and unit (for validation of calibration targets).
   [[nodiscard]] virtual const std::vector<std::pair<std::string, std::string>>& results() const = 0;
+  // Every refusal run() would make before its first step, for a complete set, without packing
+  // a specimen or stepping: the scenario's parameter relations and geometry, the particle
+  // limit, and the material, contact and time-step options the solver refuses. nullopt: run()
+  // gets past its set-up. `demcal submit` asks it for every point of a study, so that a point
+  // that would fail on its parameters is refused before anything is stored (issue 21). run()
+  // makes the same checks through the same functions. Never throws.
+  [[nodiscard]] virtual std::optional<ScenarioError> check(const ParameterSet& parameters) const = 0;
   // Runs with a complete set (every declared parameter present and in range; see
   // resolve_parameters). Never throws.
   virtual ScenarioResult run(const ParameterSet& parameters, const RunContext& context) const = 0;

@@ -76,11 +76,10 @@ std::variant<SimulationOptions, ScenarioError> material_options(const ParamValue
   return o;
 }
 
-std::variant<PackedBlock, ScenarioError> pack_box(const ParamValues& v, const Box& box) {
+std::optional<ScenarioError> box_refusal(const ParamValues& v, const Box& box) {
   const double r = v.real("particle_radius");
   const std::string packing = v.choice("packing").empty() ? "fcc" : v.choice("packing");
-  PackedBlock out;
-  out.packing = packing;
+  if (packing != "fcc" && packing != "inflated") return refuse({"packing"}, "packing = " + packing + ": unknown packing");
   // Refused before anything is allocated: a 1 m specimen of 1 um spheres would ask for
   // some 1e17 particles. Both packings fill at most the fcc fraction.
   {
@@ -101,6 +100,40 @@ std::variant<PackedBlock, ScenarioError> pack_box(const ParamValues& v, const Bo
                     "particle_radius = " + num(r) + " gives a lattice cell of " + num(a) +
                         " m, larger than the specimen's smallest side " + num(std::min({sx, sy, sz})) + " m");
     }
+  }
+  return std::nullopt;
+}
+
+std::optional<ScenarioError> material_refusal(const ParamValues& v) {
+  auto material = material_options(v, 1);
+  if (auto* e = std::get_if<ScenarioError>(&material)) return *e;
+  if (auto e = validate(std::get<SimulationOptions>(material))) return refuse(*e);
+  return std::nullopt;
+}
+
+std::optional<ScenarioError> check_before_run(
+    const Scenario& scenario, const ParameterSet& given,
+    const std::function<std::optional<ScenarioError>(const ParamValues&)>& specimen,
+    const std::function<Box(const ParamValues&)>& box) {
+  auto resolved = complete(scenario, given);
+  if (auto* e = std::get_if<ScenarioError>(&resolved)) return *e;
+  const ParamValues v(std::get<ParameterSet>(resolved));
+  if (specimen) {
+    if (auto e = specimen(v)) return e;
+  }
+  if (auto e = box_refusal(v, box(v))) return e;
+  return material_refusal(v);
+}
+
+std::variant<PackedBlock, ScenarioError> pack_box(const ParamValues& v, const Box& box) {
+  const double r = v.real("particle_radius");
+  const std::string packing = v.choice("packing").empty() ? "fcc" : v.choice("packing");
+  PackedBlock out;
+  out.packing = packing;
+  if (auto e = box_refusal(v, box)) return *e;
+  if (packing == "fcc") {
+    const double a = fcc_lattice_constant(r);
+    const double sx = box.x1 - box.x0, sy = box.y1 - box.y0, sz = box.z1 - box.z0;
     add_fcc_block(out.particles, {.radius = r, .size_x = sx, .size_y = sy, .size_z = sz,
                                   .origin_x = box.x0, .origin_y = box.y0, .origin_z = box.z0});
     out.packing_fraction = kFccPackingFraction;

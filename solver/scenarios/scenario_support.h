@@ -57,8 +57,25 @@ inline constexpr std::size_t kMaxParticles = 2000000;
 // The most steps one StepLoop runs (at a microsecond a step, some twelve days).
 inline constexpr std::uint64_t kMaxSteps = 1000000000;
 
+// The refusals pack_box makes before it allocates, so check() can make them without packing:
+// more particles than kMaxParticles, an fcc box thinner than one lattice cell, an unknown
+// packing.
+[[nodiscard]] std::optional<ScenarioError> box_refusal(const ParamValues& v, const Box& box);
+
+// What the solver would refuse about the material, rods, contacts and time step:
+// material_options(), then the options' own validation (validate(SimulationOptions), as
+// Simulation::create makes it), for check().
+[[nodiscard]] std::optional<ScenarioError> material_refusal(const ParamValues& v);
+
+// The start of every check(): re-resolves the set (complete()), then the scenario's own
+// refusals `specimen` (its geometry; may be empty), the box it packs, and the material.
+[[nodiscard]] std::optional<ScenarioError> check_before_run(
+    const Scenario& scenario, const ParameterSet& given,
+    const std::function<std::optional<ScenarioError>(const ParamValues&)>& specimen,
+    const std::function<Box(const ParamValues&)>& box);
+
 // Fills `box` with spheres of particle_radius by the chosen packing. fcc: the lattice from
-// the box's lower corner (packing_fcc.h). Refuses a box thinner than one lattice cell.
+// the box's lower corner (packing_fcc.h). Refuses what box_refusal() refuses.
 [[nodiscard]] std::variant<PackedBlock, ScenarioError> pack_box(const ParamValues& v, const Box& box);
 
 // Drives Simulation::step() for a scenario: after every step the scenario's own per-step

@@ -27,7 +27,25 @@ double mean_z(const Particles& p, const ParticleGroup& g) {
   return s / static_cast<double>(g.size());
 }
 
+// The specimen's refusals (tensile.h) and the box it packs.
+std::optional<ScenarioError> specimen_refusal(const ParamValues& v) {
+  const double r = v.real("particle_radius"), length = v.real("workpiece_length");
+  if (length < 8 * r) {
+    return refuse({"workpiece_length", "particle_radius"},
+                  "workpiece_length = " + num(length) + " must hold two clamps and a gauge: at least 8 particle_radius = " +
+                      num(8 * r));
+  }
+  return std::nullopt;
+}
+Box specimen_box(const ParamValues& v) {
+  return {0, 0, 0, v.real("workpiece_width"), v.real("workpiece_height"), v.real("workpiece_length")};
+}
+
 }  // namespace
+
+std::optional<ScenarioError> TensileScenario::check(const ParameterSet& given) const {
+  return check_before_run(*this, given, specimen_refusal, specimen_box);
+}
 
 TensileScenario::TensileScenario() {
   specs_ = pick_parameters({"rod_modulus", "yield_strain", "hardening_ratio", "max_strain", "max_strain_radius", {"rod_damping", 0.1},
@@ -52,14 +70,8 @@ ScenarioResult TensileScenario::run(const ParameterSet& given, const RunContext&
   const ParameterSet& values = std::get<ParameterSet>(resolved);
   const ParamValues v(values);
   const double r = v.real("particle_radius");
-  const double length = v.real("workpiece_length"), width = v.real("workpiece_width"),
-               height = v.real("workpiece_height");
-  if (length < 8 * r) {
-    return refuse({"workpiece_length", "particle_radius"},
-                  "workpiece_length = " + num(length) + " must hold two clamps and a gauge: at least 8 particle_radius = " +
-                      num(8 * r));
-  }
-  auto packed = pack_box(v, {0, 0, 0, width, height, length});
+  if (auto e = specimen_refusal(v)) return *e;
+  auto packed = pack_box(v, specimen_box(v));
   if (auto* e = std::get_if<ScenarioError>(&packed)) return *e;
   PackedBlock& block = std::get<PackedBlock>(packed);
   auto material = material_options(v, context.threads);
@@ -83,7 +95,7 @@ ScenarioResult TensileScenario::run(const ParameterSet& given, const RunContext&
   const double gauge0 = mean_z(p, gauge_hi) - mean_z(p, gauge_lo);
 
   // Load-bearing cross-section (see tensile.h).
-  double area = width * height;
+  double area = v.real("workpiece_width") * v.real("workpiece_height");
   if (block.packing == "fcc") {
     const ParticleGroup mid = layer_near(*sim, z_lo + 0.5 * grip_length, r);
     const double plane = mean_z(p, mid) + 0.5 * r;  // between two (001) layers

@@ -27,6 +27,7 @@ namespace demcal::solver {
 class TensileScenario final : public DeclaredScenario {
  public:
   TensileScenario();
+  [[nodiscard]] std::optional<ScenarioError> check(const ParameterSet& parameters) const override;
   ScenarioResult run(const ParameterSet& parameters, const RunContext& context) const override;
 };
 

@@ -115,5 +115,29 @@ TEST_F(CalibrateResume, SubmitRefusesACalibrationStudyAndPointsToCalibrate) {
   EXPECT_EQ(query_int(db, "SELECT count(*) FROM studies"), 1);
 }
 
+TEST_F(CalibrateResume, ABoxWithACornerTheScenarioWouldRefuseIsRefusedBeforeTheFirstEvaluation) {
+  // max_strain down to 0.002 with yield_strain 0.003: the optimizer could go where every run is
+  // refused. calibrate says so before it stores or runs anything, naming the corner.
+  const std::string db = (dir_ / "studies.db").string();
+  const std::string sweep = (dir_ / "sweep.json").string();
+  std::ofstream(sweep) << R"({"name": "one", "scenario": "tensile", "preset": "quick",
+                             "parameters": { "workpiece_length": "6 mm" }})";
+  ASSERT_EQ(run_demcal("submit " + sweep + " --db " + db).exit_status, 0);
+  const std::string before = testing::read_text(db);
+  const std::string bad = (dir_ / "bad.json").string();
+  std::ofstream(bad) << R"({"name": "bad", "scenario": "tensile", "preset": "quick",
+    "parameters": { "workpiece_length": "6 mm", "yield_strain": 0.003 },
+    "calibrate": { "free": { "max_strain": { "min": 0.002, "max": 0.2, "start": 0.08 } },
+                   "targets": [ { "quantity": "tensile_strength", "value": "300 MPa", "sigma": "3 MPa" } ],
+                   "algorithm": "LN_BOBYQA", "max_evaluations": 8 }})";
+  auto refused = run_demcal("calibrate " + bad + " --db " + db);
+  EXPECT_EQ(refused.exit_status, 2) << refused.output;
+  EXPECT_NE(refused.output.find(bad + ": calibrate.free: the corner of the box (max_strain = 0.002, yield_strain = 0.003)"),
+            std::string::npos)
+      << refused.output;
+  EXPECT_NE(refused.output.find("must exceed yield_strain"), std::string::npos) << refused.output;
+  EXPECT_EQ(testing::read_text(db), before) << "the database changed";
+}
+
 }  // namespace
 }  // namespace demcal

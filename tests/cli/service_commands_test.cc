@@ -120,6 +120,38 @@ TEST_F(ServiceCommands, ARefusedStudyExitsTwoAndLeavesTheDatabaseByteIdentical) 
   EXPECT_EQ(read_bytes(db_), before) << "a refused submit changed the database";
 }
 
+TEST_F(ServiceCommands, APointThatWouldBeRefusedWhenItRunsIsRefusedAtSubmit) {
+  // Each study of tests/data/studies/refused-at-submit parses, but one of its points would be
+  // refused by its scenario before the first step (Scenario::check): submit refuses the whole
+  // study with that point's index, its values and the rule, and writes nothing.
+  ASSERT_EQ(demcal("submit " + write("ok.json", kTensileStudy)).exit_status, 0);
+  const std::string before = read_bytes(db_);
+  int refused = 0;
+  for (const auto& entry : fs::directory_iterator(fs::path(DEMCAL_TEST_DATA_DIR) / "studies" / "refused-at-submit")) {
+    if (entry.path().extension() != ".json") continue;
+    std::ifstream in(fs::path(entry.path()).replace_extension(".expected"));
+    std::string expected;
+    std::getline(in, expected);
+    expected = expected.substr(expected.find(": ") + 2);  // the file's name is given in full below
+    auto r = demcal("submit " + entry.path().string());
+    EXPECT_EQ(r.exit_status, 2) << entry.path() << "\n" << r.output;
+    EXPECT_NE(r.output.find(entry.path().string() + ": " + expected), std::string::npos) << r.output;
+    ++refused;
+  }
+  EXPECT_GE(refused, 5);
+  EXPECT_EQ(read_bytes(db_), before) << "a refused submit changed the database";
+}
+
+TEST_F(ServiceCommands, ARadiusSweepOfTheQuickCuttingSliceIsAcceptedAtEveryRadius) {
+  // The slice's periodic width follows the radius (at least the cells the contact cut-off
+  // needs), so a Latin hypercube over 60-100 um is accepted whole, as every point runs.
+  auto r = demcal("submit " + write("radius.json", R"({"name": "radius", "scenario": "cutting", "preset": "quick",
+    "sweep": {"lhs": {"samples": 8, "seed": 1, "ranges": {"particle_radius": ["60 um", "100 um"]}}}})") +
+                  " --dry-run --format json");
+  ASSERT_EQ(r.exit_status, 0) << r.output;
+  EXPECT_EQ(nlohmann::json::parse(r.output).at("points").size(), 8u);
+}
+
 TEST_F(ServiceCommands, UnknownParameterGetsTheNearestNameSuggested) {
   auto r = demcal("submit " + write("typo.json", R"({"name": "t", "scenario": "tensile",
     "parameters": {"rod_modulos": 5e10}})"));

@@ -27,6 +27,8 @@ class ProbeScenario final : public solver::Scenario {
   const std::vector<solver::ParamSpec>& parameters() const override { return specs_; }
   const std::map<std::string, solver::ParameterSet>& presets() const override { return presets_; }
   const std::vector<std::pair<std::string, std::string>>& results() const override { return results_; }
+  // Foresees nothing: mode 4 stands for a refusal that only the run finds.
+  std::optional<solver::ScenarioError> check(const solver::ParameterSet&) const override { return std::nullopt; }
   solver::ScenarioResult run(const solver::ParameterSet& p, const solver::RunContext& context) const override {
     const double x = std::get<double>(p.at("x")), a = std::get<double>(p.at("a"));
     switch (static_cast<int>(std::get<double>(p.at("mode")))) {

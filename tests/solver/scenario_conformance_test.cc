@@ -81,6 +81,46 @@ TEST_P(EveryScenario, HasQuickAndPaperPresetsThatResolve) {
   }
 }
 
+TEST_P(EveryScenario, ItsPresetsAndDefaultsPassTheChecksBeforeARun) {
+  const auto scenario = make();
+  for (const char* preset : {"", "quick", "paper"}) {
+    const auto resolved = resolve_parameters(*scenario, preset, {});
+    ASSERT_TRUE(std::holds_alternative<ParameterSet>(resolved)) << preset;
+    const auto refusal = scenario->check(std::get<ParameterSet>(resolved));
+    EXPECT_FALSE(refusal.has_value()) << preset << ": " << refusal->message;
+  }
+}
+
+TEST_P(EveryScenario, ChecksBeforeARunAsTheRunItselfRefuses) {
+  // check() (what submit asks for every point) refuses what run() refuses before its first
+  // step, with the same message, without packing: relations between parameters, the
+  // specimen's geometry, the particle limit. Each case is one the run refuses quickly.
+  const auto scenario = make();
+  std::vector<ParameterSet> cases = {
+      {{"max_strain", 0.001}, {"yield_strain", 0.003}},  // breaks before it yields
+      {{"particle_radius", 2e-6}},                         // far over the particle limit
+  };
+  if (GetParam() == "charpy") cases.push_back({{"particle_radius", 1.5e-3}});  // too large for the notch
+  if (GetParam() == "tensile") cases.push_back({{"particle_radius", 2e-3}, {"workpiece_length", 0.01}});
+  if (GetParam().starts_with("cutting")) {
+    cases.push_back({{"rake_angle", 60.0}, {"clearance_angle", 40.0}});
+    cases.push_back({{"depth_of_cut", 2e-3}});
+    cases.push_back({{"edge_radius", 5e-4}});
+  }
+  for (const ParameterSet& given : cases) {
+    const auto resolved = resolve_parameters(*scenario, "quick", given);
+    ASSERT_TRUE(std::holds_alternative<ParameterSet>(resolved));
+    const ParameterSet& set = std::get<ParameterSet>(resolved);
+    const auto refusal = scenario->check(set);
+    ASSERT_TRUE(refusal.has_value()) << given.begin()->first;
+    const ScenarioResult ran = scenario->run(set, RunContext{});
+    ASSERT_TRUE(std::holds_alternative<ScenarioError>(ran)) << given.begin()->first;
+    EXPECT_EQ(std::get<ScenarioError>(ran).kind, ScenarioError::Kind::kRefusedParameters);
+    EXPECT_EQ(refusal->message, std::get<ScenarioError>(ran).message);
+    EXPECT_EQ(refusal->parameters, std::get<ScenarioError>(ran).parameters);
+  }
+}
+
 TEST_P(EveryScenario, RefusesEveryOutOfRangeNumberByName) {
   const auto scenario = make();
   for (const ParamSpec& spec : scenario->parameters()) {

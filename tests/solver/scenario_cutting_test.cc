@@ -51,6 +51,22 @@ TEST(CuttingScenario, CuttingForceGrowsWithDepthOfCut) {
   }
 }
 
+TEST(CuttingScenario, ARandomPackingGivesForcesPerMetreOfItsBoxsWidth) {
+  // The random packing has no lattice layers to count: its spheres stand for the box's
+  // width (before: a division by a zero lattice constant, and NaN forces).
+  const auto r = run("cutting", {{"packing", std::string("inflated")}});
+  EXPECT_TRUE(std::isfinite(scalar(r, "cutting_force")));
+  EXPECT_GT(scalar(r, "cutting_force"), 0);
+  EXPECT_TRUE(std::isfinite(scalar(r, "passive_force")));
+}
+
+TEST(CuttingScenario, TheSliceFollowsTheRadiusSoALargerSphereRuns) {
+  // 100 um spheres on the quick slice (0.34 mm wide, under the 2 lattice cells of 0.28 mm that
+  // the contact cut-off needs): the period grows to 2 cells instead of refusing the point.
+  const auto r = run("cutting", {{"particle_radius", 100e-6}});
+  EXPECT_GT(scalar(r, "cutting_force"), 0);
+}
+
 TEST(CuttingScenario, AFrictionlessRakeFaceCarriesItsNormalPressureOnly) {
   // Without friction the rake face's load is its pressure along its normal (cos a, 0, sin a):
   // its share of the passive force is -sin(a) times that pressure, a = the 8 degree rake.
@@ -76,11 +92,9 @@ TEST(CuttingScenario, UnbuildableToolsAndDepthsAreRefusedNamingTheParameters) {
   const auto blunt = run("cutting", {{"rake_angle", 60.0}, {"clearance_angle", 30.0}});
   ASSERT_TRUE(std::holds_alternative<ScenarioError>(blunt));
   EXPECT_EQ(std::get<ScenarioError>(blunt).parameters, (std::vector<std::string>{"rake_angle", "clearance_angle"}));
-  // One lattice cell (0.17 mm of 0.06 mm spheres) is a period shorter than twice the contact
-  // cut-off: a sphere would meet its own image.
-  const auto narrow = run("cutting", {{"workpiece_width", 0.17e-3}});
-  ASSERT_TRUE(std::holds_alternative<ScenarioError>(narrow));
-  EXPECT_EQ(std::get<ScenarioError>(narrow).parameters, (std::vector<std::string>{"workpiece_width", "particle_radius"}));
+  // One lattice cell (0.17 mm of 0.06 mm spheres) would be a period shorter than twice the
+  // contact cut-off (a sphere would meet its own image): the period takes the 2 cells it needs.
+  EXPECT_FALSE(std::holds_alternative<ScenarioError>(run("cutting", {{"workpiece_width", 0.17e-3}, {"end_time", 1e-7}})));
   // With free sides the same slice is buildable.
   EXPECT_FALSE(std::holds_alternative<ScenarioError>(
       run("cutting", {{"workpiece_width", 0.17e-3}, {"periodic_sides", 0.0}, {"end_time", 1e-7}})));

@@ -23,6 +23,7 @@ class DeclaringScenario final : public Scenario {
   const std::vector<ParamSpec>& parameters() const override { return specs_; }
   const std::map<std::string, ParameterSet>& presets() const override { return presets_; }
   const std::vector<std::pair<std::string, std::string>>& results() const override { return results_; }
+  std::optional<ScenarioError> check(const ParameterSet&) const override { return std::nullopt; }
   ScenarioResult run(const ParameterSet&, const RunContext&) const override { return ScenarioOutput{}; }
 
  private:
