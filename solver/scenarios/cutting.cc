@@ -24,6 +24,17 @@ CuttingScenario::CuttingScenario() {
                        {"workpiece_height", 1.3e-3}, {"cutting_speed", 20.0}, {"time_step_safety", 0.7}};
   // paper: the chapter's spheres in a 4 mm long workpiece at 100 m/min.
   presets_["paper"] = {{"particle_radius", 0.04e-3}, {"workpiece_length", 4e-3}, {"cutting_speed", 1.667}};
+  // c45: Table 14.2's experiments (steel C45, rake 8 deg, clearance 5 deg, 100 m/min) at the
+  // paper resolution with the chapter's cutting rods and steel's thermal data (the defaults).
+  presets_["c45"] = {{"particle_radius", 0.04e-3}, {"workpiece_length", 4e-3}, {"cutting_speed", 1.667},
+                     {"clearance_angle", 5.0}};
+  // aluminium: the chapter's AlMgSi1.0 runs (Figs. 14.17-14.18: the same rods, beta 0.4, the
+  // chapter's clearance of 4 deg) with aluminium's density, heat capacity, conductivity and
+  // Young's modulus for the contacts (handbook values, the shared defaults of common_params.cc;
+  // the chapter gives none); 100 m/min as for C45 (the chapter gives no speed for these runs).
+  presets_["aluminium"] = {{"particle_radius", 0.04e-3}, {"workpiece_length", 4e-3}, {"cutting_speed", 1.667},
+                           {"density", 2700.0},           {"heat_capacity", 900.0},   {"thermal_conductivity", 160.0},
+                           {"taylor_quinney", 0.4},       {"contact_modulus", 7e10}};
   results_ = cutting_rig_results();
 }
 

@@ -83,7 +83,9 @@ TEST_P(EveryScenario, HasQuickAndPaperPresetsThatResolve) {
 
 TEST_P(EveryScenario, ItsPresetsAndDefaultsPassTheChecksBeforeARun) {
   const auto scenario = make();
-  for (const char* preset : {"", "quick", "paper"}) {
+  std::vector<std::string> presets{""};
+  for (const auto& [name, values] : scenario->presets()) presets.push_back(name);
+  for (const std::string& preset : presets) {
     const auto resolved = resolve_parameters(*scenario, preset, {});
     ASSERT_TRUE(std::holds_alternative<ParameterSet>(resolved)) << preset;
     const auto refusal = scenario->check(std::get<ParameterSet>(resolved));

@@ -55,7 +55,9 @@ TEST(ExampleStudies, ExpandToTheirDocumentedSizes) {
   const std::map<std::string, std::size_t> sizes{{"charpy-max-strain-quick.json", 3},
                                                  {"cutting-depth-rake-quick.json", 9},
                                                  {"lhs-six-parameters.json", 32},
-                                                 {"table-14-3-paper.json", 6}};
+                                                 {"table-14-3-paper.json", 6},
+                                                 {"cutting-c45-table-14-2.json", 2},
+                                                 {"cutting-aluminium-paper.json", 3}};
   for (const auto& [name, n] : sizes) {
     Result<Study> r = parse_file(kExamples / name);
     ASSERT_TRUE(r.ok()) << name;
