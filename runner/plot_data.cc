@@ -8,6 +8,8 @@
 #include <set>
 
 #include "db/series_file.h"
+#include "runner/command_support.h"
+#include "runner/display_units.h"
 #include "solver/scenarios/scenario_registry.h"
 
 namespace demcal::runner {
@@ -37,6 +39,27 @@ std::string parameter_unit(const std::string& scenario, const std::string& name)
   return "";
 }
 
+namespace {
+
+// The abscissa a series reads best against, when it has one beside time: the tool's travel
+// (cutting), the striker's displacement (Charpy), the gauge strain (tensile). Time is then
+// left out: against time those columns are straight lines (prescribed motion).
+constexpr const char* kAbscissae[] = {"tool_travel", "displacement", "gauge_strain"};
+
+double max_abs(const std::vector<double>& v) {
+  double m = 0;
+  for (double x : v) m = std::isfinite(x) ? std::max(m, std::abs(x)) : m;
+  return m;
+}
+
+std::vector<double> scaled(const std::vector<double>& v, double factor) {
+  std::vector<double> out(v);
+  for (double& x : out) x *= factor;
+  return out;
+}
+
+}  // namespace
+
 std::variant<Plot, std::string> series_plot(db::Store& store, std::int64_t point_id, const std::string& name) {
   auto point = store.point(point_id);
   if (!point) return point.error().message;
@@ -50,28 +73,53 @@ std::variant<Plot, std::string> series_plot(db::Store& store, std::int64_t point
     return "point " + std::to_string(point_id) + ": " + series.error().message + " (its series: " + join(known) + ")";
   }
   const auto& columns = series->columns;
+  std::size_t xc = 0;
+  for (const char* preferred : kAbscissae) {
+    for (std::size_t c = 1; c < columns.size() && xc == 0; ++c) {
+      if (columns[c].name == preferred) xc = c;
+    }
+  }
+  const auto is_y = [&](std::size_t c) { return c != xc && !(xc != 0 && columns[c].name == "time"); };
+  // The point's scalar results: the steady window of a cut, the energy a Charpy bar absorbed.
+  std::map<std::string, double> results;
+  if (auto detail = store.show_point(point_id)) {
+    for (const auto& r : detail->results) results[r.name] = r.value;
+  }
+  const DisplayUnit x_shown = display_unit(columns[xc].unit, max_abs(columns[xc].values));
   // One panel per unit (in the order the units first appear), so that quantities of one unit
-  // share an axis that carries it: "cutting_force, passive_force [N/m]" over "tool_travel [m]".
+  // share an axis that carries it: "cutting_force, passive_force [N/mm]" over "tool_travel [mm]".
   std::vector<std::string> units;
-  for (std::size_t c = 1; c < columns.size(); ++c) {
-    if (std::find(units.begin(), units.end(), columns[c].unit) == units.end()) units.push_back(columns[c].unit);
+  for (std::size_t c = 0; c < columns.size(); ++c) {
+    if (is_y(c) && std::find(units.begin(), units.end(), columns[c].unit) == units.end()) units.push_back(columns[c].unit);
   }
   std::vector<PlotPanel> panels;
   for (const std::string& unit : units) {
     PlotPanel panel;
-    panel.x_label = axis_label(columns[0].name, columns[0].unit);
+    panel.x_label = axis_label(columns[xc].name, x_shown.unit);
+    double y_max = 0;
+    for (std::size_t c = 0; c < columns.size(); ++c) {
+      if (is_y(c) && columns[c].unit == unit) y_max = std::max(y_max, max_abs(columns[c].values));
+    }
+    const DisplayUnit y_shown = display_unit(unit, y_max);
     std::string names;
-    for (std::size_t c = 1; c < columns.size(); ++c) {
-      if (columns[c].unit != unit) continue;
+    for (std::size_t c = 0; c < columns.size(); ++c) {
+      if (!is_y(c) || columns[c].unit != unit) continue;
       names += (names.empty() ? "" : ", ") + columns[c].name;
       PlotLine line;
       line.title = columns[c].name;
-      line.x = columns[0].values;
-      line.y = columns[c].values;
+      line.x = scaled(columns[xc].values, x_shown.factor);
+      line.y = scaled(columns[c].values, y_shown.factor);
       panel.lines.push_back(std::move(line));
     }
     panel.title = names;
-    panel.y_label = axis_label(names, unit);
+    panel.y_label = axis_label(names, y_shown.unit);
+    if (columns[xc].name == "tool_travel" && results.count("steady_window_start") && results.count("steady_window_end")) {
+      panel.x_marks = {results["steady_window_start"] * x_shown.factor, results["steady_window_end"] * x_shown.factor};
+      panel.x_marks_title = "steady window (the results' means)";
+    }
+    if (results.count("absorbed_energy") && unit == "N") {
+      panel.note = "absorbed energy " + number_text(results["absorbed_energy"], Digits::shown) + " J";
+    }
     panels.push_back(std::move(panel));
   }
   Plot plot;
@@ -112,22 +160,52 @@ std::variant<Plot, std::string> study_plot(db::Store& store, std::int64_t study_
     return where + ": --color: no numeric parameter '" + color + "' (its parameters: " + join(parameters) + ")";
   }
   if (!results.count(y)) return where + ": --y: no result '" + y + "' (its results: " + join(results) + ")";
+  // Engineering units for the axes (display_units.h).
+  const std::string x_unit = parameter_unit(study->scenario, x);
+  const DisplayUnit x_shown = display_unit(x_unit, max_abs(line.x));
+  const DisplayUnit y_shown = display_unit(y_unit, max_abs(line.y));
+  const std::string color_unit = color.empty() ? "" : parameter_unit(study->scenario, color);
+  const DisplayUnit c_shown = display_unit(color_unit, max_abs(line.color));
+  line.x = scaled(line.x, x_shown.factor);
+  line.y = scaled(line.y, y_shown.factor);
+  line.color = scaled(line.color, c_shown.factor);
   // Points in parameter order, so that a one-parameter sweep reads as a curve.
-  std::vector<std::size_t> order(line.x.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return line.x[a] < line.x[b]; });
-  PlotLine sorted = line;
-  for (std::size_t i = 0; i < order.size(); ++i) {
-    sorted.x[i] = line.x[order[i]];
-    sorted.y[i] = line.y[order[i]];
-    if (!line.color.empty()) sorted.color[i] = line.color[order[i]];
-  }
-  sorted.title = std::to_string(sorted.x.size()) + " done points";
+  const auto sorted_by_x = [](const PlotLine& in) {
+    std::vector<std::size_t> order(in.x.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return in.x[a] < in.x[b]; });
+    PlotLine out = in;
+    for (std::size_t i = 0; i < order.size(); ++i) {
+      out.x[i] = in.x[order[i]];
+      out.y[i] = in.y[order[i]];
+      if (!in.color.empty()) out.color[i] = in.color[order[i]];
+    }
+    return out;
+  };
   PlotPanel panel;
-  panel.x_label = axis_label(x, parameter_unit(study->scenario, x));
-  panel.y_label = axis_label(y, y_unit);
-  if (!color.empty()) panel.color_label = axis_label(color, parameter_unit(study->scenario, color));
-  panel.lines.push_back(std::move(sorted));
+  panel.x_label = axis_label(x, x_shown.unit);
+  panel.y_label = axis_label(y, y_shown.unit);
+  // Coloured by a parameter of a few values (a grid's other axis): one line per value with a
+  // legend, not a colour bar; many values (a Latin hypercube): points on a colour map.
+  std::set<double> levels(line.color.begin(), line.color.end());
+  constexpr std::size_t kMostLines = 8;
+  if (!color.empty() && levels.size() <= kMostLines && std::all_of(levels.begin(), levels.end(), [](double v) { return std::isfinite(v); })) {
+    for (const double level : levels) {
+      PlotLine part;
+      part.points = true;
+      for (std::size_t i = 0; i < line.x.size(); ++i) {
+        if (line.color[i] == level) part.x.push_back(line.x[i]), part.y.push_back(line.y[i]);
+      }
+      part = sorted_by_x(part);
+      part.title = color + " = " + number_text(level, Digits::shown) + (c_shown.unit.empty() ? "" : " " + c_shown.unit);
+      panel.lines.push_back(std::move(part));
+    }
+  } else {
+    PlotLine sorted = sorted_by_x(line);
+    sorted.title = std::to_string(sorted.x.size()) + " done points";
+    if (!color.empty()) panel.color_label = axis_label(color, c_shown.unit);
+    panel.lines.push_back(std::move(sorted));
+  }
   Plot plot;
   plot.title = "study " + std::to_string(study_id) + ": " + y + " against " + x;
   plot.panels.push_back(std::move(panel));
@@ -183,8 +261,10 @@ std::variant<Plot, std::string> calibration_plot(db::Store& store, std::int64_t 
     panel.title = n;
     panel.x_label = "evaluation";
     panel.integer_x = true;
-    panel.y_label = axis_label(n, parameter_unit(scenario, n));
     PlotLine line = parameters[n];
+    const DisplayUnit shown = display_unit(parameter_unit(scenario, n), max_abs(line.y));
+    line.y = scaled(line.y, shown.factor);
+    panel.y_label = axis_label(n, shown.unit);
     line.title = n;
     line.points = true;
     panel.lines.push_back(std::move(line));

@@ -87,7 +87,15 @@ std::string render_plot(const Plot& plot, const std::string& output) {
   }
   int file_no = 0;
   for (const PlotPanel& panel : plot.panels) {
-    script << "unset logscale\nunset colorbox\nunset cblabel\n";
+    script << "unset logscale\nunset colorbox\nunset cblabel\nunset arrow\nunset label\n";
+    for (const double x : panel.x_marks) {
+      script << "set arrow from " << x << ", graph 0 to " << x << ", graph 1 nohead dt 2 lw 1.5 lc rgb '#555555'\n";
+    }
+    if (!panel.x_marks.empty() && !panel.x_marks_title.empty()) {
+      script << "set label " << quoted(" " + panel.x_marks_title) << " at " << panel.x_marks.front()
+             << ", graph 0.06 left front\n";
+    }
+    if (!panel.note.empty()) script << "set label " << quoted(panel.note) << " at graph 0.02, graph 0.93 left front\n";
     // A single line needs no legend (the axis labels say what it is); several get one inside.
     script << (panel.lines.size() > 1 ? "set key inside top right opaque box\n" : "unset key\n");
     script << "set title " << quoted(multi ? panel.title : (plot.title.empty() ? panel.title : plot.title)) << "\n";
@@ -133,8 +141,8 @@ std::string render_plot(const Plot& plot, const std::string& output) {
       plots += " title " + quoted(line.title);
     }
     if (plots.empty()) {
-      script << "set label 1 'no finite values to plot' at graph 0.5,0.5 center\n"
-             << "plot [0:1][0:1] NaN notitle\nunset label 1\n";
+      script << "set label 'no finite values to plot' at graph 0.5,0.5 center\n"
+             << "plot [0:1][0:1] NaN notitle\n";
     } else {
       script << "plot " << plots << "\n";
     }

@@ -21,6 +21,9 @@ struct PlotPanel {
   bool log_y = false;
   bool integer_x = false;  // x is a count (evaluations): whole-number tics
   std::vector<PlotLine> lines;
+  std::vector<double> x_marks;  // dashed vertical lines at these x (a steady window's ends)
+  std::string x_marks_title;    // written beside the first mark
+  std::string note;             // a line of text in the panel's top left corner
 };
 
 struct Plot {

@@ -145,9 +145,12 @@ TEST_F(VizCommands, PlotsAndTheReportPageLoadInChromium) {
   ASSERT_EQ(series_plot.exit_status, 0) << series_plot.output << show.output;
   const std::string svg = slurp(dir_ / "force.svg");
   EXPECT_NE(svg.find("<svg"), std::string::npos);
-  EXPECT_NE(svg.find("time [s]"), std::string::npos) << "the x axis carries its unit";
-  EXPECT_NE(svg.find("cutting_force, passive_force [N/m]"), std::string::npos) << "one axis per unit, with it";
-  EXPECT_NE(svg.find("tool_travel [m]"), std::string::npos);
+  // Against the tool's travel (against time it would be a straight line), in engineering
+  // units, with the window the scalar results average marked.
+  EXPECT_NE(svg.find("tool_travel [mm]"), std::string::npos) << "the x axis carries its unit";
+  EXPECT_NE(svg.find("cutting_force, passive_force [N/mm]"), std::string::npos) << "one axis per unit, with it";
+  EXPECT_EQ(svg.find("time [s]"), std::string::npos) << "no panel of travel against time";
+  EXPECT_NE(svg.find("steady window"), std::string::npos);
   auto study_plot = run_demcal(demcal("plot 1 --x depth_of_cut --y cutting_force --color rake_angle -o " +
                                       (dir_ / "sweep.png").string()));
   ASSERT_EQ(study_plot.exit_status, 0) << study_plot.output;
