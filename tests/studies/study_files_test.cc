@@ -57,7 +57,8 @@ TEST(ExampleStudies, ExpandToTheirDocumentedSizes) {
                                                  {"lhs-six-parameters.json", 32},
                                                  {"table-14-3-paper.json", 6},
                                                  {"cutting-c45-table-14-2.json", 2},
-                                                 {"cutting-aluminium-paper.json", 3}};
+                                                 {"cutting-aluminium-paper.json", 3},
+                                                 {"cutting-c45-fig-14-19.json", 7}};
   for (const auto& [name, n] : sizes) {
     Result<Study> r = parse_file(kExamples / name);
     ASSERT_TRUE(r.ok()) << name;
