@@ -1,5 +1,8 @@
 #include "runner/command_support.h"
 
+#include <pwd.h>
+#include <unistd.h>
+
 #include <charconv>
 #include <cstdlib>
 #include <filesystem>
@@ -7,6 +10,15 @@
 #include <nlohmann/json.hpp>
 
 namespace demcal::runner {
+
+std::string current_user() {
+  if (const char* user = std::getenv("USER"); user != nullptr && *user != '\0') return user;
+  if (const passwd* account = ::getpwuid(::getuid()); account != nullptr && account->pw_name != nullptr) {
+    return account->pw_name;
+  }
+  if (const char* login = ::getlogin(); login != nullptr) return login;
+  return "unknown";
+}
 
 std::string resolve_db_path(const std::string& flag_value) {
   if (!flag_value.empty()) return flag_value;

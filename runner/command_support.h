@@ -47,6 +47,10 @@ struct Table {
 // keys): the shortest text that reads back as the same double, "34.255909613505544".
 enum class Digits { shown, exact };
 std::string number_text(double v, Digits digits);  // "inf", "-inf", "nan" for those
+
+// Who submits: $USER, else the account's name (a cron job or a container often has no USER),
+// else the login name; "unknown" only when none is known.
+std::string current_user();
 std::string cell_text(const Cell& cell, Digits digits);
 // A JSON value as a person reads it: a number as number_text(shown) (an integer whole),
 // anything else as its JSON text. For parameter values in `show` and the tables.

@@ -183,6 +183,7 @@ std::variant<Plot, std::string> study_plot(db::Store& store, std::int64_t study_
     return out;
   };
   PlotPanel panel;
+  panel.padded = true;
   panel.x_label = axis_label(x, x_shown.unit);
   panel.y_label = axis_label(y, y_shown.unit);
   // Coloured by a parameter of a few values (a grid's other axis): one line per value with a

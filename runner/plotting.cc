@@ -101,6 +101,7 @@ std::string render_plot(const Plot& plot, const std::string& output) {
     script << "set title " << quoted(multi ? panel.title : (plot.title.empty() ? panel.title : plot.title)) << "\n";
     script << "set xlabel " << quoted(panel.x_label) << "\nset ylabel " << quoted(panel.y_label) << "\n";
     if (panel.log_y) script << "set logscale y\n";
+    script << (panel.padded ? "set offsets graph 0.05, graph 0.05, graph 0.05, graph 0.05\n" : "set offsets 0, 0, 0, 0\n");
     double x_max = 0;
     for (const PlotLine& line : panel.lines) {
       for (double x : line.x) x_max = std::isfinite(x) ? std::max(x_max, x) : x_max;

@@ -24,6 +24,7 @@ struct PlotPanel {
   std::vector<double> x_marks;  // dashed vertical lines at these x (a steady window's ends)
   std::string x_marks_title;    // written beside the first mark
   std::string note;             // a line of text in the panel's top left corner
+  bool padded = false;          // 5 % of the range around the data (points, not curves to the edge)
 };
 
 struct Plot {

@@ -1,7 +1,5 @@
 #include "runner/study_submission.h"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <cstdlib>
 #include <fstream>
@@ -15,12 +13,6 @@
 
 namespace demcal::runner {
 namespace {
-
-std::string current_user() {
-  if (const char* user = std::getenv("USER"); user != nullptr && *user != '\0') return user;
-  if (const char* login = getlogin(); login != nullptr) return login;
-  return "unknown";
-}
 
 std::string read_file(const std::string& path, bool* ok) {
   std::ifstream in(path, std::ios::binary);

@@ -149,7 +149,7 @@ int run_calibrate(const CalibrateOptions& o, MpiCluster* cluster) {
     row.submitted_text = text;
     row.canonical_json = studies::canonical_json(study);
     row.kind = db::StudyKind::calibration;
-    row.submitted_by = std::getenv("USER") ? std::getenv("USER") : "unknown";
+    row.submitted_by = current_user();
     row.host = db::WorkerId::current().host;
     auto receipt = store->submit_study(row, {});
     if (!receipt) {

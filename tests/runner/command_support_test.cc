@@ -3,6 +3,10 @@
 #include "runner/command_support.h"
 
 #include <gtest/gtest.h>
+#include <pwd.h>
+#include <unistd.h>
+
+#include <cstdlib>
 
 #include <charconv>
 #include <nlohmann/json.hpp>
@@ -61,6 +65,20 @@ TEST(ShownParameters, WritesNameValuePairsToSixDigits) {
   EXPECT_EQ(shown_parameters(R"({"max_strain":0.082345234567,"seed":123456789,"packing":"fcc"})"),
             "max_strain=0.0823452 packing=\"fcc\" seed=123456789");
   EXPECT_EQ(shown_parameters(""), "");  // a calibration without a best yet
+}
+
+TEST(CurrentUser, WithoutUserTheAccountsNameNotUnknown) {
+  // Cron jobs and containers often run without $USER: the submitter is still named.
+  const char* saved = std::getenv("USER");
+  const std::string keep = saved != nullptr ? saved : "";
+  ::unsetenv("USER");
+  const passwd* account = ::getpwuid(::getuid());
+  ASSERT_NE(account, nullptr);
+  EXPECT_EQ(current_user(), account->pw_name);
+  ::setenv("USER", "someone", 1);
+  EXPECT_EQ(current_user(), "someone");
+  if (saved != nullptr) ::setenv("USER", keep.c_str(), 1);
+  else ::unsetenv("USER");
 }
 
 }  // namespace
