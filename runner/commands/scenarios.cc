@@ -5,6 +5,7 @@
 #include "runner/cli.h"
 #include "runner/command_support.h"
 #include "runner/commands/commands.h"
+#include "runner/preset_ranges.h"
 #include "solver/scenarios/scenario_registry.h"
 
 namespace demcal::runner {
@@ -76,6 +77,9 @@ int run_scenarios(const ScenariosOptions& o) {
         std::visit([&](const auto& x) { v[k] = x; }, value);
       }
       j["presets"][name] = v;
+      nlohmann::json implied = nlohmann::json::object();
+      for (const ImpliedRange& r : implied_ranges(*scenario, name)) implied[r.parameter] = {r.low, r.high};
+      j["preset_ranges"][name] = implied;
     }
     std::cout << j.dump(2) << "\n";
     return kExitOk;
@@ -96,6 +100,18 @@ int run_scenarios(const ScenariosOptions& o) {
       separator = ", ";
     }
     std::cout << "\n";
+    // What submit will accept around it (preset_ranges.h): narrower than the table above.
+    const auto implied = implied_ranges(*scenario, name);
+    if (!implied.empty()) {
+      std::cout << "    accepts:";
+      separator = " ";
+      for (const ImpliedRange& r : implied) {
+        std::cout << separator << r.parameter << " in [" << number_text(r.low, Digits::shown) << ", "
+                  << number_text(r.high, Digits::shown) << "]";
+        separator = ", ";
+      }
+      std::cout << "\n";
+    }
   }
   return kExitOk;
 }
