@@ -13,7 +13,8 @@ struct DisplayUnit {
 };
 
 // The unit to show values of `si_unit` whose largest magnitude is `max_abs` in (0 or not finite:
-// the base of the family): m -> um / mm / m; s -> ns / us / ms / s; Pa -> kPa / MPa / GPa;
+// the base of the family), the largest unit in which it reads at least 1 (lengths: 0.1, so a
+// 0.4 mm depth of cut reads in mm): m -> um / mm / m; s -> ns / us / ms / s; Pa -> kPa / MPa / GPa;
 // J -> uJ / mJ / J; N -> N / kN; N/m (a force per width) -> N/mm. Any other unit is kept.
 [[nodiscard]] DisplayUnit display_unit(const std::string& si_unit, double max_abs);
 

@@ -1,5 +1,6 @@
 // Engineering units for plots (runner/display_units.h): each family picks the unit in which the
-// largest value reads at least 1, forces per width read in N/mm, and unknown units stay.
+// largest value reads at least 1 (lengths 0.1), forces per width read in N/mm, and unknown units
+// stay.
 #include "runner/display_units.h"
 
 #include <gtest/gtest.h>
@@ -18,8 +19,10 @@ void expect_unit(const std::string& si, double max_abs, const std::string& unit,
 TEST(DisplayUnits, EachFamilyReadsInTheUnitWhereItsLargestValueIsAtLeastOne) {
   expect_unit("m", 0.004, "mm", 1e3);       // a 4 mm cut
   expect_unit("m", 0.001, "mm", 1e3);       // exactly 1 mm
-  expect_unit("m", 0.0005, "um", 1e6);      // a striker's 0.5 mm
+  expect_unit("m", 0.0004, "mm", 1e3);      // depths of cut of 0.1-0.4 mm read in mm
+  expect_unit("m", 5e-5, "um", 1e6);        // a 50 um probe depth
   expect_unit("m", 2.0, "m", 1.0);
+  expect_unit("m", 0.5, "m", 1.0);
   expect_unit("s", 0.0024, "ms", 1e3);
   expect_unit("s", 3e-6, "us", 1e6);
   expect_unit("Pa", 5.31e10, "GPa", 1e-9);
