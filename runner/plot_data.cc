@@ -229,7 +229,7 @@ std::variant<Plot, std::string> calibration_plot(db::Store& store, std::int64_t 
   std::map<std::string, PlotLine> parameters;
   double best_value = INFINITY;
   for (const auto& e : *history) {
-    const double it = static_cast<double>(e.iteration);
+    const double it = static_cast<double>(e.iteration + 1);  // evaluations from 1, as the progress lines count them
     const double f = e.objective ? *e.objective : std::nan("");
     objective.x.push_back(it);
     objective.y.push_back(f);

@@ -226,7 +226,7 @@ std::string build_report(db::Store& store, const ReportOptions& options, std::st
         }
         if (best != nullptr) {
           page << "<table class=\"targets\" id=\"targets-" << c.id << "\"><thead><tr><th>target</th><th>measured</th>"
-               << "<th>simulated (best, evaluation " << best->iteration << ")</th><th>residual</th><th>unit</th></tr>"
+               << "<th>simulated (best, evaluation " << best->iteration + 1 << ")</th><th>residual</th><th>unit</th></tr>"
                << "</thead><tbody>\n";
           const auto r = nlohmann::json::parse(best->residuals_json, nullptr, false);
           if (r.is_array()) {

@@ -349,7 +349,13 @@ int run_calibration_history(const std::string& db, const std::string& id_text, c
     std::cerr << "demcal: " << history.error().message << "\n";
     return kExitUsage;
   }
-  Table table{{"iteration", "start", "objective"}, {}};
+  // Evaluations are numbered from 1, as the progress lines and the plot number them; csv and
+  // json also carry the database's 0-based `iteration` (the key of calibration_evaluations).
+  const bool for_programs = format != "table";
+  Table table{{"evaluation"}, {}};
+  if (for_programs) table.columns.push_back("iteration");
+  table.columns.push_back("start");
+  table.columns.push_back("objective");
   std::vector<std::string> names;
   for (const auto& e : *history) {
     const auto p = nlohmann::json::parse(e.parameters_json, nullptr, false);
@@ -357,7 +363,10 @@ int run_calibration_history(const std::string& db, const std::string& id_text, c
       for (const auto& [k, v] : p.items()) names.push_back(k);
       for (const auto& n : names) table.columns.push_back(n);
     }
-    std::vector<Cell> row{e.iteration, static_cast<std::int64_t>(e.start), e.objective ? Cell{*e.objective} : Cell{}};
+    std::vector<Cell> row{e.iteration + 1};
+    if (for_programs) row.push_back(e.iteration);
+    row.push_back(static_cast<std::int64_t>(e.start));
+    row.push_back(e.objective ? Cell{*e.objective} : Cell{});
     for (const auto& n : names) row.push_back(p.is_object() && p.contains(n) ? Cell{p[n].get<double>()} : Cell{});
     const auto r = nlohmann::json::parse(e.residuals_json, nullptr, false);
     if (r.is_array()) {

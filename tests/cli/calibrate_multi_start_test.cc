@@ -96,6 +96,10 @@ TEST_F(CalibrateMultiStart, TwoStartsStoreTheirStartWithEachEvaluationAndARerunC
   const auto h = nlohmann::json::parse(history.output);
   ASSERT_EQ(h.size(), a.at("evaluations").get<std::size_t>());
   EXPECT_EQ(h[1].at("start"), 1) << history.output;
+  // One numbering for people: evaluation 1 is the first, as in the progress lines and the
+  // plot; the json also names the database's 0-based iteration.
+  EXPECT_EQ(h[0].at("evaluation"), 1) << history.output;
+  EXPECT_EQ(h[0].at("iteration"), 0) << history.output;
 
   auto rerun = run_demcal("calibrate --rerun 1 --jobs 2 --format json --db " + db);
   ASSERT_EQ(rerun.exit_status, 0) << rerun.output;
