@@ -4,10 +4,15 @@
 // time split by phase; checks that it ran the same problem as LAMMPS (counts, no rod
 // broken, energy within 1 % of its start).
 //
-//   bonded_block [--threads 1,2] [--steps 12000] [--lean] [--beam]
+//   bonded_block [--threads 1,2] [--steps 12000] [--lean] [--beam] [--sizes N,N,...]
 //   --lean also times the run with plasticity, heat and the energy checks switched off.
+//   --sizes runs the same problem scaled to about N particles each (the box's three sides by
+//   (N / 15,876)^(1/3), spheres, impactor and time step unchanged), for the cost per
+//   particle-step and the memory per particle against size (issue 19, docs/scaling.md); the
+//   steps per size are 2e8 / N (at least 200, at most --steps), so that each run takes seconds.
 //   --beam joins the spheres by beam bonds (bond_model = beam, solver/beam_bonds.h) instead of
 //   rods: the same problem with the beam pass, which runs on thread 0 alone, in every step.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -30,9 +35,13 @@ struct Result {
   bool same_problem = false;
 };
 
-Result run_once(int threads, std::uint64_t steps, bool lean, bool beam) {
+// scale: the box's sides over the benchmark's (1: the benchmark problem itself).
+Result run_once(int threads, std::uint64_t steps, bool lean, bool beam, double scale = 1.0) {
   Particles p;
-  const std::size_t n = add_fcc_block(p, FccBlock{});
+  FccBlock block;
+  block.size_x *= scale, block.size_y *= scale, block.size_z *= scale;
+  const std::size_t n = add_fcc_block(p, block);
+  const double cx = 0.5 * block.size_x, top = block.size_z;
   SimulationOptions o;
   o.material.density = 2700;
   o.packing_fraction = 1;  // LAMMPS's spheres have density 2700 themselves: m = 7.2382e-7 kg
@@ -56,12 +65,12 @@ Result run_once(int threads, std::uint64_t steps, bool lean, bool beam) {
     std::fprintf(stderr, "refused: %s\n", error.message().c_str());
     std::exit(1);
   }
-  const ParticleGroup impactor = sim->select([](double x, double y, double z) {
-    return std::hypot(x - 5e-3, y - 5e-3) <= 2e-3 && z >= 53e-3 && z <= 56e-3;
+  const ParticleGroup impactor = sim->select([&](double x, double y, double z) {
+    return std::hypot(x - cx, y - cx) <= 2e-3 && z >= top - 2e-3 && z <= top + 1e-3;
   });
   sim->set_velocity(impactor, {0, 0, -5.0});
   const bool counts = n == 15876 && sim->rods().size() == 87686 && impactor.size() == 78;
-  if (!counts) {
+  if (scale == 1.0 && !counts) {
     std::fprintf(stderr, "not the benchmark problem: %zu particles, %zu rods, %zu impactor spheres\n", n,
                  sim->rods().size(), impactor.size());
     std::exit(1);
@@ -97,6 +106,11 @@ Result run_once(int threads, std::uint64_t steps, bool lean, bool beam) {
               static_cast<unsigned long long>(rep.neighbor_builds), std::string(to_string(rep.reason)).c_str());
   std::printf("memory: %.1f bytes per particle, %.1f bytes per rod; rod kernel %s\n", sim->bytes_per_particle(),
               sim->bytes_per_rod(), rod_kernel_name());
+  if (scale != 1.0) {
+    std::printf("size %zu particles, %zu rods: %.2f ns per particle-step, %.1f bytes per particle with its rods\n", n,
+                sim->rods().size(), 1e9 / rate,
+                sim->bytes_per_particle() + sim->bytes_per_rod() * static_cast<double>(sim->rods().size()) / static_cast<double>(n));
+  }
   std::fflush(stdout);
   Result res;
   res.rate = rate;
@@ -111,6 +125,7 @@ int main(int argc, char** argv) {
   std::vector<int> threads{1, 2};
   std::uint64_t steps = 12000;
   bool lean = false, beam = false;
+  std::vector<double> sizes;
   for (int a = 1; a < argc; ++a) {
     if (std::strcmp(argv[a], "--threads") == 0 && a + 1 < argc) {
       threads.clear();
@@ -126,10 +141,29 @@ int main(int argc, char** argv) {
       lean = true;
     } else if (std::strcmp(argv[a], "--beam") == 0) {
       beam = true;
+    } else if (std::strcmp(argv[a], "--sizes") == 0 && a + 1 < argc) {
+      std::string list = argv[++a];
+      for (std::size_t pos = 0; pos <= list.size();) {
+        const std::size_t comma = std::min(list.find(',', pos), list.size());
+        sizes.push_back(std::strtod(list.substr(pos, comma - pos).c_str(), nullptr));
+        pos = comma + 1;
+      }
     } else {
-      std::fprintf(stderr, "usage: bonded_block [--threads 1,2] [--steps 12000] [--lean] [--beam]\n");
+      std::fprintf(stderr, "usage: bonded_block [--threads 1,2] [--steps 12000] [--lean] [--beam] [--sizes N,N,...]\n");
       return 2;
     }
+  }
+  if (!sizes.empty()) {
+    bool ok = true;
+    for (const double size : sizes) {
+      if (!(size >= 100 && size <= 1e7)) {
+        std::fprintf(stderr, "--sizes: %g must lie in [100, 1e7] particles\n", size);
+        return 2;
+      }
+      const auto size_steps = static_cast<std::uint64_t>(std::clamp(2e8 / size, 200.0, static_cast<double>(steps)));
+      for (int t : threads) ok = run_once(t, size_steps, false, beam, std::cbrt(size / 15876.0)).same_problem && ok;
+    }
+    return ok ? 0 : 1;
   }
   bool ok = true;
   std::vector<double> rates;
