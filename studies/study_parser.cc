@@ -1,6 +1,8 @@
 #include "studies/study_parser.h"
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -281,11 +283,19 @@ Axis Parser::axis(const ScenarioSpec& s, const std::string& name, const Json& j,
   }
   const auto n = static_cast<std::size_t>(steps);
   for (std::size_t i = 0; i < n; ++i) {
-    // The ends are exact (written by the user); interior points by one formula each.
+    // The ends are exact (written by the user); interior points by one formula each, snapped
+    // to 15 significant digits: 0.1 + (4/6) 0.3 mm is 0.30000000000000003 mm in doubles, and a
+    // point one ulp off the 0.3 mm a user writes by hand neither hits its cache entry nor, in
+    // a chaotic cut, gives its numbers (measured: 0.6 % apart in F_c on the c45 slice).
     const double t = static_cast<double>(i) / static_cast<double>(n - 1);
     double x = i == 0 ? from : i + 1 == n ? to
                : scale == Scale::Linear   ? from + t * (to - from)
                                           : std::exp(std::log(from) + t * (std::log(to) - std::log(from)));
+    if (i != 0 && i + 1 != n) {
+      char text[32];
+      std::snprintf(text, sizeof text, "%.15g", x);
+      x = std::strtod(text, nullptr);
+    }
     if (spec.kind == ParamSpec::Kind::Integer) {
       if (x != std::floor(x)) {
         refuse(path, "step " + std::to_string(i) + " gives " + format_number(x) + ", not a whole number, but " + name +

@@ -68,6 +68,17 @@ TEST(StudyParser, LogGridIsGeometricWithExactEnds) {
   EXPECT_EQ(std::get<double>(v[2]), 1e11);
 }
 
+TEST(StudyParser, LinearGridStepsAreTheDecimalsAUserWouldWrite) {
+  // 0.1 to 0.4 mm in 7 steps: 0.1, 0.15, ..., 0.4 mm as the doubles of those decimals, not
+  // 0.30000000000000003 mm (one ulp off the 0.3 mm of a hand-written point and its cache entry).
+  const Study s = ok(R"({"name": "g", "scenario": "cutting",
+      "sweep": {"grid": {"depth_of_cut": {"from": "0.1 mm", "to": "0.4 mm", "steps": 7}}}})");
+  const auto& v = std::get<GridBlock>(s.sweep[0]).axes[0].values;
+  const std::vector<double> expected{0.1e-3, 0.15e-3, 0.2e-3, 0.25e-3, 0.3e-3, 0.35e-3, 0.4e-3};
+  ASSERT_EQ(v.size(), expected.size());
+  for (std::size_t i = 0; i < v.size(); ++i) EXPECT_EQ(std::get<double>(v[i]), expected[i]) << i;
+}
+
 TEST(StudyParser, ChoiceParametersTakeTheirNames) {
   const Study s = ok(R"({"name": "c", "scenario": "charpy", "sweep": {"grid": {"packing": ["fcc", "inflated"]}}})");
   EXPECT_EQ(std::get<GridBlock>(s.sweep[0]).axes[0].values,
