@@ -82,7 +82,7 @@ void add_export_command(CLI::App& sub, CommandResult& result) {
   add_format_option(sub, &o->format, {"csv", "json", "table"});
   sub.footer("Writes one series of a point to stdout, a column per quantity with its unit, or (--vtk)\n"
              "its snapshot frames as VTK files (particles, rods, rigid bodies per frame, snapshots.pvd).\n"
-             "Examples:\n  demcal export 12 --series striker_force --format csv > force.csv\n"
+             "Examples:\n  demcal export 12 --series forces --format csv > forces.csv\n"
              "  demcal export 12 --vtk point-12-vtk");
   sub.callback([o, &result] { result.exit_status = run_export(*o); });
 }

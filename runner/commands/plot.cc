@@ -68,8 +68,8 @@ void add_plot_command(CLI::App& sub, CommandResult& result) {
   sub.add_option("-o,--output", o->output, "the file to write, .svg or .png (default: a name from the plot)");
   add_db_option(sub, &o->db);
   sub.footer("Plots with gnuplot (Debian's gnuplot-nox): axes labelled with their units.\n"
-             "Examples:\n  demcal plot 12 --series cutting_force -o force.svg\n"
-             "  demcal plot 1 --x depth_of_cut --y mean_cutting_force --color rake_angle -o sweep.png\n"
+             "Examples:\n  demcal plot 12 --series forces -o forces.svg\n"
+             "  demcal plot 1 --x depth_of_cut --y cutting_force --color rake_angle -o sweep.png\n"
              "  demcal plot 2 -o convergence.svg        (calibration 2: objective and parameters)");
   sub.callback([o, &result] { result.exit_status = run_plot(*o); });
 }

@@ -172,5 +172,37 @@ TEST_F(VizCommands, PlotsAndTheReportPageLoadInChromium) {
   EXPECT_EQ(check.exit_status, 0) << check.output;
 }
 
+TEST_F(VizCommands, TheHelpExamplesOfPlotAndExportRunAsWritten) {
+  // Every example line of `plot --help` and `export --help` that needs only a study and a point
+  // (not a calibration or snapshots) runs against a real cutting study, with its id taken as 1
+  // and its output written here: a help that names a series or result that does not exist fails.
+  ASSERT_EQ(run_demcal(demcal("submit " + write_study("cut", ""))).exit_status, 0);
+  ASSERT_EQ(run_demcal(demcal("run")).exit_status, 0);
+  int ran = 0;
+  for (const char* command : {"plot", "export"}) {
+    const std::string help = run_demcal(std::string(command) + " --help").output;
+    std::istringstream lines(help);
+    for (std::string line; std::getline(lines, line);) {
+      const std::string prefix = std::string("  demcal ") + command + " ";
+      if (line.rfind(prefix, 0) != 0 || line.find("calibration") != std::string::npos ||
+          line.find("--vtk") != std::string::npos) {
+        continue;
+      }
+      std::istringstream words(line.substr(std::string("  demcal ").size()));
+      std::string args, word, previous;
+      for (int k = 0; words >> word; ++k) {
+        if (k == 1) word = "1";  // the study or point id
+        if (previous == "-o" || previous == ">") word = (dir_ / word).string();
+        args += (args.empty() ? "" : " ") + word;
+        previous = word == "-o" || word == ">" ? word : "";
+      }
+      const auto r = run_demcal(demcal(args));
+      EXPECT_EQ(r.exit_status, 0) << line << "\n" << r.output;
+      ++ran;
+    }
+  }
+  EXPECT_GE(ran, 3) << "plot's two and export's one example";
+}
+
 }  // namespace
 }  // namespace demcal
