@@ -54,6 +54,20 @@ struct TangentialUpdate {
   double slip_work;   // energy dissipated by Coulomb slip in this step [J]
 };
 
+// Turns a contact spring's stretch (sx, sy, sz) into the tangent plane of the unit normal n,
+// keeping its length, so that the history follows the pair as it rotates. The tangential and
+// the rolling spring of a pair both do this each step.
+inline void keep_in_tangent_plane(double& sx, double& sy, double& sz, double nx, double ny, double nz) {
+  const double old = std::sqrt(sx * sx + sy * sy + sz * sz);
+  const double sn = sx * nx + sy * ny + sz * nz;
+  sx -= sn * nx, sy -= sn * ny, sz -= sn * nz;
+  const double now = std::sqrt(sx * sx + sy * sy + sz * sz);
+  if (now > 0) {
+    const double keep = old / now;
+    sx *= keep, sy *= keep, sz *= keep;
+  }
+}
+
 // Tangential spring with Coulomb cap. (sx, sy, sz) is the spring's stretch [m], already
 // rotated into the current tangent plane and advanced by the tangential relative
 // displacement of the second body with respect to the first; it is shortened in place to

@@ -170,6 +170,7 @@ void Simulation::contact_pass(int t, int slot, const RodPassSums& rods) {
         double gx = -fn * nx, gy = -fn * ny, gz = -fn * nz;  // force on i
         double qx = 0, qy = 0, qz = 0;                        // torque on i
         double qjx = 0, qjy = 0, qjz = 0;                     // torque on j
+        double slip = 0;  // the pair's friction work this step: Coulomb slip and rolling slip
         if (mu > 0) {
           // Relative velocity of j's surface point with respect to i's at the contact.
           const double ri = p.radius[i] - 0.5 * overlap, rj = p.radius[j] - 0.5 * overlap;
@@ -180,28 +181,12 @@ void Simulation::contact_pass(int t, int slot, const RodPassSums& rods) {
           const double un = ux * nx + uy * ny + uz * nz;
           ux -= un * nx, uy -= un * ny, uz -= un * nz;
           double sx = nl_.sx[k], sy = nl_.sy[k], sz = nl_.sz[k];
-          const double old = std::sqrt(sx * sx + sy * sy + sz * sz);
-          const double sn = sx * nx + sy * ny + sz * nz;
-          sx -= sn * nx, sy -= sn * ny, sz -= sn * nz;  // into the current tangent plane
-          const double now = std::sqrt(sx * sx + sy * sy + sz * sz);
-          if (now > 0) {
-            const double keep = old / now;
-            sx *= keep, sy *= keep, sz *= keep;
-          }
+          keep_in_tangent_plane(sx, sy, sz, nx, ny, nz);
           sx += ux * dt, sy += uy * dt, sz += uz * dt;
           const double kt = hertz_.tangential_ratio * hertz_normal_stiffness(c, overlap);
           const TangentialUpdate tu = coulomb_tangential(kt, mu, fn, sx, sy, sz);
           nl_.sx[k] = sx, nl_.sy[k] = sy, nl_.sz[k] = sz;
-          friction += tu.slip_work;
-          const double qh = friction_heat_half * tu.slip_work;
-          heat += 2.0 * qh;
-          heat_pending_[i] += qh;
-          if (j < b) {
-            heat_pending_[j] += qh;
-          } else {
-            hq[j] += qh;
-            heat_halo_written = true;
-          }
+          slip = tu.slip_work;
           gx += tu.fx, gy += tu.fy, gz += tu.fz;
           // torque on i: (ri n) x F_t; on j: (-rj n) x (-F_t) = rj n x F_t
           const double cx = ny * tu.fz - nz * tu.fy, cy = nz * tu.fx - nx * tu.fz, cz = nx * tu.fy - ny * tu.fx;
@@ -222,14 +207,7 @@ void Simulation::contact_pass(int t, int slot, const RodPassSums& rods) {
           const double kr = hertz_.tangential_ratio * hertz_normal_stiffness(c, overlap);
           const double root_kr = std::sqrt(kr);
           double ex = nl_.rx[k] / root_kr, ey = nl_.ry[k] / root_kr, ez = nl_.rz[k] / root_kr;
-          const double old = std::sqrt(ex * ex + ey * ey + ez * ez);
-          const double en = ex * nx + ey * ny + ez * nz;
-          ex -= en * nx, ey -= en * ny, ez -= en * nz;
-          const double now = std::sqrt(ex * ex + ey * ey + ez * ez);
-          if (now > 0) {
-            const double keep = old / now;
-            ex *= keep, ey *= keep, ez *= keep;
-          }
+          keep_in_tangent_plane(ex, ey, ez, nx, ny, nz);
           ex += r_eff * (wry * nz - wrz * ny) * dt, ey += r_eff * (wrz * nx - wrx * nz) * dt,
               ez += r_eff * (wrx * ny - wry * nx) * dt;
           const TangentialUpdate ru = coulomb_tangential(kr, mu_r, fn, ex, ey, ez);  // ru.f = +k xi = -F_r
@@ -238,8 +216,12 @@ void Simulation::contact_pass(int t, int slot, const RodPassSums& rods) {
           const double cx = ny * ru.fz - nz * ru.fy, cy = nz * ru.fx - nx * ru.fz, cz = nx * ru.fy - ny * ru.fx;
           qx -= r_eff * cx, qy -= r_eff * cy, qz -= r_eff * cz;
           qjx += r_eff * cx, qjy += r_eff * cy, qjz += r_eff * cz;
-          friction += ru.slip_work;
-          const double qh = friction_heat_half * ru.slip_work;
+          slip += ru.slip_work;
+        }
+        if (mu > 0 || mu_r > 0) {
+          // The friction work, and the heated share of it, half to each sphere.
+          friction += slip;
+          const double qh = friction_heat_half * slip;
           heat += 2.0 * qh;
           heat_pending_[i] += qh;
           if (j < b) {
