@@ -99,7 +99,8 @@ std::optional<InputError> check_calibration_box(const studies::Study& study, con
   const auto& free = study.calibrate->free;
   const std::size_t n = free.size();
   std::vector<double> start;
-  for (const auto& f : free) start.push_back(f.start);
+  std::vector<std::string> free_names;
+  for (const auto& f : free) start.push_back(f.start), free_names.push_back(f.name);
   std::vector<std::vector<double>> probes{start};
   if (n <= 12) {
     for (std::size_t corner = 0; corner < (std::size_t{1} << n); ++corner) {
@@ -122,15 +123,14 @@ std::optional<InputError> check_calibration_box(const studies::Study& study, con
       const auto scenario = entry->factory();
       auto resolved = solver::resolve_parameters(*scenario, e.point.preset.value_or(""),
                                                  to_solver_parameters(e.point.parameters));
-      std::string where = x == start ? "the start" : "the corner";
-      std::vector<std::string> names;
-      for (const auto& f : free) names.push_back(f.name);
+      const std::string where = x == start ? "the start" : "the corner";
       if (const auto* error = std::get_if<solver::ScenarioError>(&resolved)) {
-        return InputError{path + ": calibrate.free: " + where + " (" + named_values(to_solver_parameters(e.point.parameters), names) +
-                          ") is refused: " + error->message};
+        return InputError{path + ": calibrate.free: " + where + " (" +
+                          named_values(to_solver_parameters(e.point.parameters), free_names) + ") is refused: " + error->message};
       }
       const auto& set = std::get<solver::ParameterSet>(resolved);
       if (const auto refusal = scenario->check(set)) {
+        std::vector<std::string> names = free_names;  // and the others the rule involves
         for (const std::string& name : refusal->parameters) {
           if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
         }

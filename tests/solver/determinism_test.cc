@@ -11,9 +11,11 @@
 namespace demcal::solver {
 namespace {
 
-// A block hit by a cluster: rods yielding and breaking, Hertz contacts with friction, heat.
-std::unique_ptr<Simulation> impact(int threads) {
+// A block hit by a cluster: rods yielding and breaking, Hertz contacts with friction, heat;
+// sphere_rolling_friction mu_r between the spheres when given.
+std::unique_ptr<Simulation> impact(int threads, double mu_r = 0.0) {
   SimulationOptions o = testing::impact_options();
+  o.contact.sphere_rolling_friction = mu_r;
   o.threads = threads;
   auto sim = testing::impact_block(o);
   sim->fix(sim->select([](double, double, double z) { return z < 1e-4; }));
@@ -54,23 +56,11 @@ TEST(Determinism, RollingResistanceBetweenSpheresKeepsTheBookAndTheThreadsAgreei
   // The busy block with rolling springs between the spheres as well: every joule they take
   // booked, and one and two threads agreeing to round-off (the couples go through the torque
   // halos).
-  const auto run = [](int threads, double mu_r = 0.3) {
-    SimulationOptions o = testing::impact_options();
-    o.contact.sphere_rolling_friction = mu_r;
-    o.threads = threads;
-    auto sim = testing::impact_block(o);
-    sim->fix(sim->select([](double, double, double z) { return z < 1e-4; }));
-    RunControl c;
-    c.max_steps = 1000;
-    const RunReport rep = sim->run(c);
-    EXPECT_TRUE(rep.ok()) << rep.message;
-    return sim;
-  };
-  auto a = run(1), b = run(2);
+  auto a = impact(1, 0.3), b = impact(2, 0.3), plain = impact(1);
   // The block's own book (its 150 m/s impact) is 1.2e-3 without them; they add under 1e-4.
-  const double with = a->energy().balance_error(), without = run(1, 0.0)->energy().balance_error();
+  const double with = a->energy().balance_error(), without = plain->energy().balance_error();
   std::printf("[ figure ] energy book %.3e with rolling springs, %.3e without\n", with, without);
-  EXPECT_GT(a->energy().friction, run(1, 0.0)->energy().friction);
+  EXPECT_GT(a->energy().friction, plain->energy().friction);
   EXPECT_LT(std::abs(with - without), 1e-4);
   double worst = 0, scale = 0;
   for (std::size_t i = 0; i < a->particles().size(); ++i) {

@@ -22,20 +22,32 @@ struct Impact {
   double max_force;
 };
 
-Impact collide(double speed, double restitution, double dt) {
+// Two spheres of the test vector on the x axis, approaching each other at `speed`.
+Particles steel_pair(double speed) {
   Particles p;
   const double gap = 0.02 * kR;  // apart: above the rod gap tolerance, so no rod joins them
   p.add(0, 0, 0, kR, 1, 0, 0);
   p.add(2 * kR + gap, 0, 0, kR, 1, 0, 0);
   p.vx[0] = 0.5 * speed, p.vx[1] = -0.5 * speed;
+  return p;
+}
+
+// Steel contacts of the test vector, no heat, a fixed step dt [s].
+SimulationOptions steel_options(double dt) {
   SimulationOptions o;
   o.material.density = kRho;
   o.packing_fraction = 1;  // the spheres themselves are steel
   o.contact.contact_modulus = kE;
   o.contact.poisson_ratio = kNu;
-  o.contact.restitution = restitution;
   o.heat.enabled = false;
   o.time_step = dt;
+  return o;
+}
+
+Impact collide(double speed, double restitution, double dt) {
+  Particles p = steel_pair(speed);
+  SimulationOptions o = steel_options(dt);
+  o.contact.restitution = restitution;
   ParameterError error;
   auto sim = Simulation::create(std::move(p), o, &error);
   EXPECT_NE(sim, nullptr) << error.message();
@@ -127,19 +139,10 @@ struct SpinningImpact {
 };
 
 SpinningImpact spinning_impact(double mu_r, double spin) {
-  Particles p;
-  p.add(0, 0, 0, kR, 1, 0, 0);
-  p.add(2 * kR + 0.02 * kR, 0, 0, kR, 1, 0, 0);
-  p.vx[0] = 0.5, p.vx[1] = -0.5;
+  Particles p = steel_pair(1.0);
   p.wz[0] = spin, p.wz[1] = -spin;
-  SimulationOptions o;
-  o.material.density = kRho;
-  o.packing_fraction = 1;
-  o.contact.contact_modulus = kE;
-  o.contact.poisson_ratio = kNu;
+  SimulationOptions o = steel_options(1e-9);
   o.contact.sphere_rolling_friction = mu_r;
-  o.heat.enabled = false;
-  o.time_step = 1e-9;
   ParameterError error;
   auto sim = Simulation::create(std::move(p), o, &error);
   EXPECT_NE(sim, nullptr) << error.message();
