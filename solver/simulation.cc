@@ -55,7 +55,8 @@ std::optional<ParameterError> Simulation::set_up() {
     const bool held = (p.flags[i] & (kParticleFixed | kParticlePrescribed)) != 0;
     if (p.flags[i] & kParticleFixed) p.vx[i] = p.vy[i] = p.vz[i] = p.wx[i] = p.wy[i] = p.wz[i] = 0;
     p.inv_mass[i] = held ? 0.0 : 1.0 / m;
-    inv_inertia_[i] = held ? 0.0 : 1.0 / p.inertia[i];
+    inv_inertia_[i] = held || !o.sphere_rotation ? 0.0 : 1.0 / p.inertia[i];
+    if (!o.sphere_rotation) p.wx[i] = p.wy[i] = p.wz[i] = 0;
     if (p.flags[i] & kParticlePrescribed) prescribed_.push_back(static_cast<std::uint32_t>(i));
   }
   derive_laws();

@@ -54,6 +54,19 @@ std::optional<ParameterError> validate(const SimulationOptions& o) {
   for (const auto& c : checks) {
     if (c) return c;
   }
+  if (!o.sphere_rotation) {
+    if (o.rods.bond_model != BondModel::kRod) {
+      return ParameterError{{"sphere_rotation", "bond_model"},
+                            "sphere_rotation = none: bond_model must be rod (beam bonds bend and twist with the "
+                            "spheres' spin)"};
+    }
+    if (o.contact.rolling_friction != 0 || o.contact.sphere_rolling_friction != 0) {
+      return ParameterError{{"sphere_rotation", o.contact.rolling_friction != 0 ? "rolling_friction" : "sphere_rolling_friction"},
+                            "sphere_rotation = none: rolling_friction = " + num(o.contact.rolling_friction) +
+                                " and sphere_rolling_friction = " + num(o.contact.sphere_rolling_friction) +
+                                " must be 0 (rolling resistance acts on a spin the spheres do not have)"};
+    }
+  }
   if (o.packing_fraction > 1) {
     return ParameterError{{"packing_fraction"}, "packing_fraction = " + num(o.packing_fraction) + ": must not exceed 1"};
   }

@@ -120,6 +120,15 @@ struct SimulationOptions {
                                             // at which the Hertz stiffness enters the limit
   // false: a heat-only run (no forces, no motion), time step from conduction alone.
   bool mechanics = true;
+  // true: each sphere's spin follows Euler's equation (the chapter's eq. 2) under the contacts'
+  // friction torques. false: translational dynamics only (eq. 1 alone, which the chapter
+  // states as the base case, eq. 2 being for when "rotational dynamics also has to be
+  // considered"): the spheres keep zero spin, a contact's friction acts on the centres and
+  // its slip is the centres' relative tangential motion. The chapter's rods carry no torque,
+  // so with free spin a sphere that a tool's friction drags rolls instead of sliding
+  // (docs/validation.md, cutting). Refused with beam bonds and rolling resistance, which act
+  // on the spin.
+  bool sphere_rotation = true;
   Integrator integrator = Integrator::kVelocityVerlet;
   NewmarkParameters newmark;
   int threads = 1;  // OpenMP threads of the force loops (results depend on it only at round-off)

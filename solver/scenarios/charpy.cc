@@ -62,7 +62,7 @@ std::optional<ScenarioError> CharpyScenario::check(const ParameterSet& given) co
 
 CharpyScenario::CharpyScenario() {
   specs_ = pick_parameters({"rod_modulus", "yield_strain", "hardening_ratio", "max_strain", "max_strain_radius", "rod_damping", "density",
-                            "heat_capacity", "thermal_conductivity", "taylor_quinney", "contact_modulus", "friction", "rolling_friction", "sphere_rolling_friction", "bonded_contact", "bond_model",
+                            "heat_capacity", "thermal_conductivity", "taylor_quinney", "contact_modulus", "friction", "rolling_friction", "sphere_rolling_friction", "bonded_contact", "bond_model", "sphere_rotation",
                             "particle_radius", "packing", "seed", "workpiece_length", "workpiece_height",
                             "workpiece_width", "notch_depth", "notch_angle", "span", "hammer_velocity", "hammer_mass",
                             "time_step_safety", "end_time"});

@@ -49,11 +49,19 @@ std::vector<ParamSpec> make_table() {
        "Euler-Bernoulli bar of the rod's cross-section, perfectly plastic at the section's limit moment (every "
        "fibre at the rods' yield stress), broken when its extreme fibre's strain reaches max_strain "
        "(solver/beam_bonds.h; not in the chapter)"},
+      {"sphere_rotation", "", ParamKind::kChoice, 0, 0, 0, {"free", "none"},
+       "free: each sphere's spin follows Euler's equation (chapter eq. 2) under the contacts' friction torques; none: "
+       "translational dynamics only (eq. 1 alone), the spheres keep zero spin and friction acts on their centres, so a "
+       "sphere the tool drags slides instead of rolling (rod bonds only, no rolling resistance)"},
       // --- discretisation and run control ---
       real("particle_radius", "m", 0.4e-3, 1e-6, 5e-3, "radius of the (mono-disperse) spheres"),
       {"packing", "", ParamKind::kChoice, 0, 0, 0, {"fcc", "inflated"},
        "initial arrangement: fcc lattice or random inflated packing (Table 14.3)"},
       integer("seed", 1, 0, 2147483647, "seed of the random packing (unused by fcc)"),
+      real("lattice_angle", "deg", 0, 0, 90,
+           "packing = fcc: the lattice turned about y (the slice's periodic axis) by this angle before the workpiece "
+           "is cut from it. 0: cube axes along x, y, z, so a (001) lattice plane lies in the cutting plane (not in "
+           "the chapter)"),
       real("time_step_safety", "", 0.25, 0.01, 0.9, "time step as a share of the stable explicit limit"),
       {"integrator", "", ParamKind::kChoice, 0, 0, 0, {"verlet", "newmark"},
        "time integration: explicit velocity Verlet, or the chapter's implicit Newmark (average acceleration, "

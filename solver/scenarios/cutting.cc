@@ -13,8 +13,8 @@ CuttingScenario::CuttingScenario() {
   // layer slides off the rake face as a block (the force then falls with depth of cut).
   specs_ = pick_parameters({{"rod_modulus", 1.8e11}, {"yield_strain", 0.003}, "hardening_ratio", {"max_strain", 0.16}, "max_strain_radius",
                             "rod_damping", {"density", 7850}, {"heat_capacity", 470}, {"thermal_conductivity", 50},
-                            {"taylor_quinney", 0.9}, {"contact_modulus", 2.1e11}, {"friction", 0.3}, "rolling_friction", "sphere_rolling_friction", "bonded_contact", "bond_model",
-                            {"particle_radius", 0.04e-3}, "packing", "seed", {"workpiece_length", 4e-3},
+                            {"taylor_quinney", 0.9}, {"contact_modulus", 2.1e11}, {"friction", 0.3}, "rolling_friction", "sphere_rolling_friction", "bonded_contact", "bond_model", "sphere_rotation",
+                            {"particle_radius", 0.04e-3}, "packing", "seed", "lattice_angle", {"workpiece_length", 4e-3},
                             {"workpiece_height", 1.3e-3}, {"workpiece_width", 0.23e-3}, "rake_angle", "clearance_angle",
                             "depth_of_cut", "cutting_speed", "width_of_cut", "edge_radius", "periodic_sides", {"time_step_safety", 0.5}, "end_time"});
   // quick: the chapter's 4 mm long workpiece of coarser spheres (0.06 mm) cut at 20 m/s. A

@@ -11,8 +11,8 @@ CuttingElasticToolScenario::CuttingElasticToolScenario() {
   // mass are not in the chapter: 0.5 kg at 500 Hz are a test-bed tool's order (section 14.2.1).
   specs_ = pick_parameters({{"rod_modulus", 5.9e10}, {"yield_strain", 0.003}, "hardening_ratio", {"max_strain", 0.16}, "max_strain_radius",
                             "rod_damping", {"density", 7850}, {"heat_capacity", 470}, {"thermal_conductivity", 50},
-                            {"taylor_quinney", 0.9}, {"contact_modulus", 2.1e11}, {"friction", 0.3}, "rolling_friction", "sphere_rolling_friction", "bonded_contact", "bond_model",
-                            {"particle_radius", 0.04e-3}, "packing", "seed", {"workpiece_length", 4e-3},
+                            {"taylor_quinney", 0.9}, {"contact_modulus", 2.1e11}, {"friction", 0.3}, "rolling_friction", "sphere_rolling_friction", "bonded_contact", "bond_model", "sphere_rotation",
+                            {"particle_radius", 0.04e-3}, "packing", "seed", "lattice_angle", {"workpiece_length", 4e-3},
                             {"workpiece_height", 1.3e-3}, {"workpiece_width", 0.23e-3}, "rake_angle", "clearance_angle",
                             {"depth_of_cut", 0.4e-3}, "cutting_speed", "width_of_cut", "edge_radius", "periodic_sides", "w_e", "b_e", "tool_mass",
                             {"support_frequency", 100.0}, "support_damping_ratio", "coupling_steps", {"time_step_safety", 0.5},

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <numeric>
 #include <sstream>
 
@@ -54,6 +55,7 @@ std::variant<SimulationOptions, ScenarioError> material_options(const ParamValue
   set("sphere_rolling_friction", o.contact.sphere_rolling_friction);
   o.contact.bonded_pairs = v.integer("bonded_contact") == 1;  // absent: 0, off
   if (v.choice("bond_model") == "beam") o.rods.bond_model = BondModel::kBeam;  // absent: the chapter's rod
+  if (v.choice("sphere_rotation") == "none") o.sphere_rotation = false;  // absent: free spin
   set("time_step_safety", o.time_step_safety);
   if (v.choice("integrator") == "newmark") {  // absent (a scenario without the choice): Verlet
     o.integrator = Integrator::kNewmark;
@@ -134,10 +136,41 @@ std::variant<PackedBlock, ScenarioError> pack_box(const ParamValues& v, const Bo
   if (packing == "fcc") {
     const double a = fcc_lattice_constant(r);
     const double sx = box.x1 - box.x0, sy = box.y1 - box.y0, sz = box.z1 - box.z0;
-    add_fcc_block(out.particles, {.radius = r, .size_x = sx, .size_y = sy, .size_z = sz,
-                                  .origin_x = box.x0, .origin_y = box.y0, .origin_z = box.z0});
     out.packing_fraction = kFccPackingFraction;
     out.lattice_constant = a;
+    const double angle = v.real("lattice_angle");  // NaN where the scenario does not declare it
+    if (!(std::isfinite(angle) && angle != 0)) {
+      add_fcc_block(out.particles, {.radius = r, .size_x = sx, .size_y = sy, .size_z = sz,
+                                    .origin_x = box.x0, .origin_y = box.y0, .origin_z = box.z0});
+      return out;
+    }
+    // The lattice turned about y by `angle`: a block covering the box's x-z rectangle in any
+    // turn, turned about the box's centre, cut to the box. y is untouched, so a y period of
+    // whole cells stays one.
+    const double cx = 0.5 * (box.x0 + box.x1), cz = 0.5 * (box.z0 + box.z1), half = 0.5 * std::hypot(sx, sz) + a;
+    Particles cover;
+    add_fcc_block(cover, {.radius = r, .size_x = 2 * half, .size_y = sy, .size_z = 2 * half,
+                          .origin_x = cx - half, .origin_y = box.y0, .origin_z = cz - half});
+    const double c = std::cos(angle * std::numbers::pi / 180), s = std::sin(angle * std::numbers::pi / 180);
+    const double tol = 1e-9 * a;
+    struct Site {
+      double x, y, z;
+    };
+    std::vector<Site> kept;
+    for (std::size_t i = 0; i < cover.size(); ++i) {
+      const double dx = cover.x[i] - cx, dz = cover.z[i] - cz;
+      const Site q{cx + c * dx + s * dz, cover.y[i], cz - s * dx + c * dz};
+      if (q.x >= box.x0 - tol && q.x <= box.x1 + tol && q.z >= box.z0 - tol && q.z <= box.z1 + tol) kept.push_back(q);
+    }
+    // z-major, as add_fcc_block orders, so that bonded neighbours keep nearby indices.
+    std::sort(kept.begin(), kept.end(), [&](const Site& p, const Site& q) {
+      const double lp = std::floor((p.z - box.z0) / (0.5 * a)), lq = std::floor((q.z - box.z0) / (0.5 * a));
+      if (lp != lq) return lp < lq;
+      if (p.y != q.y) return p.y < q.y;
+      return p.x < q.x;
+    });
+    out.particles.reserve(kept.size());
+    for (const Site& q : kept) out.particles.add(q.x, q.y, q.z, r, 1.0, 0.0, 293.15);
     return out;
   }
   if (packing == "inflated") {

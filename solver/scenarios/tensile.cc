@@ -50,7 +50,7 @@ std::optional<ScenarioError> TensileScenario::check(const ParameterSet& given) c
 TensileScenario::TensileScenario() {
   specs_ = pick_parameters({"rod_modulus", "yield_strain", "hardening_ratio", "max_strain", "max_strain_radius", {"rod_damping", 0.1},
                             "density", "heat_capacity", "thermal_conductivity", "taylor_quinney", "contact_modulus",
-                            "friction", "bonded_contact", "bond_model", "particle_radius", "packing", "seed", {"workpiece_length", 0.03},
+                            "friction", "bonded_contact", "bond_model", "sphere_rotation", "particle_radius", "packing", "seed", {"workpiece_length", 0.03},
                             {"workpiece_height", 0.006}, {"workpiece_width", 0.006}, "strain_rate",
                             "time_step_safety", "integrator", "newmark_step_factor", "end_time"});
   // quick: 4 x 4 x 12 cells of the chapter's spheres, about 1,000 particles, under 2 s. The

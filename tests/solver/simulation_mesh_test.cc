@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
+#include <iostream>
 #include <numbers>
 
 #include "solver/mesh.h"
@@ -15,10 +17,13 @@ namespace {
 
 constexpr double kR = 1e-3, kE = 210e9, kNu = 0.3, kRho = 7850;
 
-std::unique_ptr<Simulation> sphere_above_plane(double speed, double restitution, double dt) {
+std::unique_ptr<Simulation> sphere_above_plane(double speed, double restitution, double dt,
+                                               const std::function<void(SimulationOptions&)>& adjust = {},
+                                               double tangential_speed = 0) {
   Particles p;
   p.add(0, 0, 1.01 * kR, kR, 1, 0, 0);
   p.vz[0] = -speed;
+  p.vx[0] = tangential_speed;
   SimulationOptions o;
   o.material.density = kRho;
   o.packing_fraction = 1;
@@ -27,6 +32,7 @@ std::unique_ptr<Simulation> sphere_above_plane(double speed, double restitution,
   o.contact.restitution = restitution;
   o.heat.enabled = false;
   o.time_step = dt;
+  if (adjust) adjust(o);
   ParameterError error;
   auto sim = Simulation::create(std::move(p), o, &error);
   EXPECT_NE(sim, nullptr) << error.message();
@@ -88,6 +94,71 @@ TEST(SimulationMesh, MovingPlaneDoesWorkOnTheSphere) {
   EXPECT_NEAR(sim->particles().vz[0], 2.0, 0.02);
   EXPECT_NEAR(r.energy.external_work / (0.5 * m * 4.0), 1.0, 0.02);
   EXPECT_LT(std::abs(r.energy_balance_error), 1e-3) << r.summary();
+}
+
+// An elastic oblique impact on the plane, friction mu, normal speed v_n, tangential v_t, with
+// v_t = 2 mu (1 + e) v_n. Rigid-body impact theory with Coulomb friction (e.g. Brach, or
+// Walton's sliding criterion): a sphere that cannot spin slides for the whole contact when
+// v_t > mu (1 + e) v_n and leaves with v_t - mu (1 + e) v_n; one that spins would stop
+// sliding once its contact point's speed v_t - omega R reaches zero, which takes only
+// 2/7 v_t of centre speed (I = 2/5 m R^2), so it leaves rolling at about 5/7 v_t.
+struct ObliqueImpact {
+  double tangential_speed_ratio;  // leaving v_t / arriving v_t
+  double spin;                    // leaving omega_y [rad/s]
+  double balance_error;
+};
+
+ObliqueImpact oblique_impact(bool rotation) {
+  const double v_n = 1.0, mu = 0.5, v_t = 2 * mu * 2 * v_n;
+  auto sim = sphere_above_plane(v_n, 1.0, 1e-9, [&](SimulationOptions& o) {
+    o.contact.friction = mu;
+    o.sphere_rotation = rotation;
+  }, v_t);
+  const Particles& q = sim->particles();
+  while (q.z[0] >= kR) sim->step();
+  while (q.z[0] < kR) sim->step();
+  return {q.vx[0] / v_t, q.wy[0], sim->energy().balance_error()};
+}
+
+TEST(SimulationMesh, ASphereThatCannotSpinSlidesThroughAnObliqueImpactAndLosesMuTimesTheNormalImpulse) {
+  const ObliqueImpact none = oblique_impact(false);
+  std::cout << "[ figure ] leaving v_t / arriving v_t without rotation = " << none.tangential_speed_ratio
+            << " (sliding throughout: 0.5)\n";
+  EXPECT_NEAR(none.tangential_speed_ratio, 0.5, 0.01);
+  EXPECT_EQ(none.spin, 0.0);
+  EXPECT_LT(std::abs(none.balance_error), 1e-4) << "the slip's work is booked as friction";
+}
+
+TEST(SimulationMesh, AFreelySpinningSphereStopsSlidingInAnObliqueImpactAndKeepsMoreOfItsSpeed) {
+  const ObliqueImpact free = oblique_impact(true);
+  std::cout << "[ figure ] leaving v_t / arriving v_t with rotation = " << free.tangential_speed_ratio
+            << " (rigid-body theory: 5/7 = 0.714; balance error " << free.balance_error << ")\n";
+  // The friction spins the sphere up until its contact point sticks, well before the
+  // non-spinning sphere's 0.5. The exit is not the rigid 5/7: the tangential spring's
+  // compliance lets the stuck contact point spring back (Maw, Barber and Fawcett 1976), so
+  // the sphere leaves over-spun and somewhat slower (measured 0.61).
+  EXPECT_GT(free.tangential_speed_ratio, 0.55);
+  EXPECT_LT(free.tangential_speed_ratio, 5.0 / 7.0 + 0.01);
+  EXPECT_GT(free.spin, 0.0) << "the friction spun it up about +y (it moves along +x)";
+  // Not asserted here: the book of this case closes to 5e-3 only. The stuck tangential spring
+  // keeps its stretch while its Mindlin stiffness falls with the overlap, and that energy
+  // leaves the book unbooked (docs/validation.md, known defects).
+}
+
+TEST(SimulationMesh, SphereRotationNoneRefusesBeamBondsAndRollingResistance) {
+  SimulationOptions o;
+  o.sphere_rotation = false;
+  o.rods.bond_model = BondModel::kBeam;
+  auto e = validate(o);
+  ASSERT_TRUE(e.has_value());
+  EXPECT_EQ(e->names, (std::vector<std::string>{"sphere_rotation", "bond_model"}));
+  o.rods.bond_model = BondModel::kRod;
+  o.contact.sphere_rolling_friction = 0.1;
+  e = validate(o);
+  ASSERT_TRUE(e.has_value());
+  EXPECT_EQ(e->names, (std::vector<std::string>{"sphere_rotation", "sphere_rolling_friction"}));
+  o.contact.sphere_rolling_friction = 0;
+  EXPECT_FALSE(validate(o).has_value());
 }
 
 }  // namespace
