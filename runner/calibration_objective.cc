@@ -149,6 +149,11 @@ std::vector<EvaluationOutcome> StoreObjective::evaluate_batch(const std::vector<
     const Pending& p = pending[b];
     double objective = 0;
     bool failed = false;
+    // Each target's expression reads one value per ref, from the experiments that measure it.
+    std::vector<std::vector<double>> read(calibrate.targets.size());
+    for (std::size_t t = 0; t < calibrate.targets.size(); ++t) {
+      read[t].assign(calibrate.targets[t].expression.refs().size(), std::numeric_limits<double>::quiet_NaN());
+    }
     for (std::size_t k = 0; k < p.experiments.size(); ++k) {
       const std::int64_t id = p.experiment_points[k];
       if (id == 0) {
@@ -161,21 +166,31 @@ std::vector<EvaluationOutcome> StoreObjective::evaluate_batch(const std::vector<
         if (detail && outcome.error.empty()) outcome.error = "point " + std::to_string(id) + ": " + detail->point.error;
         continue;
       }
-      for (std::size_t t : p.experiments[k].targets) {
-        const studies::Target& target = calibrate.targets[t];
+      for (const studies::TargetRead& r : p.experiments[k].reads) {
+        const std::string& result = calibrate.targets[r.target].expression.refs()[r.ref].result;
         bool found = false;
-        for (const auto& r : detail->results) {
-          if (r.name != target.quantity) continue;
+        for (const auto& stored : detail->results) {
+          if (stored.name != result) continue;
           found = true;
-          outcome.simulated[t] = r.value;
-          outcome.residuals[t] = r.value - target.value;
-          objective += target.residual_weight() * outcome.residuals[t] * outcome.residuals[t];
+          read[r.target][r.ref] = stored.value;
         }
         if (!found) {
           failed = true;
-          outcome.error = "point " + std::to_string(id) + " has no result '" + target.quantity + "'";
+          outcome.error = "point " + std::to_string(id) + " has no result '" + result + "'";
         }
       }
+    }
+    for (std::size_t t = 0; t < calibrate.targets.size(); ++t) {
+      const studies::Target& target = calibrate.targets[t];
+      const double simulated = target.expression.evaluate(read[t]);
+      if (!std::isfinite(simulated)) {
+        if (!failed && outcome.error.empty()) outcome.error = "target " + target.quantity + " is not finite (a division by zero?)";
+        failed = true;
+        continue;
+      }
+      outcome.simulated[t] = simulated;
+      outcome.residuals[t] = simulated - target.value;
+      objective += target.residual_weight() * outcome.residuals[t] * outcome.residuals[t];
     }
     if (!failed && std::isfinite(objective)) outcome.objective = objective;
 

@@ -82,17 +82,21 @@ std::string format_sensitivity(const studies::Calibration& calibration, const Se
   if (!s.available) return "sensitivity: not available (" + s.reason + ")\n";
   std::string out = "sensitivity near the optimum (from " + std::to_string(s.samples) +
                     " stored evaluations): change of each target over each parameter's range, in sigmas\n";
-  char buf[128];
-  std::snprintf(buf, sizeof buf, "  %-28s", "target \\ parameter");
-  out += buf;
+  // The first column as wide as the longest target (an expression can be long), at least 28.
+  int width = 28;
+  for (const auto& t : calibration.targets) width = std::max(width, static_cast<int>(t.quantity.size()));
+  char buf[64];
+  auto cell = [&](const std::string& text) {
+    out += "  " + text + std::string(static_cast<std::size_t>(width) - std::min(text.size(), static_cast<std::size_t>(width)), ' ');
+  };
+  cell("target \\ parameter");
   for (const auto& p : calibration.free) {
     std::snprintf(buf, sizeof buf, " %16s", p.name.c_str());
     out += buf;
   }
   out += "\n";
   for (std::size_t t = 0; t < calibration.targets.size(); ++t) {
-    std::snprintf(buf, sizeof buf, "  %-28s", calibration.targets[t].quantity.c_str());
-    out += buf;
+    cell(calibration.targets[t].quantity);
     for (std::size_t i = 0; i < calibration.free.size(); ++i) {
       std::snprintf(buf, sizeof buf, " %16.3g", s.in_sigmas[t][i]);
       out += buf;

@@ -147,17 +147,29 @@ std::vector<Experiment> calibration_experiments(const Study& study, const std::v
   if (!study.calibrate) return experiments;
   const Calibration& c = *study.calibrate;
   std::map<std::string, std::size_t> by_config;  // canonical form -> experiment index
+  auto experiment = [&](const std::string& scenario, const std::optional<std::string>& preset,
+                        const ParamMap& over) -> Experiment& {
+    ParamMap m = study.parameters;
+    for (const auto& [name, v] : over) m[name] = v;
+    for (std::size_t f = 0; f < c.free.size() && f < free_values.size(); ++f) m[c.free[f].name] = free_values[f];
+    const std::string key = canonical_config(scenario, preset, m);
+    auto [it, inserted] = by_config.emplace(key, experiments.size());
+    if (inserted) experiments.push_back(Experiment{Point{experiments.size(), scenario, preset, std::move(m)}, {}, {}});
+    return experiments[it->second];
+  };
   for (std::size_t t = 0; t < c.targets.size(); ++t) {
     const Target& target = c.targets[t];
-    ParamMap m = study.parameters;
-    for (const auto& [name, v] : target.parameters) m[name] = v;
-    for (std::size_t f = 0; f < c.free.size() && f < free_values.size(); ++f) m[c.free[f].name] = free_values[f];
-    const std::string key = canonical_config(target.scenario, target.preset, m);
-    auto [it, inserted] = by_config.emplace(key, experiments.size());
-    if (inserted) {
-      experiments.push_back(Experiment{Point{experiments.size(), target.scenario, target.preset, std::move(m)}, {}});
+    const auto& refs = target.expression.refs();
+    for (std::size_t k = 0; k < refs.size(); ++k) {
+      const NamedExperiment* named = nullptr;
+      for (const NamedExperiment& e : c.experiments) {
+        if (e.name == refs[k].experiment) named = &e;
+      }
+      Experiment& e = named == nullptr ? experiment(target.scenario, target.preset, target.parameters)
+                                       : experiment(named->scenario, named->preset, named->parameters);
+      if (e.targets.empty() || e.targets.back() != t) e.targets.push_back(t);
+      e.reads.push_back({t, k});
     }
-    experiments[it->second].targets.push_back(t);
   }
   return experiments;
 }

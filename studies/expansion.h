@@ -19,15 +19,25 @@ std::size_t count_points(const Study& study);
 // Precondition: `study` came from parse_study (which checked the limit).
 std::vector<Point> expand(const Study& study);
 
-// One experiment of a calibration evaluation and the indices of the targets it measures.
+// One result an experiment gives a target: expression ref `ref` of target `target`.
+struct TargetRead {
+  std::size_t target = 0;  // index into calibrate->targets
+  std::size_t ref = 0;     // index into that target's expression.refs()
+  bool operator==(const TargetRead&) const = default;
+};
+
+// One experiment of a calibration evaluation, the targets it measures and the results they
+// read from it.
 struct Experiment {
   Point point;                       // index = position in the returned list
-  std::vector<std::size_t> targets;  // indices into calibrate->targets
+  std::vector<std::size_t> targets;  // indices into calibrate->targets, each once, ascending
+  std::vector<TargetRead> reads;     // in target order, then ref order
 };
 
 // The experiments one objective evaluation runs at `free_values` (one per FreeParameter, in
-// calibrate->free order, declared unit): targets with the same scenario, preset and
-// parameters share one experiment. Precondition: study.calibrate is set and
+// calibrate->free order, declared unit): every result a target reads comes from its own
+// experiment (a bare name) or a named one (name@experiment), and reads of the same scenario,
+// preset and parameters share one experiment. Precondition: study.calibrate is set and
 // free_values.size() == calibrate->free.size().
 std::vector<Experiment> calibration_experiments(const Study& study, const std::vector<double>& free_values);
 

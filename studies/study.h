@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "studies/param_value.h"
+#include "studies/target_expression.h"
 
 namespace demcal::studies {
 
@@ -79,15 +80,43 @@ struct FreeParameter {
   Scale scale = Scale::Linear;
 };
 
-// One measured quantity. Its experiment is `scenario` (default: the study's) at `preset`
-// (default: the study's) with the study's parameters, then `parameters` over them, then the
-// free parameters over all.
-struct Target {
-  std::string quantity;  // a result the scenario declares: "absorbed_energy"
-  std::string unit;      // that result's declared unit (value and sigma are in it)
+// One measurement of a replicated target as the file gives it (value and sigma in the
+// target's unit; sigma absent when the file states none).
+struct Replicate {
   double value = 0.0;
+  std::optional<double> sigma;
+};
+
+// A named experiment of a calibration, which a target's quantity reads as "result@name":
+// `scenario` (default: the study's) at `preset` (default: the study's) with the study's
+// parameters, then `parameters` over them, then the free parameters over all.
+struct NamedExperiment {
+  std::string name;
+  std::string scenario;
+  std::optional<std::string> preset;
+  ParamMap parameters;
+};
+
+// One measured quantity. Its `quantity` is a result name or an expression of results
+// (target_expression.h): a bare name reads the target's own experiment, which is `scenario`
+// (default: the study's) at `preset` (default: the study's) with the study's parameters, then
+// `parameters` over them, then the free parameters over all; "name@exp" reads the named
+// experiment `exp` of Calibration::experiments.
+struct Target {
+  std::string quantity;  // as written: "absorbed_energy", "passive_force / cutting_force"
+  TargetExpression expression;         // parsed from quantity
+  std::vector<std::string> ref_units;  // the declared unit of each expression.refs() entry
+  std::string unit;      // the quantity's unit (value and sigma are in it); "" dimensionless
+  double value = 0.0;    // the measured value; for replicates, their combination (below)
   std::optional<double> sigma;   // exactly one of sigma and weight is set; sigma > 0
   std::optional<double> weight;  // weight > 0
+  // Replicate measurements, when `value` was a list: value and sigma above are their
+  // combination (docs/study-format.md, "Replicates"): the inverse-variance weighted mean when
+  // every replicate has a sigma, else the plain mean; sigma^2 = 1 / sum(1 / sigma_i^2) + S^2,
+  // with S the replicates' sample standard deviation (their scatter beyond what the stated
+  // sigmas explain is kept whole: a simulation is one more replicate, not their mean); S
+  // alone when none has a sigma.
+  std::vector<Replicate> replicates;
   std::string scenario;
   std::optional<std::string> preset;
   ParamMap parameters;
@@ -101,6 +130,7 @@ struct Target {
 struct Calibration {
   std::vector<FreeParameter> free;  // file order = the optimizer's variable order
   std::vector<Target> targets;      // file order
+  std::vector<NamedExperiment> experiments;  // file order; what "result@name" reads
   std::string algorithm;            // an NLopt name, "LN_BOBYQA" (nlopt_algorithms.h)
   std::optional<std::string> local_algorithm;  // for G_MLSL*, *AUGLAG*: a local LN_* name
   int max_evaluations = 100;              // nlopt set_maxeval; default 100

@@ -85,8 +85,22 @@ std::string calibration(const Calibration& c) {
     if (t.sigma) tm["sigma"] = format_number(*t.sigma);
     if (t.weight) tm["weight"] = format_number(*t.weight);
     if (!t.note.empty()) tm["note"] = json_quote(t.note);
+    if (!t.replicates.empty()) {
+      tm["replicates"] = list(t.replicates, [](const Replicate& r) {
+        Members rm{{"value", format_number(r.value)}};
+        if (r.sigma) rm["sigma"] = format_number(*r.sigma);
+        return object(rm);
+      });
+    }
     return object(tm);
   });
+  if (!c.experiments.empty()) {  // absent without named experiments: older canonical texts stay
+    m["experiments"] = list(c.experiments, [](const NamedExperiment& e) {
+      Members em{{"name", json_quote(e.name)}, {"parameters", canonical_json(e.parameters)}, {"scenario", json_quote(e.scenario)}};
+      if (e.preset) em["preset"] = json_quote(*e.preset);
+      return object(em);
+    });
+  }
   m["algorithm"] = json_quote(c.algorithm);
   if (c.local_algorithm) m["local_algorithm"] = json_quote(*c.local_algorithm);
   m["max_evaluations"] = std::to_string(c.max_evaluations);

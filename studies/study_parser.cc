@@ -1,11 +1,14 @@
 #include "studies/study_parser.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -542,7 +545,7 @@ void Parser::repeat(Study& study, const ScenarioSpec& s, const Json& j) {
 Calibration Parser::calibrate(const Study& study, const ScenarioSpec& s, const Json& j) {
   const std::string path = "calibrate";
   require_object(j, path);
-  check_keys(j, path, {"free", "targets", "algorithm", "local_algorithm", "max_evaluations", "max_time",
+  check_keys(j, path, {"free", "targets", "experiments", "algorithm", "local_algorithm", "max_evaluations", "max_time",
                        "f_tolerance", "x_tolerance", "stop_value", "population", "seed", "starts"});
   for (const char* key : {"free", "targets", "algorithm"}) {
     if (!j.contains(key)) refuse(child(path, key), "missing required key");
@@ -595,32 +598,31 @@ Calibration Parser::calibrate(const Study& study, const ScenarioSpec& s, const J
     c.free.push_back(f);
   }
 
-  // targets
-  const std::string tp = child(path, "targets");
-  const Json& targets = j["targets"];
-  if (!targets.is_array()) refuse(tp, "expected a list of targets, got " + type_name(targets));
-  if (targets.empty()) refuse(tp, "no targets: give at least one {quantity, value, sigma}");
-  for (std::size_t i = 0; i < targets.size(); ++i) {
-    const std::string p = element(tp, i);
-    const Json& t = require_object(targets[i], p);
-    check_keys(t, p, {"quantity", "value", "sigma", "weight", "scenario", "preset", "parameters", "note"});
-    Target target;
+  // The experiment an object describes (a target's own, or a named one): its scenario and
+  // preset (the study's by default) and its parameters over the study's, none of them free.
+  struct ExperimentSource {
+    const ScenarioSpec* spec = nullptr;
+    std::optional<std::string> preset;
+    ParamMap parameters;
+  };
+  auto experiment_source = [&](const Json& t, const std::string& p) {
+    ExperimentSource e;
     const ScenarioSpec& ts = t.contains("scenario") ? scenario(t["scenario"], child(p, "scenario")) : s;
-    target.scenario = ts.name;
+    e.spec = &ts;
     if (t.contains("preset")) {
       const Json& pr = t["preset"];
       if (!pr.is_string()) refuse(child(p, "preset"), "expected a preset name (a string), got " + type_name(pr));
-      target.preset = pr.get<std::string>();
-      if (!ts.has_preset(*target.preset)) {
-        refuse(child(p, "preset"), "scenario " + ts.name + " has no preset '" + *target.preset + "'" +
-                                       suggestion(*target.preset, ts.presets) + "; its presets: " + join(ts.presets));
+      e.preset = pr.get<std::string>();
+      if (!ts.has_preset(*e.preset)) {
+        refuse(child(p, "preset"), "scenario " + ts.name + " has no preset '" + *e.preset + "'" +
+                                       suggestion(*e.preset, ts.presets) + "; its presets: " + join(ts.presets));
       }
     } else if (study.preset) {
       if (!ts.has_preset(*study.preset)) {
         refuse(p, "scenario " + ts.name + " has no preset '" + *study.preset + "' (the study's); set " +
                       child(p, "preset"));
       }
-      target.preset = study.preset;
+      e.preset = study.preset;
     }
     if (ts.name != s.name) {
       for (const auto& [name, v] : study.parameters) {
@@ -636,37 +638,150 @@ Calibration Parser::calibrate(const Study& study, const ScenarioSpec& s, const J
       }
     }
     if (t.contains("parameters")) {
-      target.parameters = parameters(ts, t["parameters"], child(p, "parameters"));
+      e.parameters = parameters(ts, t["parameters"], child(p, "parameters"));
       for (const FreeParameter& f : c.free) {
-        if (target.parameters.count(f.name) != 0) {
+        if (e.parameters.count(f.name) != 0) {
           refuse(child(child(p, "parameters"), f.name), f.name + " is free in " + fp + "; a target cannot fix it");
         }
       }
     }
+    return e;
+  };
+
+  // experiments (named, for "result@name")
+  std::map<std::string, const ScenarioSpec*> experiment_specs;
+  if (j.contains("experiments")) {
+    const std::string ep = child(path, "experiments");
+    const Json& experiments = require_object(j["experiments"], ep);
+    if (experiments.empty()) refuse(ep, "no experiments: leave the key out, or name at least one");
+    for (const auto& [name, entry] : experiments.items()) {
+      const std::string p = child(ep, name);
+      const bool word = !name.empty() && (std::isalpha(static_cast<unsigned char>(name[0])) != 0 || name[0] == '_') &&
+                        std::all_of(name.begin(), name.end(), [](char ch) {
+                          return std::isalnum(static_cast<unsigned char>(ch)) != 0 || ch == '_';
+                        });
+      if (!word) refuse(p, "an experiment's name is a word of letters, digits and '_' (it is written result@" + name + ")");
+      require_object(entry, p);
+      check_keys(entry, p, {"scenario", "preset", "parameters", "note"});
+      ExperimentSource e = experiment_source(entry, p);
+      experiment_specs[name] = e.spec;
+      c.experiments.push_back({name, e.spec->name, e.preset, std::move(e.parameters)});
+    }
+  }
+
+  // targets
+  const std::string tp = child(path, "targets");
+  const Json& targets = j["targets"];
+  if (!targets.is_array()) refuse(tp, "expected a list of targets, got " + type_name(targets));
+  if (targets.empty()) refuse(tp, "no targets: give at least one {quantity, value, sigma}");
+  for (std::size_t i = 0; i < targets.size(); ++i) {
+    const std::string p = element(tp, i);
+    const Json& t = require_object(targets[i], p);
+    check_keys(t, p, {"quantity", "value", "sigma", "weight", "scenario", "preset", "parameters", "note"});
+    Target target;
+    ExperimentSource own = experiment_source(t, p);
+    const ScenarioSpec& ts = *own.spec;
+    target.scenario = ts.name;
+    target.preset = own.preset;
+    target.parameters = std::move(own.parameters);
     if (!t.contains("quantity")) refuse(child(p, "quantity"), "missing required key");
     if (!t["quantity"].is_string()) {
       refuse(child(p, "quantity"), "expected a quantity name (a string), got " + type_name(t["quantity"]));
     }
     target.quantity = t["quantity"].get<std::string>();
-    const QuantitySpec* q = ts.find_result(target.quantity);
-    if (q == nullptr) {
-      refuse(child(p, "quantity"), "scenario " + ts.name + " does not produce '" + target.quantity + "'" +
-                                       suggestion(target.quantity, ts.result_names()) +
-                                       "; it produces: " + join(ts.result_names()));
+    std::string why;
+    auto expression = TargetExpression::parse(target.quantity, &why);
+    if (!expression) refuse(child(p, "quantity"), "'" + target.quantity + "' " + why);
+    target.expression = std::move(*expression);
+    for (const ResultRef& ref : target.expression.refs()) {
+      const ScenarioSpec* rs = &ts;
+      if (!ref.experiment.empty()) {
+        const auto it = experiment_specs.find(ref.experiment);
+        if (it == experiment_specs.end()) {
+          std::vector<std::string> names;
+          for (const auto& [name, spec] : experiment_specs) names.push_back(name);
+          refuse(child(p, "quantity"), ref.result + "@" + ref.experiment + ": no experiment '" + ref.experiment +
+                                           "' in " + child(path, "experiments") +
+                                           (names.empty() ? std::string(" (there is none)")
+                                                          : suggestion(ref.experiment, names) + "; it has: " + join(names)));
+        }
+        rs = it->second;
+      }
+      const QuantitySpec* q = rs->find_result(ref.result);
+      if (q == nullptr) {
+        refuse(child(p, "quantity"), "scenario " + rs->name + " does not produce '" + ref.result + "'" +
+                                         suggestion(ref.result, rs->result_names()) +
+                                         "; it produces: " + join(rs->result_names()));
+      }
+      target.ref_units.push_back(q->unit);
     }
-    target.unit = q->unit;
+    auto unit = target.expression.unit(target.ref_units, &why);
+    if (!unit) refuse(child(p, "quantity"), "'" + target.quantity + "': " + why);
+    target.unit = *unit;
+    // Values and sigmas: in the declared unit of a result (a unit string converts), else, for
+    // an expression whose unit no result declares ("" or "N/(J m)"), bare numbers.
+    const std::string what = target.expression.is_single_result() ? target.expression.refs()[0].result : target.quantity;
+    auto measured = [&](const Json& v, const std::string& vp) { return number_in_unit(v, target.unit, what, vp); };
     if (!t.contains("value")) refuse(child(p, "value"), "missing required key");
-    target.value = number_in_unit(t["value"], q->unit, q->name, child(p, "value"));
     if (t.contains("sigma") && t.contains("weight")) refuse(p, "give sigma or weight, not both");
-    if (t.contains("sigma")) {
-      const double sigma = number_in_unit(t["sigma"], q->unit, q->name, child(p, "sigma"));
-      if (!(sigma > 0.0)) refuse(child(p, "sigma"), format_number(sigma) + " is not positive");
-      target.sigma = sigma;
-    } else if (t.contains("weight")) {
-      target.weight = positive_number(t["weight"], child(p, "weight"), "");
+    const Json& value = t["value"];
+    if (value.is_array()) {
+      // Replicates, combined by the rule in study.h (and docs/study-format.md).
+      const std::string vp = child(p, "value");
+      if (value.empty()) refuse(vp, "no replicates: give at least one value");
+      const Json* sigma = t.contains("sigma") ? &t["sigma"] : nullptr;
+      if (sigma != nullptr && sigma->is_array() && sigma->size() != value.size()) {
+        refuse(child(p, "sigma"), std::to_string(sigma->size()) + " sigmas for " + std::to_string(value.size()) +
+                                      " replicate values: give one per value, or one for all");
+      }
+      for (std::size_t k = 0; k < value.size(); ++k) {
+        Replicate r{measured(value[k], element(vp, k)), std::nullopt};
+        if (sigma != nullptr) {
+          const std::string sp = sigma->is_array() ? element(child(p, "sigma"), k) : child(p, "sigma");
+          const double sk = measured(sigma->is_array() ? (*sigma)[k] : *sigma, sp);
+          if (!(sk > 0.0)) refuse(sp, format_number(sk) + " is not positive");
+          r.sigma = sk;
+        }
+        target.replicates.push_back(r);
+      }
+      const std::size_t n = target.replicates.size();
+      double sum = 0, weights = 0, weighted = 0;
+      for (const Replicate& r : target.replicates) {
+        sum += r.value;
+        if (r.sigma) weights += 1 / (*r.sigma * *r.sigma), weighted += r.value / (*r.sigma * *r.sigma);
+      }
+      const double mean = sum / static_cast<double>(n);
+      double scatter2 = 0;  // S^2, the sample variance
+      for (const Replicate& r : target.replicates) scatter2 += (r.value - mean) * (r.value - mean);
+      scatter2 = n > 1 ? scatter2 / static_cast<double>(n - 1) : 0.0;
+      if (sigma != nullptr) {
+        target.value = weighted / weights;
+        target.sigma = std::sqrt(1 / weights + scatter2);
+      } else {
+        target.value = mean;
+        if (t.contains("weight")) {
+          target.weight = positive_number(t["weight"], child(p, "weight"), "");
+        } else if (n > 1 && scatter2 > 0) {
+          target.sigma = std::sqrt(scatter2);
+        } else {
+          refuse(p, "give sigma (the measurement's standard deviation, in " +
+                        (is_dimensionless(target.unit) ? std::string("1") : target.unit) +
+                        ") or weight: the replicates' scatter cannot stand in for it (" +
+                        (n > 1 ? "they are all equal" : "there is one") + ")");
+        }
+      }
     } else {
-      refuse(p, "give sigma (the measurement's standard deviation, in " + (is_dimensionless(q->unit) ? std::string("1") : q->unit) +
-                    ") or weight");
+      target.value = measured(value, child(p, "value"));
+      if (t.contains("sigma")) {
+        const double sigma = measured(t["sigma"], child(p, "sigma"));
+        if (!(sigma > 0.0)) refuse(child(p, "sigma"), format_number(sigma) + " is not positive");
+        target.sigma = sigma;
+      } else if (t.contains("weight")) {
+        target.weight = positive_number(t["weight"], child(p, "weight"), "");
+      } else {
+        refuse(p, "give sigma (the measurement's standard deviation, in " +
+                      (is_dimensionless(target.unit) ? std::string("1") : target.unit) + ") or weight");
+      }
     }
     if (t.contains("note")) {
       if (!t["note"].is_string()) refuse(child(p, "note"), "expected a string, got " + type_name(t["note"]));

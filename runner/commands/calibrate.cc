@@ -279,12 +279,23 @@ int run_calibrate(const CalibrateOptions& o, MpiCluster* cluster) {
     for (std::size_t t = 0; t < c.targets.size(); ++t) {
       results[c.targets[t].quantity] = std::isfinite(best_simulated[t]) ? nlohmann::json(best_simulated[t]) : nlohmann::json();
     }
+    nlohmann::json targets = nlohmann::json::array();
+    for (std::size_t t = 0; t < c.targets.size(); ++t) {
+      const auto& target = c.targets[t];
+      targets.push_back({{"quantity", target.quantity},
+                         {"unit", target.unit},
+                         {"measured", target.value},
+                         {"sigma", target.sigma ? nlohmann::json(*target.sigma) : nlohmann::json()},
+                         {"replicates", target.replicates.size()},
+                         {"simulated", std::isfinite(best_simulated[t]) ? nlohmann::json(best_simulated[t]) : nlohmann::json()}});
+    }
     nlohmann::json out{{"calibration", calibration_id},
                        {"best", params_json(c, summary.best_x)},
                        {"objective", summary.best_objective ? nlohmann::json(*summary.best_objective) : nlohmann::json()},
                        {"evaluations", summary.evaluations},
                        {"simulations", summary.simulations},
                        {"results", results},
+                       {"targets", targets},
                        {"stop", summary.stop_reason},
                        {"starts", starts_json}};
     std::cout << out.dump() << "\n";
@@ -298,8 +309,18 @@ int run_calibrate(const CalibrateOptions& o, MpiCluster* cluster) {
               << (summary.best_objective ? number_text(*summary.best_objective, Digits::shown) : "none") << "\n";
     for (std::size_t t = 0; t < c.targets.size(); ++t) {
       const auto& target = c.targets[t];
-      std::cout << "  " << target.quantity << ": simulated " << number_text(best_simulated[t], Digits::shown) << " "
-                << target.unit << ", measured " << number_text(target.value, Digits::shown) << " " << target.unit
+      // The unit once, after the pair; the sigma beside the measurement, so that "within 1
+      // sigma" can be read off; replicates say how many they combine.
+      const std::string unit = target.unit.empty() ? "" : " " + target.unit;
+      std::cout << "  " << target.quantity << ": simulated " << number_text(best_simulated[t], Digits::shown) << unit
+                << ", measured " << number_text(target.value, Digits::shown)
+                << (target.sigma ? " +- " + number_text(*target.sigma, Digits::shown) : std::string()) << unit
+                << (target.replicates.empty() ? std::string()
+                                              : " (" + std::to_string(target.replicates.size()) + " replicates)")
+                << (target.sigma && std::isfinite(best_simulated[t])
+                        ? ", " + number_text(std::abs(best_simulated[t] - target.value) / *target.sigma, Digits::shown) +
+                              " sigma off"
+                        : std::string())
                 << "\n";
     }
     if (summary.starts.size() > 1) {

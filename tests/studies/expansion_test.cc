@@ -147,6 +147,28 @@ TEST(Expansion, NoSweepIsOnePointAndCalibrationIsNone) {
   EXPECT_EQ(count_points(cal), 0u);
 }
 
+TEST(CalibrationExperiments, DerivedTargetsReadEachResultFromTheExperimentTheyName) {
+  // F_p/F_c at the thin depth and F_c(thick)/F_c(thin): two experiments, not four; the first
+  // target's own experiment (depth 0.15 mm by its parameters) is the named "thin" one.
+  const Study s = study(R"({"name": "c", "scenario": "cutting", "preset": "quick",
+    "calibrate": {"free": {"friction": {"min": 0.1, "max": 1.0}},
+      "experiments": {"thin": {"parameters": {"depth_of_cut": "0.15 mm"}},
+                      "thick": {"parameters": {"depth_of_cut": "0.3 mm"}}},
+      "targets": [{"quantity": "passive_force / cutting_force", "value": 0.66, "sigma": 0.05,
+                   "parameters": {"depth_of_cut": "0.15 mm"}},
+                  {"quantity": "cutting_force@thick / cutting_force@thin", "value": 1.66, "sigma": 0.12}],
+      "algorithm": "LN_BOBYQA"}})");
+  const auto experiments = calibration_experiments(s, {0.5});
+  ASSERT_EQ(experiments.size(), 2u);
+  EXPECT_EQ(num(experiments[0].point, "depth_of_cut"), 1.5e-4);
+  EXPECT_EQ(num(experiments[1].point, "depth_of_cut"), 3e-4);
+  EXPECT_EQ(num(experiments[1].point, "friction"), 0.5);
+  EXPECT_EQ(experiments[0].targets, (std::vector<std::size_t>{0, 1}));
+  EXPECT_EQ(experiments[1].targets, (std::vector<std::size_t>{1}));
+  EXPECT_EQ(experiments[0].reads, (std::vector<TargetRead>{{0, 0}, {0, 1}, {1, 1}}));
+  EXPECT_EQ(experiments[1].reads, (std::vector<TargetRead>{{1, 0}}));
+}
+
 TEST(CalibrationExperiments, TargetsOfOneConfigurationShareARun) {
   const Study s = study(R"({"name": "c", "scenario": "charpy", "preset": "quick", "parameters": {"density": 2700},
     "calibrate": {"free": {"max_strain": {"min": 0.03, "max": 0.2}, "rod_modulus": {"min": 1e10, "max": 2e11}},

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "studies/test_catalog.h"
 
 namespace demcal::studies {
@@ -172,6 +174,82 @@ TEST(StudyParser, CalibrateBlockIsReadWithDefaults) {
   EXPECT_EQ(c.max_time.value_or(0), 7200.0);
   EXPECT_EQ(c.seed, 7u);
   EXPECT_EQ(s.point_count, 0u);
+}
+
+// Issue 20: Table 14.2's width of cut is unknown, so its forces enter a calibration as ratios
+// (F_p/F_c, one depth's F_c over another's), and its replicate rows as one target each.
+TEST(StudyParser, DerivedTargetsReadResultsOfTheirOwnAndOfNamedExperiments) {
+  const Study s = ok(R"({"name": "c", "scenario": "cutting", "preset": "quick",
+    "calibrate": {
+      "free": {"friction": {"min": 0.1, "max": 1.0}},
+      "experiments": {"thin": {"parameters": {"depth_of_cut": "0.15 mm"}},
+                      "thick": {"parameters": {"depth_of_cut": "0.3 mm"}}},
+      "targets": [{"quantity": "passive_force@thin / cutting_force@thin", "value": [0.683, 0.644, 0.661],
+                   "sigma": [0.086, 0.081, 0.119]},
+                  {"quantity": "cutting_force@thick / cutting_force@thin", "value": 1.66, "sigma": 0.12},
+                  {"quantity": "cutting_force@thick - cutting_force@thin", "value": "380 N/mm", "sigma": "60 N/mm"}],
+      "algorithm": "LN_BOBYQA"}})");
+  const Calibration& c = *s.calibrate;
+  ASSERT_EQ(c.experiments.size(), 2u);
+  EXPECT_EQ(c.experiments[0].name, "thin");  // file order
+  EXPECT_EQ(c.experiments[0].scenario, "cutting");
+  EXPECT_EQ(c.experiments[0].preset.value_or(""), "quick");
+  ASSERT_EQ(c.targets.size(), 3u);
+  EXPECT_EQ(c.targets[0].unit, "");
+  EXPECT_EQ(c.targets[0].ref_units, (std::vector<std::string>{"N/m", "N/m"}));
+  EXPECT_EQ(c.targets[2].unit, "N/m");
+  EXPECT_EQ(c.targets[2].value, 380000.0);  // a difference of forces keeps their unit, and converts
+  // Replicates: inverse-variance mean, sigma^2 = 1/sum(1/sigma_i^2) + S^2 (study.h).
+  const double w[3] = {1 / (0.086 * 0.086), 1 / (0.081 * 0.081), 1 / (0.119 * 0.119)};
+  const double mean = (0.683 * w[0] + 0.644 * w[1] + 0.661 * w[2]) / (w[0] + w[1] + w[2]);
+  const double plain = (0.683 + 0.644 + 0.661) / 3;
+  const double s2 = ((0.683 - plain) * (0.683 - plain) + (0.644 - plain) * (0.644 - plain) +
+                     (0.661 - plain) * (0.661 - plain)) / 2;
+  EXPECT_DOUBLE_EQ(c.targets[0].value, mean);
+  EXPECT_DOUBLE_EQ(*c.targets[0].sigma, std::sqrt(1 / (w[0] + w[1] + w[2]) + s2));
+  ASSERT_EQ(c.targets[0].replicates.size(), 3u);
+  EXPECT_EQ(c.targets[0].replicates[1].value, 0.644);
+}
+
+TEST(StudyParser, ReplicatesWithoutSigmasTakeTheirScatterAsSigma) {
+  const Study s = ok(R"({"name": "c", "scenario": "cutting", "calibrate": {
+      "free": {"friction": {"min": 0.1, "max": 1.0}},
+      "targets": [{"quantity": "chip_compression", "value": [2.72, 2.6, 2.4]}], "algorithm": "LN_BOBYQA"}})");
+  const Target& t = s.calibrate->targets[0];
+  EXPECT_DOUBLE_EQ(t.value, (2.72 + 2.6 + 2.4) / 3);
+  const double m = t.value;
+  EXPECT_DOUBLE_EQ(*t.sigma, std::sqrt(((2.72 - m) * (2.72 - m) + (2.6 - m) * (2.6 - m) + (2.4 - m) * (2.4 - m)) / 2));
+}
+
+TEST(StudyParser, DerivedTargetsAreRefusedWithTheRuleTheyBreak) {
+  const std::string head = R"({"name": "c", "scenario": "cutting", "calibrate": {"free": {"friction": {"min": 0.1, "max": 1.0}},
+      "experiments": {"thin": {"parameters": {"depth_of_cut": "0.15 mm"}}}, "algorithm": "LN_BOBYQA", "targets": [)";
+  EXPECT_EQ(refusal(head + R"({"quantity": "cutting_force@thik", "value": 1, "sigma": 1}]}})"),
+            "s.json: calibrate.targets[0].quantity: cutting_force@thik: no experiment 'thik' in calibrate.experiments "
+            "(did you mean 'thin'?); it has: thin");
+  EXPECT_EQ(refusal(head + R"({"quantity": "passive_force / cuting_force", "value": 1, "sigma": 1}]}})"),
+            "s.json: calibrate.targets[0].quantity: scenario cutting does not produce 'cuting_force' (did you mean "
+            "'cutting_force'?); it produces: cutting_force, passive_force, chip_thickness, chip_compression, max_temperature_rise");
+  EXPECT_EQ(refusal(head + R"({"quantity": "cutting_force + max_temperature_rise", "value": 1, "sigma": 1}]}})"),
+            "s.json: calibrate.targets[0].quantity: 'cutting_force + max_temperature_rise': a sum of unequal units: N/m + K");
+  EXPECT_EQ(refusal(head + R"({"quantity": "cutting_force /", "value": 1, "sigma": 1}]}})"),
+            "s.json: calibrate.targets[0].quantity: 'cutting_force /' at 16: expected a result name, a number or '(', got the end");
+  EXPECT_EQ(refusal(head + R"({"quantity": "passive_force / cutting_force", "value": "0.6 N", "sigma": 1}]}})"),
+            "s.json: calibrate.targets[0].value: '0.6 N' is a force, but passive_force / cutting_force is dimensionless");
+  EXPECT_EQ(refusal(head + R"({"quantity": "chip_compression", "value": [2.6, 2.4], "sigma": [0.1]}]}})"),
+            "s.json: calibrate.targets[0].sigma: 1 sigmas for 2 replicate values: give one per value, or one for all");
+  EXPECT_EQ(refusal(head + R"({"quantity": "chip_compression", "value": [2.6]}]}})"),
+            "s.json: calibrate.targets[0]: give sigma (the measurement's standard deviation, in 1) or weight: the "
+            "replicates' scatter cannot stand in for it (there is one)");
+  EXPECT_EQ(refusal(R"({"name": "c", "scenario": "cutting", "calibrate": {"free": {"friction": {"min": 0.1, "max": 1.0}},
+      "experiments": {"thin": {"parameters": {"friction": 0.3}}}, "algorithm": "LN_BOBYQA",
+      "targets": [{"quantity": "cutting_force@thin", "value": 1, "sigma": 1}]}})"),
+            "s.json: calibrate.experiments.thin.parameters.friction: friction is free in calibrate.free; a target cannot fix it");
+  EXPECT_EQ(refusal(R"({"name": "c", "scenario": "cutting", "calibrate": {"free": {"friction": {"min": 0.1, "max": 1.0}},
+      "experiments": {"2mm": {}}, "algorithm": "LN_BOBYQA",
+      "targets": [{"quantity": "cutting_force", "value": 1, "sigma": 1}]}})"),
+            "s.json: calibrate.experiments.2mm: an experiment's name is a word of letters, digits and '_' (it is written "
+            "result@2mm)");
 }
 
 TEST(StudyParser, NloptPrefixIsAccepted) {
