@@ -9,11 +9,13 @@
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 
 #include "runner/calibration_driver.h"
 #include "runner/calibration_objective.h"
 #include "runner/calibration_sensitivity.h"
+#include "runner/calibration_uncertainty.h"
 #include "runner/cli.h"
 #include "runner/command_support.h"
 #include "runner/commands/commands.h"
@@ -81,6 +83,84 @@ nlohmann::json params_json(const studies::Calibration& c, const std::vector<doub
   nlohmann::json j = nlohmann::json::object();
   for (std::size_t i = 0; i < c.free.size() && i < x.size(); ++i) j[c.free[i].name] = x[i];
   return j;
+}
+
+// What the stored history says about the best point: the simulated targets there, the
+// local sensitivities and the parameters' uncertainty (no new simulation).
+struct StoredAnalysis {
+  std::vector<double> best_simulated;
+  Sensitivity sensitivity;
+  ParameterUncertainty uncertainty;
+};
+
+StoredAnalysis analyse_history(const studies::Calibration& c, const std::vector<db::EvaluationRow>& history,
+                               const std::vector<double>& best_x) {
+  StoredAnalysis a;
+  a.best_simulated.assign(c.targets.size(), std::nan(""));
+  std::vector<SampledEvaluation> samples;
+  for (const auto& e : history) {
+    const auto p = nlohmann::json::parse(e.parameters_json, nullptr, false);
+    const auto r = nlohmann::json::parse(e.residuals_json, nullptr, false);
+    SampledEvaluation s;
+    for (const auto& f : c.free) s.x.push_back(p.is_object() && p.contains(f.name) ? p[f.name].get<double>() : std::nan(""));
+    for (std::size_t t = 0; t < c.targets.size(); ++t) {
+      const bool ok = r.is_array() && t < r.size() && r[t].at("simulated").is_number();
+      s.simulated.push_back(ok ? r[t].at("simulated").get<double>() : std::nan(""));
+    }
+    if (s.x == best_x) a.best_simulated = s.simulated;
+    samples.push_back(std::move(s));
+  }
+  a.sensitivity = estimate_sensitivity(c, samples, best_x);
+  a.uncertainty = estimate_uncertainty(c, a.sensitivity, best_x);
+  return a;
+}
+
+nlohmann::json targets_json(const studies::Calibration& c, const std::vector<double>& best_simulated) {
+  nlohmann::json targets = nlohmann::json::array();
+  for (std::size_t t = 0; t < c.targets.size(); ++t) {
+    const auto& target = c.targets[t];
+    const bool ok = t < best_simulated.size() && std::isfinite(best_simulated[t]);
+    targets.push_back({{"quantity", target.quantity},
+                       {"unit", target.unit},
+                       {"measured", target.value},
+                       {"sigma", target.sigma ? nlohmann::json(*target.sigma) : nlohmann::json()},
+                       {"replicates", target.replicates.size()},
+                       {"simulated", ok ? nlohmann::json(best_simulated[t]) : nlohmann::json()}});
+  }
+  return targets;
+}
+
+nlohmann::json uncertainty_json(const studies::Calibration& c, const ParameterUncertainty& u) {
+  if (!u.available) return {{"available", false}, {"reason", u.reason}};
+  nlohmann::json sigma = nlohmann::json::object();
+  for (std::size_t i = 0; i < c.free.size(); ++i) sigma[c.free[i].name] = u.sigma[i];
+  return {{"available", true}, {"sigma", sigma}, {"correlation", u.correlation},
+          {"parameters", [&] {
+             nlohmann::json names = nlohmann::json::array();
+             for (const auto& f : c.free) names.push_back(f.name);
+             return names;
+           }()}};
+}
+
+// "  quantity: simulated X unit, measured Y +- s unit (n replicates), k sigma off", per target.
+std::string targets_text(const studies::Calibration& c, const std::vector<double>& best_simulated) {
+  std::string out;
+  for (std::size_t t = 0; t < c.targets.size(); ++t) {
+    const auto& target = c.targets[t];
+    const double sim = t < best_simulated.size() ? best_simulated[t] : std::nan("");
+    // The unit once, after the pair; the sigma beside the measurement, so that "within 1
+    // sigma" can be read off; replicates say how many they combine.
+    const std::string unit = target.unit.empty() ? "" : " " + target.unit;
+    out += "  " + target.quantity + ": simulated " + number_text(sim, Digits::shown) + unit + ", measured " +
+           number_text(target.value, Digits::shown) +
+           (target.sigma ? " +- " + number_text(*target.sigma, Digits::shown) : std::string()) + unit +
+           (target.replicates.empty() ? std::string() : " (" + std::to_string(target.replicates.size()) + " replicates)") +
+           (target.sigma && std::isfinite(sim)
+                ? ", " + number_text(std::abs(sim - target.value) / *target.sigma, Digits::shown) + " sigma off"
+                : std::string()) +
+           "\n";
+  }
+  return out;
 }
 
 // `cluster`: the MPI worker ranks (rank 0 runs this), or nullptr for a local process pool.
@@ -247,24 +327,16 @@ int run_calibrate(const CalibrateOptions& o, MpiCluster* cluster) {
   (void)store->finish_calibration(calibration_id, state, params_json(c, summary.best_x).dump(), summary.best_objective,
                                   summary.stop_reason);
 
-  // The simulated values at the best point, and the sensitivities, from the stored history.
-  std::vector<SampledEvaluation> samples;
-  std::vector<double> best_simulated(c.targets.size(), std::nan(""));
+  // The simulated values at the best point, the sensitivities and the uncertainty, from the
+  // stored history.
+  StoredAnalysis analysis;
   if (auto history = store->calibration_history(calibration_id)) {
-    for (const auto& e : *history) {
-      const auto p = nlohmann::json::parse(e.parameters_json, nullptr, false);
-      const auto r = nlohmann::json::parse(e.residuals_json, nullptr, false);
-      SampledEvaluation s;
-      for (const auto& f : c.free) s.x.push_back(p.is_object() && p.contains(f.name) ? p[f.name].get<double>() : std::nan(""));
-      for (std::size_t t = 0; t < c.targets.size(); ++t) {
-        const bool ok = r.is_array() && t < r.size() && r[t].at("simulated").is_number();
-        s.simulated.push_back(ok ? r[t].at("simulated").get<double>() : std::nan(""));
-      }
-      if (s.x == summary.best_x) best_simulated = s.simulated;
-      samples.push_back(std::move(s));
-    }
+    analysis = analyse_history(c, *history, summary.best_x);
+  } else {
+    analysis = analyse_history(c, {}, summary.best_x);
   }
-  const Sensitivity sensitivity = estimate_sensitivity(c, samples, summary.best_x);
+  const std::vector<double>& best_simulated = analysis.best_simulated;
+  const Sensitivity& sensitivity = analysis.sensitivity;
   nlohmann::json starts_json = nlohmann::json::array();
   for (const StartSummary& s : summary.starts) {
     starts_json.push_back({{"start", s.start},
@@ -279,23 +351,14 @@ int run_calibrate(const CalibrateOptions& o, MpiCluster* cluster) {
     for (std::size_t t = 0; t < c.targets.size(); ++t) {
       results[c.targets[t].quantity] = std::isfinite(best_simulated[t]) ? nlohmann::json(best_simulated[t]) : nlohmann::json();
     }
-    nlohmann::json targets = nlohmann::json::array();
-    for (std::size_t t = 0; t < c.targets.size(); ++t) {
-      const auto& target = c.targets[t];
-      targets.push_back({{"quantity", target.quantity},
-                         {"unit", target.unit},
-                         {"measured", target.value},
-                         {"sigma", target.sigma ? nlohmann::json(*target.sigma) : nlohmann::json()},
-                         {"replicates", target.replicates.size()},
-                         {"simulated", std::isfinite(best_simulated[t]) ? nlohmann::json(best_simulated[t]) : nlohmann::json()}});
-    }
     nlohmann::json out{{"calibration", calibration_id},
                        {"best", params_json(c, summary.best_x)},
                        {"objective", summary.best_objective ? nlohmann::json(*summary.best_objective) : nlohmann::json()},
                        {"evaluations", summary.evaluations},
                        {"simulations", summary.simulations},
                        {"results", results},
-                       {"targets", targets},
+                       {"targets", targets_json(c, best_simulated)},
+                       {"uncertainty", uncertainty_json(c, analysis.uncertainty)},
                        {"stop", summary.stop_reason},
                        {"starts", starts_json}};
     std::cout << out.dump() << "\n";
@@ -307,22 +370,7 @@ int run_calibrate(const CalibrateOptions& o, MpiCluster* cluster) {
       std::cout << " " << c.free[i].name << " = " << number_text(summary.best_x[i], Digits::shown);
     std::cout << "\nobjective: "
               << (summary.best_objective ? number_text(*summary.best_objective, Digits::shown) : "none") << "\n";
-    for (std::size_t t = 0; t < c.targets.size(); ++t) {
-      const auto& target = c.targets[t];
-      // The unit once, after the pair; the sigma beside the measurement, so that "within 1
-      // sigma" can be read off; replicates say how many they combine.
-      const std::string unit = target.unit.empty() ? "" : " " + target.unit;
-      std::cout << "  " << target.quantity << ": simulated " << number_text(best_simulated[t], Digits::shown) << unit
-                << ", measured " << number_text(target.value, Digits::shown)
-                << (target.sigma ? " +- " + number_text(*target.sigma, Digits::shown) : std::string()) << unit
-                << (target.replicates.empty() ? std::string()
-                                              : " (" + std::to_string(target.replicates.size()) + " replicates)")
-                << (target.sigma && std::isfinite(best_simulated[t])
-                        ? ", " + number_text(std::abs(best_simulated[t] - target.value) / *target.sigma, Digits::shown) +
-                              " sigma off"
-                        : std::string())
-                << "\n";
-    }
+    std::cout << targets_text(c, best_simulated);
     if (summary.starts.size() > 1) {
       std::cout << "each start's best (overall best above):\n";
       for (const StartSummary& s : summary.starts) {
@@ -336,6 +384,7 @@ int run_calibrate(const CalibrateOptions& o, MpiCluster* cluster) {
       }
     }
     std::cout << format_sensitivity(c, sensitivity);
+    std::cout << format_uncertainty(c, analysis.uncertainty, summary.best_x);
   }
   if (stopped) return kExitPointsFailed;
   return summary.best_objective ? kExitOk : kExitPointsFailed;
@@ -403,7 +452,57 @@ int run_calibration_history(const std::string& db, const std::string& id_text, c
     table.rows.push_back(std::move(row));
   }
   table.columns.push_back("points");
+  if (format == "csv") {
+    print_table(std::cout, table, format);
+    return kExitOk;
+  }
+
+  // The best point's analysis, from the stored study and history (no simulation): the targets
+  // against their measurements, and the parameters' uncertainty.
+  std::optional<studies::Calibration> settings;
+  std::vector<double> best_x;
+  std::string why;
+  if (auto row = store->calibration(*id)) {
+    auto study_row = store->study(row->study_id);
+    const std::string text = !row->settings_json.empty() ? row->settings_json : study_row ? study_row->submitted_text : "";
+    const studies::Catalog catalog = catalog_from_registry(solver::ScenarioRegistry::builtin());
+    if (auto parsed = studies::parse_study(text, study_row ? study_row->file_name : "", catalog); parsed && parsed->calibrate) {
+      settings = parsed->calibrate;
+      const auto best = nlohmann::json::parse(row->best_parameters_json, nullptr, false);
+      for (const auto& f : settings->free) {
+        best_x.push_back(best.is_object() && best.contains(f.name) ? best[f.name].get<double>() : std::nan(""));
+      }
+    } else {
+      why = parsed ? "the stored study has no calibrate block" : parsed.error().message();
+    }
+  }
+  bool has_best = settings.has_value() && !best_x.empty();
+  for (double x : best_x) has_best &= std::isfinite(x);
+  if (format == "json") {
+    std::ostringstream rows;
+    print_table(rows, table, "json");
+    nlohmann::json out{{"evaluations", nlohmann::json::parse(rows.str())}};
+    if (has_best) {
+      const StoredAnalysis a = analyse_history(*settings, *history, best_x);
+      out["best"] = params_json(*settings, best_x);
+      out["targets"] = targets_json(*settings, a.best_simulated);
+      out["uncertainty"] = uncertainty_json(*settings, a.uncertainty);
+    }
+    std::cout << out.dump(2) << "\n";
+    return kExitOk;
+  }
   print_table(std::cout, table, format);
+  if (has_best) {
+    const StoredAnalysis a = analyse_history(*settings, *history, best_x);
+    std::cout << "\nbest:";
+    for (std::size_t i = 0; i < best_x.size(); ++i) {
+      std::cout << " " << settings->free[i].name << " = " << number_text(best_x[i], Digits::shown);
+    }
+    std::cout << "\n" << targets_text(*settings, a.best_simulated) << format_sensitivity(*settings, a.sensitivity)
+              << format_uncertainty(*settings, a.uncertainty, best_x);
+  } else if (!why.empty()) {
+    std::cout << "\n(no analysis of the best point: " << why << ")\n";
+  }
   return kExitOk;
 }
 
@@ -461,7 +560,10 @@ void add_calibration_command(CLI::App& sub, CommandResult& result) {
   sub.add_option("ID", *id, "the calibration id")->required();
   add_db_option(sub, db.get());
   add_format_option(sub, format.get(), {"table", "csv", "json"});
-  sub.footer("One row per evaluation: its start (multi-start), objective, parameters, simulated targets, points.\n"
+  sub.footer("One row per evaluation: its start (multi-start), objective, parameters, simulated targets, points;\n"
+             "then (table, json) the best point: its targets against the measurements, the sensitivities and\n"
+             "each parameter's uncertainty and their correlation. --format json: {\"evaluations\": [...],\n"
+             "\"best\", \"targets\", \"uncertainty\"}; csv: the evaluations only.\n"
              "Example:\n  demcal calibration 1 --format csv > history.csv");
   sub.callback([db, format, id, &result] { result.exit_status = run_calibration_history(*db, *id, *format); });
 }

@@ -84,7 +84,7 @@ TEST_F(CalibrateDerivedTargets, EachEvaluationRunsBothExperimentsOnceAndStoresTh
 
   auto history = run_demcal("calibration 1 --format json --db " + db_);
   ASSERT_EQ(history.exit_status, 0) << history.output;
-  const auto h = nlohmann::json::parse(history.output);
+  const auto h = nlohmann::json::parse(history.output).at("evaluations");
   ASSERT_EQ(h.size(), static_cast<std::size_t>(evaluations));
   for (const auto& e : h) {
     // The evaluation's two points: its own experiment (the preset's strain rate) and "slow".

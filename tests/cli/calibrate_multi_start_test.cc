@@ -93,7 +93,7 @@ TEST_F(CalibrateMultiStart, TwoStartsStoreTheirStartWithEachEvaluationAndARerunC
 
   auto history = run_demcal("calibration 1 --format json --db " + db);
   ASSERT_EQ(history.exit_status, 0) << history.output;
-  const auto h = nlohmann::json::parse(history.output);
+  const auto h = nlohmann::json::parse(history.output).at("evaluations");
   ASSERT_EQ(h.size(), a.at("evaluations").get<std::size_t>());
   EXPECT_EQ(h[1].at("start"), 1) << history.output;
   // One numbering for people: evaluation 1 is the first, as in the progress lines and the
