@@ -1,4 +1,5 @@
 #include "runner/calibration_driver.h"
+#include "runner/calibration_noise.h"
 
 #include <nlopt.hpp>
 
@@ -82,6 +83,9 @@ struct Driver {
   std::int64_t simulations = 0;
   std::optional<double> best;
   std::vector<double> best_x;
+  // calibrate.noise: the objective's noise floor (CalibrationSummary::noise_floor); > 0 stops
+  // a start once a step improves the objective by less (NLopt ftol_abs).
+  double objective_noise = 0;
   // Multi-start hand-over.
   bool concurrent = false;
   std::mutex mutex;
@@ -194,6 +198,7 @@ void run_start(Driver& d, StartContext& ctx, nlopt_algorithm algorithm) {
     opt.set_maxeval(settings.max_evaluations);
     if (settings.max_time) opt.set_maxtime(*settings.max_time);
     if (settings.f_tolerance) opt.set_ftol_rel(*settings.f_tolerance);
+    if (d.objective_noise > 0) opt.set_ftol_abs(d.objective_noise);
     if (settings.x_tolerance) opt.set_xtol_rel(*settings.x_tolerance);
     if (settings.stop_value) opt.set_stopval(*settings.stop_value);
     if (settings.population) opt.set_population(static_cast<unsigned>(*settings.population));
@@ -342,10 +347,57 @@ CalibrationSummary run_calibration(const studies::Calibration& settings, Objecti
     d.starts.push_back(std::move(st));
     contexts.push_back({&d, static_cast<int>(s)});
   }
-  if (d.starts.size() == 1) {
-    run_start(d, contexts[0], algorithm);
-  } else {
-    coordinate(d, contexts, algorithm);
+  // The noise replicates first, as one batch of start 0's evaluations (iterations 0 .. R-1),
+  // so that the optimizer's stop can use their spread; a rerun replays them from the cache.
+  bool stopped_early = false;
+  if (settings.noise && settings.noise->replicates > 1) {
+    std::vector<EvaluationRequest> batch;
+    for (int k = 0; k < settings.noise->replicates; ++k) {
+      batch.push_back({noise_replicate_point(settings, d.starts[0].u0, k), d.iteration++, 0});
+    }
+    std::vector<EvaluationOutcome> outcomes;
+    try {
+      outcomes = objective.evaluate_batch(batch);
+    } catch (const std::exception& e) {
+      outcomes.assign(batch.size(), failed_outcome(std::string("objective threw: ") + e.what()));
+    }
+    if (outcomes.size() != batch.size()) outcomes.assign(batch.size(), failed_outcome("the objective lost the replicates"));
+    std::vector<std::vector<double>> simulated;
+    std::vector<double> objectives;
+    for (std::size_t k = 0; k < batch.size(); ++k) {
+      bool stop = false;
+      d.account(d.starts[0], batch[k].iteration, batch[k].x, outcomes[k], &stop);
+      stopped_early = stopped_early || stop;
+      simulated.push_back(outcomes[k].simulated);
+      objectives.push_back(outcomes[k].objective.value_or(std::nan("")));
+    }
+    const NoiseSummary noise = summarize_noise(simulated, objectives);
+    summary.noise_replicates = noise.replicates;
+    summary.target_noise = noise.target_noise;
+    summary.objective_noise = noise.objective_noise;
+    // The stop's threshold: what the noise alone adds to the objective where the model meets
+    // the targets, sum_t w_t sigma_sim_t^2 (an improvement below it cannot be told from the
+    // noise). The objective's own spread at the start is no measure of that: it grows with
+    // the residuals there. Without per-target values (an objective that gives none), that
+    // spread is all there is.
+    bool per_target = noise.target_noise.size() == settings.targets.size() && !settings.targets.empty();
+    double floor = 0;
+    for (std::size_t t = 0; per_target && t < settings.targets.size(); ++t) {
+      per_target = std::isfinite(noise.target_noise[t]);
+      if (per_target) floor += settings.targets[t].residual_weight() * noise.target_noise[t] * noise.target_noise[t];
+    }
+    summary.noise_floor = per_target ? floor : noise.objective_noise.value_or(0.0);
+    d.objective_noise = summary.noise_floor;
+    if (stopped_early) {
+      for (auto& st : d.starts) st.stop_reason = "stopped" + (outcomes.front().error.empty() ? "" : ": " + outcomes.front().error);
+    }
+  }
+  if (!stopped_early) {
+    if (d.starts.size() == 1) {
+      run_start(d, contexts[0], algorithm);
+    } else {
+      coordinate(d, contexts, algorithm);
+    }
   }
 
   summary.evaluations = d.iteration;

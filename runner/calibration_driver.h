@@ -49,6 +49,15 @@ struct CalibrationSummary {
   bool success = false;        // NLopt returned a positive result code
   std::string error;           // a refused setting, when NLopt would not start
   std::vector<StartSummary> starts;  // in start order
+  // calibrate.noise: the replicates that succeeded, the spread of each target over them (its
+  // unit) and of the objective; 0 / empty / nullopt without it.
+  int noise_replicates = 0;
+  std::vector<double> target_noise;
+  std::optional<double> objective_noise;
+  // What the noise alone adds to the objective where the model meets the targets:
+  // sum_t w_t target_noise_t^2 (the objective's spread when the objective gives no targets).
+  // Every start stops once a step improves the objective by less (NLopt ftol_abs).
+  double noise_floor = 0;
 };
 
 // The initial points of the starts in the scaled unit box: start 0 at the declared starts,
@@ -60,6 +69,12 @@ double to_scaled(const studies::FreeParameter& p, double x);
 double from_scaled(const studies::FreeParameter& p, double u);
 
 // Runs the optimization; `on_iteration` (may be empty) sees every evaluation in order.
+//
+// With calibrate.noise, the R replicates (calibration_noise.h) run first as one batch of start
+// 0's evaluations (iterations 0 .. R-1, counted in its evaluations, not in NLopt's
+// max_evaluations), and every start then stops once a step improves its objective by less
+// than the noise floor they give (CalibrationSummary::noise_floor, NLopt ftol_abs), besides its
+// other criteria.
 //
 // With calibrate.starts = K > 1, each start is its own NLopt optimizer (the declared local
 // algorithm and stopping criteria, its own max_evaluations and penalty history) on its own

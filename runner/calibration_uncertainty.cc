@@ -10,7 +10,7 @@
 namespace demcal::runner {
 
 ParameterUncertainty estimate_uncertainty(const studies::Calibration& calibration, const Sensitivity& sensitivity,
-                                          const std::vector<double>& best_x) {
+                                          const std::vector<double>& best_x, const std::vector<double>& target_noise) {
   ParameterUncertainty u;
   if (!sensitivity.available) {
     u.reason = "no local slopes: " + sensitivity.reason;
@@ -20,7 +20,14 @@ ParameterUncertainty estimate_uncertainty(const studies::Calibration& calibratio
   const auto targets = static_cast<Eigen::Index>(sensitivity.in_sigmas.size());
   Eigen::MatrixXd g(targets, n);
   for (Eigen::Index t = 0; t < targets; ++t) {
-    for (Eigen::Index i = 0; i < n; ++i) g(t, i) = sensitivity.in_sigmas[static_cast<std::size_t>(t)][static_cast<std::size_t>(i)];
+    // in_sigmas is slope / sigma; with the noise, slope / sqrt(sigma^2 + noise^2).
+    double widen = 1.0;
+    const auto ti = static_cast<std::size_t>(t);
+    if (ti < target_noise.size() && std::isfinite(target_noise[ti]) && ti < calibration.targets.size()) {
+      const double w = calibration.targets[ti].residual_weight();  // 1 / sigma^2
+      widen = 1.0 / std::sqrt(1.0 + w * target_noise[ti] * target_noise[ti]);
+    }
+    for (Eigen::Index i = 0; i < n; ++i) g(t, i) = widen * sensitivity.in_sigmas[ti][static_cast<std::size_t>(i)];
   }
   const Eigen::MatrixXd fisher = g.transpose() * g;
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(fisher);

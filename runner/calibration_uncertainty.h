@@ -27,8 +27,12 @@ struct ParameterUncertainty {
   std::vector<std::vector<double>> correlation;  // n x n, 1 on the diagonal
 };
 
+// `target_noise` (calibrate.noise's per-target spread, the targets' units; empty: none) widens
+// each target's sigma to sqrt(sigma^2 + noise^2): the simulation's scatter is part of what
+// the data cannot resolve.
 ParameterUncertainty estimate_uncertainty(const studies::Calibration& calibration, const Sensitivity& sensitivity,
-                                          const std::vector<double>& best_x);
+                                          const std::vector<double>& best_x,
+                                          const std::vector<double>& target_noise = {});
 
 // "name = x +- sigma unit" per parameter and the correlation matrix, for the terminal.
 std::string format_uncertainty(const studies::Calibration& calibration, const ParameterUncertainty& u,

@@ -126,6 +126,18 @@ struct Target {
   [[nodiscard]] double residual_weight() const;
 };
 
+// The simulation's own noise, estimated before the optimizer starts: `replicates` runs at the
+// first start's point, each moved by k * perturbation (k = 0 .. replicates - 1) in every scaled
+// variable. A chaotic contact problem answers such a tiny move with its full run-to-run
+// scatter (one ulp of depth of cut moves a paper cutting force by 0.6 %), so the replicates'
+// spread is that scatter. It is reported per target, it stops the optimizer once a step
+// improves the objective by less than the objective's own spread (NLopt's ftol_abs), and it
+// widens each target's sigma in the parameters' uncertainty (sigma^2 + sigma_sim^2).
+struct NoiseEstimate {
+  int replicates = 0;          // 2 .. 64
+  double perturbation = 1e-9;  // in the scaled variables (a share of each parameter's box), (0, 1e-3]
+};
+
 // The optimizer's settings; field names and meanings follow NLopt's (runner/ maps them).
 struct Calibration {
   std::vector<FreeParameter> free;  // file order = the optimizer's variable order
@@ -145,9 +157,11 @@ struct Calibration {
   // its own budget (max_evaluations, max_time, tolerances apply per start); the starts'
   // evaluations run together, one per live start per round. Local algorithms only.
   int starts = 1;
+  std::optional<NoiseEstimate> noise;  // absent: no replicates, no noise-aware stop
 };
 
 inline constexpr int kMaxCalibrationStarts = 64;
+inline constexpr int kMaxNoiseReplicates = 64;
 
 // ---- the study --------------------------------------------------------------------------
 

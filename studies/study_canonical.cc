@@ -111,6 +111,10 @@ std::string calibration(const Calibration& c) {
   if (c.population) m["population"] = std::to_string(*c.population);
   m["seed"] = std::to_string(c.seed);
   if (c.starts != 1) m["starts"] = std::to_string(c.starts);  // absent for one start: older canonical texts stay
+  if (c.noise) {
+    m["noise"] = object({{"perturbation", format_number(c.noise->perturbation)},
+                         {"replicates", std::to_string(c.noise->replicates)}});
+  }
   return object(m);
 }
 

@@ -546,7 +546,7 @@ Calibration Parser::calibrate(const Study& study, const ScenarioSpec& s, const J
   const std::string path = "calibrate";
   require_object(j, path);
   check_keys(j, path, {"free", "targets", "experiments", "algorithm", "local_algorithm", "max_evaluations", "max_time",
-                       "f_tolerance", "x_tolerance", "stop_value", "population", "seed", "starts"});
+                       "f_tolerance", "x_tolerance", "stop_value", "population", "seed", "starts", "noise"});
   for (const char* key : {"free", "targets", "algorithm"}) {
     if (!j.contains(key)) refuse(child(path, key), "missing required key");
   }
@@ -846,6 +846,27 @@ Calibration Parser::calibrate(const Study& study, const ScenarioSpec& s, const J
                      "use starts 1 with it");
     }
     c.starts = static_cast<int>(n);
+  }
+  if (j.contains("noise")) {
+    const std::string np = child(path, "noise");
+    const Json& noise = require_object(j["noise"], np);
+    check_keys(noise, np, {"replicates", "perturbation"});
+    if (!noise.contains("replicates")) refuse(child(np, "replicates"), "missing required key");
+    NoiseEstimate e;
+    const std::int64_t n = integer(noise["replicates"], child(np, "replicates"), 2);
+    if (n > kMaxNoiseReplicates) {
+      refuse(child(np, "replicates"), std::to_string(n) + " is above the maximum " + std::to_string(kMaxNoiseReplicates));
+    }
+    e.replicates = static_cast<int>(n);
+    if (noise.contains("perturbation")) {
+      e.perturbation = positive_number(noise["perturbation"], child(np, "perturbation"), "");
+      if (e.perturbation > 1e-3) {
+        refuse(child(np, "perturbation"), format_number(e.perturbation) +
+                                               " is above the maximum 0.001 (a share of each parameter's box: the "
+                                               "replicates must sample the noise, not the trend)");
+      }
+    }
+    c.noise = e;
   }
   return c;
 }

@@ -15,6 +15,7 @@
 #include "runner/calibration_driver.h"
 #include "runner/calibration_objective.h"
 #include "runner/calibration_sensitivity.h"
+#include "runner/calibration_noise.h"
 #include "runner/calibration_uncertainty.h"
 #include "runner/cli.h"
 #include "runner/command_support.h"
@@ -89,6 +90,8 @@ nlohmann::json params_json(const studies::Calibration& c, const std::vector<doub
 // local sensitivities and the parameters' uncertainty (no new simulation).
 struct StoredAnalysis {
   std::vector<double> best_simulated;
+  NoiseSummary noise;  // calibrate.noise's replicates: the history's first evaluations
+  double noise_floor = 0;
   Sensitivity sensitivity;
   ParameterUncertainty uncertainty;
 };
@@ -98,6 +101,9 @@ StoredAnalysis analyse_history(const studies::Calibration& c, const std::vector<
   StoredAnalysis a;
   a.best_simulated.assign(c.targets.size(), std::nan(""));
   std::vector<SampledEvaluation> samples;
+  std::vector<std::vector<double>> replicate_targets;
+  std::vector<double> replicate_objectives;
+  const int replicates = c.noise ? c.noise->replicates : 0;
   for (const auto& e : history) {
     const auto p = nlohmann::json::parse(e.parameters_json, nullptr, false);
     const auto r = nlohmann::json::parse(e.residuals_json, nullptr, false);
@@ -108,14 +114,28 @@ StoredAnalysis analyse_history(const studies::Calibration& c, const std::vector<
       s.simulated.push_back(ok ? r[t].at("simulated").get<double>() : std::nan(""));
     }
     if (s.x == best_x) a.best_simulated = s.simulated;
+    if (e.iteration < replicates) {
+      replicate_targets.push_back(s.simulated);
+      replicate_objectives.push_back(e.objective.value_or(std::nan("")));
+    }
     samples.push_back(std::move(s));
   }
+  if (replicates > 0) {
+    a.noise = summarize_noise(replicate_targets, replicate_objectives);
+    bool per_target = a.noise.target_noise.size() == c.targets.size();
+    for (std::size_t t = 0; per_target && t < c.targets.size(); ++t) {
+      per_target = std::isfinite(a.noise.target_noise[t]);
+      if (per_target) a.noise_floor += c.targets[t].residual_weight() * a.noise.target_noise[t] * a.noise.target_noise[t];
+    }
+    if (!per_target) a.noise_floor = a.noise.objective_noise.value_or(0.0);
+  }
   a.sensitivity = estimate_sensitivity(c, samples, best_x);
-  a.uncertainty = estimate_uncertainty(c, a.sensitivity, best_x);
+  a.uncertainty = estimate_uncertainty(c, a.sensitivity, best_x, a.noise.target_noise);
   return a;
 }
 
-nlohmann::json targets_json(const studies::Calibration& c, const std::vector<double>& best_simulated) {
+nlohmann::json targets_json(const studies::Calibration& c, const std::vector<double>& best_simulated,
+                            const NoiseSummary& noise) {
   nlohmann::json targets = nlohmann::json::array();
   for (std::size_t t = 0; t < c.targets.size(); ++t) {
     const auto& target = c.targets[t];
@@ -125,7 +145,10 @@ nlohmann::json targets_json(const studies::Calibration& c, const std::vector<dou
                        {"measured", target.value},
                        {"sigma", target.sigma ? nlohmann::json(*target.sigma) : nlohmann::json()},
                        {"replicates", target.replicates.size()},
-                       {"simulated", ok ? nlohmann::json(best_simulated[t]) : nlohmann::json()}});
+                       {"simulated", ok ? nlohmann::json(best_simulated[t]) : nlohmann::json()},
+                       {"simulation_noise", t < noise.target_noise.size() && std::isfinite(noise.target_noise[t])
+                                                ? nlohmann::json(noise.target_noise[t])
+                                                : nlohmann::json()}});
   }
   return targets;
 }
@@ -143,7 +166,8 @@ nlohmann::json uncertainty_json(const studies::Calibration& c, const ParameterUn
 }
 
 // "  quantity: simulated X unit, measured Y +- s unit (n replicates), k sigma off", per target.
-std::string targets_text(const studies::Calibration& c, const std::vector<double>& best_simulated) {
+std::string targets_text(const studies::Calibration& c, const std::vector<double>& best_simulated,
+                         const NoiseSummary& noise) {
   std::string out;
   for (std::size_t t = 0; t < c.targets.size(); ++t) {
     const auto& target = c.targets[t];
@@ -157,6 +181,9 @@ std::string targets_text(const studies::Calibration& c, const std::vector<double
            (target.replicates.empty() ? std::string() : " (" + std::to_string(target.replicates.size()) + " replicates)") +
            (target.sigma && std::isfinite(sim)
                 ? ", " + number_text(std::abs(sim - target.value) / *target.sigma, Digits::shown) + " sigma off"
+                : std::string()) +
+           (t < noise.target_noise.size() && std::isfinite(noise.target_noise[t])
+                ? "; simulation noise " + number_text(noise.target_noise[t], Digits::shown) + unit
                 : std::string()) +
            "\n";
   }
@@ -259,7 +286,8 @@ int run_calibrate(const CalibrateOptions& o, MpiCluster* cluster) {
   if (c.starts > 1) {
     log << ", " << c.starts << " starts run together, at most " << c.max_evaluations << " evaluations each\n";
   } else {
-    log << ", at most " << c.max_evaluations << " evaluations\n";
+    log << ", at most " << c.max_evaluations << " evaluations"
+        << (c.noise ? " after " + std::to_string(c.noise->replicates) + " noise replicates" : std::string()) << "\n";
   }
 
   // The experiments of an evaluation run at once, one solver thread each (as before MPI), on
@@ -298,7 +326,9 @@ int run_calibrate(const CalibrateOptions& o, MpiCluster* cluster) {
     const double per_evaluation =
         simulated_evaluations > 0 ? simulated_seconds / static_cast<double>(simulated_evaluations) : 0.0;
     const std::int64_t k = r.iteration + 1;  // iterations count from 0
-    const std::int64_t budget = static_cast<std::int64_t>(c.max_evaluations) * c.starts;
+    // The noise replicates run before the optimizer and outside its max_evaluations.
+    const std::int64_t budget =
+        static_cast<std::int64_t>(c.max_evaluations) * c.starts + (c.noise ? c.noise->replicates : 0);
     // With several starts, per_evaluation is a round's wall time shared by its evaluations.
     const auto left = std::max<std::int64_t>(0, budget - k);
     char line[320];
@@ -357,8 +387,11 @@ int run_calibrate(const CalibrateOptions& o, MpiCluster* cluster) {
                        {"evaluations", summary.evaluations},
                        {"simulations", summary.simulations},
                        {"results", results},
-                       {"targets", targets_json(c, best_simulated)},
+                       {"targets", targets_json(c, best_simulated, analysis.noise)},
                        {"uncertainty", uncertainty_json(c, analysis.uncertainty)},
+                       {"noise", c.noise ? nlohmann::json{{"replicates", summary.noise_replicates},
+                                                          {"noise_floor", summary.noise_floor}}
+                                         : nlohmann::json()},
                        {"stop", summary.stop_reason},
                        {"starts", starts_json}};
     std::cout << out.dump() << "\n";
@@ -370,7 +403,12 @@ int run_calibrate(const CalibrateOptions& o, MpiCluster* cluster) {
       std::cout << " " << c.free[i].name << " = " << number_text(summary.best_x[i], Digits::shown);
     std::cout << "\nobjective: "
               << (summary.best_objective ? number_text(*summary.best_objective, Digits::shown) : "none") << "\n";
-    std::cout << targets_text(c, best_simulated);
+    std::cout << targets_text(c, best_simulated, analysis.noise);
+    if (c.noise) {
+      std::cout << "noise: " << analysis.noise.replicates << " of " << c.noise->replicates
+                << " replicates ran; the objective's noise floor is " << number_text(analysis.noise_floor, Digits::shown)
+                << " (each start stops once a step improves the objective by less)\n";
+    }
     if (summary.starts.size() > 1) {
       std::cout << "each start's best (overall best above):\n";
       for (const StartSummary& s : summary.starts) {
@@ -485,7 +523,10 @@ int run_calibration_history(const std::string& db, const std::string& id_text, c
     if (has_best) {
       const StoredAnalysis a = analyse_history(*settings, *history, best_x);
       out["best"] = params_json(*settings, best_x);
-      out["targets"] = targets_json(*settings, a.best_simulated);
+      out["targets"] = targets_json(*settings, a.best_simulated, a.noise);
+      if (settings->noise) {
+        out["noise"] = {{"replicates", a.noise.replicates}, {"noise_floor", a.noise_floor}};
+      }
       out["uncertainty"] = uncertainty_json(*settings, a.uncertainty);
     }
     std::cout << out.dump(2) << "\n";
@@ -498,7 +539,7 @@ int run_calibration_history(const std::string& db, const std::string& id_text, c
     for (std::size_t i = 0; i < best_x.size(); ++i) {
       std::cout << " " << settings->free[i].name << " = " << number_text(best_x[i], Digits::shown);
     }
-    std::cout << "\n" << targets_text(*settings, a.best_simulated) << format_sensitivity(*settings, a.sensitivity)
+    std::cout << "\n" << targets_text(*settings, a.best_simulated, a.noise) << format_sensitivity(*settings, a.sensitivity)
               << format_uncertainty(*settings, a.uncertainty, best_x);
   } else if (!why.empty()) {
     std::cout << "\n(no analysis of the best point: " << why << ")\n";

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <functional>
+#include <iostream>
 
 namespace demcal::runner {
 namespace {
@@ -144,6 +145,67 @@ TEST(CalibrationDriver, AStopFromTheObjectiveEndsTheRunWithItsReason) {
   EXPECT_EQ(s.evaluations, 4);
   EXPECT_EQ(s.stop_reason.rfind("stopped", 0), 0u) << s.stop_reason;
   EXPECT_TRUE(s.best_objective.has_value());
+}
+
+// A chaotic simulation in miniature: the energy response of energy_misfit plus a noise of
+// amplitude 0.5 sigma (0.035 J) that jumps at the slightest change of x (a hash of its bits),
+// as the cutting forces jump under a one-ulp change of the depth of cut. It reports its
+// simulated target, as the store's objective does.
+class NoisyEnergy final : public Objective {
+ public:
+  EvaluationOutcome evaluate(const std::vector<double>& x, std::int64_t) override {
+    calls.push_back(x);
+    const double h = std::sin(x[0] * 1.29898e10) * 43758.5453;
+    const double noise = 2 * (h - std::floor(h)) - 1;  // uniform-looking in [-1, 1)
+    const double energy = 6.99 * std::pow(x[0] / 0.1234, 1.5) + 0.035 * noise;
+    EvaluationOutcome out;
+    out.simulated = {energy};
+    const double r = (energy - 6.99) / 0.07;
+    out.objective = r * r;
+    out.simulations = 1;
+    return out;
+  }
+  std::vector<std::vector<double>> calls;
+};
+
+studies::Calibration energy_calibration() {
+  studies::Calibration c = one_parameter("LN_BOBYQA");
+  studies::Target t;
+  t.quantity = "absorbed_energy";
+  t.value = 6.99;
+  t.sigma = 0.07;
+  c.targets = {t};
+  return c;
+}
+
+TEST(CalibrationDriver, NoiseReplicatesMeasureEachTargetsNoiseAndStopTheSearchInsideIt) {
+  studies::Calibration c = energy_calibration();
+  NoisyEnergy plain;
+  const auto without = run_calibration(c, plain, {});
+  c.noise = studies::NoiseEstimate{8, 1e-9};
+  NoisyEnergy noisy;
+  const auto with = run_calibration(c, noisy, {});
+  EXPECT_EQ(with.noise_replicates, 8);
+  // The replicates: the first 8 evaluations, the declared start moved by k 1e-9 of the box.
+  ASSERT_GE(noisy.calls.size(), 8u);
+  EXPECT_EQ(noisy.calls[0][0], 0.08);
+  EXPECT_NEAR(noisy.calls[7][0], 0.08 + 7e-9 * (0.2 - 0.03), 1e-15);
+  // Uniform noise of half-width 0.035 J has the standard deviation 0.035 / sqrt 3 = 0.0202 J;
+  // 8 replicates estimate it to a factor of 2. The noise floor is (0.0202 / 0.07)^2 = 0.083.
+  ASSERT_EQ(with.target_noise.size(), 1u);
+  const double expected = 0.035 / std::sqrt(3.0);
+  std::cout << "[ figure ] energy noise " << with.target_noise[0] << " J (expected " << expected << "), noise floor "
+            << with.noise_floor << "\n";
+  EXPECT_GT(with.target_noise[0], 0.5 * expected);
+  EXPECT_LT(with.target_noise[0], 2.0 * expected);
+  EXPECT_DOUBLE_EQ(with.noise_floor, with.target_noise[0] * with.target_noise[0] / (0.07 * 0.07));
+  // The search stops once a step improves by less than the floor, instead of chasing the
+  // noise down to x_tolerance, and ends inside the noise of the root (0.035 J is about
+  // 4e-4 of max_strain).
+  std::cout << "[ figure ] evaluations: " << without.evaluations << " without the noise estimate, "
+            << with.evaluations << " with it (8 of them replicates); best " << with.best_x[0] << "\n";
+  EXPECT_LT(with.evaluations - 8, without.evaluations);
+  EXPECT_NEAR(with.best_x[0], 0.1234, 1e-3);
 }
 
 TEST(CalibrationDriver, WarnsWhenParametersOutnumberIndependentTargets) {

@@ -252,6 +252,22 @@ TEST(StudyParser, DerivedTargetsAreRefusedWithTheRuleTheyBreak) {
             "result@2mm)");
 }
 
+TEST(StudyParser, NoiseReplicatesAreReadAndBoundedToSampleTheNoiseNotTheTrend) {
+  const std::string head = R"({"name": "c", "scenario": "charpy", "calibrate": {
+      "free": {"max_strain": {"min": 0.03, "max": 0.2}}, "algorithm": "LN_BOBYQA",
+      "targets": [{"quantity": "absorbed_energy", "value": 6.99, "sigma": 0.07}], "noise": )";
+  const Study s = ok(head + R"({"replicates": 4}}})");
+  ASSERT_TRUE(s.calibrate->noise.has_value());
+  EXPECT_EQ(s.calibrate->noise->replicates, 4);
+  EXPECT_EQ(s.calibrate->noise->perturbation, 1e-9);
+  EXPECT_EQ(refusal(head + R"({"replicates": 1}}})"), "s.json: calibrate.noise.replicates: 1 is below the minimum 2");
+  EXPECT_EQ(refusal(head + R"({"replicates": 65}}})"), "s.json: calibrate.noise.replicates: 65 is above the maximum 64");
+  EXPECT_EQ(refusal(head + R"({"replicates": 3, "perturbation": 0.01}}})"),
+            "s.json: calibrate.noise.perturbation: 0.01 is above the maximum 0.001 (a share of each parameter's box: the "
+            "replicates must sample the noise, not the trend)");
+  EXPECT_EQ(refusal(head + R"({"perturbation": 1e-9}}})"), "s.json: calibrate.noise.replicates: missing required key");
+}
+
 TEST(StudyParser, NloptPrefixIsAccepted) {
   const Study s = ok(R"({"name": "c", "scenario": "charpy", "calibrate": {
       "free": {"max_strain": {"min": 0.03, "max": 0.2}},

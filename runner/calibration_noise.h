@@ -1,0 +1,25 @@
+#pragma once
+// The simulation noise of a calibration (calibrate.noise, studies/study.h): the replicates'
+// points, and their spread as the noise of each target and of the objective.
+#include <optional>
+#include <vector>
+
+#include "studies/study.h"
+
+namespace demcal::runner {
+
+// Replicate k's point in declared units: the first start's point moved by k * perturbation in
+// every scaled variable (backwards where that would leave the box). Replicate 0 is the point.
+std::vector<double> noise_replicate_point(const studies::Calibration& settings, const std::vector<double>& u0, int k);
+
+struct NoiseSummary {
+  int replicates = 0;                  // that succeeded
+  std::vector<double> target_noise;    // per target: sample standard deviation, the target's unit
+  std::optional<double> objective_noise;  // sample standard deviation of the objective
+};
+
+// From the replicates' simulated targets and objectives (failed ones: NaN, left out).
+// Needs two successful replicates; fewer give replicates < 2 and no numbers.
+NoiseSummary summarize_noise(const std::vector<std::vector<double>>& simulated, const std::vector<double>& objectives);
+
+}  // namespace demcal::runner
