@@ -5,11 +5,14 @@
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <set>
 
 #include "db/series_file.h"
 #include "runner/command_support.h"
 #include "runner/display_units.h"
+#include "runner/scenario_catalog.h"
+#include "studies/study_parser.h"
 #include "solver/scenarios/scenario_registry.h"
 
 namespace demcal::runner {
@@ -270,6 +273,54 @@ std::variant<Plot, std::string> calibration_plot(db::Store& store, std::int64_t 
     line.points = true;
     panel.lines.push_back(std::move(line));
     plot.panels.push_back(std::move(panel));
+  }
+
+  // One panel per target: the simulated value of each evaluation against the measurement as a
+  // line with its 1-sigma band, in the target's engineering unit.
+  std::optional<studies::Calibration> settings;
+  if (study) {
+    const std::string text = !calibration->settings_json.empty() ? calibration->settings_json : study->submitted_text;
+    auto parsed = studies::parse_study(text, study->file_name, catalog_from_registry(solver::ScenarioRegistry::builtin()));
+    if (parsed && parsed->calibrate) settings = parsed->calibrate;
+  }
+  if (settings) {
+    const double first = 1, last = static_cast<double>(history->back().iteration + 1);
+    for (std::size_t t = 0; t < settings->targets.size(); ++t) {
+      const studies::Target& target = settings->targets[t];
+      PlotLine simulated;
+      simulated.title = "simulated";
+      simulated.points = true;
+      for (const auto& e : *history) {
+        const auto r = nlohmann::json::parse(e.residuals_json, nullptr, false);
+        const bool ok = r.is_array() && t < r.size() && r[t].contains("simulated") && r[t]["simulated"].is_number();
+        simulated.x.push_back(static_cast<double>(e.iteration + 1));
+        simulated.y.push_back(ok ? r[t]["simulated"].get<double>() : std::nan(""));
+      }
+      const double sigma = target.sigma.value_or(0.0);
+      const DisplayUnit shown =
+          display_unit(target.unit, std::max(max_abs(simulated.y), std::abs(target.value) + sigma));
+      simulated.y = scaled(simulated.y, shown.factor);
+      PlotPanel panel;
+      panel.title = target.quantity;
+      panel.x_label = "evaluation";
+      panel.integer_x = true;
+      panel.padded = true;
+      panel.y_label = axis_label(target.quantity, shown.unit);
+      auto level = [&](const std::string& title, double v) {
+        PlotLine l;
+        l.title = title;
+        l.x = {first, last};
+        l.y = {v * shown.factor, v * shown.factor};
+        return l;
+      };
+      panel.lines.push_back(std::move(simulated));
+      panel.lines.push_back(level("measured", target.value));
+      if (sigma > 0) {
+        panel.lines.push_back(level("measured + sigma", target.value + sigma));
+        panel.lines.push_back(level("measured - sigma", target.value - sigma));
+      }
+      plot.panels.push_back(std::move(panel));
+    }
   }
   return plot;
 }

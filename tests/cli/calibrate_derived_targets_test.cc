@@ -1,13 +1,15 @@
 // `demcal calibrate` with a derived target (issue 20): a quantity that is an expression of
 // results of the target's own experiment and of a named one. Each evaluation runs the two
 // experiments once, the stored simulated value is the expression of the two points' stored
-// results, replicate values are combined by the documented rule, and a rerun costs nothing.
+// results, replicate values are combined by the documented rule, the calibration plot draws
+// each target against its measurement's band, and a rerun costs nothing.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -102,6 +104,16 @@ TEST_F(CalibrateDerivedTargets, EachEvaluationRunsBothExperimentsOnceAndStoresTh
     EXPECT_EQ(e.at("simulated_tensile_strength@slow / yield_stress").get<double>(),
               result(slow, "tensile_strength") / result(own, "yield_stress"));
   }
+
+  // The calibration plot draws each target against its measurement and sigma band.
+  const std::string svg = (dir_ / "calibration.svg").string();
+  auto plot = run_demcal("plot 1 -o " + svg + " --db " + db_);
+  ASSERT_EQ(plot.exit_status, 0) << plot.output;
+  std::ifstream in(svg);
+  const std::string drawn((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(drawn.find("tensile_strength@slow / yield_stress"), std::string::npos);
+  EXPECT_NE(drawn.find("youngs_modulus [GPa]"), std::string::npos) << "the target in engineering units";
+  EXPECT_NE(drawn.find("measured + sigma"), std::string::npos);
 
   auto rerun = run_demcal("calibrate --rerun 1 --jobs 2 --format json --db " + db_);
   ASSERT_EQ(rerun.exit_status, 0) << rerun.output;
