@@ -1,5 +1,7 @@
 #include "runner/command_support.h"
 
+#include <cmath>
+
 #include <pwd.h>
 #include <unistd.h>
 
@@ -99,7 +101,13 @@ std::string csv_quote(const std::string& s) {
 nlohmann::json cell_json(const Cell& cell) {
   struct Visitor {
     nlohmann::json operator()(std::monostate) const { return nullptr; }
-    nlohmann::json operator()(double v) const { return v; }
+    // A whole number (a count such as broken_rods, a 0/1 flag) is written as one: 328, not 328.0.
+    nlohmann::json operator()(double v) const {
+      if (std::isfinite(v) && v == std::trunc(v) && std::abs(v) < 9007199254740992.0) {
+        return static_cast<std::int64_t>(v);
+      }
+      return v;
+    }
     nlohmann::json operator()(std::int64_t v) const { return v; }
     nlohmann::json operator()(const std::string& v) const { return v; }
   };
@@ -109,18 +117,28 @@ nlohmann::json cell_json(const Cell& cell) {
 }  // namespace
 
 void print_table(std::ostream& out, const Table& table, const std::string& format) {
+  auto unit_of = [&](std::size_t c) { return c < table.units.size() ? table.units[c] : std::string(); };
+  auto header = [&](std::size_t c) {
+    const std::string unit = unit_of(c);
+    return unit.empty() || unit == "1" ? table.columns[c] : table.columns[c] + " [" + unit + "]";
+  };
   if (format == "json") {
+    nlohmann::json units = nlohmann::json::object();
+    for (std::size_t c = 0; c < table.columns.size(); ++c) {
+      if (!unit_of(c).empty()) units[table.columns[c]] = unit_of(c);
+    }
     nlohmann::json list = nlohmann::json::array();
     for (const auto& row : table.rows) {
       nlohmann::json object = nlohmann::json::object();
       for (std::size_t c = 0; c < table.columns.size() && c < row.size(); ++c) object[table.columns[c]] = cell_json(row[c]);
+      if (!units.empty()) object["units"] = units;
       list.push_back(std::move(object));
     }
     out << list.dump(2) << "\n";
     return;
   }
   if (format == "csv") {
-    for (std::size_t c = 0; c < table.columns.size(); ++c) out << (c ? "," : "") << csv_quote(table.columns[c]);
+    for (std::size_t c = 0; c < table.columns.size(); ++c) out << (c ? "," : "") << csv_quote(header(c));
     out << "\n";
     for (const auto& row : table.rows) {
       for (std::size_t c = 0; c < row.size(); ++c) out << (c ? "," : "") << csv_quote(cell_text(row[c], Digits::exact));
@@ -130,7 +148,8 @@ void print_table(std::ostream& out, const Table& table, const std::string& forma
   }
   std::vector<std::size_t> width(table.columns.size());
   std::vector<std::vector<std::string>> text;
-  for (std::size_t c = 0; c < table.columns.size(); ++c) width[c] = table.columns[c].size();
+  std::vector<std::string> headers;
+  for (std::size_t c = 0; c < table.columns.size(); ++c) headers.push_back(header(c)), width[c] = headers[c].size();
   for (const auto& row : table.rows) {
     std::vector<std::string> line;
     for (std::size_t c = 0; c < row.size() && c < width.size(); ++c) {
@@ -148,7 +167,7 @@ void print_table(std::ostream& out, const Table& table, const std::string& forma
     }
     out << line << "\n";
   };
-  print_line(table.columns);
+  print_line(headers);
   for (const auto& line : text) print_line(line);
 }
 

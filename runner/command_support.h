@@ -38,6 +38,9 @@ using Cell = std::variant<std::monostate, double, std::int64_t, std::string>;
 struct Table {
   std::vector<std::string> columns;
   std::vector<std::vector<Cell>> rows;
+  // Empty, or one per column ("" for none): the aligned table and csv write "name [unit]" in
+  // the header; json gives each row a "units" object of the columns that have one.
+  std::vector<std::string> units;
 };
 
 // How numbers are written, in one place for every command and the report. For people

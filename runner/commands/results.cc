@@ -7,6 +7,7 @@
 #include "runner/cli.h"
 #include "runner/command_support.h"
 #include "runner/commands/commands.h"
+#include "runner/plot_data.h"
 
 namespace demcal::runner {
 namespace {
@@ -52,12 +53,22 @@ int run_results(const ResultsOptions& o) {
   }
   Table table;
   table.columns = {"point", "state"};
-  for (const auto& p : parameter_names) table.columns.push_back(p);
-  for (const auto& r : result_names) table.columns.push_back(r);
+  table.units = {"", ""};
+  // Units: the parameters' as their scenario declares them, the results' as stored with them.
+  std::string scenario;
+  if (auto study = store->study(*id)) scenario = study->scenario;
+  for (const auto& p : parameter_names) table.columns.push_back(p), table.units.push_back(parameter_unit(scenario, p));
+  for (const auto& name : result_names) {
+    std::string unit;
+    for (const auto& r : *rows) {
+      if (const auto it = r.results.find(name); it != r.results.end() && unit.empty()) unit = it->second.unit;
+    }
+    table.columns.push_back(name), table.units.push_back(unit);
+  }
   // Failed points say why, in a last column that is there only when a point failed.
   bool any_error = false;
   for (const auto& r : *rows) any_error |= !r.error.empty();
-  if (any_error) table.columns.push_back("error");
+  if (any_error) table.columns.push_back("error"), table.units.push_back("");
   for (std::size_t i = 0; i < rows->size(); ++i) {
     const auto& r = (*rows)[i];
     std::vector<Cell> cells{r.point_id, std::string(db::to_string(r.state))};

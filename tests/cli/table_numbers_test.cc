@@ -54,7 +54,7 @@ class TableNumbers : public ::testing::Test {
     provenance.demcal_version = "test";
     provenance.dt = 1.2345678901234567e-8;
     provenance.wall_time_s = 2.718281828459045;
-    ASSERT_TRUE(store->complete(point_, me, {{"mean_cutting_force", kForce, "N/m"}}, provenance, "").ok());
+    ASSERT_TRUE(store->complete(point_, me, {{"mean_cutting_force", kForce, "N/m"}, {"broken_rods", 328.0, ""}}, provenance, "").ok());
 
     db::CalibrationRow calibration;
     calibration.study_id = receipt->study_id;
@@ -108,6 +108,11 @@ TEST_F(TableNumbers, ResultsCsvAndJsonKeepEveryDigit) {
   const auto rows = nlohmann::json::parse(json.output);
   EXPECT_EQ(rows.at(0).at("mean_cutting_force").get<double>(), kForce);
   EXPECT_EQ(rows.at(0).at("max_strain").get<double>(), kStrain);
+  // Issue 21: units in the csv header and beside the json values; whole numbers as integers.
+  EXPECT_NE(csv.output.find("mean_cutting_force [N/m]"), std::string::npos) << csv.output;
+  EXPECT_EQ(rows.at(0).at("units").at("mean_cutting_force"), "N/m") << json.output;
+  EXPECT_TRUE(rows.at(0).at("broken_rods").is_number_integer()) << "a stored 328.0 is written 328: " << json.output;
+  EXPECT_EQ(rows.at(0).at("broken_rods"), 328);
 }
 
 TEST_F(TableNumbers, ShowPrintsSixSignificantDigitsAndJsonEveryDigit) {
