@@ -15,7 +15,10 @@ class CellGrid {
  public:
   // Bins every particle into cells of edge >= min_cell [m]. The cell count is capped at
   // about 2 cells per particle (the edge grows instead) so that a fragment flying far away
-  // cannot blow the grid up.
+  // cannot blow the grid up; and when the particles' box would need more, the grid spans the
+  // bulk of them only (the central 95 % along each axis, widened by half that span each way)
+  // and the few outside fall into its border cells, so that the cells stay near min_cell and
+  // the rest are not all crowded into a handful of cells.
   // With a periodic y (periodic.h) the cells tile [origin, origin + L) exactly along y and the
   // candidates wrap around it (each neighbouring cell visited once, also when there are fewer
   // than 3 cells across the period).
@@ -35,6 +38,7 @@ class CellGrid {
 
  private:
   std::vector<std::uint32_t> scratch_;
+  std::vector<double> coordinate_scratch_;  // the trimmed extent's quantiles
 };
 
 template <class F>
