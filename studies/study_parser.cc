@@ -605,7 +605,7 @@ Calibration Parser::calibrate(const Study& study, const ScenarioSpec& s, const J
     std::optional<std::string> preset;
     ParamMap parameters;
   };
-  auto experiment_source = [&](const Json& t, const std::string& p) {
+  auto experiment_source = [&](const Json& t, const std::string& p, const char* what) {
     ExperimentSource e;
     const ScenarioSpec& ts = t.contains("scenario") ? scenario(t["scenario"], child(p, "scenario")) : s;
     e.spec = &ts;
@@ -641,7 +641,7 @@ Calibration Parser::calibrate(const Study& study, const ScenarioSpec& s, const J
       e.parameters = parameters(ts, t["parameters"], child(p, "parameters"));
       for (const FreeParameter& f : c.free) {
         if (e.parameters.count(f.name) != 0) {
-          refuse(child(child(p, "parameters"), f.name), f.name + " is free in " + fp + "; a target cannot fix it");
+          refuse(child(child(p, "parameters"), f.name), f.name + " is free in " + fp + "; " + what + " cannot fix it");
         }
       }
     }
@@ -663,7 +663,7 @@ Calibration Parser::calibrate(const Study& study, const ScenarioSpec& s, const J
       if (!word) refuse(p, "an experiment's name is a word of letters, digits and '_' (it is written result@" + name + ")");
       require_object(entry, p);
       check_keys(entry, p, {"scenario", "preset", "parameters", "note"});
-      ExperimentSource e = experiment_source(entry, p);
+      ExperimentSource e = experiment_source(entry, p, "an experiment");
       experiment_specs[name] = e.spec;
       c.experiments.push_back({name, e.spec->name, e.preset, std::move(e.parameters)});
     }
@@ -679,7 +679,7 @@ Calibration Parser::calibrate(const Study& study, const ScenarioSpec& s, const J
     const Json& t = require_object(targets[i], p);
     check_keys(t, p, {"quantity", "value", "sigma", "weight", "scenario", "preset", "parameters", "note"});
     Target target;
-    ExperimentSource own = experiment_source(t, p);
+    ExperimentSource own = experiment_source(t, p, "a target");
     const ScenarioSpec& ts = *own.spec;
     target.scenario = ts.name;
     target.preset = own.preset;

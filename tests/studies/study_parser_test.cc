@@ -244,7 +244,8 @@ TEST(StudyParser, DerivedTargetsAreRefusedWithTheRuleTheyBreak) {
   EXPECT_EQ(refusal(R"({"name": "c", "scenario": "cutting", "calibrate": {"free": {"friction": {"min": 0.1, "max": 1.0}},
       "experiments": {"thin": {"parameters": {"friction": 0.3}}}, "algorithm": "LN_BOBYQA",
       "targets": [{"quantity": "cutting_force@thin", "value": 1, "sigma": 1}]}})"),
-            "s.json: calibrate.experiments.thin.parameters.friction: friction is free in calibrate.free; a target cannot fix it");
+            "s.json: calibrate.experiments.thin.parameters.friction: friction is free in calibrate.free; an experiment cannot "
+            "fix it");
   EXPECT_EQ(refusal(R"({"name": "c", "scenario": "cutting", "calibrate": {"free": {"friction": {"min": 0.1, "max": 1.0}},
       "experiments": {"2mm": {}}, "algorithm": "LN_BOBYQA",
       "targets": [{"quantity": "cutting_force", "value": 1, "sigma": 1}]}})"),
