@@ -86,7 +86,17 @@ TEST_F(CalibrateDerivedTargets, EachEvaluationRunsBothExperimentsOnceAndStoresTh
 
   auto history = run_demcal("calibration 1 --format json --db " + db_);
   ASSERT_EQ(history.exit_status, 0) << history.output;
-  const auto h = nlohmann::json::parse(history.output).at("evaluations");
+  const auto summary = nlohmann::json::parse(history.output);
+  const auto h = summary.at("evaluations");
+  // calibration ID's analysis of the best point: the targets with their sigmas, and the
+  // parameter's uncertainty, here the modulus target's 1 GPa over the lattice's E / E_rod.
+  EXPECT_EQ(summary.at("best"), a.at("best"));
+  EXPECT_EQ(summary.at("targets").size(), 2u);
+  ASSERT_TRUE(summary.at("uncertainty").at("available").get<bool>()) << history.output;
+  const double sigma = summary.at("uncertainty").at("sigma").at("rod_modulus").get<double>();
+  EXPECT_GT(sigma, 1e9);
+  EXPECT_LT(sigma, 1.6e9);
+  EXPECT_EQ(a.at("uncertainty"), summary.at("uncertainty")) << "calibrate and calibration ID agree";
   ASSERT_EQ(h.size(), static_cast<std::size_t>(evaluations));
   for (const auto& e : h) {
     // The evaluation's two points: its own experiment (the preset's strain rate) and "slow".
