@@ -693,6 +693,10 @@ Calibration Parser::calibrate(const Study& study, const ScenarioSpec& s, const J
     auto expression = TargetExpression::parse(target.quantity, &why);
     if (!expression) refuse(child(p, "quantity"), "'" + target.quantity + "' " + why);
     target.expression = std::move(*expression);
+    if (target.expression.refs().empty()) {
+      refuse(child(p, "quantity"), "'" + target.quantity + "' reads no result: a target compares a simulated quantity "
+                                   "with a measurement");
+    }
     for (const ResultRef& ref : target.expression.refs()) {
       const ScenarioSpec* rs = &ts;
       if (!ref.experiment.empty()) {

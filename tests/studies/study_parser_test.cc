@@ -236,6 +236,9 @@ TEST(StudyParser, DerivedTargetsAreRefusedWithTheRuleTheyBreak) {
             "s.json: calibrate.targets[0].quantity: 'cutting_force /' at 16: expected a result name, a number or '(', got the end");
   EXPECT_EQ(refusal(head + R"({"quantity": "passive_force / cutting_force", "value": "0.6 N", "sigma": 1}]}})"),
             "s.json: calibrate.targets[0].value: '0.6 N' is a force, but passive_force / cutting_force is dimensionless");
+  EXPECT_EQ(refusal(head + R"({"quantity": "2 * 3", "value": 6, "sigma": 1}]}})"),
+            "s.json: calibrate.targets[0].quantity: '2 * 3' reads no result: a target compares a simulated quantity with a "
+            "measurement");
   EXPECT_EQ(refusal(head + R"({"quantity": "chip_compression", "value": [2.6, 2.4], "sigma": [0.1]}]}})"),
             "s.json: calibrate.targets[0].sigma: 1 sigmas for 2 replicate values: give one per value, or one for all");
   EXPECT_EQ(refusal(head + R"({"quantity": "chip_compression", "value": [2.6]}]}})"),
