@@ -436,7 +436,7 @@ int run_calibrations(const std::string& db, const std::string& format) {
     std::cerr << "demcal: " << list.error().message << "\n";
     return kExitUsage;
   }
-  Table table{{"calibration", "study", "algorithm", "state", "best_objective", "best", "stop"}, {}};
+  Table table{{"calibration", "study", "algorithm", "state", "best_objective", "best", "stop"}, {}, {}};
   for (const auto& c : *list) {
     table.rows.push_back({c.id, c.study_id, c.algorithm, std::string(db::to_string(c.state)),
                           c.best_objective ? Cell{*c.best_objective} : Cell{},
@@ -460,7 +460,7 @@ int run_calibration_history(const std::string& db, const std::string& id_text, c
   // Evaluations are numbered from 1, as the progress lines and the plot number them; csv and
   // json also carry the database's 0-based `iteration` (the key of calibration_evaluations).
   const bool for_programs = format != "table";
-  Table table{{"evaluation"}, {}};
+  Table table{{"evaluation"}, {}, {}};
   if (for_programs) table.columns.push_back("iteration");
   table.columns.push_back("start");
   table.columns.push_back("objective");

@@ -27,7 +27,7 @@ std::string kind_name(solver::ParamKind k) {
 int run_scenarios(const ScenariosOptions& o) {
   const auto& registry = solver::ScenarioRegistry::builtin();
   if (o.describe.empty()) {
-    Table table{{"scenario", "version", "description"}, {}};
+    Table table{{"scenario", "version", "description"}, {}, {}};
     for (const auto& e : registry.entries()) table.rows.push_back({e.name, e.version, e.description});
     print_table(std::cout, table, o.format);
     return kExitOk;
@@ -41,7 +41,7 @@ int run_scenarios(const ScenariosOptions& o) {
     return kExitUsage;
   }
   const auto scenario = entry->factory();
-  Table params{{"parameter", "unit", "kind", "default", "min", "max", "meaning"}, {}};
+  Table params{{"parameter", "unit", "kind", "default", "min", "max", "meaning"}, {}, {}};
   for (const auto& p : scenario->parameters()) {
     if (p.kind == solver::ParamKind::kChoice) {
       std::string choices;

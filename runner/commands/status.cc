@@ -40,7 +40,7 @@ int run_status(const StatusOptions& o) {
     studies = *all;
   }
   nlohmann::json list = nlohmann::json::array();
-  Table table{{"study", "name", "scenario", "queued", "running", "done", "failed", "cancelled", "total"}, {}};
+  Table table{{"study", "name", "scenario", "queued", "running", "done", "failed", "cancelled", "total"}, {}, {}};
   for (const auto& s : studies) {
     auto c = store->counts(s.id);
     if (!c) {
