@@ -65,10 +65,21 @@ class Parser {
     }
     return true;
   }
+  // Parentheses and unary minus nest; a bound keeps the recursion (and the evaluation stack,
+  // which holds at most one value per level plus one) small whatever the text.
+  static constexpr int kMaxNesting = 24;
+  bool deeper(std::string* error) {
+    if (++depth_ > kMaxNesting) {
+      --pos_;  // at the '(' or '-' that went one level too deep
+      return fail("nested more than " + std::to_string(kMaxNesting) + " deep", error);
+    }
+    return true;
+  }
   bool unary(std::string* error) {
     if (peek('-')) {
       ++pos_;
-      if (!unary(error)) return false;
+      if (!deeper(error) || !unary(error)) return false;
+      --depth_;
       emit(Op::kNegate);
       return true;
     }
@@ -80,9 +91,10 @@ class Parser {
     const char c = text_[pos_];
     if (c == '(') {
       ++pos_;
-      if (!expr(error)) return false;
+      if (!deeper(error) || !expr(error)) return false;
       if (!peek(')')) return fail("expected ')'", error);
       ++pos_;
+      --depth_;
       return true;
     }
     if (std::isdigit(static_cast<unsigned char>(c)) != 0 || c == '.') return number(error);
@@ -119,6 +131,7 @@ class Parser {
 
   std::string_view text_;
   std::size_t pos_ = 0;
+  int depth_ = 0;
   std::vector<TargetExpression::Instruction>& program_;
   std::vector<ResultRef>& refs_;
 };

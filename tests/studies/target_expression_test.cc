@@ -89,6 +89,16 @@ TEST(TargetExpression, SyntaxErrorsGiveThePosition) {
   EXPECT_EQ(parse_error("a % b"), "at 3: unexpected '%'");
 }
 
+TEST(TargetExpression, NestingIsBoundedSoThatNoTextCanExhaustTheStack) {
+  EXPECT_DOUBLE_EQ(parsed(std::string(24, '(') + "a" + std::string(24, ')')).evaluate({2}), 2);
+  EXPECT_EQ(parse_error(std::string(25, '(') + "a" + std::string(25, ')')), "at 25: nested more than 24 deep");
+  EXPECT_EQ(parse_error(std::string(100000, '-') + "a"), "at 25: nested more than 24 deep");
+  // A long flat sum keeps the evaluation stack at two values.
+  std::string sum = "a";
+  for (int k = 0; k < 1000; ++k) sum += " + a";
+  EXPECT_DOUBLE_EQ(parsed(sum).evaluate({1}), 1001);
+}
+
 TEST(UnitPowers, ReadsTheScenariosDeclaredUnitsAndWritesThemBack) {
   EXPECT_EQ(parse_unit_powers("N/m"), (UnitPowers{{"N", 1}, {"m", -1}}));
   EXPECT_EQ(parse_unit_powers("J/(kg K)"), (UnitPowers{{"J", 1}, {"K", -1}, {"kg", -1}}));
