@@ -36,7 +36,8 @@ TEST(NumberText, ExactReadsBackAsTheSameDouble) {
 
 Table one_row() {
   return Table{{"point", "mean_cutting_force", "seed", "state"},
-               {{std::int64_t{7}, 34.255909613505544, std::int64_t{123456789}, std::string("done")}}};
+               {{std::int64_t{7}, 34.255909613505544, std::int64_t{123456789}, std::string("done")}},
+               {}};
 }
 
 std::string printed(const Table& table, const std::string& format) {

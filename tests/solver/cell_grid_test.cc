@@ -32,7 +32,9 @@ void expect_complete(const std::set<std::pair<std::uint32_t, std::uint32_t>>& c,
   for (std::uint32_t i = 0; i < p.size(); ++i) {
     for (std::uint32_t j = i + 1; j < p.size(); ++j) {
       const double d = std::hypot(p.x[i] - p.x[j], p.y[i] - p.y[j], p.z[i] - p.z[j]);
-      if (d < cut) EXPECT_EQ(c.count({i, j}), 1u) << i << "-" << j << " at " << d;
+      if (d < cut) {
+        EXPECT_EQ(c.count({i, j}), 1u) << i << "-" << j << " at " << d;
+      }
     }
   }
 }
