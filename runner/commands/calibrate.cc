@@ -22,6 +22,7 @@
 #include "runner/commands/commands.h"
 #include "runner/mpi_backend.h"
 #include "runner/parallelism.h"
+#include "runner/plot_data.h"
 #include "runner/process_pool.h"
 #include "runner/scenario_catalog.h"
 #include "runner/study_submission.h"
@@ -490,10 +491,6 @@ int run_calibration_history(const std::string& db, const std::string& id_text, c
     table.rows.push_back(std::move(row));
   }
   table.columns.push_back("points");
-  if (format == "csv") {
-    print_table(std::cout, table, format);
-    return kExitOk;
-  }
 
   // The best point's analysis, from the stored study and history (no simulation): the targets
   // against their measurements, and the parameters' uncertainty.
@@ -513,6 +510,27 @@ int run_calibration_history(const std::string& db, const std::string& id_text, c
     } else {
       why = parsed ? "the stored study has no calibrate block" : parsed.error().message();
     }
+  }
+  // Units: the parameters' as their scenario declares them, the simulated targets' as parsed.
+  {
+    std::string scenario;
+    if (auto row = store->calibration(*id)) {
+      if (auto study_row = store->study(row->study_id)) scenario = study_row->scenario;
+    }
+    for (const std::string& column : table.columns) {
+      std::string unit;
+      if (std::find(names.begin(), names.end(), column) != names.end()) unit = parameter_unit(scenario, column);
+      if (settings && column.rfind("simulated_", 0) == 0) {
+        for (const auto& t : settings->targets) {
+          if ("simulated_" + t.quantity == column) unit = t.unit;
+        }
+      }
+      table.units.push_back(unit);
+    }
+  }
+  if (format == "csv") {
+    print_table(std::cout, table, format);
+    return kExitOk;
   }
   bool has_best = settings.has_value() && !best_x.empty();
   for (double x : best_x) has_best &= std::isfinite(x);
