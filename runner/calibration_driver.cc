@@ -375,18 +375,7 @@ CalibrationSummary run_calibration(const studies::Calibration& settings, Objecti
     summary.noise_replicates = noise.replicates;
     summary.target_noise = noise.target_noise;
     summary.objective_noise = noise.objective_noise;
-    // The stop's threshold: what the noise alone adds to the objective where the model meets
-    // the targets, sum_t w_t sigma_sim_t^2 (an improvement below it cannot be told from the
-    // noise). The objective's own spread at the start is no measure of that: it grows with
-    // the residuals there. Without per-target values (an objective that gives none), that
-    // spread is all there is.
-    bool per_target = noise.target_noise.size() == settings.targets.size() && !settings.targets.empty();
-    double floor = 0;
-    for (std::size_t t = 0; per_target && t < settings.targets.size(); ++t) {
-      per_target = std::isfinite(noise.target_noise[t]);
-      if (per_target) floor += settings.targets[t].residual_weight() * noise.target_noise[t] * noise.target_noise[t];
-    }
-    summary.noise_floor = per_target ? floor : noise.objective_noise.value_or(0.0);
+    summary.noise_floor = noise_floor(settings, noise);  // the stop's threshold
     d.objective_noise = summary.noise_floor;
     if (stopped_early) {
       for (auto& st : d.starts) st.stop_reason = "stopped" + (outcomes.front().error.empty() ? "" : ": " + outcomes.front().error);

@@ -56,4 +56,14 @@ NoiseSummary summarize_noise(const std::vector<std::vector<double>>& simulated, 
   return s;
 }
 
+double noise_floor(const studies::Calibration& settings, const NoiseSummary& noise) {
+  bool per_target = noise.target_noise.size() == settings.targets.size() && !settings.targets.empty();
+  double floor = 0;
+  for (std::size_t t = 0; per_target && t < settings.targets.size(); ++t) {
+    per_target = std::isfinite(noise.target_noise[t]);
+    if (per_target) floor += settings.targets[t].residual_weight() * noise.target_noise[t] * noise.target_noise[t];
+  }
+  return per_target ? floor : noise.objective_noise.value_or(0.0);
+}
+
 }  // namespace demcal::runner

@@ -22,4 +22,11 @@ struct NoiseSummary {
 // Needs two successful replicates; fewer give replicates < 2 and no numbers.
 NoiseSummary summarize_noise(const std::vector<std::vector<double>>& simulated, const std::vector<double>& objectives);
 
+// What the noise alone adds to the objective where the model meets the targets,
+// sum_t w_t target_noise_t^2: an improvement below it cannot be told from the noise. The
+// objective's own spread at the start is no measure of that (it grows with the residuals
+// there); it stands in only when the noise has no value for every target (an objective that
+// reports none). 0 without replicates.
+double noise_floor(const studies::Calibration& settings, const NoiseSummary& noise);
+
 }  // namespace demcal::runner

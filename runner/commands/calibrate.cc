@@ -123,12 +123,7 @@ StoredAnalysis analyse_history(const studies::Calibration& c, const std::vector<
   }
   if (replicates > 0) {
     a.noise = summarize_noise(replicate_targets, replicate_objectives);
-    bool per_target = a.noise.target_noise.size() == c.targets.size();
-    for (std::size_t t = 0; per_target && t < c.targets.size(); ++t) {
-      per_target = std::isfinite(a.noise.target_noise[t]);
-      if (per_target) a.noise_floor += c.targets[t].residual_weight() * a.noise.target_noise[t] * a.noise.target_noise[t];
-    }
-    if (!per_target) a.noise_floor = a.noise.objective_noise.value_or(0.0);
+    a.noise_floor = noise_floor(c, a.noise);
   }
   a.sensitivity = estimate_sensitivity(c, samples, best_x);
   a.uncertainty = estimate_uncertainty(c, a.sensitivity, best_x, a.noise.target_noise);
