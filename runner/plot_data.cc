@@ -11,8 +11,7 @@
 #include "db/series_file.h"
 #include "runner/command_support.h"
 #include "runner/display_units.h"
-#include "runner/scenario_catalog.h"
-#include "studies/study_parser.h"
+#include "runner/study_submission.h"
 #include "solver/scenarios/scenario_registry.h"
 
 namespace demcal::runner {
@@ -277,21 +276,20 @@ std::variant<Plot, std::string> calibration_plot(db::Store& store, std::int64_t 
 
   // One panel per target: the simulated value of each evaluation against the measurement as a
   // line with its 1-sigma band, in the target's engineering unit.
-  std::optional<studies::Calibration> settings;
-  if (study) {
-    const std::string text = !calibration->settings_json.empty() ? calibration->settings_json : study->submitted_text;
-    auto parsed = studies::parse_study(text, study->file_name, catalog_from_registry(solver::ScenarioRegistry::builtin()));
-    if (parsed && parsed->calibrate) settings = parsed->calibrate;
-  }
+  const std::optional<studies::Calibration> settings =
+      study ? stored_calibration_settings(*calibration, *study, nullptr) : std::nullopt;
   if (settings) {
     const double first = 1, last = static_cast<double>(history->back().iteration + 1);
+    std::vector<nlohmann::json> residuals;  // each evaluation's, parsed once
+    for (const auto& e : *history) residuals.push_back(nlohmann::json::parse(e.residuals_json, nullptr, false));
     for (std::size_t t = 0; t < settings->targets.size(); ++t) {
       const studies::Target& target = settings->targets[t];
       PlotLine simulated;
       simulated.title = "simulated";
       simulated.points = true;
-      for (const auto& e : *history) {
-        const auto r = nlohmann::json::parse(e.residuals_json, nullptr, false);
+      for (std::size_t k = 0; k < history->size(); ++k) {
+        const auto& e = (*history)[k];
+        const nlohmann::json& r = residuals[k];
         const bool ok = r.is_array() && t < r.size() && r[t].contains("simulated") && r[t]["simulated"].is_number();
         simulated.x.push_back(static_cast<double>(e.iteration + 1));
         simulated.y.push_back(ok ? r[t]["simulated"].get<double>() : std::nan(""));

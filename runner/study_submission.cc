@@ -41,6 +41,15 @@ std::string named_values(const solver::ParameterSet& set, const std::vector<std:
 
 }  // namespace
 
+std::optional<studies::Calibration> stored_calibration_settings(const db::CalibrationRow& calibration,
+                                                                const db::StudyRow& study, std::string* why) {
+  const std::string& text = !calibration.settings_json.empty() ? calibration.settings_json : study.submitted_text;
+  auto parsed = studies::parse_study(text, study.file_name, catalog_from_registry(solver::ScenarioRegistry::builtin()));
+  if (parsed && parsed->calibrate) return parsed->calibrate;
+  if (why != nullptr) *why = parsed ? "the stored study has no calibrate block" : parsed.error().message();
+  return std::nullopt;
+}
+
 std::variant<PreparedStudy, InputError> prepare_study(const std::string& path,
                                                        const solver::ScenarioRegistry& registry) {
   const studies::Catalog catalog = catalog_from_registry(registry);

@@ -32,6 +32,12 @@ struct InputError {
   std::string message;
 };
 
+// A stored calibration's settings, read again from the text it ran with (its resumed
+// settings, else its study's submitted file) against the built-in scenarios; nullopt and *why
+// when that text no longer parses or has no calibrate block.
+std::optional<studies::Calibration> stored_calibration_settings(const db::CalibrationRow& calibration,
+                                                                const db::StudyRow& study, std::string* why);
+
 // Reads and validates the file; nothing is written.
 std::variant<PreparedStudy, InputError> prepare_study(const std::string& path,
                                                        const solver::ScenarioRegistry& registry);

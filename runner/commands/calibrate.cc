@@ -491,37 +491,27 @@ int run_calibration_history(const std::string& db, const std::string& id_text, c
   // against their measurements, and the parameters' uncertainty.
   std::optional<studies::Calibration> settings;
   std::vector<double> best_x;
-  std::string why;
+  std::string why, scenario;
   if (auto row = store->calibration(*id)) {
-    auto study_row = store->study(row->study_id);
-    const std::string text = !row->settings_json.empty() ? row->settings_json : study_row ? study_row->submitted_text : "";
-    const studies::Catalog catalog = catalog_from_registry(solver::ScenarioRegistry::builtin());
-    if (auto parsed = studies::parse_study(text, study_row ? study_row->file_name : "", catalog); parsed && parsed->calibrate) {
-      settings = parsed->calibrate;
-      const auto best = nlohmann::json::parse(row->best_parameters_json, nullptr, false);
-      for (const auto& f : settings->free) {
-        best_x.push_back(best.is_object() && best.contains(f.name) ? best[f.name].get<double>() : std::nan(""));
-      }
-    } else {
-      why = parsed ? "the stored study has no calibrate block" : parsed.error().message();
+    if (auto study_row = store->study(row->study_id)) {
+      scenario = study_row->scenario;
+      settings = stored_calibration_settings(*row, *study_row, &why);
+    }
+    const auto best = nlohmann::json::parse(row->best_parameters_json, nullptr, false);
+    for (const auto& f : settings ? settings->free : std::vector<studies::FreeParameter>{}) {
+      best_x.push_back(best.is_object() && best.contains(f.name) ? best[f.name].get<double>() : std::nan(""));
     }
   }
   // Units: the parameters' as their scenario declares them, the simulated targets' as parsed.
-  {
-    std::string scenario;
-    if (auto row = store->calibration(*id)) {
-      if (auto study_row = store->study(row->study_id)) scenario = study_row->scenario;
-    }
-    for (const std::string& column : table.columns) {
-      std::string unit;
-      if (std::find(names.begin(), names.end(), column) != names.end()) unit = parameter_unit(scenario, column);
-      if (settings && column.rfind("simulated_", 0) == 0) {
-        for (const auto& t : settings->targets) {
-          if ("simulated_" + t.quantity == column) unit = t.unit;
-        }
+  for (const std::string& column : table.columns) {
+    std::string unit;
+    if (std::find(names.begin(), names.end(), column) != names.end()) unit = parameter_unit(scenario, column);
+    if (settings && column.rfind("simulated_", 0) == 0) {
+      for (const auto& t : settings->targets) {
+        if ("simulated_" + t.quantity == column) unit = t.unit;
       }
-      table.units.push_back(unit);
     }
+    table.units.push_back(unit);
   }
   if (format == "csv") {
     print_table(std::cout, table, format);
