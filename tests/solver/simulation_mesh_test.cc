@@ -145,21 +145,5 @@ TEST(SimulationMesh, AFreelySpinningSphereStopsSlidingInAnObliqueImpactAndKeepsM
   // leaves the book unbooked (docs/validation.md, known defects).
 }
 
-TEST(SimulationMesh, SphereRotationNoneRefusesBeamBondsAndRollingResistance) {
-  SimulationOptions o;
-  o.sphere_rotation = false;
-  o.rods.bond_model = BondModel::kBeam;
-  auto e = validate(o);
-  ASSERT_TRUE(e.has_value());
-  EXPECT_EQ(e->names, (std::vector<std::string>{"sphere_rotation", "bond_model"}));
-  o.rods.bond_model = BondModel::kRod;
-  o.contact.sphere_rolling_friction = 0.1;
-  e = validate(o);
-  ASSERT_TRUE(e.has_value());
-  EXPECT_EQ(e->names, (std::vector<std::string>{"sphere_rotation", "sphere_rolling_friction"}));
-  o.contact.sphere_rolling_friction = 0;
-  EXPECT_FALSE(validate(o).has_value());
-}
-
 }  // namespace
 }  // namespace demcal::solver

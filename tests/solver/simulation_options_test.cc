@@ -31,6 +31,22 @@ TEST(SimulationOptions, MaxStrainBelowYieldStrainIsRefusedNamingBoth) {
   EXPECT_EQ(e.message(), "max_strain, yield_strain: max_strain = 0.002 must exceed yield_strain = 0.00285");
 }
 
+TEST(SimulationOptions, SphereRotationNoneRefusesBeamBondsAndRollingResistance) {
+  SimulationOptions o;
+  o.sphere_rotation = false;
+  o.rods.bond_model = BondModel::kBeam;
+  auto e = validate(o);
+  ASSERT_TRUE(e.has_value());
+  EXPECT_EQ(e->names, (std::vector<std::string>{"sphere_rotation", "bond_model"}));
+  o.rods.bond_model = BondModel::kRod;
+  o.contact.sphere_rolling_friction = 0.1;
+  e = validate(o);
+  ASSERT_TRUE(e.has_value());
+  EXPECT_EQ(e->names, (std::vector<std::string>{"sphere_rotation", "sphere_rolling_friction"}));
+  o.contact.sphere_rolling_friction = 0;
+  EXPECT_FALSE(validate(o).has_value());
+}
+
 TEST(SimulationOptions, ZeroDensityIsRefused) {
   SimulationOptions o;
   o.material.density = 0;
