@@ -10,6 +10,7 @@
 #include "solver/mesh.h"
 #include "solver/packing_fcc.h"
 #include "solver/rigid_body.h"
+#include "solver/scenarios/chip_flow.h"
 #include "solver/scenarios/scenario_support.h"
 
 namespace demcal::solver {
@@ -114,7 +115,8 @@ std::vector<std::pair<std::string, std::string>> cutting_rig_results() {
   std::vector<std::pair<std::string, std::string>> results = {
       {"cutting_force", "N/m"}, {"passive_force", "N/m"}, {"cutting_force_at_width", "N"},
       {"passive_force_at_width", "N"}, {"steady_window_start", "m"}, {"steady_window_end", "m"},
-      {"chip_thickness", "m"}, {"chip_compression", ""}, {"chip_largest_piece_share", ""},
+      {"chip_thickness", "m"}, {"chip_compression", ""}, {"chip_flow_compression", ""},
+      {"chip_thickness_on_face", "m"}, {"chip_largest_piece_share", ""},
       {"rake_face_normal_force", "N/m"}, {"rake_face_friction_force", "N/m"}, {"rake_face_friction_ratio", ""},
       {"rake_face_slip_share", ""}, {"rake_face_passive_force", "N/m"}, {"edge_flank_passive_force", "N/m"},
       {"max_temperature_rise", "K"}};
@@ -233,6 +235,12 @@ ScenarioResult run_cutting_rig(const ParamValues& v, const RunContext& context, 
   constexpr int kChipSamples = 11;  // chip thickness samples over the steady window (cutting_rig.h)
   int chip_samples_taken = 0;
   std::vector<double> chip_samples;
+  // The chip's thickness and flow (chip_flow.h), at every series sample of the window: the
+  // spheres that have risen above the original top, between 2 h and the rake face's end up
+  // the face and at most the face's length out of it.
+  ChipFlowTally chip_tally;
+  std::vector<unsigned char> in_chip(workpiece, 0);
+  const ChipFlowWindow chip_window{2 * h, rake_length, rake_length};
   const double nrx = std::cos(alpha), nrz = std::sin(alpha), drx = -std::sin(alpha), drz = std::cos(alpha);
 
   const double tip_z0 = tip0.z() + edge.z();
@@ -254,6 +262,7 @@ ScenarioResult run_cutting_rig(const ParamValues& v, const RunContext& context, 
     put(o, probe_peak), put(o, fc_sum), put(o, fp_sum), put(o, window_steps), put(o, tip_drop), put(o, depth_now);
     put(o, chip_samples_taken), put(o, chip_samples);
     put(o, rake_normal_sum), put(o, rake_friction_sum), put(o, rake_fp_sum), put(o, other_fp_sum), put(o, slip_samples);
+    put(o, chip_tally.spheres), put(o, chip_tally.along_speed), put<std::int64_t>(o, chip_tally.samples);
   };
   checkpoint.load_state = [&](std::istream& i) {
     using checkpoint::get;
@@ -264,6 +273,8 @@ ScenarioResult run_cutting_rig(const ParamValues& v, const RunContext& context, 
     int taken1 = 0;
     double rn1 = 0, rf1 = 0, rp1 = 0, op1 = 0;
     std::vector<double> slip1;
+    ChipFlowTally tally1;
+    std::int64_t tally_samples = 0;
     if (!(get(i, t1) && get(i, d1) && get(i, c1) && get(i, p1) && get(i, z1) && get(i, n_probes)) ||
         n_probes != probe_series.size()) {
       return false;
@@ -273,7 +284,8 @@ ScenarioResult run_cutting_rig(const ParamValues& v, const RunContext& context, 
       if (!get(i, series)) return false;
     }
     if (!(get(i, peak1) && get(i, fc1) && get(i, fp1) && get(i, window1) && get(i, drop1) && get(i, depth1) &&
-          get(i, taken1) && get(i, chip1) && get(i, rn1) && get(i, rf1) && get(i, rp1) && get(i, op1) && get(i, slip1))) {
+          get(i, taken1) && get(i, chip1) && get(i, rn1) && get(i, rf1) && get(i, rp1) && get(i, op1) && get(i, slip1) &&
+          get(i, tally1.spheres) && get(i, tally1.along_speed) && get(i, tally_samples))) {
       return false;
     }
     ts = std::move(t1), travel = std::move(d1), fc_series = std::move(c1), fp_series = std::move(p1);
@@ -281,6 +293,8 @@ ScenarioResult run_cutting_rig(const ParamValues& v, const RunContext& context, 
     fc_sum = fc1, fp_sum = fp1, window_steps = window1, tip_drop = drop1, depth_now = depth1;
     chip_samples_taken = taken1, chip_samples = std::move(chip1);
     rake_normal_sum = rn1, rake_friction_sum = rf1, rake_fp_sum = rp1, other_fp_sum = op1, slip_samples = std::move(slip1);
+    chip_tally = tally1;
+    chip_tally.samples = static_cast<long>(tally_samples);
     return true;
   };
   if (checkpoint.resume(sim)) tool = &sim->bodies().front();
@@ -347,6 +361,13 @@ ScenarioResult run_cutting_rig(const ParamValues& v, const RunContext& context, 
       if (std::abs(centre_speed) > 0) slip_samples.push_back(contact_speed / centre_speed);
     }
     if (sim->steps() % sample_every != 0) return;
+    if (tip_x >= window_lo && tip_x <= window_hi) {
+      for (std::uint32_t i = 0; i < workpiece; ++i) in_chip[i] = p.z[i] > z_top ? 1 : 0;
+      const Eigen::Vector3d tool_v = tool->velocity_at(Eigen::Vector3d(tip_x, 0.5 * (y_lo + y_hi), tip_z));
+      chip_tally.add({tip_x, tip_z, drx, drz, nrx, nrz}, chip_window, std::span(p.x.data(), workpiece),
+                     std::span(p.z.data(), workpiece), std::span(p.vx.data(), workpiece),
+                     std::span(p.vz.data(), workpiece), in_chip, tool_v.x(), tool_v.z());
+    }
     ts.push_back(t);
     travel.push_back(tip_x - tip_x0);
     fc_series.push_back(fc);
@@ -360,7 +381,11 @@ ScenarioResult run_cutting_rig(const ParamValues& v, const RunContext& context, 
   };
   const LoopOutcome outcome = loop.run();
   if (!outcome.ok) return outcome.error;
-  const double chip_thickness = percentile(chip_samples, 0.5);
+  const double chip_thickness_on_face = percentile(chip_samples, 0.5);
+  // A sphere's share of the cut's plane: its packing volume over the slice's width.
+  const double area_per_sphere = 4.0 / 3.0 * std::numbers::pi * r * r * r / block.packing_fraction / slice_width;
+  const double chip_thickness = chip_tally.thickness(chip_window, area_per_sphere).value_or(0.0);
+  const double chip_flow_compression = chip_tally.flow_compression(speed).value_or(0.0);
 
   const Particles& p = sim->particles();
   double max_rise = 0;
@@ -390,6 +415,8 @@ ScenarioResult run_cutting_rig(const ParamValues& v, const RunContext& context, 
                  {"steady_window_end", window_hi, "m"},
                  {"chip_thickness", chip_thickness, "m"},
                  {"chip_compression", chip_thickness / h, ""},
+                 {"chip_flow_compression", chip_flow_compression, ""},
+                 {"chip_thickness_on_face", chip_thickness_on_face, "m"},
                  {"chip_largest_piece_share", largest_share, ""},
                  {"rake_face_normal_force", rake_normal, "N/m"},
                  {"rake_face_friction_force", rake_friction, "N/m"},

@@ -23,10 +23,17 @@
 // workpiece length (the window is reported). Over the last ~1.2 mm of the cut the uncut layer
 // ahead of the tool shears off along the cutting plane as one block (an end effect of the free
 // far end), so the window must close before that: workpieces shorter than about 3 mm for
-// h = 0.4 mm do not reach a steady state. Chip: the cut layer's spheres that lie on the rake
-// face at 11 evenly spaced tip positions over the window; at each, their 95th-percentile
-// distance from the rake face plus a radius; chip_thickness = the median of those 11;
-// chip_compression = chip_thickness / depth_of_cut;
+// h = 0.4 mm do not reach a steady state. Chip (chip_flow.h), tallied at every series sample
+// of the window: the workpiece's spheres that have risen above the original top and lie
+// between 2 h and the face's 4 h + 2 r up the face and at most 4 h + 2 r out of it.
+// chip_thickness = their mean number times a sphere's share of the cut's plane (its packing
+// volume over the slice's width) over the window's length: the material's thickness, voids not
+// counted; chip_compression = chip_thickness / depth_of_cut; chip_flow_compression = v_c over
+// their mean speed up the face relative to the tool (mass conservation). Both are 0 when no
+// chip reached the window. The older geometric measure, chip_thickness_on_face: at 11 evenly
+// spaced tip positions the 95th-percentile distance from the rake face, plus a radius, of the
+// cut layer's spheres beside the face; the median of the 11 (it reads a curling chip's curl
+// and a serrated chip's voids as thickness, docs/validation.md "cutting");
 // chip_largest_piece_share = the share of the cut layer's spheres (behind the tip at the end)
 // held together by intact rods in one piece.
 // The tool's loads by face (the diagnosis of the passive force's sign, docs/validation.md

@@ -20,11 +20,11 @@ const ScenarioRegistry& ScenarioRegistry::builtin() {
     r.add({"charpy", "Charpy V-notch impact test: a striker of its own mass breaks a notched bar on two anvils", "3",
            [] { return std::make_unique<CharpyScenario>(); }});
     // cutting 3, cutting_elastic_tool 3: the tool's load by face and the rake face's slip
-    // among the results.
-    r.add({"cutting", "orthogonal cutting of a workpiece by a rigid tool at a depth of cut and cutting speed", "3",
+    // among the results. 4: the chip compression by mass conservation (chip_flow.h).
+    r.add({"cutting", "orthogonal cutting of a workpiece by a rigid tool at a depth of cut and cutting speed", "4",
            [] { return std::make_unique<CuttingScenario>(); }});
     r.add({"cutting_elastic_tool",
-           "orthogonal cutting with the tool on a rotational spring-damper, co-simulated with its own integrator", "3",
+           "orthogonal cutting with the tool on a rotational spring-damper, co-simulated with its own integrator", "4",
            [] { return std::make_unique<CuttingElasticToolScenario>(); }});
     return r;
   }();
