@@ -53,3 +53,11 @@ endif()
 # The layering rule as a test too, so a violation shows in ctest's summary.
 add_test(NAME layering.solver_studies_db_include_only_what_they_may
          COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-layering.sh ${PROJECT_SOURCE_DIR})
+
+# Issue 21: examples/python/read_study.py (pandas, h5py) against a two-point tensile study that
+# the built demcal makes, its output checked against demcal's own readers, and docs/python.md's
+# blocks against the script. Debian's python3, which has python3-pandas and python3-h5py.
+add_test(NAME python.read_study_example_reads_results_series_and_snapshots
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/examples/read_study_test.py
+                 --demcal $<TARGET_FILE:demcal> --source ${PROJECT_SOURCE_DIR})
+set_tests_properties(python.read_study_example_reads_results_series_and_snapshots PROPERTIES TIMEOUT 120)
