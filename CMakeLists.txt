@@ -114,6 +114,57 @@ add_subdirectory(studies)
 add_subdirectory(db)
 add_subdirectory(runner)
 
+# ---- install and package (issue 21) ----------------------------------------------------
+# `cmake --install build/release` (prefix /usr/local, or --prefix DIR) puts demcal on the PATH
+# and the example studies, the docs and the Python example in share/doc/demcal, laid out as
+# in the repository (README.md, docs/, studies/examples/, examples/python/), so every relative
+# link of the README and the docs still resolves there. `cpack -G DEB` in the build folder
+# packs the same files for /usr as build/release/demcal_<version>_<arch>.deb.
+include(GNUInstallDirs)
+# Installing and packing need the demcal binary only: cpack (and `make install`) do not first
+# build every test and benchmark. Build demcal before: cmake --build build/release --target demcal.
+set(CMAKE_SKIP_INSTALL_ALL_DEPENDENCY ON)
+# The build links HDF5 and MPI from folders outside the linker's defaults (Debian's
+# hdf5/serial, openmpi/lib; a cluster's own MPI under /opt): the installed binary keeps those
+# folders in its RUNPATH, as the build tree's does, instead of losing them at install.
+set_target_properties(demcal PROPERTIES INSTALL_RPATH_USE_LINK_PATH ON)
+install(TARGETS demcal RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/docs)
+install(FILES studies/study.schema.json DESTINATION ${CMAKE_INSTALL_DOCDIR}/studies)
+install(DIRECTORY studies/examples/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/studies/examples
+        FILES_MATCHING PATTERN "*.json")
+install(DIRECTORY examples/python/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/examples/python
+        FILES_MATCHING PATTERN "*.py")
+
+set(DEMCAL_PACKAGE_MAINTAINER "demcal maintainers <maintainers@users.noreply.demcal.example>"
+    CACHE STRING "Maintainer field of the Debian package (cpack -G DEB)")
+set(CPACK_PACKAGE_NAME demcal)
+set(CPACK_PACKAGE_VENDOR "demcal maintainers")
+set(CPACK_PACKAGE_CONTACT "${DEMCAL_PACKAGE_MAINTAINER}")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "${PROJECT_DESCRIPTION}")
+string(CONCAT CPACK_PACKAGE_DESCRIPTION  # the Debian control file's lines stay under 80 columns
+  "demcal runs parameter studies and calibrations of a Discrete Element Method\n"
+  "model of metal cutting: a workpiece of spheres joined by elastic-plastic rods\n"
+  "that yield, harden and break, checked in virtual tensile, Charpy and orthogonal\n"
+  "cutting experiments and tuned with NLopt until simulation and measurement agree.\n"
+  "Results go to an SQLite database with one HDF5 file per point; a study spreads\n"
+  "over the nodes of a cluster through MPI (demcal run --mpi).")
+set(CPACK_PACKAGE_DIRECTORY ${CMAKE_BINARY_DIR})  # the .deb lands in the build folder, wherever cpack runs
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)           # demcal_<version>_<arch>.deb
+set(CPACK_DEBIAN_PACKAGE_MAINTAINER "${DEMCAL_PACKAGE_MAINTAINER}")
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_PACKAGE_PRIORITY optional)
+# Depends: dpkg-shlibdeps (dpkg-dev) reads the libraries the binary links (libhdf5, libsqlite3,
+# libnlopt-cxx, libgomp, libopenmpi, libc, libstdc++) and names their Debian packages.
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "gnuplot-nox")  # demcal plot and demcal report
+if(DEMCAL_WITH_MPI)
+  string(APPEND CPACK_DEBIAN_PACKAGE_RECOMMENDS ", openmpi-bin")  # mpirun, for demcal run --mpi
+endif()
+set(CPACK_DEBIAN_PACKAGE_SUGGESTS "python3-pandas, python3-h5py")  # examples/python, docs/python.md
+include(CPack)
+
 if(DEMCAL_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

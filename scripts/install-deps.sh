@@ -19,6 +19,7 @@ packages=(
   gnuplot-nox            # runner: demcal plot / report draw their SVG and PNG plots with gnuplot
   python3-h5py           # tests: the snapshot acceptance check reads HDF5 behind the XDMF file; examples/python
   python3-pandas         # examples/python/read_study.py (docs/python.md) and its test
+  file                   # cpack -G DEB: CPack finds the ELF files to hand to dpkg-shlibdeps (dpkg-dev, from build-essential)
   chromium               # tests: the report page is loaded in headless chromium (no JS errors)
   fonts-dejavu-core      # plots and report screenshots: the font gnuplot and the page name
   libopenmpi-dev         # runner: the MPI back end (demcal run --mpi), MPI C API

@@ -54,6 +54,13 @@ endif()
 add_test(NAME layering.solver_studies_db_include_only_what_they_may
          COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-layering.sh ${PROJECT_SOURCE_DIR})
 
+# Issue 21: `cmake --install` into a temporary prefix gives a demcal that runs from there, with
+# the example studies and the docs under share/doc/demcal (a CMake script: no network, seconds).
+add_test(NAME install.into_a_temporary_prefix_runs_demcal_version
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DVERSION=${PROJECT_VERSION}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.cmake)
+set_tests_properties(install.into_a_temporary_prefix_runs_demcal_version PROPERTIES TIMEOUT 120)
+
 # Issue 21: examples/python/read_study.py (pandas, h5py) against a two-point tensile study that
 # the built demcal makes, its output checked against demcal's own readers, and docs/python.md's
 # blocks against the script. Debian's python3, which has python3-pandas and python3-h5py.
