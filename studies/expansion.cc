@@ -142,15 +142,22 @@ std::vector<Point> expand(const Study& study) {
   return points;
 }
 
-std::vector<Experiment> calibration_experiments(const Study& study, const std::vector<double>& free_values) {
+std::vector<Experiment> calibration_experiments(const Study& study, const std::vector<double>& free_values,
+                                                Fidelity fidelity) {
   std::vector<Experiment> experiments;
   if (!study.calibrate) return experiments;
   const Calibration& c = *study.calibrate;
+  const CheapFidelity* cheap =
+      fidelity == Fidelity::cheap && c.cheap_fidelity ? &*c.cheap_fidelity : nullptr;
   std::map<std::string, std::size_t> by_config;  // canonical form -> experiment index
-  auto experiment = [&](const std::string& scenario, const std::optional<std::string>& preset,
+  auto experiment = [&](const std::string& scenario, std::optional<std::string> preset,
                         const ParamMap& over) -> Experiment& {
     ParamMap m = study.parameters;
     for (const auto& [name, v] : over) m[name] = v;
+    if (cheap != nullptr) {
+      if (cheap->preset) preset = cheap->preset;
+      for (const auto& [name, v] : cheap->parameters) m[name] = v;
+    }
     for (std::size_t f = 0; f < c.free.size() && f < free_values.size(); ++f) m[c.free[f].name] = free_values[f];
     const std::string key = canonical_config(scenario, preset, m);
     auto [it, inserted] = by_config.emplace(key, experiments.size());

@@ -39,6 +39,9 @@ struct Experiment {
 // experiment (a bare name) or a named one (name@experiment), and reads of the same scenario,
 // preset and parameters share one experiment. Precondition: study.calibrate is set and
 // free_values.size() == calibrate->free.size().
-std::vector<Experiment> calibration_experiments(const Study& study, const std::vector<double>& free_values);
+// With Fidelity::cheap (calibrate->cheap_fidelity set), every experiment takes the cheap
+// fidelity's preset, when it names one, and its parameters over the experiment's own.
+std::vector<Experiment> calibration_experiments(const Study& study, const std::vector<double>& free_values,
+                                                Fidelity fidelity = Fidelity::expensive);
 
 }  // namespace demcal::studies

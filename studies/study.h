@@ -138,6 +138,21 @@ struct NoiseEstimate {
   double perturbation = 1e-9;  // in the scaled variables (a share of each parameter's box), (0, 1e-3]
 };
 
+// Which of a multi-fidelity calibration's two models an experiment runs on: `expensive` is the
+// study's own configuration (every single-fidelity calibration runs on it), `cheap` the same
+// experiments with CheapFidelity laid over them.
+enum class Fidelity { expensive, cheap };
+
+// The cheap model of a multi-fidelity calibration (calibrate.cheap_fidelity): every experiment
+// (each target's own and each named one) with `preset` instead of its own, when given, and
+// `parameters` over its own parameters (the free parameters over all, as always). E.g. the
+// quick preset beside the paper one, or the same preset at a coarser particle_radius.
+struct CheapFidelity {
+  std::optional<std::string> preset;
+  ParamMap parameters;
+  std::string note;  // free text
+};
+
 // The optimizer's settings; field names and meanings follow NLopt's (runner/ maps them).
 struct Calibration {
   std::vector<FreeParameter> free;  // file order = the optimizer's variable order
@@ -158,7 +173,14 @@ struct Calibration {
   // evaluations run together, one per live start per round. Local algorithms only.
   int starts = 1;
   std::optional<NoiseEstimate> noise;  // absent: no replicates, no noise-aware stop
+  // Multi-fidelity (aggressive space mapping, runner/calibration_space_mapping.h): set, the
+  // NLopt search (algorithm, max_evaluations, tolerances) runs on the cheap model, and at most
+  // `max_expensive_evaluations` runs of the study's own configuration correct its bias.
+  std::optional<CheapFidelity> cheap_fidelity;
+  int max_expensive_evaluations = 10;  // 1 .. kMaxExpensiveEvaluations; only with cheap_fidelity
 };
+
+inline constexpr int kMaxExpensiveEvaluations = 1000;
 
 inline constexpr int kMaxCalibrationStarts = 64;
 inline constexpr int kMaxNoiseReplicates = 64;

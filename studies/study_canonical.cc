@@ -115,6 +115,13 @@ std::string calibration(const Calibration& c) {
     m["noise"] = object({{"perturbation", format_number(c.noise->perturbation)},
                          {"replicates", std::to_string(c.noise->replicates)}});
   }
+  if (c.cheap_fidelity) {  // absent for a single fidelity: older canonical texts stay
+    Members fm{{"parameters", canonical_json(c.cheap_fidelity->parameters)}};
+    if (c.cheap_fidelity->preset) fm["preset"] = json_quote(*c.cheap_fidelity->preset);
+    if (!c.cheap_fidelity->note.empty()) fm["note"] = json_quote(c.cheap_fidelity->note);
+    m["cheap_fidelity"] = object(fm);
+    m["max_expensive_evaluations"] = std::to_string(c.max_expensive_evaluations);
+  }
   return object(m);
 }
 

@@ -103,6 +103,7 @@ class Parser {
   void claim(const std::string& name, const std::string& path);
   void repeat(Study& study, const ScenarioSpec& s, const Json& j);
   Calibration calibrate(const Study& study, const ScenarioSpec& s, const Json& j);
+  void cheap_fidelity(Calibration& c, const Study& study, const ScenarioSpec& s, const Json& j) const;
 
   std::string file_;
   const Catalog& catalog_;
@@ -546,7 +547,8 @@ Calibration Parser::calibrate(const Study& study, const ScenarioSpec& s, const J
   const std::string path = "calibrate";
   require_object(j, path);
   check_keys(j, path, {"free", "targets", "experiments", "algorithm", "local_algorithm", "max_evaluations", "max_time",
-                       "f_tolerance", "x_tolerance", "stop_value", "population", "seed", "starts", "noise"});
+                       "f_tolerance", "x_tolerance", "stop_value", "population", "seed", "starts", "noise",
+                       "cheap_fidelity", "max_expensive_evaluations"});
   for (const char* key : {"free", "targets", "algorithm"}) {
     if (!j.contains(key)) refuse(child(path, key), "missing required key");
   }
@@ -872,7 +874,97 @@ Calibration Parser::calibrate(const Study& study, const ScenarioSpec& s, const J
     }
     c.noise = e;
   }
+  cheap_fidelity(c, study, s, j);
   return c;
+}
+
+// calibrate.cheap_fidelity and calibrate.max_expensive_evaluations (multi-fidelity).
+void Parser::cheap_fidelity(Calibration& c, const Study& study, const ScenarioSpec& s, const Json& j) const {
+  const std::string path = "calibrate";
+  const std::string mp = child(path, "max_expensive_evaluations");
+  if (!j.contains("cheap_fidelity")) {
+    if (j.contains("max_expensive_evaluations")) {
+      refuse(mp, "only with cheap_fidelity: a calibration on one fidelity has max_evaluations as its budget");
+    }
+    return;
+  }
+  const std::string cp = child(path, "cheap_fidelity");
+  const Json& entry = require_object(j["cheap_fidelity"], cp);
+  check_keys(entry, cp, {"preset", "parameters", "note"});
+  if (c.starts > 1) {
+    refuse(child(path, "starts"), std::to_string(c.starts) +
+                                      " starts: a multi-fidelity calibration runs one coarse search and one space "
+                                      "mapping from its optimum; leave starts out (or 1) with cheap_fidelity");
+  }
+  // Every experiment the cheap fidelity changes: the study's scenario, each target's and
+  // each named experiment's, with the preset each runs at today.
+  struct Runs {
+    const ScenarioSpec* spec;
+    std::optional<std::string> preset;
+    std::string where;
+  };
+  std::vector<Runs> runs{{&s, study.preset, "the study"}};
+  for (std::size_t i = 0; i < c.targets.size(); ++i) {
+    runs.push_back({catalog_.find(c.targets[i].scenario), c.targets[i].preset, element(child(path, "targets"), i)});
+  }
+  for (const NamedExperiment& e : c.experiments) {
+    runs.push_back({catalog_.find(e.scenario), e.preset, child(child(path, "experiments"), e.name)});
+  }
+  CheapFidelity f;
+  if (entry.contains("preset")) {
+    const std::string pp = child(cp, "preset");
+    const Json& pr = entry["preset"];
+    if (!pr.is_string()) refuse(pp, "expected a preset name (a string), got " + type_name(pr));
+    f.preset = pr.get<std::string>();
+    for (const Runs& r : runs) {
+      if (r.spec != nullptr && !r.spec->has_preset(*f.preset)) {
+        refuse(pp, "scenario " + r.spec->name + " (of " + r.where + ") has no preset '" + *f.preset + "'" +
+                       suggestion(*f.preset, r.spec->presets) + "; its presets: " + join(r.spec->presets));
+      }
+    }
+  }
+  if (entry.contains("parameters")) {
+    const std::string pp = child(cp, "parameters");
+    f.parameters = parameters(s, entry["parameters"], pp);
+    for (const auto& [name, v] : entry["parameters"].items()) {
+      const std::string p = child(pp, name);
+      for (const FreeParameter& free : c.free) {
+        if (free.name == name) {
+          refuse(p, name + " is free in " + child(path, "free") +
+                        "; the cheap fidelity cannot fix it (it changes how a run is resolved, not what is fitted)");
+        }
+      }
+      for (const Runs& r : runs) {
+        if (r.spec == nullptr || r.spec == &s) continue;
+        const ParamSpec* spec = r.spec->find_param(name);
+        if (spec == nullptr) refuse(p, "scenario " + r.spec->name + " (of " + r.where + ") has no parameter " + name);
+        (void)value(*spec, v, p);  // in that scenario's range too
+      }
+    }
+  }
+  if (!f.preset && f.parameters.empty()) {
+    refuse(cp, "give a preset or parameters: they are what makes the cheap model cheaper than the study's own");
+  }
+  if (f.parameters.empty()) {
+    bool same = true;
+    for (const Runs& r : runs) same = same && r.preset == f.preset;
+    if (same) {
+      refuse(child(cp, "preset"), "'" + *f.preset + "' is the preset every experiment runs at already: the cheap "
+                                  "fidelity would be the expensive one; name a cheaper preset or coarser parameters");
+    }
+  }
+  if (entry.contains("note")) {
+    if (!entry["note"].is_string()) refuse(child(cp, "note"), "expected a string, got " + type_name(entry["note"]));
+    f.note = entry["note"].get<std::string>();
+  }
+  if (j.contains("max_expensive_evaluations")) {
+    const std::int64_t n = integer(j["max_expensive_evaluations"], mp, 1);
+    if (n > kMaxExpensiveEvaluations) {
+      refuse(mp, std::to_string(n) + " is above the maximum " + std::to_string(kMaxExpensiveEvaluations));
+    }
+    c.max_expensive_evaluations = static_cast<int>(n);
+  }
+  c.cheap_fidelity = std::move(f);
 }
 
 // ---- the whole study --------------------------------------------------------------------

@@ -64,13 +64,23 @@ TEST(ExampleStudies, ExpandToTheirDocumentedSizes) {
     ASSERT_TRUE(r.ok()) << name;
     EXPECT_EQ(r->point_count, n) << name;
   }
-  for (const char* name : {"charpy-energy-quick.json", "charpy-energy-paper.json", "charpy-plus-cutting.json"}) {
+  for (const char* name : {"charpy-energy-quick.json", "charpy-energy-paper.json", "charpy-plus-cutting.json",
+                           "aluminium-charpy-paper.json"}) {
     Result<Study> r = parse_file(kExamples / name);
     ASSERT_TRUE(r.ok()) << name;
     ASSERT_TRUE(r->calibrate) << name;
     EXPECT_EQ(r->calibrate->targets.front().value, 6.99) << name;
     EXPECT_EQ(r->calibrate->targets.front().sigma.value_or(0), 0.07) << name;
   }
+  // The aluminium Charpy set at paper resolution searches on the quick preset at its own
+  // 1 mm spheres and spends at most the 10 paper runs.
+  Result<Study> aluminium = parse_file(kExamples / "aluminium-charpy-paper.json");
+  ASSERT_TRUE(aluminium.ok());
+  ASSERT_TRUE(aluminium->calibrate->cheap_fidelity);
+  EXPECT_EQ(aluminium->calibrate->cheap_fidelity->preset, "quick");
+  EXPECT_EQ(std::get<double>(aluminium->calibrate->cheap_fidelity->parameters.at("particle_radius")), 0.001);
+  EXPECT_EQ(aluminium->preset, "paper");
+  EXPECT_EQ(aluminium->calibrate->max_expensive_evaluations, 10);
 }
 
 TEST(MalformedStudies, EachFileIsRefusedWithItsExactMessage) {
