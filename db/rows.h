@@ -146,6 +146,9 @@ struct CalibrationRow {
   std::string stop_reason;
   double created_at = 0;                // filled from the store's clock
   std::optional<double> finished_at;
+  // A multi-fidelity calibration's space mapping as JSON text (coarse optimum, Broyden matrix,
+  // extracted parameters at the best point); empty for one fidelity or until it ends.
+  std::string space_mapping_json;
 };
 
 struct EvaluationRow {
@@ -157,6 +160,9 @@ struct EvaluationRow {
   std::string residuals_json;           // per target, as JSON text
   std::vector<std::int64_t> point_ids;  // the points this evaluation ran (or took from cache)
   double created_at = 0;                // filled from the store's clock when 0
+  std::string fidelity = "expensive";   // "expensive" (the study's own configuration) or "cheap"
+  // "optimisation", "noise", "coarse", "expensive" or "extraction" (schema.cc, version 5)
+  std::string role = "optimisation";
 };
 
 }  // namespace demcal::db

@@ -122,6 +122,21 @@ constexpr const char* kV4 = R"sql(
 ALTER TABLE calibration_evaluations ADD COLUMN start INTEGER NOT NULL DEFAULT 0 CHECK (start >= 0);
 )sql";
 
+// Version 5: multi-fidelity calibration (issue 20). Each evaluation's fidelity (`expensive`:
+// the study's own configuration, `cheap`: calibrate.cheap_fidelity laid over it) and its
+// role in the driver (`optimisation`: a single-fidelity NLopt step, `noise`: a noise
+// replicate, `coarse`: the coarse search on the cheap model, `expensive`: a space-mapping
+// step on the study's model, `extraction`: a parameter-extraction run on the cheap model);
+// older rows are single-fidelity optimisation steps. The calibration's space mapping (its
+// coarse optimum, Broyden matrix and the extracted parameters at the best point), as JSON.
+constexpr const char* kV5 = R"sql(
+ALTER TABLE calibration_evaluations ADD COLUMN fidelity TEXT NOT NULL DEFAULT 'expensive'
+  CHECK (fidelity IN ('expensive', 'cheap'));
+ALTER TABLE calibration_evaluations ADD COLUMN role TEXT NOT NULL DEFAULT 'optimisation'
+  CHECK (role IN ('optimisation', 'noise', 'coarse', 'expensive', 'extraction'));
+ALTER TABLE calibrations ADD COLUMN space_mapping TEXT;
+)sql";
+
 Result<int> read_int_pragma(SqliteConnection& connection, const char* sql) {
   Result<Statement> stmt = Statement::prepare(connection.handle(), sql);
   if (!stmt) return stmt.error();
@@ -171,6 +186,7 @@ const std::vector<Migration>& migrations() {
       {2, "calibrations, calibration_evaluations", kV2},
       {3, "points.snapshots", kV3},
       {4, "calibration_evaluations.start", kV4},
+      {5, "calibration_evaluations.fidelity and role, calibrations.space_mapping", kV5},
   };
   return list;
 }

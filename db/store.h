@@ -129,6 +129,8 @@ class Store {
   // Updates the best-so-far while running (the driver calls it when it improves).
   Status update_calibration_best(std::int64_t calibration_id, const std::string& best_parameters_json,
                                  double best_objective);
+  // A multi-fidelity calibration's space mapping (calibrations.space_mapping, JSON text).
+  Status set_calibration_space_mapping(std::int64_t calibration_id, const std::string& space_mapping_json);
   Result<CalibrationRow> calibration(std::int64_t calibration_id);
   Result<std::vector<CalibrationRow>> list_calibrations();
   // Evaluations ordered by iteration.

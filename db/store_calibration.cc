@@ -9,7 +9,7 @@ namespace {
 
 constexpr const char* kCalibrationColumns =
     "id, study_id, algorithm, settings, seed, state, best_parameters, best_objective, stop_reason, created_at, "
-    "finished_at";
+    "finished_at, space_mapping";
 
 CalibrationRow read_calibration(const Statement& s) {
   CalibrationRow row;
@@ -24,6 +24,7 @@ CalibrationRow read_calibration(const Statement& s) {
   row.stop_reason = s.column_text(8);
   row.created_at = s.column_double(9);
   row.finished_at = s.column_optional_double(10);
+  row.space_mapping_json = s.column_text(11);
   return row;
 }
 
@@ -71,7 +72,7 @@ Status Store::add_evaluation(const EvaluationRow& evaluation) {
     if (!tx) return tx.error();
     Result<Statement*> s = impl_->stmt(
         "INSERT INTO calibration_evaluations (calibration_id, iteration, parameters, objective, residuals, "
-        "point_ids, created_at, start) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)");
+        "point_ids, created_at, start, fidelity, role) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10)");
     if (!s) return s.error();
     StatementReset reset(**s);
     (*s)->bind(1, evaluation.calibration_id);
@@ -82,6 +83,8 @@ Status Store::add_evaluation(const EvaluationRow& evaluation) {
     (*s)->bind(6, ids_to_json(evaluation.point_ids));
     (*s)->bind(7, evaluation.created_at != 0 ? evaluation.created_at : impl_->now());
     (*s)->bind(8, static_cast<std::int64_t>(evaluation.start));
+    (*s)->bind(9, evaluation.fidelity);
+    (*s)->bind(10, evaluation.role);
     if (Status ran = (*s)->run(); !ran) {
       DbError e = ran.error();
       e.message = "cannot add evaluation " + std::to_string(evaluation.iteration) + " of calibration " +
@@ -138,6 +141,23 @@ Status Store::update_calibration_best(std::int64_t calibration_id, const std::st
   });
 }
 
+Status Store::set_calibration_space_mapping(std::int64_t calibration_id, const std::string& space_mapping_json) {
+  return impl_->retrying([&]() -> Status {
+    Result<Transaction> tx = Transaction::begin(impl_->conn, Transaction::Mode::immediate);
+    if (!tx) return tx.error();
+    Result<Statement*> s = impl_->stmt("UPDATE calibrations SET space_mapping = ?2 WHERE id = ?1");
+    if (!s) return s.error();
+    StatementReset reset(**s);
+    (*s)->bind(1, calibration_id);
+    (*s)->bind_text_or_null(2, space_mapping_json);
+    if (Status ran = (*s)->run(); !ran) return ran;
+    if (impl_->changes() == 0) {
+      return make_db_error(DbErrorKind::not_found, "no calibration " + std::to_string(calibration_id));
+    }
+    return tx->commit();
+  });
+}
+
 Result<CalibrationRow> Store::calibration(std::int64_t calibration_id) {
   return impl_->retrying([&]() -> Result<CalibrationRow> {
     Result<Statement*> s =
@@ -182,7 +202,7 @@ Result<std::vector<EvaluationRow>> Store::calibration_history(std::int64_t calib
     }
     // json_each turns the stored id array back into rows, so no JSON parser is needed here.
     Result<Statement*> s = impl_->stmt(
-        "SELECT e.iteration, e.parameters, e.objective, e.residuals, e.created_at, j.value, e.start "
+        "SELECT e.iteration, e.parameters, e.objective, e.residuals, e.created_at, j.value, e.start, e.fidelity, e.role "
         "FROM calibration_evaluations e LEFT JOIN json_each(e.point_ids) j "
         "WHERE e.calibration_id = ?1 ORDER BY e.iteration, j.key");
     if (!s) return s.error();
@@ -203,6 +223,8 @@ Result<std::vector<EvaluationRow>> Store::calibration_history(std::int64_t calib
         e.residuals_json = (*s)->column_text(3);
         e.created_at = (*s)->column_double(4);
         e.start = static_cast<int>((*s)->column_int(6));
+        e.fidelity = (*s)->column_text(7);
+        e.role = (*s)->column_text(8);
         rows.push_back(std::move(e));
       }
       if (!(*s)->is_null(5)) rows.back().point_ids.push_back((*s)->column_int(5));

@@ -124,6 +124,56 @@ TEST(Schema, VersionThreeEvaluationsAreMigratedToStartZero) {
   EXPECT_EQ((*history)[1].start, 3);
 }
 
+TEST(Schema, VersionFourEvaluationsAreMigratedToExpensiveOptimisationSteps) {
+  TempDir dir;
+  const std::string path = dir.file("v4.db");
+  {
+    DbError error;
+    std::optional<SqliteConnection> conn = SqliteConnection::open(path, {}, &error);
+    ASSERT_TRUE(conn) << error.message;
+    Status migrated = migrate(*conn, 4);
+    ASSERT_TRUE(migrated.ok()) << migrated.error().message;
+    ASSERT_TRUE(conn->exec(
+        "INSERT INTO studies (name, scenario, file_name, submitted_text, canonical_json, kind, submitted_by, "
+        "submitted_at, host) VALUES ('old', 'charpy', 'old.json', '{}', '{}', 'calibration', 'u', 1, 'h');"
+        "INSERT INTO calibrations (study_id, algorithm, settings, seed, state, created_at) "
+        "VALUES (1, 'LN_BOBYQA', '{}', 1, 'done', 1);"
+        "INSERT INTO calibration_evaluations (calibration_id, iteration, parameters, objective, residuals, "
+        "point_ids, created_at, start) VALUES (1, 0, '{\"max_strain\":0.08}', 2.5, '[]', '[]', 1, 0)",
+        &error))
+        << error.message;
+  }
+  Store store = testing::open_store(path);
+  EXPECT_EQ(pragma_int(path, "PRAGMA user_version"), latest_schema_version());
+  auto history = store.calibration_history(1);
+  ASSERT_TRUE(history.ok()) << history.error().message;
+  ASSERT_EQ(history->size(), 1u);
+  EXPECT_EQ((*history)[0].fidelity, "expensive") << "a single-fidelity evaluation ran the study's own configuration";
+  EXPECT_EQ((*history)[0].role, "optimisation");
+  auto calibration = store.calibration(1);
+  ASSERT_TRUE(calibration.ok());
+  EXPECT_EQ(calibration->space_mapping_json, "");
+  // New rows keep their fidelity and role; a role the schema does not know is refused.
+  EvaluationRow e;
+  e.calibration_id = 1;
+  e.iteration = 1;
+  e.parameters_json = "{}";
+  e.residuals_json = "[]";
+  e.fidelity = "cheap";
+  e.role = "extraction";
+  ASSERT_TRUE(store.add_evaluation(e).ok());
+  e.iteration = 2;
+  e.role = "guess";
+  EXPECT_FALSE(store.add_evaluation(e).ok());
+  ASSERT_TRUE(store.set_calibration_space_mapping(1, "{\"broyden\":[[1]]}").ok());
+  EXPECT_EQ(store.calibration(1)->space_mapping_json, "{\"broyden\":[[1]]}");
+  history = store.calibration_history(1);
+  ASSERT_TRUE(history.ok());
+  ASSERT_EQ(history->size(), 2u);
+  EXPECT_EQ((*history)[1].fidelity, "cheap");
+  EXPECT_EQ((*history)[1].role, "extraction");
+}
+
 TEST(Schema, NewerSchemaVersionIsRefusedAndTheFileIsNotModified) {
   TempDir dir;
   const std::string path = dir.file("future.db");
