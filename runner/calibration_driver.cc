@@ -95,11 +95,12 @@ struct Driver {
   // Books one outcome of start `s` (on the coordinating thread, in iteration order) and
   // returns the value NLopt sees; sets *stop when the objective asked to stop.
   double account(StartState& st, std::int64_t it, const std::vector<double>& x, EvaluationOutcome& outcome,
-                 bool* stop) {
+                 bool* stop, EvaluationRole role = EvaluationRole::optimisation) {
     simulations += outcome.simulations;
     ++st.evaluations;
     IterationReport report;
     report.iteration = it;
+    report.role = role;
     report.start = st.index;
     report.x = x;
     report.outcome = &outcome;
@@ -261,7 +262,8 @@ void coordinate(Driver& d, std::vector<StartContext>& contexts, nlopt_algorithm 
       for (std::size_t s = 0; s < k; ++s) {
         if (d.slots[s]->state != Slot::State::submitted) continue;
         round.push_back(s);
-        batch.push_back({d.slots[s]->x, d.iteration++, static_cast<int>(s)});
+        batch.push_back({d.slots[s]->x, d.iteration++, static_cast<int>(s), studies::Fidelity::expensive,
+                         EvaluationRole::optimisation});
       }
     }
     if (round.empty()) break;
@@ -353,7 +355,8 @@ CalibrationSummary run_calibration(const studies::Calibration& settings, Objecti
   if (settings.noise && settings.noise->replicates > 1) {
     std::vector<EvaluationRequest> batch;
     for (int k = 0; k < settings.noise->replicates; ++k) {
-      batch.push_back({noise_replicate_point(settings, d.starts[0].u0, k), d.iteration++, 0});
+      batch.push_back({noise_replicate_point(settings, d.starts[0].u0, k), d.iteration++, 0,
+                       studies::Fidelity::expensive, EvaluationRole::noise});
     }
     std::vector<EvaluationOutcome> outcomes;
     try {
@@ -366,7 +369,7 @@ CalibrationSummary run_calibration(const studies::Calibration& settings, Objecti
     std::vector<double> objectives;
     for (std::size_t k = 0; k < batch.size(); ++k) {
       bool stop = false;
-      d.account(d.starts[0], batch[k].iteration, batch[k].x, outcomes[k], &stop);
+      d.account(d.starts[0], batch[k].iteration, batch[k].x, outcomes[k], &stop, EvaluationRole::noise);
       stopped_early = stopped_early || stop;
       simulated.push_back(outcomes[k].simulated);
       objectives.push_back(outcomes[k].objective.value_or(std::nan("")));

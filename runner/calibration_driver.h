@@ -27,6 +27,10 @@ struct IterationReport {
   double best_objective = 0;
   std::vector<double> best_x;
   const EvaluationOutcome* outcome = nullptr;
+  // Which model ran it and what for (a multi-fidelity calibration's phases; a single-fidelity
+  // one has optimisation steps and noise replicates on the study's own model).
+  studies::Fidelity fidelity = studies::Fidelity::expensive;
+  EvaluationRole role = EvaluationRole::optimisation;
 };
 
 // One start of a multi-start calibration (calibrate.starts; a single-start calibration has one).

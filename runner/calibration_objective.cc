@@ -65,7 +65,7 @@ std::optional<std::int64_t> StoreObjective::point_for(const std::string& scenari
 }
 
 EvaluationOutcome StoreObjective::evaluate(const std::vector<double>& x, std::int64_t iteration) {
-  return evaluate_batch({{x, iteration, 0}}).at(0);
+  return evaluate_batch({{x, iteration, 0, studies::Fidelity::expensive, EvaluationRole::optimisation}}).at(0);
 }
 
 std::vector<EvaluationOutcome> StoreObjective::evaluate_batch(const std::vector<EvaluationRequest>& batch) {
@@ -84,7 +84,7 @@ std::vector<EvaluationOutcome> StoreObjective::evaluate_batch(const std::vector<
   for (std::size_t b = 0; b < batch.size() && !stop; ++b) {
     EvaluationOutcome& outcome = outcomes[b];
     Pending& p = pending[b];
-    p.experiments = studies::calibration_experiments(study_, batch[b].x);
+    p.experiments = studies::calibration_experiments(study_, batch[b].x, batch[b].fidelity);
     outcome.simulated.assign(calibrate.targets.size(), std::numeric_limits<double>::quiet_NaN());
     outcome.residuals.assign(calibrate.targets.size(), std::numeric_limits<double>::quiet_NaN());
     for (const studies::Experiment& e : p.experiments) {
@@ -200,6 +200,8 @@ std::vector<EvaluationOutcome> StoreObjective::evaluate_batch(const std::vector<
       row.calibration_id = calibration_id_;
       row.iteration = iteration;
       row.start = batch[b].start;
+      row.fidelity = std::string(to_string(batch[b].fidelity));
+      row.role = std::string(to_string(batch[b].role));
       nlohmann::json params = nlohmann::json::object();
       for (std::size_t i = 0; i < batch[b].x.size(); ++i) params[calibrate.free[i].name] = batch[b].x[i];
       row.parameters_json = params.dump();

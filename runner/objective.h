@@ -5,9 +5,32 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
+#include "studies/study.h"
+
 namespace demcal::runner {
+
+// What an evaluation is for (calibration_evaluations.role, db/schema.cc version 5): a step
+// of a single-fidelity NLopt search, a noise replicate, or one of the multi-fidelity phases
+// (runner/calibration_space_mapping.h): the coarse search on the cheap model, a run of the
+// study's own (expensive) model, a parameter-extraction run on the cheap model.
+enum class EvaluationRole { optimisation, noise, coarse, expensive, extraction };
+
+inline std::string_view to_string(EvaluationRole role) {
+  switch (role) {
+    case EvaluationRole::noise: return "noise";
+    case EvaluationRole::coarse: return "coarse";
+    case EvaluationRole::expensive: return "expensive";
+    case EvaluationRole::extraction: return "extraction";
+    default: return "optimisation";
+  }
+}
+
+inline std::string_view to_string(studies::Fidelity fidelity) {
+  return fidelity == studies::Fidelity::cheap ? "cheap" : "expensive";
+}
 
 struct EvaluationOutcome {
   // The weighted sum of squared residuals; nullopt when the evaluation failed (a diverged or
@@ -26,6 +49,10 @@ struct EvaluationRequest {
   std::vector<double> x;       // declared units
   std::int64_t iteration = 0;  // 0-based, unique in the calibration
   int start = 0;               // which start asked for it (0 for a single-start calibration)
+  // Which model runs it (the study's own unless a multi-fidelity calibration asks for the
+  // cheap one) and what for; both are stored with the evaluation.
+  studies::Fidelity fidelity = studies::Fidelity::expensive;
+  EvaluationRole role = EvaluationRole::optimisation;
 };
 
 class Objective {

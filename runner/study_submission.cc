@@ -125,14 +125,20 @@ std::optional<InputError> check_calibration_box(const studies::Study& study, con
       }
     }
   }
+  // Both models of a multi-fidelity calibration run across the box: the cheap one's corners
+  // are checked as the expensive one's (a coarser radius may not fit the specimen).
+  std::vector<studies::Fidelity> fidelities{studies::Fidelity::expensive};
+  if (study.calibrate->cheap_fidelity) fidelities.push_back(studies::Fidelity::cheap);
+  for (const studies::Fidelity fidelity : fidelities)
   for (const std::vector<double>& x : probes) {
-    for (const studies::Experiment& e : studies::calibration_experiments(study, x)) {
+    for (const studies::Experiment& e : studies::calibration_experiments(study, x, fidelity)) {
       const solver::ScenarioEntry* entry = registry.find(e.point.scenario);
       if (entry == nullptr) return InputError{path + ": scenario: unknown scenario '" + e.point.scenario + "'"};
       const auto scenario = entry->factory();
       auto resolved = solver::resolve_parameters(*scenario, e.point.preset.value_or(""),
                                                  to_solver_parameters(e.point.parameters));
-      const std::string where = x == start ? "the start" : "the corner";
+      const std::string where = std::string(x == start ? "the start" : "the corner") +
+                                (fidelity == studies::Fidelity::cheap ? " on the cheap fidelity" : "");
       if (const auto* error = std::get_if<solver::ScenarioError>(&resolved)) {
         return InputError{path + ": calibrate.free: " + where + " (" +
                           named_values(to_solver_parameters(e.point.parameters), free_names) + ") is refused: " + error->message};

@@ -1,0 +1,330 @@
+#include "runner/calibration_space_mapping.h"
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+#include <limits>
+
+namespace demcal::runner {
+namespace {
+
+// The default of calibrate.x_tolerance for the mapping: |p_k - z*| below 0.1 % of the box is
+// as close as a cheap model that is itself noisy at the 0.1-1 % level can place the expensive
+// optimum (docs/calibration.md, "Simulation noise").
+constexpr double kDefaultMappingTolerance = 1e-3;
+
+std::vector<double> scaled(const studies::Calibration& c, const std::vector<double>& x) {
+  std::vector<double> u(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) u[i] = to_scaled(c.free[i], x[i]);
+  return u;
+}
+
+std::vector<double> declared(const studies::Calibration& c, const std::vector<double>& u) {
+  std::vector<double> x(u.size());
+  for (std::size_t i = 0; i < u.size(); ++i) x[i] = from_scaled(c.free[i], u[i]);
+  return x;
+}
+
+double norm(const std::vector<double>& v) {
+  double s = 0;
+  for (double x : v) s += x * x;
+  return std::sqrt(s);
+}
+
+// The cheap model's runs of one phase (the coarse search or one parameter extraction) as
+// the NLopt driver sees them: numbered after everything that ran before, on the cheap
+// fidelity, with the phase's role (noise replicates keep theirs). For an extraction the
+// objective is the misfit to the expensive run's simulated targets instead of the
+// measurements; the stored row keeps the objective against the measurements, so every
+// row's objective means the same thing.
+class PhaseObjective final : public Objective {
+ public:
+  PhaseObjective(Objective& inner, const studies::Calibration& settings, EvaluationRole role,
+                 std::int64_t first_iteration, const std::vector<double>* expensive_simulated)
+      : inner_(inner),
+        settings_(settings),
+        role_(role),
+        first_(first_iteration),
+        expensive_simulated_(expensive_simulated) {}
+
+  EvaluationOutcome evaluate(const std::vector<double>& x, std::int64_t iteration) override {
+    return evaluate_batch({{x, iteration, 0, studies::Fidelity::cheap, EvaluationRole::optimisation}}).at(0);
+  }
+
+  std::vector<EvaluationOutcome> evaluate_batch(const std::vector<EvaluationRequest>& batch) override {
+    std::vector<EvaluationRequest> requests = batch;
+    for (EvaluationRequest& r : requests) {
+      r.iteration += first_;
+      r.fidelity = studies::Fidelity::cheap;
+      if (r.role != EvaluationRole::noise) r.role = role_;
+    }
+    std::vector<EvaluationOutcome> outcomes = inner_.evaluate_batch(requests);
+    for (EvaluationOutcome& o : outcomes) {
+      simulations += o.simulations;
+      if (expensive_simulated_ != nullptr && o.objective) o.objective = extraction_misfit(o.simulated);
+    }
+    evaluations += static_cast<std::int64_t>(requests.size());
+    return outcomes;
+  }
+
+  std::int64_t evaluations = 0;
+  std::int64_t simulations = 0;
+
+ private:
+  // sum_t w_t (c_t(p) - e_t(x_k))^2, in the targets' own weights; nullopt when a target is
+  // missing on either side.
+  std::optional<double> extraction_misfit(const std::vector<double>& simulated) const {
+    double sum = 0;
+    for (std::size_t t = 0; t < settings_.targets.size(); ++t) {
+      const double c = t < simulated.size() ? simulated[t] : std::nan("");
+      const double e = t < expensive_simulated_->size() ? (*expensive_simulated_)[t] : std::nan("");
+      if (!std::isfinite(c) || !std::isfinite(e)) return std::nullopt;
+      sum += settings_.targets[t].residual_weight() * (c - e) * (c - e);
+    }
+    return sum;
+  }
+
+  Objective& inner_;
+  const studies::Calibration& settings_;
+  EvaluationRole role_;
+  std::int64_t first_;
+  const std::vector<double>* expensive_simulated_;
+};
+
+// Within 1 sigma on every target (a weighted target's sigma is 1/sqrt(weight)).
+bool within_one_sigma(const studies::Calibration& c, const EvaluationOutcome& o) {
+  for (std::size_t t = 0; t < c.targets.size(); ++t) {
+    const double r = t < o.residuals.size() ? o.residuals[t] : std::nan("");
+    if (!std::isfinite(r) || r * r * c.targets[t].residual_weight() > 1.0) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+std::vector<double> space_mapping_step(const std::vector<double>& x, const std::vector<std::vector<double>>& b,
+                                       const std::vector<double>& f) {
+  const std::size_t n = x.size();
+  // Solve B d = -f by Gaussian elimination with partial pivoting (n is the number of free
+  // parameters: a handful).
+  std::vector<std::vector<double>> a = b;
+  std::vector<double> d(n);
+  for (std::size_t i = 0; i < n; ++i) d[i] = -f[i];
+  double largest = 0;
+  for (const auto& row : a) {
+    for (double v : row) largest = std::max(largest, std::abs(v));
+  }
+  bool singular = !(largest > 0);
+  for (std::size_t col = 0; col < n && !singular; ++col) {
+    std::size_t pivot = col;
+    for (std::size_t r = col + 1; r < n; ++r) {
+      if (std::abs(a[r][col]) > std::abs(a[pivot][col])) pivot = r;
+    }
+    if (!(std::abs(a[pivot][col]) > 1e-12 * largest)) {
+      singular = true;
+      break;
+    }
+    std::swap(a[pivot], a[col]);
+    std::swap(d[pivot], d[col]);
+    for (std::size_t r = col + 1; r < n; ++r) {
+      const double m = a[r][col] / a[col][col];
+      for (std::size_t k = col; k < n; ++k) a[r][k] -= m * a[col][k];
+      d[r] -= m * d[col];
+    }
+  }
+  if (!singular) {
+    for (std::size_t i = n; i-- > 0;) {
+      double s = d[i];
+      for (std::size_t k = i + 1; k < n; ++k) s -= a[i][k] * d[k];
+      d[i] = s / a[i][i];
+    }
+  } else {
+    for (std::size_t i = 0; i < n; ++i) d[i] = -f[i];
+  }
+  std::vector<double> next(n);
+  for (std::size_t i = 0; i < n; ++i) next[i] = std::clamp(x[i] + d[i], 0.0, 1.0);
+  return next;
+}
+
+void broyden_update(std::vector<std::vector<double>>& b, const std::vector<double>& h, const std::vector<double>& df) {
+  const std::size_t n = h.size();
+  double hh = 0;
+  for (double v : h) hh += v * v;
+  if (!(hh > 0)) return;
+  std::vector<double> r(n);  // df - B h
+  for (std::size_t i = 0; i < n; ++i) {
+    double bh = 0;
+    for (std::size_t k = 0; k < n; ++k) bh += b[i][k] * h[k];
+    r[i] = df[i] - bh;
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t k = 0; k < n; ++k) b[i][k] += r[i] * h[k] / hh;
+  }
+}
+
+MultiFidelitySummary run_space_mapping(const studies::Calibration& settings, Objective& objective,
+                                       const std::function<void(const IterationReport&)>& on_iteration) {
+  MultiFidelitySummary out;
+  CalibrationSummary& summary = out.summary;
+  SpaceMappingReport& mapping = out.mapping;
+  const std::size_t n = settings.free.size();
+  std::int64_t next_iteration = 0;
+  std::optional<double> best;
+  std::vector<double> best_x;
+  std::size_t best_step = 0;
+
+  // The cheap phases' progress: their own numbering and best, shifted into the whole's.
+  auto phase_reporter = [&](EvaluationRole role, std::int64_t first) {
+    return std::function<void(const IterationReport&)>([&, role, first](const IterationReport& r) {
+      IterationReport report = r;
+      report.iteration += first;
+      report.fidelity = studies::Fidelity::cheap;
+      if (report.role != EvaluationRole::noise) report.role = role;
+      if (on_iteration) on_iteration(report);
+    });
+  };
+
+  // 1. The coarse search on the cheap model.
+  PhaseObjective coarse_objective(objective, settings, EvaluationRole::coarse, next_iteration, nullptr);
+  const CalibrationSummary coarse =
+      run_calibration(settings, coarse_objective, phase_reporter(EvaluationRole::coarse, next_iteration));
+  next_iteration += coarse.evaluations;
+  mapping.cheap_evaluations += coarse_objective.evaluations;
+  mapping.cheap_simulations += coarse_objective.simulations;
+  // The replicates run first, as one batch of the coarse search (calibration_driver.h).
+  mapping.noise_evaluations = std::min<std::int64_t>(settings.noise ? settings.noise->replicates : 0,
+                                                     coarse_objective.evaluations);
+  mapping.coarse_evaluations = coarse_objective.evaluations - mapping.noise_evaluations;
+  summary.noise_replicates = coarse.noise_replicates;
+  summary.target_noise = coarse.target_noise;
+  summary.objective_noise = coarse.objective_noise;
+  summary.noise_floor = coarse.noise_floor;
+  auto finish = [&](std::string reason, bool success) {
+    summary.stop_reason = std::move(reason);
+    summary.success = success && best.has_value();
+    summary.best_objective = best;
+    summary.best_x = best ? best_x : mapping.coarse_optimum;
+    if (summary.best_x.empty()) {
+      for (const auto& p : settings.free) summary.best_x.push_back(p.start);
+    }
+    summary.evaluations = next_iteration;
+    summary.simulations = mapping.cheap_simulations + mapping.expensive_simulations;
+    if (best && best_step < mapping.steps.size()) mapping.extracted_at_best = mapping.steps[best_step].extracted;
+    StartSummary s;
+    for (const auto& p : settings.free) s.initial_x.push_back(p.start);
+    s.best_x = summary.best_x;
+    s.best_objective = best;
+    s.evaluations = summary.evaluations;
+    s.stop_reason = summary.stop_reason;
+    s.success = summary.success;
+    summary.starts = {s};
+    return out;
+  };
+  if (!coarse.best_objective) {
+    summary.error = coarse.error.empty() ? "the coarse search on the cheap model found no point: " + coarse.stop_reason
+                                         : coarse.error;
+    return finish(coarse.stop_reason.rfind("stopped", 0) == 0 ? coarse.stop_reason : "coarse search failed", false);
+  }
+  if (coarse.stop_reason.rfind("stopped", 0) == 0) return finish(coarse.stop_reason, false);
+  mapping.coarse_optimum = coarse.best_x;
+  const std::vector<double> z = scaled(settings, coarse.best_x);
+
+  // The extraction's optimizer: the study's local algorithm (BOBYQA for a global one: the
+  // extraction starts next to its answer), finer than the mapping's tolerance, no replicates.
+  studies::Calibration extraction = settings;
+  extraction.noise.reset();
+  extraction.starts = 1;
+  extraction.stop_value.reset();
+  extraction.local_algorithm.reset();
+  if (!extraction.algorithm.starts_with("LN_")) extraction.algorithm = "LN_BOBYQA";
+  const double tolerance = settings.x_tolerance.value_or(kDefaultMappingTolerance);
+  extraction.x_tolerance = 0.1 * tolerance;
+
+  // 2.-4. The mapping.
+  mapping.broyden.assign(n, std::vector<double>(n, 0.0));
+  for (std::size_t i = 0; i < n; ++i) mapping.broyden[i][i] = 1.0;
+  std::vector<double> x = z, p = z, x_prev, f_prev;
+  std::optional<double> previous_objective;
+  for (;;) {
+    if (mapping.expensive_evaluations >= settings.max_expensive_evaluations) {
+      return finish("MAX_EXPENSIVE_EVALUATIONS_REACHED", true);
+    }
+    // The expensive run at x_k.
+    EvaluationRequest request{declared(settings, x), next_iteration++, 0, studies::Fidelity::expensive,
+                              EvaluationRole::expensive};
+    EvaluationOutcome outcome;
+    try {
+      auto outcomes = objective.evaluate_batch({request});
+      if (outcomes.size() == 1) outcome = std::move(outcomes.front());
+      else outcome.error = "the objective returned " + std::to_string(outcomes.size()) + " outcomes for 1 request";
+    } catch (const std::exception& e) {
+      outcome.error = std::string("objective threw: ") + e.what();
+    }
+    ++mapping.expensive_evaluations;
+    mapping.expensive_simulations += outcome.simulations;
+    const bool ok = outcome.objective && std::isfinite(*outcome.objective);
+    SpaceMappingStep step;
+    step.iteration = request.iteration;
+    step.x = request.x;
+    step.objective = ok ? outcome.objective : std::nullopt;
+    step.mismatch = std::nan("");
+    mapping.steps.push_back(step);
+    if (ok && (!best || *outcome.objective < *best)) {
+      best = outcome.objective;
+      best_x = request.x;
+      best_step = mapping.steps.size() - 1;
+    }
+    IterationReport report;
+    report.iteration = request.iteration;
+    report.x = request.x;
+    report.objective = ok ? *outcome.objective : std::numeric_limits<double>::quiet_NaN();
+    report.failed = !ok;
+    report.best_objective = best.value_or(report.objective);
+    report.best_x = best ? best_x : request.x;
+    report.outcome = &outcome;
+    report.fidelity = studies::Fidelity::expensive;
+    report.role = EvaluationRole::expensive;
+    if (on_iteration) on_iteration(report);
+    if (outcome.stop) return finish(outcome.error.empty() ? "stopped" : "stopped: " + outcome.error, false);
+    if (!ok) return finish("expensive evaluation " + std::to_string(request.iteration + 1) + " failed: " + outcome.error, false);
+    if (within_one_sigma(settings, outcome)) return finish("TARGETS_WITHIN_1_SIGMA", true);
+    if (summary.noise_floor > 0 && previous_objective &&
+        std::abs(*previous_objective - *outcome.objective) < summary.noise_floor) {
+      return finish("NOISE_FLOOR_REACHED", true);
+    }
+    previous_objective = outcome.objective;
+
+    // Parameter extraction at x_k, from the previous p.
+    studies::Calibration at = extraction;
+    const std::vector<double> p_declared = declared(settings, p);
+    for (std::size_t i = 0; i < n; ++i) at.free[i].start = p_declared[i];
+    PhaseObjective extract_objective(objective, settings, EvaluationRole::extraction, next_iteration,
+                                     &outcome.simulated);
+    const CalibrationSummary extracted =
+        run_calibration(at, extract_objective, phase_reporter(EvaluationRole::extraction, next_iteration));
+    next_iteration += extracted.evaluations;
+    mapping.cheap_evaluations += extract_objective.evaluations;
+    mapping.cheap_simulations += extract_objective.simulations;
+    mapping.extraction_evaluations += extract_objective.evaluations;
+    if (extracted.stop_reason.rfind("stopped", 0) == 0) return finish(extracted.stop_reason, false);
+    if (!extracted.best_objective) return finish("parameter extraction failed: " + extracted.stop_reason, false);
+    p = scaled(settings, extracted.best_x);
+    mapping.steps.back().extracted = extracted.best_x;
+    std::vector<double> f(n);
+    for (std::size_t i = 0; i < n; ++i) f[i] = p[i] - z[i];
+    mapping.steps.back().mismatch = norm(f);
+    if (!x_prev.empty()) {
+      std::vector<double> h(n), df(n);
+      for (std::size_t i = 0; i < n; ++i) h[i] = x[i] - x_prev[i], df[i] = f[i] - f_prev[i];
+      broyden_update(mapping.broyden, h, df);
+    }
+    if (norm(f) < tolerance) return finish("XTOL_REACHED", true);
+    const std::vector<double> next = space_mapping_step(x, mapping.broyden, f);
+    if (next == x) return finish("BOX_LIMITED (the step leaves the box where x already is)", true);
+    x_prev = x;
+    f_prev = f;
+    x = next;
+  }
+}
+
+}  // namespace demcal::runner

@@ -1,0 +1,78 @@
+#pragma once
+// Multi-fidelity calibration by aggressive space mapping (Bandler et al., IEEE Trans. MTT 43
+// (1995) 2874; issue 20, docs/calibration.md "Multi-fidelity"): the cheap model c (the
+// calibration's experiments with calibrate.cheap_fidelity laid over them) is searched freely,
+// and a handful of runs of the expensive model e (the study's own configuration) correct the
+// parameter shift between the two. All vectors below live in the driver's scaled variables
+// u in [0, 1] (calibration_driver.h) unless they say otherwise.
+//
+// 1. The coarse optimum z* = argmin of the calibration's objective on c: run_calibration
+//    itself (algorithm, max_evaluations, tolerances and noise replicates as declared).
+// 2. x_0 = z*. For k = 0, 1, ...: run e at x_k. Stop when every target is within 1 sigma
+//    there, or when the objective moved by less than the noise floor since the last expensive
+//    run (calibrate.noise; the replicates ran on c).
+// 3. Parameter extraction: p_k = argmin_p sum_t ((c_t(p) - e_t(x_k)) / sigma_t)^2, by the same
+//    NLopt driver on cheap runs, from p_{k-1} (z* for k = 0), in the box.
+// 4. f_k = p_k - z*; stop when |f_k| < x_tolerance (default 1e-3). Broyden's update
+//    B_k = B_{k-1} + (f_k - f_{k-1} - B_{k-1} h) h^T / (h^T h), h = x_k - x_{k-1}, B_0 = I;
+//    x_{k+1} = clamp(x_k - B_k^-1 f_k) to the box. At most max_expensive_evaluations runs of e.
+// 5. The best expensive evaluation is the result.
+//
+// Iterations are numbered in the order the runs are asked for (coarse search, then each
+// expensive run followed by its extraction), each request carrying its fidelity and role, so
+// a replay from the cache (a rerun, a resume) follows the same path and stores the same rows.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "runner/calibration_driver.h"
+#include "runner/objective.h"
+#include "studies/study.h"
+
+namespace demcal::runner {
+
+// One expensive run of the mapping and what it said.
+struct SpaceMappingStep {
+  std::int64_t iteration = 0;   // of the expensive run
+  std::vector<double> x;        // declared units
+  std::optional<double> objective;  // the calibration's objective there; nullopt: failed
+  std::vector<double> extracted;    // p_k, declared units; empty where no extraction ran
+  double mismatch = 0;              // |f_k| = |p_k - z*| (scaled); NaN where no extraction ran
+};
+
+struct SpaceMappingReport {
+  std::vector<double> coarse_optimum;        // z*, declared units
+  std::vector<std::vector<double>> broyden;  // the last B (n x n, scaled variables)
+  // The parameters of the cheap model that reproduce the best expensive run (p at its x),
+  // declared units; empty when its extraction did not run (the loop stopped there first).
+  std::vector<double> extracted_at_best;
+  std::vector<SpaceMappingStep> steps;       // one per expensive run, in order
+  std::int64_t cheap_evaluations = 0, expensive_evaluations = 0;
+  std::int64_t cheap_simulations = 0, expensive_simulations = 0;
+  std::int64_t coarse_evaluations = 0, extraction_evaluations = 0, noise_evaluations = 0;
+};
+
+struct MultiFidelitySummary {
+  // best_x / best_objective: the best expensive evaluation; evaluations / simulations: both
+  // fidelities; noise_*: the replicates' (on the cheap model).
+  CalibrationSummary summary;
+  SpaceMappingReport mapping;
+};
+
+// x_next = clamp(x - B^-1 f) to [0, 1]^n (scaled variables). A B that Gaussian elimination
+// with partial pivoting finds singular (a pivot below 1e-12 of the largest entry) steps by -f
+// instead, the step of B = I.
+std::vector<double> space_mapping_step(const std::vector<double>& x, const std::vector<std::vector<double>>& b,
+                                       const std::vector<double>& f);
+
+// Broyden's rank-one update: B + (df - B h) h^T / (h^T h), with df = f_new - f_old and
+// h = x_new - x_old; B unchanged when h is 0.
+void broyden_update(std::vector<std::vector<double>>& b, const std::vector<double>& h, const std::vector<double>& df);
+
+// Runs the whole multi-fidelity calibration. Precondition: settings.cheap_fidelity is set
+// (parse_study guarantees starts == 1 then). `on_iteration` (may be empty) sees every
+// evaluation of both fidelities in order, with its fidelity and role.
+MultiFidelitySummary run_space_mapping(const studies::Calibration& settings, Objective& objective,
+                                       const std::function<void(const IterationReport&)>& on_iteration);
+
+}  // namespace demcal::runner

@@ -1,0 +1,194 @@
+// Aggressive space mapping (runner/calibration_space_mapping.h) on analytic pairs of models:
+// an expensive model that is the cheap one at shifted and scaled parameters,
+// expensive(x) = cheap(A x + b), so the cheap optimum is off the expensive one by a known
+// amount and the mapping must find the expensive optimum with a few expensive runs.
+#include "runner/calibration_space_mapping.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+#include <map>
+
+namespace demcal::runner {
+namespace {
+
+// Two targets of two parameters, non-linear, with a unique root in the unit box.
+std::vector<double> cheap_model(const std::vector<double>& p) {
+  return {p[0] + 0.3 * p[1] * p[1], p[1] + 0.2 * p[0] * p[1]};
+}
+
+// The expensive model's parameters as the cheap model sees them: p = A x + b.
+std::vector<double> shifted(const std::vector<double>& x) {
+  return {0.8 * x[0] + 0.1 * x[1] + 0.1, -0.05 * x[0] + 1.15 * x[1] - 0.05};
+}
+
+const std::vector<double> kExpensiveOptimum{0.4, 0.6};
+
+class TwoFidelityObjective final : public Objective {
+ public:
+  explicit TwoFidelityObjective(const studies::Calibration& c) : c_(c) {}
+  EvaluationOutcome evaluate(const std::vector<double>& x, std::int64_t iteration) override {
+    return evaluate_batch({{x, iteration, 0, studies::Fidelity::expensive, EvaluationRole::optimisation}}).at(0);
+  }
+  std::vector<EvaluationOutcome> evaluate_batch(const std::vector<EvaluationRequest>& batch) override {
+    std::vector<EvaluationOutcome> out;
+    for (const EvaluationRequest& r : batch) {
+      requests.push_back(r);
+      ++runs[r.fidelity];
+      const auto sim = r.fidelity == studies::Fidelity::cheap ? cheap_model(r.x) : cheap_model(shifted(r.x));
+      EvaluationOutcome o;
+      o.simulations = 1;
+      o.simulated = sim;
+      double f = 0;
+      for (std::size_t t = 0; t < sim.size(); ++t) {
+        o.residuals.push_back(sim[t] - c_.targets[t].value);
+        f += c_.targets[t].residual_weight() * o.residuals[t] * o.residuals[t];
+      }
+      o.objective = f;
+      out.push_back(std::move(o));
+    }
+    return out;
+  }
+  std::vector<EvaluationRequest> requests;
+  std::map<studies::Fidelity, int> runs;
+
+ private:
+  const studies::Calibration& c_;
+};
+
+studies::Calibration two_parameters(double sigma) {
+  studies::Calibration c;
+  c.free = {{"a", 0.0, 1.0, 0.5, studies::Scale::Linear}, {"b", 0.0, 1.0, 0.5, studies::Scale::Linear}};
+  const auto measured = cheap_model(shifted(kExpensiveOptimum));
+  for (double v : measured) {
+    studies::Target t;
+    t.quantity = "q";
+    t.value = v;
+    t.sigma = sigma;
+    c.targets.push_back(t);
+  }
+  c.algorithm = "LN_BOBYQA";
+  c.max_evaluations = 200;
+  c.x_tolerance = 1e-6;
+  c.cheap_fidelity = studies::CheapFidelity{};
+  c.max_expensive_evaluations = 10;
+  return c;
+}
+
+TEST(SpaceMappingStep, SolvesTheBroydenSystemAndClampsToTheBox) {
+  const std::vector<std::vector<double>> b{{2.0, 0.0}, {0.0, 4.0}};
+  const auto next = space_mapping_step({0.5, 0.5}, b, {0.2, -0.4});
+  EXPECT_NEAR(next[0], 0.4, 1e-15);
+  EXPECT_NEAR(next[1], 0.6, 1e-15);
+  const auto clamped = space_mapping_step({0.9, 0.1}, {{1, 0}, {0, 1}}, {-0.5, 0.5});
+  EXPECT_EQ(clamped, (std::vector<double>{1.0, 0.0}));
+  // A singular B steps as B = I would.
+  const auto singular = space_mapping_step({0.5, 0.5}, {{1, 1}, {1, 1}}, {0.1, 0.2});
+  EXPECT_NEAR(singular[0], 0.4, 1e-15);
+  EXPECT_NEAR(singular[1], 0.3, 1e-15);
+}
+
+TEST(SpaceMappingStep, BroydenUpdateMeetsTheSecantEquation) {
+  std::vector<std::vector<double>> b{{1, 0}, {0, 1}};
+  const std::vector<double> h{0.1, -0.2}, df{0.05, 0.3};
+  broyden_update(b, h, df);
+  for (int i = 0; i < 2; ++i) EXPECT_NEAR(b[i][0] * h[0] + b[i][1] * h[1], df[i], 1e-15);
+  // Directions orthogonal to h keep what B did to them.
+  EXPECT_NEAR(b[0][0] * 0.2 + b[0][1] * 0.1, 0.2, 1e-15);
+  EXPECT_NEAR(b[1][0] * 0.2 + b[1][1] * 0.1, 0.1, 1e-15);
+}
+
+TEST(SpaceMapping, FindsTheExpensiveOptimumOfAShiftedAndScaledCheapModelInAFewExpensiveRuns) {
+  const auto c = two_parameters(1e-4);
+  TwoFidelityObjective f(c);
+  const MultiFidelitySummary s = run_space_mapping(c, f, {});
+  ASSERT_TRUE(s.summary.best_objective) << s.summary.stop_reason;
+  EXPECT_TRUE(s.summary.success) << s.summary.stop_reason;
+  // The coarse optimum is the cheap model's own: A x* + b, about 0.08 off the expensive one.
+  const auto z = shifted(kExpensiveOptimum);
+  EXPECT_NEAR(s.mapping.coarse_optimum[0], z[0], 1e-4);
+  EXPECT_NEAR(s.mapping.coarse_optimum[1], z[1], 1e-4);
+  EXPECT_GT(std::hypot(z[0] - kExpensiveOptimum[0], z[1] - kExpensiveOptimum[1]), 0.05);
+  // The mapping ends within 1 sigma (1e-4) of both targets: x to about 1e-4.
+  EXPECT_NEAR(s.summary.best_x[0], kExpensiveOptimum[0], 3e-4);
+  EXPECT_NEAR(s.summary.best_x[1], kExpensiveOptimum[1], 3e-4);
+  EXPECT_EQ(s.summary.stop_reason, "TARGETS_WITHIN_1_SIGMA");
+  EXPECT_LE(s.mapping.expensive_evaluations, 5);
+  EXPECT_EQ(f.runs[studies::Fidelity::expensive], s.mapping.expensive_evaluations);
+  EXPECT_EQ(f.runs[studies::Fidelity::cheap], s.mapping.cheap_evaluations);
+  EXPECT_EQ(s.summary.evaluations, s.mapping.cheap_evaluations + s.mapping.expensive_evaluations);
+  // Every request is numbered in order and says what it is for.
+  for (std::size_t i = 0; i < f.requests.size(); ++i) {
+    const EvaluationRequest& r = f.requests[i];
+    EXPECT_EQ(r.iteration, static_cast<std::int64_t>(i));
+    EXPECT_EQ(r.fidelity == studies::Fidelity::expensive, r.role == EvaluationRole::expensive) << i;
+    EXPECT_NE(r.role, EvaluationRole::optimisation) << i;
+  }
+  EXPECT_EQ(f.requests.front().role, EvaluationRole::coarse);
+  // The Broyden matrix has learnt the map's Jacobian A along the steps it took.
+  ASSERT_EQ(s.mapping.broyden.size(), 2u);
+  EXPECT_FALSE(s.mapping.broyden[0][0] == 1.0 && s.mapping.broyden[1][1] == 1.0);
+}
+
+TEST(SpaceMapping, NeedsFewerExpensiveRunsThanBobyqaOnTheExpensiveModelAlone) {
+  const auto c = two_parameters(1e-4);
+  TwoFidelityObjective mapped(c);
+  const MultiFidelitySummary s = run_space_mapping(c, mapped, {});
+  // Plain BOBYQA on the expensive model until it is as close (the same 1 sigma).
+  auto plain = c;
+  plain.cheap_fidelity.reset();
+  plain.stop_value = 2.0;  // within 1 sigma on both targets is at most 2
+  TwoFidelityObjective alone(plain);
+  const CalibrationSummary p = run_calibration(plain, alone, {});
+  ASSERT_TRUE(p.best_objective);
+  EXPECT_LE(*p.best_objective, 2.0);
+  std::cout << "space mapping: " << s.mapping.expensive_evaluations << " expensive + " << s.mapping.cheap_evaluations
+            << " cheap runs; BOBYQA on the expensive model alone: " << p.evaluations << " runs\n";
+  EXPECT_LT(s.mapping.expensive_evaluations * 3, p.evaluations)
+      << "space mapping " << s.mapping.expensive_evaluations << " expensive runs, BOBYQA " << p.evaluations;
+}
+
+TEST(SpaceMapping, StopsAtMaxExpensiveEvaluationsWithTheBestSoFar) {
+  auto c = two_parameters(1e-9);  // unreachable: 1 sigma is below what the extraction resolves
+  c.max_expensive_evaluations = 2;
+  c.x_tolerance = 1e-12;
+  TwoFidelityObjective f(c);
+  const MultiFidelitySummary s = run_space_mapping(c, f, {});
+  EXPECT_EQ(s.summary.stop_reason, "MAX_EXPENSIVE_EVALUATIONS_REACHED");
+  EXPECT_EQ(s.mapping.expensive_evaluations, 2);
+  ASSERT_EQ(s.mapping.steps.size(), 2u);
+  ASSERT_TRUE(s.summary.best_objective);
+  double lowest = *s.mapping.steps[0].objective;
+  for (const auto& step : s.mapping.steps) lowest = std::min(lowest, *step.objective);
+  EXPECT_EQ(*s.summary.best_objective, lowest);
+}
+
+TEST(SpaceMapping, ReplaysTheSameRequestsInTheSameOrder) {
+  const auto c = two_parameters(1e-4);
+  TwoFidelityObjective first(c), second(c);
+  const auto a = run_space_mapping(c, first, {});
+  const auto b = run_space_mapping(c, second, {});
+  ASSERT_EQ(first.requests.size(), second.requests.size());
+  for (std::size_t i = 0; i < first.requests.size(); ++i) {
+    EXPECT_EQ(first.requests[i].x, second.requests[i].x) << i;
+    EXPECT_EQ(first.requests[i].role, second.requests[i].role) << i;
+  }
+  EXPECT_EQ(a.summary.best_x, b.summary.best_x);
+}
+
+TEST(SpaceMapping, ProgressReportsSayTheFidelityAndThePhase) {
+  const auto c = two_parameters(1e-4);
+  TwoFidelityObjective f(c);
+  std::vector<IterationReport> reports;
+  (void)run_space_mapping(c, f, [&](const IterationReport& r) { reports.push_back(r); });
+  ASSERT_EQ(reports.size(), f.requests.size());
+  for (std::size_t i = 0; i < reports.size(); ++i) {
+    EXPECT_EQ(reports[i].iteration, f.requests[i].iteration);
+    EXPECT_EQ(reports[i].role, f.requests[i].role) << i;
+    EXPECT_EQ(reports[i].fidelity, f.requests[i].fidelity) << i;
+  }
+}
+
+}  // namespace
+}  // namespace demcal::runner
