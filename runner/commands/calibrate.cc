@@ -16,6 +16,7 @@
 #include "runner/calibration_objective.h"
 #include "runner/calibration_sensitivity.h"
 #include "runner/calibration_noise.h"
+#include "runner/calibration_space_mapping.h"
 #include "runner/calibration_uncertainty.h"
 #include "runner/cli.h"
 #include "runner/command_support.h"
@@ -26,6 +27,7 @@
 #include "runner/process_pool.h"
 #include "runner/scenario_catalog.h"
 #include "runner/study_submission.h"
+#include "studies/expansion.h"
 #include "studies/point.h"
 #include "studies/study_canonical.h"
 #include "studies/study_parser.h"
@@ -46,6 +48,7 @@ struct CalibrateOptions {
   std::int64_t rerun = 0, resume = 0;
   std::vector<std::string> sets;
   bool fresh = false;
+  bool dry_run = false;
   int jobs = 0;
   bool mpi = false;
   double mpi_timeout_s = 60.0;
@@ -87,6 +90,35 @@ nlohmann::json params_json(const studies::Calibration& c, const std::vector<doub
   return j;
 }
 
+// A multi-fidelity calibration's space mapping as stored (calibrations.space_mapping): the
+// coarse optimum, the last Broyden matrix (scaled variables) and the cheap model's
+// parameters that reproduce the best expensive run.
+nlohmann::json space_mapping_json(const studies::Calibration& c, const SpaceMappingReport& m) {
+  nlohmann::json steps = nlohmann::json::array();
+  for (const SpaceMappingStep& s : m.steps) {
+    steps.push_back({{"evaluation", s.iteration + 1},
+                     {"x", params_json(c, s.x)},
+                     {"objective", s.objective ? nlohmann::json(*s.objective) : nlohmann::json()},
+                     {"extracted", s.extracted.empty() ? nlohmann::json() : params_json(c, s.extracted)},
+                     {"mismatch", std::isfinite(s.mismatch) ? nlohmann::json(s.mismatch) : nlohmann::json()}});
+  }
+  return {{"coarse_optimum", params_json(c, m.coarse_optimum)},
+          {"broyden", m.broyden},
+          {"extracted_at_best", m.extracted_at_best.empty() ? nlohmann::json() : params_json(c, m.extracted_at_best)},
+          {"steps", steps}};
+}
+
+// The fidelity counts of a stored history: evaluations per fidelity and per role.
+nlohmann::json fidelity_counts(const std::vector<db::EvaluationRow>& history) {
+  nlohmann::json counts = {{"cheap", {{"evaluations", 0}}}, {"expensive", {{"evaluations", 0}}}};
+  for (const auto& e : history) {
+    auto& f = counts[e.fidelity == "cheap" ? "cheap" : "expensive"];
+    f["evaluations"] = f["evaluations"].get<int>() + 1;
+    f[e.role] = f.value(e.role, 0) + 1;
+  }
+  return counts;
+}
+
 // What the stored history says about the best point: the simulated targets there, the
 // local sensitivities and the parameters' uncertainty (no new simulation).
 struct StoredAnalysis {
@@ -95,13 +127,20 @@ struct StoredAnalysis {
   double noise_floor = 0;
   Sensitivity sensitivity;
   ParameterUncertainty uncertainty;
+  std::string sensitivity_source;  // multi-fidelity: where the slopes come from
 };
 
+// A multi-fidelity calibration has a handful of expensive runs, which cluster as the mapping
+// converges: too few and too close for a plane. Its slopes are the cheap model's, from the
+// cheap runs around the parameters that reproduce the best expensive run (the extraction's
+// answer p), mapped through the space mapping's Jacobian: e(x) ~ c(p(x)) and dp/dx ~ B, so
+// de/dx ~ (dc/dp) B (docs/calibration.md, "Multi-fidelity").
 StoredAnalysis analyse_history(const studies::Calibration& c, const std::vector<db::EvaluationRow>& history,
-                               const std::vector<double>& best_x) {
+                               const std::vector<double>& best_x, const std::string& mapping_text = "") {
   StoredAnalysis a;
   a.best_simulated.assign(c.targets.size(), std::nan(""));
-  std::vector<SampledEvaluation> samples;
+  const bool multi_fidelity = c.cheap_fidelity.has_value();
+  std::vector<SampledEvaluation> samples, cheap_samples;
   std::vector<std::vector<double>> replicate_targets;
   std::vector<double> replicate_objectives;
   const int replicates = c.noise ? c.noise->replicates : 0;
@@ -114,18 +153,59 @@ StoredAnalysis analyse_history(const studies::Calibration& c, const std::vector<
       const bool ok = r.is_array() && t < r.size() && r[t].at("simulated").is_number();
       s.simulated.push_back(ok ? r[t].at("simulated").get<double>() : std::nan(""));
     }
-    if (s.x == best_x) a.best_simulated = s.simulated;
-    if (e.iteration < replicates) {
+    const bool cheap = e.fidelity == "cheap";
+    if (s.x == best_x && !cheap) a.best_simulated = s.simulated;
+    // The replicates: the first R rows (before schema version 5 rows had no role).
+    if (multi_fidelity ? e.role == "noise" : e.iteration < replicates) {
       replicate_targets.push_back(s.simulated);
       replicate_objectives.push_back(e.objective.value_or(std::nan("")));
     }
-    samples.push_back(std::move(s));
+    (cheap ? cheap_samples : samples).push_back(std::move(s));
   }
   if (replicates > 0) {
     a.noise = summarize_noise(replicate_targets, replicate_objectives);
     a.noise_floor = noise_floor(c, a.noise);
   }
-  a.sensitivity = estimate_sensitivity(c, samples, best_x);
+  if (!multi_fidelity) {
+    a.sensitivity = estimate_sensitivity(c, samples, best_x);
+  } else {
+    const auto m = nlohmann::json::parse(mapping_text, nullptr, false);
+    std::vector<double> p;
+    std::vector<std::vector<double>> b;
+    // The cheap point that stands for the best expensive run: its extraction's answer, or,
+    // where the mapping stopped at that run before extracting (its targets were met), the
+    // coarse optimum z*, which is what the mapping's fixed point p(x*) = z* says it is.
+    const char* at = nullptr;
+    if (m.is_object() && m.contains("broyden")) {
+      for (const char* key : {"extracted_at_best", "coarse_optimum"}) {
+        if (at == nullptr && m.contains(key) && m[key].is_object()) at = key;
+      }
+    }
+    if (at != nullptr) {
+      for (const auto& f : c.free) p.push_back(m[at].value(f.name, std::nan("")));
+      b = m["broyden"].get<std::vector<std::vector<double>>>();
+    }
+    if (p.size() != c.free.size() || b.size() != c.free.size()) {
+      a.sensitivity.reason = "no space mapping stored (the calibration did not finish)";
+    } else {
+      const Sensitivity cheap = estimate_sensitivity(c, cheap_samples, p);
+      a.sensitivity = cheap;
+      for (std::size_t t = 0; cheap.available && t < c.targets.size(); ++t) {
+        for (std::size_t j = 0; j < c.free.size(); ++j) {
+          double slope = 0, in_sigmas = 0;
+          for (std::size_t i = 0; i < c.free.size(); ++i) {
+            slope += cheap.slope[t][i] * b[i][j];
+            in_sigmas += cheap.in_sigmas[t][i] * b[i][j];
+          }
+          a.sensitivity.slope[t][j] = slope;
+          a.sensitivity.in_sigmas[t][j] = in_sigmas;
+        }
+      }
+      a.sensitivity_source = std::string("slopes of the cheap model around ") +
+                             (std::string(at) == "coarse_optimum" ? "its optimum" : "the parameters extracted at the best run") +
+                             ", mapped through the space mapping's Broyden matrix";
+    }
+  }
   a.uncertainty = estimate_uncertainty(c, a.sensitivity, best_x, a.noise.target_noise);
   return a;
 }
@@ -186,6 +266,50 @@ std::string targets_text(const studies::Calibration& c, const std::vector<double
   return out;
 }
 
+// calibrate --dry-run: the validation a run would do before it stores anything (the study,
+// the box's corners on every fidelity), then the experiments of one evaluation at the start
+// on each fidelity; nothing is written and no database is opened.
+int dry_run_calibrate(const CalibrateOptions& o, const solver::ScenarioRegistry& registry, const studies::Catalog& catalog) {
+  if (o.file.empty() || o.rerun > 0 || o.resume > 0) {
+    std::cerr << "demcal: calibrate --dry-run needs a STUDY file (not --rerun or --resume)\n";
+    return kExitUsage;
+  }
+  bool ok = false;
+  const std::string text = read_text(o.file, &ok);
+  if (!ok) {
+    std::cerr << "demcal: " << o.file << ": cannot read the file\n";
+    return kExitUsage;
+  }
+  auto parsed = studies::parse_study(text, o.file, catalog);
+  if (!parsed) {
+    std::cerr << "demcal: " << parsed.error().message() << "\n";
+    return kExitUsage;
+  }
+  if (!parsed->calibrate) {
+    std::cerr << "demcal: " << o.file << ": calibrate: the study has no calibrate block (use 'demcal submit')\n";
+    return kExitUsage;
+  }
+  if (const auto refused = check_calibration_box(*parsed, o.file, registry)) {
+    std::cerr << "demcal: " << refused->message << "\n";
+    return kExitUsage;
+  }
+  const studies::Calibration& c = *parsed->calibrate;
+  std::vector<double> start;
+  for (const auto& f : c.free) start.push_back(f.start);
+  std::vector<studies::Fidelity> fidelities{studies::Fidelity::expensive};
+  if (c.cheap_fidelity) fidelities.push_back(studies::Fidelity::cheap);
+  std::cout << o.file << ": a valid calibration of " << c.free.size() << " parameter(s) against " << c.targets.size()
+            << " target(s)" << (c.cheap_fidelity ? ", on two fidelities" : "") << "; one evaluation at the start runs:\n";
+  for (const studies::Fidelity fidelity : fidelities) {
+    for (const studies::Experiment& e : studies::calibration_experiments(*parsed, start, fidelity)) {
+      std::cout << "  " << to_string(fidelity) << ": " << e.point.scenario
+                << (e.point.preset ? " (preset " + *e.point.preset + ")" : std::string()) << " "
+                << studies::canonical_json(e.point.parameters) << "\n";
+    }
+  }
+  return kExitOk;
+}
+
 // `cluster`: the MPI worker ranks (rank 0 runs this), or nullptr for a local process pool.
 int run_calibrate(const CalibrateOptions& o, MpiCluster* cluster) {
   const auto& registry = solver::ScenarioRegistry::builtin();
@@ -196,6 +320,7 @@ int run_calibrate(const CalibrateOptions& o, MpiCluster* cluster) {
     std::cerr << "demcal: calibrate needs a STUDY file, --rerun ID or --resume ID\n";
     return kExitUsage;
   }
+  if (o.dry_run) return dry_run_calibrate(o, registry, catalog);
   auto store = open_store_or_report(db_path, /*must_exist=*/from_store);
   if (!store) return kExitUsage;
 
@@ -279,7 +404,17 @@ int run_calibrate(const CalibrateOptions& o, MpiCluster* cluster) {
   if (const std::string w = identifiability_warning(c); !w.empty()) log << w << "\n";
   log << "calibration " << calibration_id << " (study " << study_id << "): " << c.algorithm << " on";
   for (const auto& p : c.free) log << " " << p.name;
-  if (c.starts > 1) {
+  if (c.cheap_fidelity) {
+    log << ": multi-fidelity (aggressive space mapping): the search on the cheap model (";
+    std::string cheap;
+    if (c.cheap_fidelity->preset) cheap = "preset " + *c.cheap_fidelity->preset;
+    for (const auto& [name, v] : c.cheap_fidelity->parameters) {
+      cheap += (cheap.empty() ? "" : ", ") + name + " = " +
+               (std::holds_alternative<double>(v) ? number_text(std::get<double>(v), Digits::shown) : std::get<std::string>(v));
+    }
+    log << cheap << "), at most " << c.max_evaluations << " evaluations per cheap phase, then at most "
+        << c.max_expensive_evaluations << " expensive evaluations\n";
+  } else if (c.starts > 1) {
     log << ", " << c.starts << " starts run together, at most " << c.max_evaluations << " evaluations each\n";
   } else {
     log << ", at most " << c.max_evaluations << " evaluations"
@@ -312,7 +447,36 @@ int run_calibrate(const CalibrateOptions& o, MpiCluster* cluster) {
   auto last_evaluation = started;
   double simulated_seconds = 0;
   std::int64_t simulated_evaluations = 0;
-  const auto summary = run_calibration(c, objective, [&](const IterationReport& r) {
+  // A multi-fidelity calibration's lines say the phase and the fidelity, and count the
+  // expensive runs against their budget (the cheap phases stop on their own criteria).
+  std::int64_t expensive_seen = 0;
+  auto multi_fidelity_line = [&](const IterationReport& r) {
+    char line[320];
+    const bool expensive = r.fidelity == studies::Fidelity::expensive;
+    if (expensive) ++expensive_seen;
+    const std::string phase =
+        expensive ? "expensive " + std::to_string(expensive_seen) + " of " + std::to_string(c.max_expensive_evaluations)
+                  : std::string("cheap, ") + std::string(to_string(r.role));
+    std::snprintf(line, sizeof line, "  evaluation %3lld [%s]: %s %-12.6g", static_cast<long long>(r.iteration + 1),
+                  phase.c_str(), r.role == EvaluationRole::extraction ? "misfit to the expensive run" : "objective",
+                  r.objective);
+    log << line;
+    if (expensive) log << " best expensive " << number_text(r.best_objective, Digits::shown);
+    log << (r.failed ? " (failed: " + r.outcome->error + ")" : "") << " at";
+    for (std::size_t i = 0; i < r.x.size(); ++i)
+      log << " " << c.free[i].name << "=" << number_text(r.x[i], Digits::shown);
+    if (r.outcome->simulations == 0 && !r.failed) log << " [cache]";
+    log << "\n";
+    if (expensive && !r.failed && r.objective <= r.best_objective) {
+      (void)store->update_calibration_best(calibration_id, params_json(c, r.x).dump(), r.objective);
+    }
+  };
+  MultiFidelitySummary multi;
+  const auto progress = [&](const IterationReport& r) {
+    if (c.cheap_fidelity) {
+      multi_fidelity_line(r);
+      return;
+    }
     const auto now = std::chrono::steady_clock::now();
     if (r.outcome->simulations > 0) {
       simulated_seconds += std::chrono::duration<double>(now - last_evaluation).count();
@@ -341,7 +505,11 @@ int run_calibrate(const CalibrateOptions& o, MpiCluster* cluster) {
     if (!r.failed && r.objective <= r.best_objective) {
       (void)store->update_calibration_best(calibration_id, params_json(c, r.x).dump(), r.objective);
     }
-  });
+  };
+  if (c.cheap_fidelity) multi = run_space_mapping(c, objective, progress);
+  const CalibrationSummary summary = c.cheap_fidelity ? multi.summary : run_calibration(c, objective, progress);
+  const std::string mapping_text = c.cheap_fidelity ? space_mapping_json(c, multi.mapping).dump() : "";
+  if (c.cheap_fidelity) (void)store->set_calibration_space_mapping(calibration_id, mapping_text);
   if (!summary.error.empty() && !summary.best_objective) {
     std::cerr << "demcal: " << summary.error << "\n";
     (void)store->finish_calibration(calibration_id, db::CalibrationState::failed, "", std::nullopt, summary.error);
@@ -357,10 +525,18 @@ int run_calibrate(const CalibrateOptions& o, MpiCluster* cluster) {
   // stored history.
   StoredAnalysis analysis;
   if (auto history = store->calibration_history(calibration_id)) {
-    analysis = analyse_history(c, *history, summary.best_x);
+    analysis = analyse_history(c, *history, summary.best_x, mapping_text);
   } else {
-    analysis = analyse_history(c, {}, summary.best_x);
+    analysis = analyse_history(c, {}, summary.best_x, mapping_text);
   }
+  const SpaceMappingReport& m = multi.mapping;
+  const nlohmann::json fidelities =
+      c.cheap_fidelity
+          ? nlohmann::json{{"cheap", {{"evaluations", m.cheap_evaluations}, {"simulations", m.cheap_simulations},
+                                      {"coarse", m.coarse_evaluations}, {"extraction", m.extraction_evaluations},
+                                      {"noise", m.noise_evaluations}}},
+                           {"expensive", {{"evaluations", m.expensive_evaluations}, {"simulations", m.expensive_simulations}}}}
+          : nlohmann::json();
   const std::vector<double>& best_simulated = analysis.best_simulated;
   const Sensitivity& sensitivity = analysis.sensitivity;
   nlohmann::json starts_json = nlohmann::json::array();
@@ -390,10 +566,23 @@ int run_calibrate(const CalibrateOptions& o, MpiCluster* cluster) {
                                          : nlohmann::json()},
                        {"stop", summary.stop_reason},
                        {"starts", starts_json}};
+    if (c.cheap_fidelity) {
+      out["fidelities"] = fidelities;
+      out["space_mapping"] = nlohmann::json::parse(mapping_text);
+    }
     std::cout << out.dump() << "\n";
   } else {
     std::cout << "calibration " << calibration_id << ": " << summary.evaluations << " evaluations, "
               << summary.simulations << " simulations run, stopped: " << summary.stop_reason << "\n";
+    if (c.cheap_fidelity) {
+      std::cout << "fidelities: " << m.cheap_evaluations << " cheap evaluations (" << m.coarse_evaluations << " coarse, "
+                << m.extraction_evaluations << " parameter extraction, " << m.noise_evaluations << " noise; "
+                << m.cheap_simulations << " simulations), " << m.expensive_evaluations << " expensive ("
+                << m.expensive_simulations << " simulations)\ncoarse optimum (cheap model):";
+      for (std::size_t i = 0; i < c.free.size() && i < m.coarse_optimum.size(); ++i)
+        std::cout << " " << c.free[i].name << " = " << number_text(m.coarse_optimum[i], Digits::shown);
+      std::cout << "\n";
+    }
     std::cout << "best parameters:";
     for (std::size_t i = 0; i < c.free.size(); ++i)
       std::cout << " " << c.free[i].name << " = " << number_text(summary.best_x[i], Digits::shown);
@@ -417,6 +606,7 @@ int run_calibrate(const CalibrateOptions& o, MpiCluster* cluster) {
         std::cout << "; " << s.evaluations << " evaluations, " << s.stop_reason << ")\n";
       }
     }
+    if (!analysis.sensitivity_source.empty()) std::cout << "sensitivities: " << analysis.sensitivity_source << "\n";
     std::cout << format_sensitivity(c, sensitivity);
     std::cout << format_uncertainty(c, analysis.uncertainty, summary.best_x);
   }
@@ -459,6 +649,8 @@ int run_calibration_history(const std::string& db, const std::string& id_text, c
   Table table{{"evaluation"}, {}, {}};
   if (for_programs) table.columns.push_back("iteration");
   table.columns.push_back("start");
+  table.columns.push_back("fidelity");
+  table.columns.push_back("role");
   table.columns.push_back("objective");
   std::vector<std::string> names;
   for (const auto& e : *history) {
@@ -470,6 +662,8 @@ int run_calibration_history(const std::string& db, const std::string& id_text, c
     std::vector<Cell> row{e.iteration + 1};
     if (for_programs) row.push_back(e.iteration);
     row.push_back(static_cast<std::int64_t>(e.start));
+    row.push_back(e.fidelity);
+    row.push_back(e.role);
     row.push_back(e.objective ? Cell{*e.objective} : Cell{});
     for (const auto& n : names) row.push_back(p.is_object() && p.contains(n) ? Cell{p[n].get<double>()} : Cell{});
     const auto r = nlohmann::json::parse(e.residuals_json, nullptr, false);
@@ -491,8 +685,9 @@ int run_calibration_history(const std::string& db, const std::string& id_text, c
   // against their measurements, and the parameters' uncertainty.
   std::optional<studies::Calibration> settings;
   std::vector<double> best_x;
-  std::string why, scenario;
+  std::string why, scenario, mapping_text;
   if (auto row = store->calibration(*id)) {
+    mapping_text = row->space_mapping_json;
     if (auto study_row = store->study(row->study_id)) {
       scenario = study_row->scenario;
       settings = stored_calibration_settings(*row, *study_row, &why);
@@ -523,8 +718,12 @@ int run_calibration_history(const std::string& db, const std::string& id_text, c
     std::ostringstream rows;
     print_table(rows, table, "json");
     nlohmann::json out{{"evaluations", nlohmann::json::parse(rows.str())}};
+    out["fidelities"] = fidelity_counts(*history);
+    if (settings && settings->cheap_fidelity && !mapping_text.empty()) {
+      out["space_mapping"] = nlohmann::json::parse(mapping_text, nullptr, false);
+    }
     if (has_best) {
-      const StoredAnalysis a = analyse_history(*settings, *history, best_x);
+      const StoredAnalysis a = analyse_history(*settings, *history, best_x, mapping_text);
       out["best"] = params_json(*settings, best_x);
       out["targets"] = targets_json(*settings, a.best_simulated, a.noise);
       if (settings->noise) {
@@ -536,13 +735,32 @@ int run_calibration_history(const std::string& db, const std::string& id_text, c
     return kExitOk;
   }
   print_table(std::cout, table, format);
+  {
+    // Runs of each fidelity, by role: what the calibration cost.
+    const nlohmann::json counts = fidelity_counts(*history);
+    std::string line;
+    for (const char* fidelity : {"expensive", "cheap"}) {
+      const auto& f = counts[fidelity];
+      if (f["evaluations"].get<int>() == 0) continue;
+      std::string roles;
+      for (const auto& [role, n] : f.items()) {
+        if (role == "evaluations" || role == fidelity) continue;
+        roles += (roles.empty() ? "" : ", ") + role + " " + std::to_string(n.get<int>());
+      }
+      line += (line.empty() ? "" : "; ") + std::to_string(f["evaluations"].get<int>()) + " " + fidelity +
+              (roles.empty() ? "" : " (" + roles + ")");
+    }
+    std::cout << "\nevaluations: " << line << "\n";
+  }
   if (has_best) {
-    const StoredAnalysis a = analyse_history(*settings, *history, best_x);
+    const StoredAnalysis a = analyse_history(*settings, *history, best_x, mapping_text);
     std::cout << "\nbest:";
     for (std::size_t i = 0; i < best_x.size(); ++i) {
       std::cout << " " << settings->free[i].name << " = " << number_text(best_x[i], Digits::shown);
     }
-    std::cout << "\n" << targets_text(*settings, a.best_simulated, a.noise) << format_sensitivity(*settings, a.sensitivity)
+    std::cout << "\n" << targets_text(*settings, a.best_simulated, a.noise)
+              << (a.sensitivity_source.empty() ? "" : "sensitivities: " + a.sensitivity_source + "\n")
+              << format_sensitivity(*settings, a.sensitivity)
               << format_uncertainty(*settings, a.uncertainty, best_x);
   } else if (!why.empty()) {
     std::cout << "\n(no analysis of the best point: " << why << ")\n";
@@ -559,6 +777,8 @@ void add_calibrate_command(CLI::App& sub, CommandResult& result) {
   sub.add_option("--resume", o->resume, "continue a calibration that was stopped or killed");
   sub.add_option("--set", o->sets, "with --rerun: change a calibrate setting, e.g. --set algorithm=LN_SBPLX");
   sub.add_flag("--fresh", o->fresh, "run every evaluation's simulations even if they are in the cache");
+  sub.add_flag("--dry-run", o->dry_run,
+               "validate the study and its box (on every fidelity), print one evaluation's experiments; write nothing");
   sub.add_option("--jobs,-j", o->jobs, "experiments run at once (with --mpi: per worker rank; default: the cores)");
   sub.add_flag("--mpi", o->mpi, "run under mpirun/srun: the experiments of each evaluation run on the worker ranks");
   sub.add_option("--mpi-timeout", o->mpi_timeout_s,
@@ -568,6 +788,7 @@ void add_calibrate_command(CLI::App& sub, CommandResult& result) {
   sub.footer("Examples:\n  demcal calibrate studies/examples/charpy-energy-quick.json\n"
              "  demcal calibrate --rerun 1 --set algorithm=LN_SBPLX --set max_evaluations=80\n"
              "  demcal calibrate --resume 1\n"
+             "  demcal calibrate studies/examples/aluminium-charpy-paper.json --dry-run\n"
              "  mpirun -np 5 demcal calibrate --mpi studies/examples/charpy-plus-cutting.json");
   sub.callback([o, &result] {
     if (!o->mpi) {
@@ -604,10 +825,12 @@ void add_calibration_command(CLI::App& sub, CommandResult& result) {
   sub.add_option("ID", *id, "the calibration id")->required();
   add_db_option(sub, db.get());
   add_format_option(sub, format.get(), {"table", "csv", "json"});
-  sub.footer("One row per evaluation: its start (multi-start), objective, parameters, simulated targets, points;\n"
+  sub.footer("One row per evaluation: its start (multi-start), fidelity (expensive: the study's own configuration;\n"
+             "cheap: calibrate.cheap_fidelity) and role (optimisation, noise, coarse, expensive, extraction), objective,\n"
+             "parameters, simulated targets, points; the count of each fidelity's evaluations;\n"
              "then (table, json) the best point: its targets against the measurements, the sensitivities and\n"
              "each parameter's uncertainty and their correlation. --format json: {\"evaluations\": [...],\n"
-             "\"best\", \"targets\", \"uncertainty\"}; csv: the evaluations only.\n"
+             "\"fidelities\", \"best\", \"targets\", \"uncertainty\", \"space_mapping\"}; csv: the evaluations only.\n"
              "Example:\n  demcal calibration 1 --format csv > history.csv");
   sub.callback([db, format, id, &result] { result.exit_status = run_calibration_history(*db, *id, *format); });
 }
