@@ -5,7 +5,7 @@
 //     = E_0 + W_external
 // can be checked at any step (verification.md, Energy book). Heat is not a separate term of
 // that balance: it is the share of W_plastic and W_friction that became temperature, checked
-// by sum m c dT = heat_generated (+ heat through held temperatures).
+// by sum m c dT + heat_in_bodies = heat_generated (+ heat through held temperatures).
 namespace demcal::solver {
 
 struct EnergyBook {
@@ -23,6 +23,7 @@ struct EnergyBook {
   double heat = 0;             // sum m c (T - T_0) over the particles
   double heat_generated = 0;   // taylor_quinney W_plastic + friction_heat_share W_friction
   double heat_through_held = 0;  // heat that particles with held temperature took in (a bath)
+  double heat_in_bodies = 0;     // heat the bodies' thermal surfaces took in (surface_heat.h)
   double initial = 0;          // E_0: stored energy at the start
 
   [[nodiscard]] double stored() const { return kinetic + rotational + rod_elastic + contact_elastic; }

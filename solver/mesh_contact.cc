@@ -87,6 +87,7 @@ MeshContactStepEnergy MeshContacts::accumulate(Particles& p, std::vector<RigidBo
 
   std::swap(previous_, current_);
   current_.clear();
+  spots_.clear();
   std::size_t cursor = 0;  // into previous_, sorted like the loop below
   MeshContactStepEnergy energy;
   const std::size_t n = p.size();
@@ -210,6 +211,8 @@ MeshContactStepEnergy MeshContacts::accumulate(Particles& p, std::vector<RigidBo
       ++energy.contacts;
       current_.push_back({static_cast<std::uint32_t>(b), static_cast<std::uint32_t>(i), stretch.x(), stretch.y(),
                           stretch.z()});
+      spots_.push_back({static_cast<std::uint32_t>(b), static_cast<std::uint32_t>(i), overlap, best_q.x(), best_q.y(),
+                        best_q.z()});
     }
   }
   return energy;

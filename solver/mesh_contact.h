@@ -76,6 +76,15 @@ struct MeshContactState {
   double sx = 0, sy = 0, sz = 0;
 };
 
+// Where a contact touched the body after the last accumulate(): the overlap [m] and the
+// contact point in body coordinates [m] (the body's thermal surface reads them, surface_heat.h).
+struct MeshContactSpot {
+  std::uint32_t body = 0;
+  std::uint32_t particle = 0;
+  double overlap = 0;
+  double bx = 0, by = 0, bz = 0;
+};
+
 class MeshContacts {
  public:
   // Adds the contact forces and torques to p.f/p.t (and friction heat to p.heat_rate), and
@@ -87,11 +96,15 @@ class MeshContacts {
   // Contacts alive after the last accumulate(), sorted by (body, particle).
   [[nodiscard]] const std::vector<MeshContactState>& history() const noexcept { return current_; }
   void restore_history(std::vector<MeshContactState> states) { current_ = std::move(states); }
+  // The same contacts' spots, in the same order; not in a checkpoint (the next step's
+  // accumulate() makes them again before the heat pass reads them).
+  [[nodiscard]] const std::vector<MeshContactSpot>& spots() const noexcept { return spots_; }
 
  private:
   double alpha_ = 0.0;
   double alpha_restitution_ = -1.0;  // the restitution alpha_ was solved for
   std::vector<MeshContactState> current_, previous_;
+  std::vector<MeshContactSpot> spots_;
   std::vector<int> candidates_;
 };
 

@@ -263,6 +263,17 @@ std::optional<ParameterError> Simulation::add_body(RigidBody body, std::size_t* 
   return std::nullopt;
 }
 
+std::optional<ParameterError> Simulation::set_surface_heat(std::size_t body, SurfaceHeat heat) {
+  if (body >= bodies_.size()) {
+    return ParameterError{{"surface_heat"}, "body " + std::to_string(body) + " does not exist (" +
+                                                std::to_string(bodies_.size()) + " bodies)"};
+  }
+  if (!options_.heat.enabled) return ParameterError{{"heat"}, "a body's thermal surface needs heat enabled"};
+  if (surface_heat_.size() < bodies_.size()) surface_heat_.resize(bodies_.size());
+  surface_heat_[body] = std::move(heat);
+  return std::nullopt;
+}
+
 void Simulation::hold_temperature(std::span<const std::uint32_t> group, double t) {
   for (std::uint32_t i : group) {
     if (started_) heat_through_held_ += p_.heat_capacity[i] * (t - p_.temperature[i]);

@@ -48,6 +48,7 @@
 #include "solver/rods.h"
 #include "solver/run_report.h"
 #include "solver/simulation_options.h"
+#include "solver/surface_heat.h"
 
 namespace demcal::solver {
 
@@ -90,6 +91,15 @@ class Simulation {
   std::optional<ParameterError> add_body(RigidBody body, std::size_t* index = nullptr);
   [[nodiscard]] const std::vector<RigidBody>& bodies() const noexcept { return bodies_; }
   [[nodiscard]] std::vector<RigidBody>& mutable_bodies() noexcept { return bodies_; }
+  // Gives body `body` a thermal surface (surface_heat.h): the heat pass then conducts between
+  // the spheres touching it and its patches, through the contact (SurfaceHeat::
+  // contact_conductance). Without one a body is adiabatic, as the chapter's tool. Refused with
+  // heat off or for a body that does not exist.
+  std::optional<ParameterError> set_surface_heat(std::size_t body, SurfaceHeat heat);
+  // nullptr where the body has none.
+  [[nodiscard]] const SurfaceHeat* surface_heat(std::size_t body) const noexcept {
+    return body < surface_heat_.size() && surface_heat_[body].patches() > 0 ? &surface_heat_[body] : nullptr;
+  }
   // Holds the temperature of the group at t [K] (a heat bath); its heat flow is booked.
   void hold_temperature(std::span<const std::uint32_t> group, double t);
 
@@ -213,6 +223,7 @@ class Simulation {
   void kick(int t);
   [[nodiscard]] bool torques_possible() const;
   void heat_pass(double h);
+  void surface_heat_exchange(double h);  // spheres against the bodies' thermal surfaces
   // The implicit step (simulation_newmark.cc): Newton on Newmark's average-acceleration
   // equations; false when it did not converge (solver_failure_ says why).
   bool newmark_step();
@@ -296,6 +307,7 @@ class Simulation {
 
   std::vector<RigidBody> bodies_;
   MeshContacts mesh_contacts_;
+  std::vector<SurfaceHeat> surface_heat_;  // per body; one without patches is adiabatic
   MeshContactLaw mesh_law_;
   double mesh_elastic_ = 0;     // energy in the mesh contacts at the last evaluation [J]
   double body_load_work_ = 0;   // sum of the bodies' load_work() at the last evaluation [J]

@@ -14,7 +14,8 @@ namespace {
 constexpr char kCheckpointMagic[8] = {'D', 'E', 'M', 'C', 'A', 'L', 'C', 'K'};
 // 2: rigid bodies and their mesh-contact history are part of the checkpoint.
 // 3: the beam bonds' state (bond_model = beam) at the end.
-constexpr std::uint32_t kCheckpointVersion = 3;
+// 4: the bodies' thermal surfaces (surface_heat.h) after it.
+constexpr std::uint32_t kCheckpointVersion = 4;
 
 template <class Stream, class Fn>
 void for_each_particle_field(Particles& p, Stream& s, Fn&& fn) {
@@ -52,6 +53,8 @@ std::optional<ParameterError> Simulation::save_checkpoint(const std::string& pat
     for (const RigidBody& b : bodies_) b.save(out);
     put(out, mesh_contacts_.history());
     beams_.save(out);
+    put<std::uint64_t>(out, surface_heat_.size());
+    for (const SurfaceHeat& surface : surface_heat_) surface.save(out);
     if (!out) return ParameterError{{"checkpoint"}, "checkpoint " + tmp + ": write failed"};
   }
   std::error_code ec;
@@ -124,6 +127,12 @@ std::unique_ptr<Simulation> Simulation::resume(const std::string& path, const Si
   s.started_ = started != 0, s.rebuild_requested_ = rebuild != 0;
   if (!s.beams_.load(in, n, r.size()) || s.beams_.enabled() != (options.rods.bond_model == BondModel::kBeam)) {
     return fail("beam bond state missing, truncated or of another bond_model");
+  }
+  std::uint64_t n_surfaces = 0;
+  if (!checkpoint::get(in, n_surfaces) || n_surfaces > s.bodies_.size()) return fail("thermal surfaces missing or inconsistent");
+  s.surface_heat_.resize(n_surfaces);
+  for (SurfaceHeat& surface : s.surface_heat_) {
+    if (!surface.load(in)) return fail("a thermal surface is truncated or corrupt");
   }
   s.derive_laws();
   s.allocate_scratch();

@@ -296,6 +296,7 @@ void Simulation::heat_pass(double h) {
     }
     p.heat_rate[i] += qi;
   }
+  if (!surface_heat_.empty()) surface_heat_exchange(h);
   for (std::size_t i = 0; i < n; ++i) {
     const double energy = h * p.heat_rate[i] + heat_pending_[i];
     heat_pending_[i] = 0;
@@ -304,6 +305,33 @@ void Simulation::heat_pass(double h) {
     } else if (p.heat_capacity[i] > 0) {
       p.temperature[i] += energy / p.heat_capacity[i];
     }
+  }
+}
+
+void Simulation::surface_heat_exchange(double h) {
+  // Each sphere touching a body with a thermal surface exchanges heat with the patch it
+  // touches (simulation.h, set_surface_heat): over h, the two capacities C_i and C_s relax
+  // towards each other through G exactly, dQ = (T_i - T_s) (1 - exp(-G h / C*)) C*, with
+  // 1 / C* = 1 / C_i + 1 / C_s, so the exchange is stable at any h and conserves the heat.
+  const double lambda = conductivity_micro_;
+  Particles& p = p_;
+  for (const MeshContactSpot& c : mesh_contacts_.spots()) {
+    if (c.body >= surface_heat_.size()) continue;
+    SurfaceHeat& surface = surface_heat_[c.body];
+    if (surface.patches() == 0 || !(c.overlap > 0)) continue;
+    const std::uint32_t i = c.particle;
+    const double ci = p.heat_capacity[i];
+    if (!(ci > 0)) continue;
+    const std::size_t k = surface.nearest_patch(Eigen::Vector3d(c.bx, c.by, c.bz));
+    const double g = surface.contact_conductance(lambda, p.radius[i], c.overlap);
+    const double cs = surface.surface_heat_capacity(k);
+    const double c_star = 1.0 / (1.0 / ci + 1.0 / cs);
+    const double dq = (p.temperature[i] - surface.surface_temperature(k)) * -std::expm1(-g * h / c_star) * c_star;
+    heat_pending_[i] -= dq;
+    surface.deposit(k, dq);
+  }
+  for (SurfaceHeat& surface : surface_heat_) {
+    if (surface.patches() > 0) surface.conduct(h);
   }
 }
 

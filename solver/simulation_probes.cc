@@ -75,6 +75,7 @@ EnergyBook Simulation::energy() const {
   b.external_work = external_;
   b.heat_generated = heat_generated_;
   b.heat_through_held = heat_through_held_;
+  for (const SurfaceHeat& surface : surface_heat_) b.heat_in_bodies += surface.stored_heat();
   b.initial = initial_energy_;
   return b;
 }

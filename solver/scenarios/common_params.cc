@@ -90,6 +90,16 @@ std::vector<ParamSpec> make_table() {
       integer("periodic_sides", 1, 0, 1, "1: the workpiece slice's y sides are periodic (plane strain; fcc only; the width rounded to whole lattice cells, at least "
               "the 2 the contact cut-off needs); 0: free"),
       real("edge_radius", "m", 0.0, 0.0, 1e-3, "cutting-edge radius of the tool (0: sharp)"),
+      real("tool_conductivity", "W/(m K)", 0.0, 0, 2000,
+           "the tool's conductivity: 0 keeps the chapter's adiabatic tool; above 0 the rake face and flank conduct heat "
+           "into the tool (surface_heat.h), and the rake-zone temperature 0.25 mm from the edge is reported (Table 14.1)"),
+      {"tool_contact", "", ParamKind::kChoice, 0, 0, 0, {"spot", "face"},
+       "the flux surface of eq. 7 between a touching sphere and the tool (used when tool_conductivity > 0; "
+       "solver/surface_heat.h): spot, the elastic contact's Hertz spot, as between touching spheres; face, a full "
+       "interface of the rods' cross-section, as a chip seized on the rake face"},
+      real("tool_density", "kg/m^3", 14500, 1000, 25000, "the tool's density (used when tool_conductivity > 0; 14500: WC-Co carbide)"),
+      real("tool_specific_heat", "J/(kg K)", 220, 50, 5000,
+           "the tool's specific heat capacity (used when tool_conductivity > 0; 220: WC-Co carbide)"),
       // --- elastically supported tool (section 14.3.2.7) ---
       real("w_e", "m", 0.02, 0, 1, "horizontal distance of the tool's pivot behind the tool tip"),
       real("b_e", "m", 0.04, 0, 1, "height of the tool's pivot above the tool tip"),

@@ -16,7 +16,7 @@ CuttingScenario::CuttingScenario() {
                             {"taylor_quinney", 0.9}, {"contact_modulus", 2.1e11}, {"friction", 0.3}, "rolling_friction", "sphere_rolling_friction", "bonded_contact", "bond_model", "sphere_rotation",
                             {"particle_radius", 0.04e-3}, "packing", "seed", "lattice_angle", {"workpiece_length", 4e-3},
                             {"workpiece_height", 1.3e-3}, {"workpiece_width", 0.23e-3}, "rake_angle", "clearance_angle",
-                            "depth_of_cut", "cutting_speed", "width_of_cut", "edge_radius", "periodic_sides", {"time_step_safety", 0.5}, "end_time"});
+                            "depth_of_cut", "cutting_speed", "width_of_cut", "edge_radius", "tool_conductivity", "tool_contact", "tool_density", "tool_specific_heat", "periodic_sides", {"time_step_safety", 0.5}, "end_time"});
   // quick: the chapter's 4 mm long workpiece of coarser spheres (0.06 mm) cut at 20 m/s. A
   // shorter one (1.5 mm) lets the uncut layer ahead of the tool shear off along the cutting
   // plane before the window closes (cutting_rig.h): the forces then fall with depth.

@@ -14,7 +14,7 @@ CuttingElasticToolScenario::CuttingElasticToolScenario() {
                             {"taylor_quinney", 0.9}, {"contact_modulus", 2.1e11}, {"friction", 0.3}, "rolling_friction", "sphere_rolling_friction", "bonded_contact", "bond_model", "sphere_rotation",
                             {"particle_radius", 0.04e-3}, "packing", "seed", "lattice_angle", {"workpiece_length", 4e-3},
                             {"workpiece_height", 1.3e-3}, {"workpiece_width", 0.23e-3}, "rake_angle", "clearance_angle",
-                            {"depth_of_cut", 0.4e-3}, "cutting_speed", "width_of_cut", "edge_radius", "periodic_sides", "w_e", "b_e", "tool_mass",
+                            {"depth_of_cut", 0.4e-3}, "cutting_speed", "width_of_cut", "edge_radius", "tool_conductivity", "tool_contact", "tool_density", "tool_specific_heat", "periodic_sides", "w_e", "b_e", "tool_mass",
                             {"support_frequency", 100.0}, "support_damping_ratio", "coupling_steps", {"time_step_safety", 0.5},
                             "end_time"});
   // The support's default stiffness: 0.5 kg at 100 Hz gives k = J (2 pi f)^2 = 395 N m/rad,

@@ -12,12 +12,14 @@
 #include "solver/rigid_body.h"
 #include "solver/scenarios/chip_flow.h"
 #include "solver/scenarios/scenario_support.h"
+#include "solver/surface_heat.h"
 
 namespace demcal::solver {
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kRoomTemperature = 293.15;  // SimulationOptions' initial temperature [K]
+constexpr double kRakeZoneDistance = 0.25e-3;  // Table 14.1's point up the rake face from the edge [m]
 
 double percentile(std::vector<double> v, double q) {
   if (v.empty()) return 0;
@@ -119,7 +121,8 @@ std::vector<std::pair<std::string, std::string>> cutting_rig_results() {
       {"chip_thickness_on_face", "m"}, {"chip_largest_piece_share", ""},
       {"rake_face_normal_force", "N/m"}, {"rake_face_friction_force", "N/m"}, {"rake_face_friction_ratio", ""},
       {"rake_face_slip_share", ""}, {"rake_face_passive_force", "N/m"}, {"edge_flank_passive_force", "N/m"},
-      {"max_temperature_rise", "K"}};
+      {"max_temperature_rise", "K"}, {"tool_rake_temperature_rise", "K"}, {"tool_max_temperature_rise", "K"},
+      {"tool_heat_share", ""}};
   for (const std::string& name : probe_result_names()) results.emplace_back(name, "K");
   return results;
 }
@@ -195,6 +198,33 @@ ScenarioResult run_cutting_rig(const ParamValues& v, const RunContext& context, 
     feed.velocity = Eigen::Vector3d(speed, 0, 0);
     if (auto e = sim->add_body(RigidBody::kinematic(std::move(tool_mesh), tip0, identity, feed))) return refuse(*e);
   }
+  // The tool's thermal surface (cutting_rig.h): patches of one particle_radius along the rake
+  // face and the flank from the edge, each a column 1 mm into the tool.
+  const double clearance = v.real("clearance_angle") * kDeg;
+  std::size_t rake_zone_patch = 0;
+  if (v.real("tool_conductivity") > 0) {
+    std::vector<SurfacePatch> patches;
+    const auto add_face = [&](double length_along, double ux, double uz) {
+      const int n = std::max(1, static_cast<int>(std::lround(length_along / r)));
+      const double step = length_along / n;
+      for (int k = 0; k < n; ++k) {
+        const double s = (k + 0.5) * step;
+        patches.push_back({edge + s * Eigen::Vector3d(ux, 0, uz), step * slice_width});
+      }
+    };
+    add_face(rake_length, -std::sin(alpha), std::cos(alpha));
+    // Table 14.1's point: 0.25 mm up the rake face from the edge (the last patch when the face is shorter).
+    rake_zone_patch = std::min<std::size_t>(patches.size() - 1, static_cast<std::size_t>(std::max(0.0, kRakeZoneDistance / (rake_length / static_cast<double>(patches.size())))));
+    add_face(spec.flank_face_length, -std::cos(clearance), std::sin(clearance));
+    SurfaceHeat surface;
+    const SurfaceHeatMaterial tool_material{v.real("tool_conductivity"), v.real("tool_density"), v.real("tool_specific_heat")};
+    const SurfaceColumnGrid grid{.depth = 1e-3, .first_cell = r / 8, .growth = 1.2};
+    const SurfaceContact contact = v.choice("tool_contact") == "face" ? SurfaceContact::kFace : SurfaceContact::kSpot;
+    if (auto e = SurfaceHeat::create(std::move(patches), tool_material, grid, kRoomTemperature, &surface, contact)) {
+      return refuse(*e);
+    }
+    if (auto e = sim->set_surface_heat(0, std::move(surface))) return refuse(*e);
+  }
   // A pointer, not a reference: a resume from a checkpoint replaces the simulation.
   const RigidBody* tool = &sim->bodies().front();
 
@@ -214,6 +244,8 @@ ScenarioResult run_cutting_rig(const ParamValues& v, const RunContext& context, 
   const double dt = sim->time_step();
   const std::uint64_t sample_every = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(end_time / dt) / 2000);
   const double window_lo = 0.25 * length, window_hi = 0.75 * length;
+  std::vector<double> tool_rake_series, tool_max_series;
+  double tool_rake_peak = 0, tool_max_peak = 0;
 
   // The tool's loads split by face (cutting_rig.h): the rake face's triangles are those whose
   // outward normal is the rake face's; every other triangle is the edge's or the flank's.
@@ -263,6 +295,7 @@ ScenarioResult run_cutting_rig(const ParamValues& v, const RunContext& context, 
     put(o, chip_samples_taken), put(o, chip_samples);
     put(o, rake_normal_sum), put(o, rake_friction_sum), put(o, rake_fp_sum), put(o, other_fp_sum), put(o, slip_samples);
     put(o, chip_tally.spheres), put(o, chip_tally.along_speed), put<std::int64_t>(o, chip_tally.samples);
+    put(o, tool_rake_series), put(o, tool_max_series), put(o, tool_rake_peak), put(o, tool_max_peak);
   };
   checkpoint.load_state = [&](std::istream& i) {
     using checkpoint::get;
@@ -275,6 +308,8 @@ ScenarioResult run_cutting_rig(const ParamValues& v, const RunContext& context, 
     std::vector<double> slip1;
     ChipFlowTally tally1;
     std::int64_t tally_samples = 0;
+    std::vector<double> tool_rake1, tool_max1;
+    double tool_rake_peak1 = 0, tool_max_peak1 = 0;
     if (!(get(i, t1) && get(i, d1) && get(i, c1) && get(i, p1) && get(i, z1) && get(i, n_probes)) ||
         n_probes != probe_series.size()) {
       return false;
@@ -285,7 +320,8 @@ ScenarioResult run_cutting_rig(const ParamValues& v, const RunContext& context, 
     }
     if (!(get(i, peak1) && get(i, fc1) && get(i, fp1) && get(i, window1) && get(i, drop1) && get(i, depth1) &&
           get(i, taken1) && get(i, chip1) && get(i, rn1) && get(i, rf1) && get(i, rp1) && get(i, op1) && get(i, slip1) &&
-          get(i, tally1.spheres) && get(i, tally1.along_speed) && get(i, tally_samples))) {
+          get(i, tally1.spheres) && get(i, tally1.along_speed) && get(i, tally_samples) &&
+          get(i, tool_rake1) && get(i, tool_max1) && get(i, tool_rake_peak1) && get(i, tool_max_peak1))) {
       return false;
     }
     ts = std::move(t1), travel = std::move(d1), fc_series = std::move(c1), fp_series = std::move(p1);
@@ -295,6 +331,8 @@ ScenarioResult run_cutting_rig(const ParamValues& v, const RunContext& context, 
     rake_normal_sum = rn1, rake_friction_sum = rf1, rake_fp_sum = rp1, other_fp_sum = op1, slip_samples = std::move(slip1);
     chip_tally = tally1;
     chip_tally.samples = static_cast<long>(tally_samples);
+    tool_rake_series = std::move(tool_rake1), tool_max_series = std::move(tool_max1);
+    tool_rake_peak = tool_rake_peak1, tool_max_peak = tool_max_peak1;
     return true;
   };
   if (checkpoint.resume(sim)) tool = &sim->bodies().front();
@@ -378,6 +416,13 @@ ScenarioResult run_cutting_rig(const ParamValues& v, const RunContext& context, 
       probe_series[k].push_back(rise);
       probe_peak[k] = std::max(probe_peak[k], rise);
     }
+    if (const SurfaceHeat* surface = sim->surface_heat(0)) {
+      double hottest = 0;
+      for (std::size_t k = 0; k < surface->patches(); ++k) hottest = std::max(hottest, surface->surface_temperature(k));
+      const double rake = surface->surface_temperature(rake_zone_patch) - kRoomTemperature;
+      tool_rake_series.push_back(rake), tool_max_series.push_back(hottest - kRoomTemperature);
+      tool_rake_peak = std::max(tool_rake_peak, rake), tool_max_peak = std::max(tool_max_peak, hottest - kRoomTemperature);
+    }
   };
   const LoopOutcome outcome = loop.run();
   if (!outcome.ok) return outcome.error;
@@ -405,6 +450,9 @@ ScenarioResult run_cutting_rig(const ParamValues& v, const RunContext& context, 
   const double per_step = window_steps > 0 ? 1.0 / static_cast<double>(window_steps) : 0.0;
   const double rake_normal = rake_normal_sum * per_step, rake_friction = rake_friction_sum * per_step;
 
+  const EnergyBook book = sim->energy();
+  const double tool_heat_share = book.heat_generated > 0 ? book.heat_in_bodies / book.heat_generated : 0.0;
+
   ScenarioOutput out;
   out.provenance = provenance_of(*sim, outcome);
   out.scalars = {{"cutting_force", fc_mean, "N/m"},
@@ -424,7 +472,10 @@ ScenarioResult run_cutting_rig(const ParamValues& v, const RunContext& context, 
                  {"rake_face_slip_share", percentile(slip_samples, 0.5), ""},
                  {"rake_face_passive_force", rake_fp_sum * per_step, "N/m"},
                  {"edge_flank_passive_force", other_fp_sum * per_step, "N/m"},
-                 {"max_temperature_rise", max_rise, "K"}};
+                 {"max_temperature_rise", max_rise, "K"},
+                 {"tool_rake_temperature_rise", tool_rake_peak, "K"},
+                 {"tool_max_temperature_rise", tool_max_peak, "K"},
+                 {"tool_heat_share", tool_heat_share, ""}};
   for (std::size_t k = 0; k < probes.size(); ++k) out.scalars.push_back({probe_name(kProbeDepths[k]), probe_peak[k], "K"});
   if (elastic_tool) {
     out.scalars.push_back({"tool_tip_drop", tip_drop, "m"});
@@ -440,6 +491,10 @@ ScenarioResult run_cutting_rig(const ParamValues& v, const RunContext& context, 
     values.push_back(probe_series[k]);
   }
   out.series.push_back(make_series("probe_temperatures", columns, units, values));
+  if (sim->surface_heat(0) != nullptr) {
+    out.series.push_back(make_series("tool_temperatures", {"time", "rake_zone_250um", "hottest_patch"}, {"s", "K", "K"},
+                                     {ts, tool_rake_series, tool_max_series}));
+  }
   if (elastic_tool) {
     out.series.push_back(make_series("depth_of_cut", {"tool_travel", "depth_of_cut", "cutting_force", "passive_force"},
                                      {"m", "m", "N/m", "N/m"}, {travel, depth_series, fc_series, fp_series}));

@@ -36,6 +36,13 @@
 // and a serrated chip's voids as thickness, docs/validation.md "cutting");
 // chip_largest_piece_share = the share of the cut layer's spheres (behind the tip at the end)
 // held together by intact rods in one piece.
+// The tool's temperature (tool_conductivity > 0; surface_heat.h): patches of about one
+// particle_radius along the rake face and the flank from the edge, each over a column 1 mm into
+// the tool (first cell r / 8, growing 1.2-fold), exchanging heat with the spheres that touch
+// them through `tool_contact`'s flux surface. tool_rake_temperature_rise = the peak rise of
+// the patch 0.25 mm up the rake face (Table 14.1's point), tool_max_temperature_rise that of
+// the hottest patch, tool_heat_share = the heat in the tool over all heat generated, at the end;
+// all three 0 with the adiabatic tool (tool_conductivity = 0, the chapter's).
 // The tool's loads by face (the diagnosis of the passive force's sign, docs/validation.md
 // "cutting"): over the steady window, the mean load through the rake face's triangles split
 // into its normal part (rake_face_normal_force, the chip's pressure) and its friction along
