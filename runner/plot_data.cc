@@ -235,7 +235,9 @@ std::variant<Plot, std::string> calibration_plot(db::Store& store, std::int64_t 
     const double f = e.objective ? *e.objective : std::nan("");
     objective.x.push_back(it);
     objective.y.push_back(f);
-    if (std::isfinite(f)) best_value = std::min(best_value, f);
+    // The best so far is the study's own model's: a multi-fidelity calibration's cheap runs
+    // are drawn, but their objective is the cheap model's.
+    if (std::isfinite(f) && e.fidelity != "cheap") best_value = std::min(best_value, f);
     best.x.push_back(it);
     best.y.push_back(std::isfinite(best_value) ? best_value : std::nan(""));
     const auto p = nlohmann::json::parse(e.parameters_json, nullptr, false);

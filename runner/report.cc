@@ -220,8 +220,11 @@ std::string build_report(db::Store& store, const ReportOptions& options, std::st
         auto history = store.calibration_history(c.id);
         if (!history || history->empty()) continue;
         // The evaluation with the best objective: its residuals hold measured and simulated.
+        // Only the study's own model counts: a multi-fidelity calibration's cheap runs meet the
+        // measurements at the cheap optimum, which is not the result.
         const db::EvaluationRow* best = nullptr;
         for (const auto& e : *history) {
+          if (e.fidelity == "cheap") continue;
           if (e.objective && (best == nullptr || *e.objective < *best->objective)) best = &e;
         }
         if (best != nullptr) {

@@ -177,6 +177,25 @@ TEST(SpaceMapping, ReplaysTheSameRequestsInTheSameOrder) {
   EXPECT_EQ(a.summary.best_x, b.summary.best_x);
 }
 
+TEST(SpaceMapping, NoiseReplicatesRunOnTheCheapModelBeforeTheCoarseSearch) {
+  auto c = two_parameters(1e-4);
+  c.noise = studies::NoiseEstimate{4, 1e-9};
+  TwoFidelityObjective f(c);
+  const MultiFidelitySummary s = run_space_mapping(c, f, {});
+  ASSERT_GE(f.requests.size(), 5u);
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_EQ(f.requests[k].role, EvaluationRole::noise) << k;
+    EXPECT_EQ(f.requests[k].fidelity, studies::Fidelity::cheap) << k;
+  }
+  EXPECT_EQ(f.requests[4].role, EvaluationRole::coarse);
+  EXPECT_EQ(s.mapping.noise_evaluations, 4);
+  EXPECT_EQ(s.summary.noise_replicates, 4);
+  EXPECT_EQ(s.mapping.noise_evaluations + s.mapping.coarse_evaluations + s.mapping.extraction_evaluations,
+            s.mapping.cheap_evaluations);
+  // A smooth model has no noise: the floor is 0 and the mapping stops on the targets.
+  EXPECT_EQ(s.summary.stop_reason, "TARGETS_WITHIN_1_SIGMA");
+}
+
 TEST(SpaceMapping, ProgressReportsSayTheFidelityAndThePhase) {
   const auto c = two_parameters(1e-4);
   TwoFidelityObjective f(c);
