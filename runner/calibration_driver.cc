@@ -76,6 +76,7 @@ struct Slot {
 
 struct Driver {
   const studies::Calibration* settings = nullptr;
+  double initial_step = 0.2;  // a local optimizer's first step in the scaled variables
   Objective* objective = nullptr;
   const std::function<void(const IterationReport&)>* on_iteration = nullptr;
   std::vector<StartState> starts;
@@ -203,9 +204,9 @@ void run_start(Driver& d, StartContext& ctx, nlopt_algorithm algorithm) {
     if (settings.x_tolerance) opt.set_xtol_rel(*settings.x_tolerance);
     if (settings.stop_value) opt.set_stopval(*settings.stop_value);
     if (settings.population) opt.set_population(static_cast<unsigned>(*settings.population));
-    // The first step of a local optimizer: a fifth of the unit box, so the first iterates
-    // explore the declared range instead of crawling from the start.
-    opt.set_initial_step(std::vector<double>(n, 0.2));
+    // The first step of a local optimizer: a fifth of the unit box by default, so the first
+    // iterates explore the declared range instead of crawling from the start.
+    opt.set_initial_step(std::vector<double>(n, d.initial_step));
     if (settings.local_algorithm) {
       const nlopt_algorithm local_algorithm = nlopt_algorithm_from_string(settings.local_algorithm->c_str());
       if (static_cast<int>(local_algorithm) < 0) {
@@ -324,7 +325,8 @@ std::vector<std::vector<double>> start_points(const studies::Calibration& settin
 }
 
 CalibrationSummary run_calibration(const studies::Calibration& settings, Objective& objective,
-                                   const std::function<void(const IterationReport&)>& on_iteration) {
+                                   const std::function<void(const IterationReport&)>& on_iteration,
+                                   double initial_step) {
   CalibrationSummary summary;
   const nlopt_algorithm algorithm = nlopt_algorithm_from_string(settings.algorithm.c_str());
   if (static_cast<int>(algorithm) < 0) {
@@ -337,6 +339,7 @@ CalibrationSummary run_calibration(const studies::Calibration& settings, Objecti
     return summary;
   }
   Driver d;
+  d.initial_step = initial_step > 0 ? std::min(initial_step, 0.5) : 0.2;
   d.settings = &settings;
   d.objective = &objective;
   d.on_iteration = &on_iteration;

@@ -88,8 +88,13 @@ double from_scaled(const studies::FreeParameter& p, double u);
 // repeats. The objective is only ever called from the calling thread, so the store and the
 // executor stay single-threaded, and the iterates and iteration numbers are the same on every
 // run. A stop from any outcome stops every start.
+//
+// `initial_step` (scaled variables, > 0) is a local optimizer's first step, default 0.2 (a
+// fifth of the box); the space mapping's parameter extractions start next to their answer
+// and pass a smaller one.
 CalibrationSummary run_calibration(const studies::Calibration& settings, Objective& objective,
-                                   const std::function<void(const IterationReport&)>& on_iteration);
+                                   const std::function<void(const IterationReport&)>& on_iteration,
+                                   double initial_step = 0.2);
 
 // A warning when the free parameters outnumber the independent targets (they cannot all be
 // identified); empty when they do not.

@@ -300,8 +300,13 @@ MultiFidelitySummary run_space_mapping(const studies::Calibration& settings, Obj
     for (std::size_t i = 0; i < n; ++i) at.free[i].start = p_declared[i];
     PhaseObjective extract_objective(objective, settings, EvaluationRole::extraction, next_iteration,
                                      &outcome.simulated);
-    const CalibrationSummary extracted =
-        run_calibration(at, extract_objective, phase_reporter(EvaluationRole::extraction, next_iteration));
+    // Its first step: after a Broyden step the answer is about |f_{k-1}| from p_{k-1} (with an
+    // exact B, p_k = z*, so p_k - p_{k-1} = -f_{k-1}); the first extraction does not know the
+    // shift and starts with the driver's fifth of the box.
+    const double first_step =
+        f_prev.empty() ? 0.2 : std::clamp(norm(f_prev), 10.0 * tolerance, 0.2);
+    const CalibrationSummary extracted = run_calibration(
+        at, extract_objective, phase_reporter(EvaluationRole::extraction, next_iteration), first_step);
     next_iteration += extracted.evaluations;
     mapping.cheap_evaluations += extract_objective.evaluations;
     mapping.cheap_simulations += extract_objective.simulations;
