@@ -13,6 +13,31 @@ namespace {
 // optimum (docs/calibration.md, "Simulation noise").
 constexpr double kDefaultMappingTolerance = 1e-3;
 
+// B maps steps of the expensive model's scaled parameters onto the cheap model's, both over
+// the same box: for two models of the same physics its entries are of order 1. A pivot below
+// 1e-6 (the cheap parameter moving a millionth of its box while the expensive one crosses
+// all of it) is no property of the models but a Broyden update fed by noise (two extractions
+// that returned the same p for different x): such a B is not solved but replaced.
+constexpr double kSingularPivot = 1e-6;
+
+bool nearly_singular(const std::vector<std::vector<double>>& b) {
+  const std::size_t n = b.size();
+  std::vector<std::vector<double>> a = b;
+  for (std::size_t col = 0; col < n; ++col) {
+    std::size_t pivot = col;
+    for (std::size_t r = col + 1; r < n; ++r) {
+      if (std::abs(a[r][col]) > std::abs(a[pivot][col])) pivot = r;
+    }
+    if (!(std::abs(a[pivot][col]) > kSingularPivot)) return true;
+    std::swap(a[pivot], a[col]);
+    for (std::size_t r = col + 1; r < n; ++r) {
+      const double m = a[r][col] / a[col][col];
+      for (std::size_t k = col; k < n; ++k) a[r][k] -= m * a[col][k];
+    }
+  }
+  return false;
+}
+
 std::vector<double> scaled(const studies::Calibration& c, const std::vector<double>& x) {
   std::vector<double> u(x.size());
   for (std::size_t i = 0; i < x.size(); ++i) u[i] = to_scaled(c.free[i], x[i]);
@@ -110,17 +135,13 @@ std::vector<double> space_mapping_step(const std::vector<double>& x, const std::
   std::vector<std::vector<double>> a = b;
   std::vector<double> d(n);
   for (std::size_t i = 0; i < n; ++i) d[i] = -f[i];
-  double largest = 0;
-  for (const auto& row : a) {
-    for (double v : row) largest = std::max(largest, std::abs(v));
-  }
-  bool singular = !(largest > 0);
+  bool singular = false;
   for (std::size_t col = 0; col < n && !singular; ++col) {
     std::size_t pivot = col;
     for (std::size_t r = col + 1; r < n; ++r) {
       if (std::abs(a[r][col]) > std::abs(a[pivot][col])) pivot = r;
     }
-    if (!(std::abs(a[pivot][col]) > 1e-12 * largest)) {
+    if (!(std::abs(a[pivot][col]) > kSingularPivot)) {
       singular = true;
       break;
     }
@@ -146,11 +167,12 @@ std::vector<double> space_mapping_step(const std::vector<double>& x, const std::
   return next;
 }
 
-void broyden_update(std::vector<std::vector<double>>& b, const std::vector<double>& h, const std::vector<double>& df) {
+bool broyden_update(std::vector<std::vector<double>>& b, const std::vector<double>& h, const std::vector<double>& df) {
   const std::size_t n = h.size();
   double hh = 0;
   for (double v : h) hh += v * v;
-  if (!(hh > 0)) return;
+  if (!(hh > 0)) return false;
+  const std::vector<std::vector<double>> before = b;
   std::vector<double> r(n);  // df - B h
   for (std::size_t i = 0; i < n; ++i) {
     double bh = 0;
@@ -160,6 +182,11 @@ void broyden_update(std::vector<std::vector<double>>& b, const std::vector<doubl
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t k = 0; k < n; ++k) b[i][k] += r[i] * h[k] / hh;
   }
+  if (nearly_singular(b)) {
+    b = before;
+    return false;
+  }
+  return true;
 }
 
 MultiFidelitySummary run_space_mapping(const studies::Calibration& settings, Objective& objective,
@@ -244,7 +271,6 @@ MultiFidelitySummary run_space_mapping(const studies::Calibration& settings, Obj
   mapping.broyden.assign(n, std::vector<double>(n, 0.0));
   for (std::size_t i = 0; i < n; ++i) mapping.broyden[i][i] = 1.0;
   std::vector<double> x = z, p = z, x_prev, f_prev;
-  std::optional<double> previous_objective;
   for (;;) {
     if (mapping.expensive_evaluations >= settings.max_expensive_evaluations) {
       return finish("MAX_EXPENSIVE_EVALUATIONS_REACHED", true);
@@ -288,11 +314,12 @@ MultiFidelitySummary run_space_mapping(const studies::Calibration& settings, Obj
     if (outcome.stop) return finish(outcome.error.empty() ? "stopped" : "stopped: " + outcome.error, false);
     if (!ok) return finish("expensive evaluation " + std::to_string(request.iteration + 1) + " failed: " + outcome.error, false);
     if (within_one_sigma(settings, outcome)) return finish("TARGETS_WITHIN_1_SIGMA", true);
-    if (summary.noise_floor > 0 && previous_objective &&
-        std::abs(*previous_objective - *outcome.objective) < summary.noise_floor) {
+    // The most the mapping can still gain: from here down to the cheap model's optimum, which
+    // is what e(x) approaches as p(x) approaches z*. Less than the noise floor cannot be told
+    // from the noise.
+    if (summary.noise_floor > 0 && *outcome.objective - *coarse.best_objective < summary.noise_floor) {
       return finish("NOISE_FLOOR_REACHED", true);
     }
-    previous_objective = outcome.objective;
 
     // Parameter extraction at x_k, from the previous p.
     studies::Calibration at = extraction;
@@ -313,6 +340,7 @@ MultiFidelitySummary run_space_mapping(const studies::Calibration& settings, Obj
     mapping.extraction_evaluations += extract_objective.evaluations;
     if (extracted.stop_reason.rfind("stopped", 0) == 0) return finish(extracted.stop_reason, false);
     if (!extracted.best_objective) return finish("parameter extraction failed: " + extracted.stop_reason, false);
+    const std::vector<double> p_before = p;
     p = scaled(settings, extracted.best_x);
     mapping.steps.back().extracted = extracted.best_x;
     std::vector<double> f(n);
@@ -324,6 +352,14 @@ MultiFidelitySummary run_space_mapping(const studies::Calibration& settings, Obj
       broyden_update(mapping.broyden, h, df);
     }
     if (norm(f) < tolerance) return finish("XTOL_REACHED", true);
+    // The cheap model cannot tell this expensive run from the last one: on a noisy model the
+    // extraction then returns (nearly) the same p for a different x, and the mapping has come
+    // as close as the noise lets it; another step would only repeat the last one.
+    if (!x_prev.empty()) {
+      std::vector<double> dp(n);
+      for (std::size_t i = 0; i < n; ++i) dp[i] = p[i] - p_before[i];
+      if (norm(dp) < 0.1 * tolerance) return finish("NOISE_FLOOR_REACHED (the extraction no longer resolves the step)", true);
+    }
     const std::vector<double> next = space_mapping_step(x, mapping.broyden, f);
     if (next == x) return finish("BOX_LIMITED (the step leaves the box where x already is)", true);
     x_prev = x;

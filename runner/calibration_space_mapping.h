@@ -9,8 +9,9 @@
 // 1. The coarse optimum z* = argmin of the calibration's objective on c: run_calibration
 //    itself (algorithm, max_evaluations, tolerances and noise replicates as declared).
 // 2. x_0 = z*. For k = 0, 1, ...: run e at x_k. Stop when every target is within 1 sigma
-//    there, or when the objective moved by less than the noise floor since the last expensive
-//    run (calibrate.noise; the replicates ran on c).
+//    there, or when what the mapping can still gain, e's objective at x_k less c's at z*
+//    (where e(x) goes as p(x) goes to z*), is below the noise floor (calibrate.noise; the
+//    replicates ran on c).
 // 3. Parameter extraction: p_k = argmin_p sum_t ((c_t(p) - e_t(x_k)) / sigma_t)^2, by the same
 //    NLopt driver on cheap runs, from p_{k-1} (z* for k = 0), in the box.
 // 4. f_k = p_k - z*; stop when |f_k| < x_tolerance (default 1e-3). Broyden's update
@@ -60,14 +61,17 @@ struct MultiFidelitySummary {
 };
 
 // x_next = clamp(x - B^-1 f) to [0, 1]^n (scaled variables). A B that Gaussian elimination
-// with partial pivoting finds singular (a pivot below 1e-12 of the largest entry) steps by -f
-// instead, the step of B = I.
+// with partial pivoting finds singular (a pivot below 1e-6: B's entries are of order 1 for
+// two models of the same physics) steps by -f instead, the step of B = I.
 std::vector<double> space_mapping_step(const std::vector<double>& x, const std::vector<std::vector<double>>& b,
                                        const std::vector<double>& f);
 
 // Broyden's rank-one update: B + (df - B h) h^T / (h^T h), with df = f_new - f_old and
-// h = x_new - x_old; B unchanged when h is 0.
-void broyden_update(std::vector<std::vector<double>>& b, const std::vector<double>& h, const std::vector<double>& df);
+// h = x_new - x_old. Returns false and leaves B unchanged when h is 0 or when the update
+// would make B singular (as above): on a noisy model two extractions can return the same p
+// for different x, and the secant then says the map does not move, which is the noise's
+// doing, not the models'.
+bool broyden_update(std::vector<std::vector<double>>& b, const std::vector<double>& h, const std::vector<double>& df);
 
 // Runs the whole multi-fidelity calibration. Precondition: settings.cheap_fidelity is set
 // (parse_study guarantees starts == 1 then). `on_iteration` (may be empty) sees every

@@ -92,11 +92,19 @@ TEST(SpaceMappingStep, SolvesTheBroydenSystemAndClampsToTheBox) {
 TEST(SpaceMappingStep, BroydenUpdateMeetsTheSecantEquation) {
   std::vector<std::vector<double>> b{{1, 0}, {0, 1}};
   const std::vector<double> h{0.1, -0.2}, df{0.05, 0.3};
-  broyden_update(b, h, df);
+  EXPECT_TRUE(broyden_update(b, h, df));
   for (int i = 0; i < 2; ++i) EXPECT_NEAR(b[i][0] * h[0] + b[i][1] * h[1], df[i], 1e-15);
   // Directions orthogonal to h keep what B did to them.
   EXPECT_NEAR(b[0][0] * 0.2 + b[0][1] * 0.1, 0.2, 1e-15);
   EXPECT_NEAR(b[1][0] * 0.2 + b[1][1] * 0.1, 0.1, 1e-15);
+}
+
+TEST(SpaceMappingStep, BroydenUpdateThatWouldMakeBSingularIsRefused) {
+  // Two extractions that returned the same p (df = 0) for different x, as noise makes them:
+  // the secant says the map does not move, and B = 0 would send the next step off the box.
+  std::vector<std::vector<double>> b{{0.9}};
+  EXPECT_FALSE(broyden_update(b, {0.002}, {0.0}));
+  EXPECT_EQ(b[0][0], 0.9);
 }
 
 TEST(SpaceMapping, FindsTheExpensiveOptimumOfAShiftedAndScaledCheapModelInAFewExpensiveRuns) {
@@ -194,6 +202,63 @@ TEST(SpaceMapping, NoiseReplicatesRunOnTheCheapModelBeforeTheCoarseSearch) {
             s.mapping.cheap_evaluations);
   // A smooth model has no noise: the floor is 0 and the mapping stops on the targets.
   EXPECT_EQ(s.summary.stop_reason, "TARGETS_WITHIN_1_SIGMA");
+}
+
+// A chaotic pair in miniature (calibration_driver_test's NoisyEnergy): an energy response of
+// max_strain with a noise of half-width 0.035 J that jumps at the slightest change of x, and
+// an expensive model that is the cheap one at 0.9 x + 0.01, against a sigma of 0.01 J, below
+// the noise: 1 sigma cannot be told apart, and the mapping must stop on the noise floor.
+class NoisyEnergyPair final : public Objective {
+ public:
+  EvaluationOutcome evaluate(const std::vector<double>& x, std::int64_t iteration) override {
+    return evaluate_batch({{x, iteration, 0, studies::Fidelity::expensive, EvaluationRole::optimisation}}).at(0);
+  }
+  std::vector<EvaluationOutcome> evaluate_batch(const std::vector<EvaluationRequest>& batch) override {
+    std::vector<EvaluationOutcome> out;
+    for (const EvaluationRequest& r : batch) {
+      const bool cheap = r.fidelity == studies::Fidelity::cheap;
+      expensive_runs += cheap ? 0 : 1;
+      const double p = cheap ? r.x[0] : 0.9 * r.x[0] + 0.01;
+      const double h = std::sin(r.x[0] * (cheap ? 1.29898e10 : 7.8233e9)) * 43758.5453;
+      const double energy = 6.99 * std::pow(p / 0.1234, 1.5) + 0.035 * (2 * (h - std::floor(h)) - 1);
+      EvaluationOutcome o;
+      o.simulations = 1;
+      o.simulated = {energy};
+      o.residuals = {energy - 6.99};
+      o.objective = (energy - 6.99) * (energy - 6.99) / (0.01 * 0.01);
+      out.push_back(std::move(o));
+    }
+    return out;
+  }
+  int expensive_runs = 0;
+};
+
+TEST(SpaceMapping, StopsOnTheNoiseFloorWhenTheNoiseHidesOneSigma) {
+  studies::Calibration c;
+  c.free = {{"max_strain", 0.03, 0.2, 0.08, studies::Scale::Linear}};
+  studies::Target t;
+  t.quantity = "absorbed_energy";
+  t.value = 6.99;
+  t.sigma = 0.01;
+  c.targets = {t};
+  c.algorithm = "LN_BOBYQA";
+  c.max_evaluations = 60;
+  c.x_tolerance = 1e-6;  // below what the noise lets the extraction resolve
+  c.noise = studies::NoiseEstimate{8, 1e-9};
+  c.cheap_fidelity = studies::CheapFidelity{};
+  c.max_expensive_evaluations = 10;
+  NoisyEnergyPair f;
+  const MultiFidelitySummary s = run_space_mapping(c, f, {});
+  std::cout << "noisy pair: " << s.mapping.expensive_evaluations << " expensive runs, noise floor "
+            << s.summary.noise_floor << ", best " << s.summary.best_x[0] << ", " << s.summary.stop_reason << "\n";
+  EXPECT_GT(s.summary.noise_floor, 1.0) << "noise of 2 sigma: a floor of about 4";
+  EXPECT_EQ(s.summary.stop_reason.rfind("NOISE_FLOOR_REACHED", 0), 0u) << s.summary.stop_reason;
+  EXPECT_LT(s.mapping.expensive_evaluations, 10);
+  // B stays a map of order 1 (a Broyden update fed by two equal extractions would zero it).
+  EXPECT_GT(std::abs(s.mapping.broyden[0][0]), 0.1);
+  // The expensive root is (0.1234 - 0.01) / 0.9 = 0.126; the noise (0.02 J standard
+  // deviation on either model) is about 3e-4 of max_strain on each.
+  EXPECT_NEAR(s.summary.best_x[0], 0.126, 1.5e-3);
 }
 
 TEST(SpaceMapping, ProgressReportsSayTheFidelityAndThePhase) {
