@@ -69,6 +69,10 @@ inline std::vector<ParamSpec> cutting_params() {
   p.push_back(real("workpiece_length", "m", 4e-3, 1e-4, 1, "workpiece length"));
   p.push_back(real("workpiece_height", "m", 1e-3, 1e-4, 1, "workpiece height"));
   p.push_back(real("workpiece_width", "m", 1e-4, 1e-5, 1, "workpiece width"));
+  // The sliding-face model options of the rolling candidate (studies/examples/c45-table-14-2-rolling.json).
+  p.push_back(real("lattice_angle", "deg", 0, -90, 90, "fcc lattice turned about y"));
+  p.push_back(real("rolling_friction", "", 0, 0, 2, "rolling resistance at the tool"));
+  p.push_back(real("sphere_rolling_friction", "", 0, 0, 2, "rolling resistance between spheres"));
   return p;
 }
 
