@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "demcal_version.h"
+#include "runner/exit_status.h"
 #include "runner/commands/commands.h"
 
 namespace demcal::runner {

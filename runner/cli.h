@@ -1,14 +1,8 @@
 #pragma once
 // The demcal command line: one CLI11 app, one subcommand per file in runner/commands/.
 #include <string>
-#include <vector>
 
 namespace demcal::runner {
-
-// Exit statuses every command keeps.
-inline constexpr int kExitOk = 0;           // success
-inline constexpr int kExitPointsFailed = 1;  // the work ran, but some points failed
-inline constexpr int kExitUsage = 2;         // usage or input error; nothing was changed
 
 // "demcal 0.1.0 (commit 1a2b3c4d5e6f)"
 std::string version_line();

@@ -13,14 +13,14 @@
 #include <sstream>
 
 #include "runner/calibration_driver.h"
+#include "runner/calibration_noise.h"
 #include "runner/calibration_objective.h"
 #include "runner/calibration_sensitivity.h"
-#include "runner/calibration_noise.h"
 #include "runner/calibration_space_mapping.h"
 #include "runner/calibration_uncertainty.h"
-#include "runner/cli.h"
 #include "runner/command_support.h"
 #include "runner/commands/commands.h"
+#include "runner/exit_status.h"
 #include "runner/mpi_backend.h"
 #include "runner/parallelism.h"
 #include "runner/plot_data.h"

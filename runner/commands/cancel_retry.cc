@@ -1,9 +1,9 @@
 // demcal cancel STUDY   and   demcal retry STUDY
 #include <iostream>
 
-#include "runner/cli.h"
 #include "runner/command_support.h"
 #include "runner/commands/commands.h"
+#include "runner/exit_status.h"
 
 namespace demcal::runner {
 namespace {

@@ -4,8 +4,8 @@
 // of the embedded solver that needs no database and no study file.
 #include <iostream>
 
-#include "runner/cli.h"
 #include "runner/commands/commands.h"
+#include "runner/exit_status.h"
 #include "solver/packing_fcc.h"
 #include "solver/simulation.h"
 

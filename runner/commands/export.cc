@@ -4,9 +4,9 @@
 #include <nlohmann/json.hpp>
 
 #include "db/series_file.h"
-#include "runner/cli.h"
 #include "runner/command_support.h"
 #include "runner/commands/commands.h"
+#include "runner/exit_status.h"
 #include "runner/vtk_export.h"
 
 namespace demcal::runner {

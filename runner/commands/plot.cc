@@ -3,9 +3,9 @@
 // demcal plot CALIBRATION [-o FILE]
 #include <iostream>
 
-#include "runner/cli.h"
 #include "runner/command_support.h"
 #include "runner/commands/commands.h"
+#include "runner/exit_status.h"
 #include "runner/plot_data.h"
 
 namespace demcal::runner {

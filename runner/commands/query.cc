@@ -2,9 +2,9 @@
 #include <iostream>
 
 #include "db/query.h"
-#include "runner/cli.h"
 #include "runner/command_support.h"
 #include "runner/commands/commands.h"
+#include "runner/exit_status.h"
 
 namespace demcal::runner {
 namespace {

@@ -3,9 +3,9 @@
 #include <fstream>
 #include <iostream>
 
-#include "runner/cli.h"
 #include "runner/command_support.h"
 #include "runner/commands/commands.h"
+#include "runner/exit_status.h"
 #include "runner/report.h"
 
 namespace demcal::runner {

@@ -4,9 +4,9 @@
 #include <set>
 
 #include "db/rows.h"
-#include "runner/cli.h"
 #include "runner/command_support.h"
 #include "runner/commands/commands.h"
+#include "runner/exit_status.h"
 #include "runner/plot_data.h"
 
 namespace demcal::runner {

@@ -6,9 +6,9 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
-#include "runner/cli.h"
 #include "runner/command_support.h"
 #include "runner/commands/commands.h"
+#include "runner/exit_status.h"
 #include "runner/job_runner.h"
 #include "runner/mpi_backend.h"
 #include "runner/parallelism.h"

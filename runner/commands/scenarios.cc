@@ -2,9 +2,9 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "runner/cli.h"
 #include "runner/command_support.h"
 #include "runner/commands/commands.h"
+#include "runner/exit_status.h"
 #include "runner/preset_ranges.h"
 #include "solver/scenarios/scenario_registry.h"
 

@@ -5,9 +5,9 @@
 
 #include "db/series_file.h"
 #include "db/snapshot_file.h"
-#include "runner/cli.h"
 #include "runner/command_support.h"
 #include "runner/commands/commands.h"
+#include "runner/exit_status.h"
 
 namespace demcal::runner {
 namespace {
