@@ -11,6 +11,7 @@
 #include <set>
 
 #include "db/h5_handle.h"
+#include "db/hdf5_reason.h"
 
 namespace demcal::db {
 namespace {
@@ -28,23 +29,6 @@ void silence_hdf5() noexcept {
   (void)no_atexit;
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   H5Eclear2(H5E_DEFAULT);
-}
-
-herr_t take_innermost(unsigned n, const H5E_error2_t* entry, void* out) {
-  if (n == 0 && entry->desc != nullptr) *static_cast<std::string*>(out) = entry->desc;
-  return 0;
-}
-
-// The innermost message on HDF5's error stack ("" if none), for our error text.
-std::string hdf5_reason() {
-  std::string reason;
-  H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, take_innermost, &reason);
-  H5Eclear2(H5E_DEFAULT);
-  // HDF5's write-failure text carries a ctime() date with its newline: keep the message one line.
-  for (char& c : reason) {
-    if (c == '\n' || c == '\r') c = ' ';
-  }
-  return reason.empty() ? std::string() : " (HDF5: " + reason + ")";
 }
 
 DbError corrupt(const std::string& path, const std::string& what) {

@@ -10,6 +10,8 @@
 #include <sstream>
 
 #include "db/h5_handle.h"
+#include "db/hdf5_reason.h"
+#include "db/xml_escape.h"
 
 namespace demcal::db {
 namespace {
@@ -17,18 +19,6 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr const char* kGroup = "snapshots";
-
-herr_t take_innermost(unsigned n, const H5E_error2_t* entry, void* out) {
-  if (n == 0 && entry->desc != nullptr) *static_cast<std::string*>(out) = entry->desc;
-  return 0;
-}
-
-std::string hdf5_reason() {
-  std::string reason;
-  H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, take_innermost, &reason);
-  H5Eclear2(H5E_DEFAULT);
-  return reason.empty() ? std::string() : " (HDF5: " + reason + ")";
-}
 
 void silence_hdf5() noexcept {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
@@ -418,20 +408,6 @@ Result<SnapshotFrame> read_snapshot_frame(const std::string& path, std::size_t k
 // ---- XDMF -------------------------------------------------------------------------------
 
 namespace {
-
-std::string xml_escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
 
 struct XdmfWriter {
   std::ostringstream out;

@@ -11,9 +11,10 @@
 #include <set>
 #include <sstream>
 
+#include "db/series_file.h"
+#include "db/xml_escape.h"
 #include "demcal_version.h"
 #include "runner/command_support.h"
-#include "db/series_file.h"
 #include "runner/plot_data.h"
 
 namespace demcal::runner {
@@ -21,21 +22,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string html(const std::string& s) {
-  std::string out;
-  out.reserve(s.size());
-  for (char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&#39;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
+// Text for the page, in element content or in either kind of attribute quote.
+std::string html(const std::string& s) { return db::xml_escape(s, db::EscapedQuotes::double_and_single); }
 
 // A number a person reads (command_support's Digits::shown); empty if not finite.
 std::string number(double v) { return std::isfinite(v) ? number_text(v, Digits::shown) : ""; }
