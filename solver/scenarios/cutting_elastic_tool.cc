@@ -8,7 +8,8 @@ namespace demcal::solver {
 CuttingElasticToolScenario::CuttingElasticToolScenario() {
   // Section 14.3.2.7: the cutting parameters except E_rod = 5.9e10, initial depth 0.4 mm, a 4 mm
   // workpiece, the pivot at w_e = 0.02 m, b_e = 0.04 m. The support's stiffness and the tool's
-  // mass are not in the chapter: 0.5 kg at 500 Hz are a test-bed tool's order (section 14.2.1).
+  // mass are not in the chapter: 0.5 kg at 100 Hz (this scenario's default; the shared support_frequency
+  // default is 500 Hz) are a test-bed tool's order (section 14.2.1).
   specs_ = pick_parameters({{"rod_modulus", 5.9e10}, {"yield_strain", 0.003}, "hardening_ratio", {"max_strain", 0.16}, "max_strain_radius",
                             "rod_damping", {"density", 7850}, {"heat_capacity", 470}, {"thermal_conductivity", 50},
                             {"taylor_quinney", 0.9}, {"contact_modulus", 2.1e11}, {"friction", 0.3}, "rolling_friction", "sphere_rolling_friction", "bonded_contact", "bond_model", "sphere_rotation",

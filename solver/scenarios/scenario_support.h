@@ -92,7 +92,7 @@ class StepLoop {
  public:
   StepLoop(Simulation& sim, const RunContext& context, double end_time) : sim_(sim), context_(context), end_time_(end_time) {}
   std::uint64_t check_interval = 200;
-  // Called after each step; return false to keep going.
+  // Called after each step (e.g. to move a clamp or record a sample); stopping is stop_when's job.
   std::function<void()> after_step;
   // Tested every check_interval steps; a non-empty string stops the run with that reason.
   std::function<std::string()> stop_when;
