@@ -35,6 +35,18 @@ CuttingScenario::CuttingScenario() {
   presets_["aluminium"] = {{"particle_radius", 0.04e-3}, {"workpiece_length", 4e-3}, {"cutting_speed", 1.667},
                            {"density", 2700.0},           {"heat_capacity", 900.0},   {"thermal_conductivity", 160.0},
                            {"taylor_quinney", 0.4},       {"contact_modulus", 7e10}};
+  // c45_sliding: c45 on the model whose rake face slides (docs/validation.md, cutting: the fcc
+  // lattice turned 35 deg about y so the cut layer does not delaminate along (001), rolling
+  // resistance 0.3 at the tool and between spheres so the chip slides instead of rolling),
+  // friction 0.48 from the Table 14.2 calibration (studies/examples/c45-table-14-2-rolling.json),
+  // an 8 mm workpiece (on 4 mm the window's mean follows a crack from the edge), and the tool's
+  // temperature (WC-Co carbide, a seized interface) for Table 14.1. Measured: F_p/F_c 0.51 /
+  // 0.43 at h = 0.15 / 0.3 mm, F_c(0.3)/F_c(0.15) 1.56 (Table 14.2: 0.64-0.68, 0.49-0.50, 1.66);
+  // its chip compression is not yet Table 14.2's.
+  presets_["c45_sliding"] = {{"particle_radius", 0.04e-3}, {"workpiece_length", 8e-3}, {"cutting_speed", 1.667},
+                             {"clearance_angle", 5.0},     {"lattice_angle", 35.0},       {"rolling_friction", 0.3},
+                             {"sphere_rolling_friction", 0.3}, {"friction", 0.48},        {"tool_conductivity", 50.0},
+                             {"tool_contact", std::string("face")}};
   results_ = cutting_rig_results();
 }
 

@@ -91,7 +91,7 @@ inline Catalog test_catalog() {
                     {"fractured", "", ""}};
   c.add(charpy);
 
-  ScenarioSpec cutting{"cutting", "orthogonal cutting", cutting_params(), {}, {"quick", "paper", "c45", "aluminium"}};
+  ScenarioSpec cutting{"cutting", "orthogonal cutting", cutting_params(), {}, {"quick", "paper", "c45", "c45_sliding", "aluminium"}};
   cutting.results = {{"cutting_force", "N/m", "per metre of width"}, {"passive_force", "N/m", ""},
                      {"chip_thickness", "m", ""}, {"chip_compression", "", ""}, {"max_temperature_rise", "K", ""}};
   c.add(cutting);
