@@ -1,12 +1,15 @@
 #pragma once
 // RAII owner of one prepared sqlite3_stmt, with typed binds and column reads. Statements are
-// prepared once and kept (see Store); a StatementReset guard resets one and clears its
-// bindings when the scope that used it ends, so a kept statement never holds a read lock.
+// prepared once and kept (see Store); a StatementReset guard (or a BoundStatement, which also
+// binds) resets one and clears its bindings when the scope that used it ends, so a kept
+// statement never holds a read lock.
 #include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <type_traits>
+#include <utility>
 
 #include "db/result.h"
 
@@ -73,6 +76,48 @@ class StatementReset {
 
  private:
   Statement& statement_;
+};
+
+// A text parameter that binds NULL when empty (Statement::bind_text_or_null), for bind_all.
+struct TextOrNull {
+  const std::string& text;
+};
+
+// Binds `values` to ?1, ?2, ... in order (each through Statement::bind, TextOrNull through
+// bind_text_or_null); a failing bind is reported by step(), as for single binds.
+template <class... Values>
+void bind_all(Statement& statement, const Values&... values) noexcept {
+  [[maybe_unused]] int index = 0;
+  [[maybe_unused]] auto bind_one = [&](const auto& value) noexcept {
+    ++index;
+    if constexpr (std::is_same_v<std::decay_t<decltype(value)>, TextOrNull>) {
+      statement.bind_text_or_null(index, value.text);
+    } else {
+      statement.bind(index, value);
+    }
+  };
+  (bind_one(values), ...);
+}
+
+// A kept statement in use by one scope, its parameters bound: a movable StatementReset, so a
+// function can hand back a statement ready to step inside a Result and the caller's scope still
+// resets it (a moved-from one resets nothing).
+class BoundStatement {
+ public:
+  explicit BoundStatement(Statement& statement) noexcept : statement_(&statement) {}
+  BoundStatement(BoundStatement&& other) noexcept : statement_(std::exchange(other.statement_, nullptr)) {}
+  BoundStatement& operator=(BoundStatement&&) = delete;
+  BoundStatement(const BoundStatement&) = delete;
+  BoundStatement& operator=(const BoundStatement&) = delete;
+  ~BoundStatement() {
+    if (statement_ != nullptr) statement_->reset();
+  }
+
+  Statement& operator*() const noexcept { return *statement_; }
+  Statement* operator->() const noexcept { return statement_; }
+
+ private:
+  Statement* statement_;
 };
 
 }  // namespace demcal::db

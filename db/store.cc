@@ -160,10 +160,8 @@ PointRow Store::Impl::read_point(const Statement& s, int c) const {
 }
 
 DbError Store::Impl::lease_error(std::int64_t point_id, const WorkerId& worker, const char* action) {
-  Result<Statement*> s = stmt("SELECT state, worker FROM points WHERE id = ?1");
+  Result<BoundStatement> s = bound("SELECT state, worker FROM points WHERE id = ?1", point_id);
   if (!s) return s.error();
-  StatementReset reset(**s);
-  (*s)->bind(1, point_id);
   Result<bool> row = (*s)->step();
   if (!row) return row.error();
   if (!*row) return make_db_error(DbErrorKind::not_found, "no point " + std::to_string(point_id));
@@ -174,10 +172,8 @@ DbError Store::Impl::lease_error(std::int64_t point_id, const WorkerId& worker, 
 }
 
 Status Store::Impl::require_study(std::int64_t study_id) {
-  Result<Statement*> s = stmt("SELECT 1 FROM studies WHERE id = ?1");
+  Result<BoundStatement> s = bound("SELECT 1 FROM studies WHERE id = ?1", study_id);
   if (!s) return s.error();
-  StatementReset reset(**s);
-  (*s)->bind(1, study_id);
   Result<bool> row = (*s)->step();
   if (!row) return row.error();
   if (!*row) return make_db_error(DbErrorKind::not_found, "no study " + std::to_string(study_id));
@@ -205,15 +201,13 @@ std::string quote_identifier(const std::string& text) {
 }  // namespace
 
 Status Store::Impl::rebuild_view(std::int64_t study_id) {
-  Result<Statement*> s = stmt(
-      "SELECT kind, name FROM study_columns WHERE study_id = ?1 ORDER BY kind = 'result', name");
-  if (!s) return s.error();
   // SQLite cannot pivot a long table dynamically: the view is regenerated with one column
   // per parameter and per result name whenever a new name appears for the study.
   std::string select = "SELECT p.id AS point_id, p.idx AS idx, p.state AS state";
   {
-    StatementReset reset(**s);
-    (*s)->bind(1, study_id);
+    Result<BoundStatement> s =
+        bound("SELECT kind, name FROM study_columns WHERE study_id = ?1 ORDER BY kind = 'result', name", study_id);
+    if (!s) return s.error();
     for (;;) {
       Result<bool> row = (*s)->step();
       if (!row) return row.error();
@@ -240,34 +234,27 @@ Status Store::Impl::rebuild_view(std::int64_t study_id) {
 }
 
 Status Store::Impl::record_result_columns(std::int64_t study_id, std::int64_t point_id) {
-  Result<Statement*> s = stmt(
+  Result<BoundStatement> s = bound(
       "INSERT OR IGNORE INTO study_columns (study_id, kind, name, unit) "
-      "SELECT ?1, 'result', name, unit FROM results WHERE point_id = ?2");
+      "SELECT ?1, 'result', name, unit FROM results WHERE point_id = ?2",
+      study_id, point_id);
   if (!s) return s.error();
-  StatementReset reset(**s);
-  (*s)->bind(1, study_id);
-  (*s)->bind(2, point_id);
   if (Status ran = (*s)->run(); !ran) return ran;
   if (changes() > 0) return rebuild_view(study_id);
   return {};
 }
 
 Result<std::vector<std::int64_t>> Store::Impl::insert_points(std::int64_t study_id, const std::string& study_scenario,
-                                                              const std::vector<NewPoint>& points) {
-  Result<Statement*> insert = stmt(
-      "INSERT INTO points (study_id, idx, scenario, parameters, config_hash, snapshots) "
-      "VALUES (?1, ?2, ?3, ?4, ?5, ?6)");
-  if (!insert) return insert.error();
+                                                             const std::vector<NewPoint>& points) {
   std::vector<std::int64_t> ids;
   ids.reserve(points.size());
   for (const NewPoint& p : points) {
-    StatementReset reset(**insert);
-    (*insert)->bind(1, study_id);
-    (*insert)->bind(2, p.idx);
-    (*insert)->bind(3, p.scenario.empty() ? study_scenario : p.scenario);
-    (*insert)->bind(4, p.parameters_json);
-    (*insert)->bind(5, p.config_hash);
-    (*insert)->bind_text_or_null(6, p.snapshots);
+    Result<BoundStatement> insert = bound(
+        "INSERT INTO points (study_id, idx, scenario, parameters, config_hash, snapshots) "
+        "VALUES (?1, ?2, ?3, ?4, ?5, ?6)",
+        study_id, p.idx, p.scenario.empty() ? study_scenario : p.scenario, p.parameters_json, p.config_hash,
+        TextOrNull{p.snapshots});
+    if (!insert) return insert.error();
     if (Status ran = (*insert)->run(); !ran) {
       DbError e = ran.error();
       e.message = "cannot insert point idx " + std::to_string(p.idx) + " of study " + std::to_string(study_id) +
@@ -277,15 +264,12 @@ Result<std::vector<std::int64_t>> Store::Impl::insert_points(std::int64_t study_
     ids.push_back(last_rowid());
   }
   if (ids.empty()) return ids;
-  Result<Statement*> columns = stmt(
+  Result<BoundStatement> columns = bound(
       "INSERT OR IGNORE INTO study_columns (study_id, kind, name) "
       "SELECT DISTINCT ?1, 'parameter', j.key FROM points p, json_each(p.parameters) j "
-      "WHERE p.study_id = ?1 AND p.id BETWEEN ?2 AND ?3");
+      "WHERE p.study_id = ?1 AND p.id BETWEEN ?2 AND ?3",
+      study_id, ids.front(), ids.back());
   if (!columns) return columns.error();
-  StatementReset reset(**columns);
-  (*columns)->bind(1, study_id);
-  (*columns)->bind(2, ids.front());
-  (*columns)->bind(3, ids.back());
   if (Status ran = (*columns)->run(); !ran) return ran.error();
   if (changes() > 0) {
     if (Status rebuilt = rebuild_view(study_id); !rebuilt) return rebuilt.error();
@@ -297,25 +281,16 @@ Result<std::vector<std::int64_t>> Store::Impl::insert_points(std::int64_t study_
 
 Result<SubmitReceipt> Store::submit_study(const StudyRow& study, const std::vector<NewPoint>& points) {
   if (study.name.empty()) return make_db_error(DbErrorKind::invalid_argument, "study name: must not be empty");
-  return impl_->retrying([&]() -> Result<SubmitReceipt> {
-    Result<Transaction> tx = Transaction::begin(impl_->conn, Transaction::Mode::immediate);
-    if (!tx) return tx.error();
-    Result<Statement*> s = impl_->stmt(
-        "INSERT INTO studies (name, scenario, file_name, submitted_text, canonical_json, kind, submitted_by, "
-        "submitted_at, host) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9)");
-    if (!s) return s.error();
+  return impl_->writing([&]() -> Result<SubmitReceipt> {
     SubmitReceipt receipt;
     {
-      StatementReset reset(**s);
-      (*s)->bind(1, study.name);
-      (*s)->bind(2, study.scenario);
-      (*s)->bind(3, study.file_name);
-      (*s)->bind(4, study.submitted_text);
-      (*s)->bind(5, study.canonical_json);
-      (*s)->bind(6, to_string(study.kind));
-      (*s)->bind(7, study.submitted_by);
-      (*s)->bind(8, study.submitted_at != 0 ? study.submitted_at : impl_->now());
-      (*s)->bind(9, study.host);
+      Result<BoundStatement> s = impl_->bound(
+          "INSERT INTO studies (name, scenario, file_name, submitted_text, canonical_json, kind, submitted_by, "
+          "submitted_at, host) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9)",
+          study.name, study.scenario, study.file_name, study.submitted_text, study.canonical_json,
+          to_string(study.kind), study.submitted_by, study.submitted_at != 0 ? study.submitted_at : impl_->now(),
+          study.host);
+      if (!s) return s.error();
       if (Status ran = (*s)->run(); !ran) return ran.error();
       receipt.study_id = impl_->last_rowid();
     }
@@ -323,30 +298,22 @@ Result<SubmitReceipt> Store::submit_study(const StudyRow& study, const std::vect
     Result<std::vector<std::int64_t>> ids = impl_->insert_points(receipt.study_id, study.scenario, points);
     if (!ids) return ids.error();
     receipt.point_ids = std::move(ids).value();
-    if (Status committed = tx->commit(); !committed) return committed.error();
     return receipt;
   });
 }
 
 Result<std::vector<std::int64_t>> Store::add_points(std::int64_t study_id, const std::vector<NewPoint>& points) {
-  return impl_->retrying([&]() -> Result<std::vector<std::int64_t>> {
-    Result<Transaction> tx = Transaction::begin(impl_->conn, Transaction::Mode::immediate);
-    if (!tx) return tx.error();
-    Result<Statement*> s = impl_->stmt("SELECT scenario FROM studies WHERE id = ?1");
-    if (!s) return s.error();
+  return impl_->writing([&]() -> Result<std::vector<std::int64_t>> {
     std::string scenario;
     {
-      StatementReset reset(**s);
-      (*s)->bind(1, study_id);
+      Result<BoundStatement> s = impl_->bound("SELECT scenario FROM studies WHERE id = ?1", study_id);
+      if (!s) return s.error();
       Result<bool> row = (*s)->step();
       if (!row) return row.error();
       if (!*row) return make_db_error(DbErrorKind::not_found, "no study " + std::to_string(study_id));
       scenario = (*s)->column_text(0);
     }
-    Result<std::vector<std::int64_t>> ids = impl_->insert_points(study_id, scenario, points);
-    if (!ids) return ids.error();
-    if (Status committed = tx->commit(); !committed) return committed.error();
-    return ids;
+    return impl_->insert_points(study_id, scenario, points);
   });
 }
 
@@ -361,22 +328,19 @@ Result<std::int64_t> Store::Impl::reclaim_locked(double now_s) {
       "          THEN 'abandoned: its worker vanished ' || attempts || ' times (max_attempts)' ELSE NULL END, "
       "  finished_at = CASE WHEN ?2 > 0 AND attempts >= ?2 THEN ?1 ELSE NULL END, "
       "  lease_until = NULL ";
-  Result<Statement*> expired = stmt(std::string(kTakeBack) + "WHERE state = 'running' AND lease_until < ?1");
-  if (!expired) return expired.error();
   std::int64_t taken = 0;
   {
-    StatementReset reset(**expired);
-    (*expired)->bind(1, now_s);
-    (*expired)->bind(2, options.max_attempts);
+    Result<BoundStatement> expired =
+        bound(std::string(kTakeBack) + "WHERE state = 'running' AND lease_until < ?1", now_s, options.max_attempts);
+    if (!expired) return expired.error();
     if (Status ran = (*expired)->run(); !ran) return ran.error();
     taken += changes();
   }
   // Same host, pid gone: no need to wait for the lease to run out.
-  Result<Statement*> running = stmt("SELECT id, worker FROM points WHERE state = 'running'");
-  if (!running) return running.error();
   std::vector<std::int64_t> dead;
   {
-    StatementReset reset(**running);
+    Result<BoundStatement> running = bound("SELECT id, worker FROM points WHERE state = 'running'");
+    if (!running) return running.error();
     for (;;) {
       Result<bool> row = (*running)->step();
       if (!row) return row.error();
@@ -384,14 +348,10 @@ Result<std::int64_t> Store::Impl::reclaim_locked(double now_s) {
       if (is_dead_local_process((*running)->column_text(1), host, pid)) dead.push_back((*running)->column_int(0));
     }
   }
-  if (dead.empty()) return taken;
-  Result<Statement*> by_id = stmt(std::string(kTakeBack) + "WHERE state = 'running' AND id = ?3");
-  if (!by_id) return by_id.error();
   for (std::int64_t id : dead) {
-    StatementReset reset(**by_id);
-    (*by_id)->bind(1, now_s);
-    (*by_id)->bind(2, options.max_attempts);
-    (*by_id)->bind(3, id);
+    Result<BoundStatement> by_id =
+        bound(std::string(kTakeBack) + "WHERE state = 'running' AND id = ?3", now_s, options.max_attempts, id);
+    if (!by_id) return by_id.error();
     if (Status ran = (*by_id)->run(); !ran) return ran.error();
     taken += changes();
   }
@@ -399,14 +359,7 @@ Result<std::int64_t> Store::Impl::reclaim_locked(double now_s) {
 }
 
 Result<std::int64_t> Store::reclaim() {
-  return impl_->retrying([&]() -> Result<std::int64_t> {
-    Result<Transaction> tx = Transaction::begin(impl_->conn, Transaction::Mode::immediate);
-    if (!tx) return tx.error();
-    Result<std::int64_t> taken = impl_->reclaim_locked(impl_->now());
-    if (!taken) return taken;
-    if (Status committed = tx->commit(); !committed) return committed.error();
-    return taken;
-  });
+  return impl_->writing([&]() -> Result<std::int64_t> { return impl_->reclaim_locked(impl_->now()); });
 }
 
 Result<std::optional<PointRow>> Store::claim_next(const WorkerId& worker, double lease_s,
@@ -417,26 +370,17 @@ Result<std::optional<PointRow>> Store::claim_next(const WorkerId& worker, double
                   "heartbeat_at = ?3, started_at = ?3, finished_at = NULL, error = NULL WHERE id = "
                   "(SELECT id FROM points WHERE state = 'queued'") +
       (study_id ? " AND study_id = ?4" : "") + " ORDER BY study_id, idx LIMIT 1) RETURNING " + kPointColumns;
-  return impl_->retrying([&]() -> Result<std::optional<PointRow>> {
-    Result<Transaction> tx = Transaction::begin(impl_->conn, Transaction::Mode::immediate);
-    if (!tx) return tx.error();
+  return impl_->writing([&]() -> Result<std::optional<PointRow>> {
     const double now_s = impl_->now();
     if (Result<std::int64_t> taken = impl_->reclaim_locked(now_s); !taken) return taken.error();
-    Result<Statement*> s = impl_->stmt(set);
+    Result<BoundStatement> s = impl_->bound(set, worker.to_string(), now_s + lease_s, now_s);
     if (!s) return s.error();
+    if (study_id) (*s)->bind(4, *study_id);
     std::optional<PointRow> claimed;
-    {
-      StatementReset reset(**s);
-      (*s)->bind(1, worker.to_string());
-      (*s)->bind(2, now_s + lease_s);
-      (*s)->bind(3, now_s);
-      if (study_id) (*s)->bind(4, *study_id);
-      Result<bool> row = (*s)->step();
-      if (!row) return row.error();
-      if (*row) claimed = impl_->read_point(**s);
-      if (Status rest = (*s)->run(); !rest) return rest.error();  // RETURNING finishes on the last step
-    }
-    if (Status committed = tx->commit(); !committed) return committed.error();
+    Result<bool> row = (*s)->step();
+    if (!row) return row.error();
+    if (*row) claimed = impl_->read_point(**s);
+    if (Status rest = (*s)->run(); !rest) return rest.error();  // RETURNING finishes on the last step
     return claimed;
   });
 }
@@ -448,174 +392,126 @@ constexpr const char* kHeld = " WHERE id = ?1 AND state = 'running' AND worker =
 
 Status Store::heartbeat(std::int64_t point_id, const WorkerId& worker, double lease_s) {
   if (Status ok = require_lease(lease_s); !ok) return ok;
-  return impl_->retrying([&]() -> Status {
-    Result<Transaction> tx = Transaction::begin(impl_->conn, Transaction::Mode::immediate);
-    if (!tx) return tx.error();
-    Result<Statement*> s =
-        impl_->stmt(std::string("UPDATE points SET heartbeat_at = ?3, lease_until = ?3 + ?4") + kHeld);
+  return impl_->writing([&]() -> Status {
+    Result<BoundStatement> s =
+        impl_->bound(std::string("UPDATE points SET heartbeat_at = ?3, lease_until = ?3 + ?4") + kHeld, point_id,
+                     worker.to_string(), impl_->now(), lease_s);
     if (!s) return s.error();
-    StatementReset reset(**s);
-    (*s)->bind(1, point_id);
-    (*s)->bind(2, worker.to_string());
-    (*s)->bind(3, impl_->now());
-    (*s)->bind(4, lease_s);
     if (Status ran = (*s)->run(); !ran) return ran;
     if (impl_->changes() == 0) return impl_->lease_error(point_id, worker, "heartbeat");
-    return tx->commit();
+    return {};
   });
+}
+
+Result<std::int64_t> Store::Impl::mark_done(std::int64_t point_id, const WorkerId& worker,
+                                            const std::string& stored_series_path,
+                                            std::optional<std::int64_t> cached_from) {
+  Result<BoundStatement> done =
+      bound(std::string("UPDATE points SET state = 'done', finished_at = ?3, lease_until = NULL, series_path = ?4, "
+                        "checkpoint_path = NULL, error = NULL, cached_from = coalesce(?5, cached_from)") +
+                kHeld + " RETURNING study_id",
+            point_id, worker.to_string(), now(), TextOrNull{stored_series_path}, cached_from);
+  if (!done) return done.error();
+  Result<bool> row = (*done)->step();
+  if (!row) return row.error();
+  if (!*row) return lease_error(point_id, worker, "complete");
+  const std::int64_t study_id = (*done)->column_int(0);
+  if (Status rest = (*done)->run(); !rest) return rest.error();  // RETURNING finishes on the last step
+  return study_id;
 }
 
 Status Store::complete(std::int64_t point_id, const WorkerId& worker, const std::vector<ResultValue>& results,
                        const Provenance& provenance, const std::string& series_path) {
-  return impl_->retrying([&]() -> Status {
-    Result<Transaction> tx = Transaction::begin(impl_->conn, Transaction::Mode::immediate);
-    if (!tx) return tx.error();
-    Result<Statement*> done = impl_->stmt(
-        std::string("UPDATE points SET state = 'done', finished_at = ?3, lease_until = NULL, series_path = ?4, "
-                    "checkpoint_path = NULL, error = NULL") +
-        kHeld + " RETURNING study_id");
-    if (!done) return done.error();
-    std::int64_t study_id = 0;
-    {
-      StatementReset reset(**done);
-      (*done)->bind(1, point_id);
-      (*done)->bind(2, worker.to_string());
-      (*done)->bind(3, impl_->now());
-      (*done)->bind_text_or_null(4, impl_->to_stored_path(series_path));
-      Result<bool> row = (*done)->step();
-      if (!row) return row.error();
-      if (!*row) return impl_->lease_error(point_id, worker, "complete");
-      study_id = (*done)->column_int(0);
-      if (Status rest = (*done)->run(); !rest) return rest;
-    }
-    Result<Statement*> insert =
-        impl_->stmt("INSERT OR REPLACE INTO results (point_id, name, value, unit) VALUES (?1, ?2, ?3, ?4)");
-    if (!insert) return insert.error();
+  return impl_->writing([&]() -> Status {
+    Result<std::int64_t> study_id =
+        impl_->mark_done(point_id, worker, impl_->to_stored_path(series_path), std::nullopt);
+    if (!study_id) return study_id.error();
     for (const ResultValue& r : results) {
-      StatementReset reset(**insert);
-      (*insert)->bind(1, point_id);
-      (*insert)->bind(2, r.name);
-      (*insert)->bind(3, r.value);
-      (*insert)->bind(4, r.unit);
+      Result<BoundStatement> insert =
+          impl_->bound("INSERT OR REPLACE INTO results (point_id, name, value, unit) VALUES (?1, ?2, ?3, ?4)", point_id,
+                       r.name, r.value, r.unit);
+      if (!insert) return insert.error();
       if (Status ran = (*insert)->run(); !ran) {
         DbError e = ran.error();
         e.message = "cannot store result '" + r.name + "' of point " + std::to_string(point_id) + ": " + e.message;
         return e;
       }
     }
-    Result<Statement*> prov = impl_->stmt(
-        "INSERT OR REPLACE INTO provenance (point_id, demcal_version, git_commit, solver_settings, host, "
-        "wall_time_s, particle_count, rod_count, dt, steps, energy_error, stop_reason) "
-        "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12)");
-    if (!prov) return prov.error();
     {
-      StatementReset reset(**prov);
-      (*prov)->bind(1, point_id);
-      (*prov)->bind(2, provenance.demcal_version);
-      (*prov)->bind(3, provenance.git_commit);
-      (*prov)->bind(4, provenance.solver_settings_json);
-      (*prov)->bind(5, provenance.host);
-      (*prov)->bind(6, provenance.wall_time_s);
-      (*prov)->bind(7, provenance.particle_count);
-      (*prov)->bind(8, provenance.rod_count);
-      (*prov)->bind(9, provenance.dt);
-      (*prov)->bind(10, provenance.steps);
-      (*prov)->bind(11, provenance.energy_error);
-      (*prov)->bind(12, provenance.stop_reason);
+      Result<BoundStatement> prov = impl_->bound(
+          "INSERT OR REPLACE INTO provenance (point_id, demcal_version, git_commit, solver_settings, host, "
+          "wall_time_s, particle_count, rod_count, dt, steps, energy_error, stop_reason) "
+          "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12)",
+          point_id, provenance.demcal_version, provenance.git_commit, provenance.solver_settings_json, provenance.host,
+          provenance.wall_time_s, provenance.particle_count, provenance.rod_count, provenance.dt, provenance.steps,
+          provenance.energy_error, provenance.stop_reason);
+      if (!prov) return prov.error();
       if (Status ran = (*prov)->run(); !ran) return ran;
     }
-    if (Status cols = impl_->record_result_columns(study_id, point_id); !cols) return cols;
-    return tx->commit();
+    return impl_->record_result_columns(*study_id, point_id);
   });
 }
 
 Status Store::fail(std::int64_t point_id, const WorkerId& worker, const std::string& error) {
-  return impl_->retrying([&]() -> Status {
-    Result<Transaction> tx = Transaction::begin(impl_->conn, Transaction::Mode::immediate);
-    if (!tx) return tx.error();
-    Result<Statement*> s = impl_->stmt(
-        std::string("UPDATE points SET state = 'failed', error = ?3, finished_at = ?4, lease_until = NULL") + kHeld);
+  return impl_->writing([&]() -> Status {
+    Result<BoundStatement> s = impl_->bound(
+        std::string("UPDATE points SET state = 'failed', error = ?3, finished_at = ?4, lease_until = NULL") + kHeld,
+        point_id, worker.to_string(), error.empty() ? std::string("failed (no message)") : error, impl_->now());
     if (!s) return s.error();
-    StatementReset reset(**s);
-    (*s)->bind(1, point_id);
-    (*s)->bind(2, worker.to_string());
-    (*s)->bind(3, error.empty() ? std::string("failed (no message)") : error);
-    (*s)->bind(4, impl_->now());
     if (Status ran = (*s)->run(); !ran) return ran;
     if (impl_->changes() == 0) return impl_->lease_error(point_id, worker, "fail");
-    return tx->commit();
+    return {};
   });
 }
 
 Status Store::release(std::int64_t point_id, const WorkerId& worker) {
-  return impl_->retrying([&]() -> Status {
-    Result<Transaction> tx = Transaction::begin(impl_->conn, Transaction::Mode::immediate);
-    if (!tx) return tx.error();
-    Result<Statement*> s = impl_->stmt(
-        std::string("UPDATE points SET state = 'queued', lease_until = NULL, started_at = NULL, "
-                    "heartbeat_at = NULL, attempts = max(attempts - 1, 0)") +
-        kHeld);
+  return impl_->writing([&]() -> Status {
+    Result<BoundStatement> s =
+        impl_->bound(std::string("UPDATE points SET state = 'queued', lease_until = NULL, started_at = NULL, "
+                                 "heartbeat_at = NULL, attempts = max(attempts - 1, 0)") +
+                         kHeld,
+                     point_id, worker.to_string());
     if (!s) return s.error();
-    StatementReset reset(**s);
-    (*s)->bind(1, point_id);
-    (*s)->bind(2, worker.to_string());
     if (Status ran = (*s)->run(); !ran) return ran;
     if (impl_->changes() == 0) return impl_->lease_error(point_id, worker, "release");
-    return tx->commit();
+    return {};
   });
 }
 
 Status Store::set_checkpoint(std::int64_t point_id, const WorkerId& worker, const std::string& checkpoint_path) {
-  return impl_->retrying([&]() -> Status {
-    Result<Transaction> tx = Transaction::begin(impl_->conn, Transaction::Mode::immediate);
-    if (!tx) return tx.error();
-    Result<Statement*> s = impl_->stmt(std::string("UPDATE points SET checkpoint_path = ?3") + kHeld);
+  return impl_->writing([&]() -> Status {
+    Result<BoundStatement> s = impl_->bound(std::string("UPDATE points SET checkpoint_path = ?3") + kHeld, point_id,
+                                            worker.to_string(), TextOrNull{impl_->to_stored_path(checkpoint_path)});
     if (!s) return s.error();
-    StatementReset reset(**s);
-    (*s)->bind(1, point_id);
-    (*s)->bind(2, worker.to_string());
-    (*s)->bind_text_or_null(3, impl_->to_stored_path(checkpoint_path));
     if (Status ran = (*s)->run(); !ran) return ran;
     if (impl_->changes() == 0) return impl_->lease_error(point_id, worker, "checkpoint");
-    return tx->commit();
+    return {};
   });
 }
 
 Result<std::int64_t> Store::retry_failed(std::int64_t study_id, bool include_cancelled) {
-  return impl_->retrying([&]() -> Result<std::int64_t> {
-    Result<Transaction> tx = Transaction::begin(impl_->conn, Transaction::Mode::immediate);
-    if (!tx) return tx.error();
+  return impl_->writing([&]() -> Result<std::int64_t> {
     if (Status exists = impl_->require_study(study_id); !exists) return exists.error();
-    Result<Statement*> s = impl_->stmt(
+    Result<BoundStatement> s = impl_->bound(
         "UPDATE points SET state = 'queued', error = NULL, finished_at = NULL, lease_until = NULL "
-        "WHERE study_id = ?1 AND (state = 'failed' OR (?2 AND state = 'cancelled'))");
+        "WHERE study_id = ?1 AND (state = 'failed' OR (?2 AND state = 'cancelled'))",
+        study_id, include_cancelled ? 1 : 0);
     if (!s) return s.error();
-    StatementReset reset(**s);
-    (*s)->bind(1, study_id);
-    (*s)->bind(2, include_cancelled ? 1 : 0);
     if (Status ran = (*s)->run(); !ran) return ran.error();
-    const std::int64_t n = impl_->changes();
-    if (Status committed = tx->commit(); !committed) return committed.error();
-    return n;
+    return impl_->changes();
   });
 }
 
 Result<std::int64_t> Store::cancel(std::int64_t study_id) {
-  return impl_->retrying([&]() -> Result<std::int64_t> {
-    Result<Transaction> tx = Transaction::begin(impl_->conn, Transaction::Mode::immediate);
-    if (!tx) return tx.error();
+  return impl_->writing([&]() -> Result<std::int64_t> {
     if (Status exists = impl_->require_study(study_id); !exists) return exists.error();
-    Result<Statement*> s = impl_->stmt(
+    Result<BoundStatement> s = impl_->bound(
         "UPDATE points SET state = 'cancelled', lease_until = NULL, finished_at = ?2 "
-        "WHERE study_id = ?1 AND state IN ('queued', 'running')");
+        "WHERE study_id = ?1 AND state IN ('queued', 'running')",
+        study_id, impl_->now());
     if (!s) return s.error();
-    StatementReset reset(**s);
-    (*s)->bind(1, study_id);
-    (*s)->bind(2, impl_->now());
     if (Status ran = (*s)->run(); !ran) return ran.error();
-    const std::int64_t n = impl_->changes();
-    if (Status committed = tx->commit(); !committed) return committed.error();
-    return n;
+    return impl_->changes();
   });
 }
 
@@ -628,17 +524,16 @@ Result<std::optional<PointRow>> Store::find_cached(const std::string& config_has
 Result<std::optional<PointRow>> Store::find_cached(const std::string& config_hash, const std::string& snapshots) {
   return impl_->retrying([&]() -> Result<std::optional<PointRow>> {
     // The earliest done point is the original (copies come later and point at it).
-    Result<Statement*> s =
+    Result<BoundStatement> s =
         snapshots.empty()
-            ? impl_->stmt(std::string("SELECT ") + kPointColumns +
-                          " FROM points WHERE config_hash = ?1 AND state = 'done' ORDER BY id LIMIT 1")
-            : impl_->stmt(std::string("SELECT ") + kPointColumns +
-                          " FROM points WHERE config_hash = ?1 AND state = 'done' AND cached_from IS NULL "
-                          "AND snapshots = ?2 ORDER BY id LIMIT 1");
+            ? impl_->bound(std::string("SELECT ") + kPointColumns +
+                               " FROM points WHERE config_hash = ?1 AND state = 'done' ORDER BY id LIMIT 1",
+                           config_hash)
+            : impl_->bound(std::string("SELECT ") + kPointColumns +
+                               " FROM points WHERE config_hash = ?1 AND state = 'done' AND cached_from IS NULL "
+                               "AND snapshots = ?2 ORDER BY id LIMIT 1",
+                           config_hash, snapshots);
     if (!s) return s.error();
-    StatementReset reset(**s);
-    (*s)->bind(1, config_hash);
-    if (!snapshots.empty()) (*s)->bind(2, snapshots);
     Result<bool> row = (*s)->step();
     if (!row) return row.error();
     if (!*row) return std::optional<PointRow>();
@@ -647,19 +542,15 @@ Result<std::optional<PointRow>> Store::find_cached(const std::string& config_has
 }
 
 Status Store::complete_from_cache(std::int64_t point_id, const WorkerId& worker, std::int64_t source_point_id) {
-  return impl_->retrying([&]() -> Status {
-    Result<Transaction> tx = Transaction::begin(impl_->conn, Transaction::Mode::immediate);
-    if (!tx) return tx.error();
-    Result<Statement*> src = impl_->stmt(
-        "SELECT s.state, s.config_hash, coalesce(s.cached_from, s.id), s.series_path, p.config_hash "
-        "FROM points s, points p WHERE s.id = ?1 AND p.id = ?2");
-    if (!src) return src.error();
+  return impl_->writing([&]() -> Status {
     std::int64_t original = 0;
     std::string series;
     {
-      StatementReset reset(**src);
-      (*src)->bind(1, source_point_id);
-      (*src)->bind(2, point_id);
+      Result<BoundStatement> src = impl_->bound(
+          "SELECT s.state, s.config_hash, coalesce(s.cached_from, s.id), s.series_path, p.config_hash "
+          "FROM points s, points p WHERE s.id = ?1 AND p.id = ?2",
+          source_point_id, point_id);
+      if (!src) return src.error();
       Result<bool> row = (*src)->step();
       if (!row) return row.error();
       if (!*row) {
@@ -678,25 +569,9 @@ Status Store::complete_from_cache(std::int64_t point_id, const WorkerId& worker,
       original = (*src)->column_int(2);
       series = (*src)->column_text(3);
     }
-    Result<Statement*> done = impl_->stmt(
-        std::string("UPDATE points SET state = 'done', finished_at = ?3, lease_until = NULL, series_path = ?4, "
-                    "checkpoint_path = NULL, error = NULL, cached_from = ?5") +
-        kHeld + " RETURNING study_id");
-    if (!done) return done.error();
-    std::int64_t study_id = 0;
-    {
-      StatementReset reset(**done);
-      (*done)->bind(1, point_id);
-      (*done)->bind(2, worker.to_string());
-      (*done)->bind(3, impl_->now());
-      (*done)->bind_text_or_null(4, series);  // already in stored (relative) form
-      (*done)->bind(5, original);
-      Result<bool> row = (*done)->step();
-      if (!row) return row.error();
-      if (!*row) return impl_->lease_error(point_id, worker, "complete");
-      study_id = (*done)->column_int(0);
-      if (Status rest = (*done)->run(); !rest) return rest;
-    }
+    // The source's series path is already in stored (relative) form.
+    Result<std::int64_t> study_id = impl_->mark_done(point_id, worker, series, original);
+    if (!study_id) return study_id.error();
     for (const char* sql :
          {"INSERT OR REPLACE INTO results (point_id, name, value, unit) "
           "SELECT ?1, name, value, unit FROM results WHERE point_id = ?2",
@@ -704,15 +579,11 @@ Status Store::complete_from_cache(std::int64_t point_id, const WorkerId& worker,
           "wall_time_s, particle_count, rod_count, dt, steps, energy_error, stop_reason) "
           "SELECT ?1, demcal_version, git_commit, solver_settings, host, wall_time_s, particle_count, rod_count, "
           "dt, steps, energy_error, stop_reason FROM provenance WHERE point_id = ?2"}) {
-      Result<Statement*> copy = impl_->stmt(sql);
+      Result<BoundStatement> copy = impl_->bound(sql, point_id, original);
       if (!copy) return copy.error();
-      StatementReset reset(**copy);
-      (*copy)->bind(1, point_id);
-      (*copy)->bind(2, original);
       if (Status ran = (*copy)->run(); !ran) return ran;
     }
-    if (Status cols = impl_->record_result_columns(study_id, point_id); !cols) return cols;
-    return tx->commit();
+    return impl_->record_result_columns(*study_id, point_id);
   });
 }
 

@@ -41,50 +41,30 @@ std::string ids_to_json(const std::vector<std::int64_t>& ids) {
 }  // namespace
 
 Result<std::int64_t> Store::create_calibration(const CalibrationRow& calibration) {
-  return impl_->retrying([&]() -> Result<std::int64_t> {
-    Result<Transaction> tx = Transaction::begin(impl_->conn, Transaction::Mode::immediate);
-    if (!tx) return tx.error();
+  return impl_->writing([&]() -> Result<std::int64_t> {
     if (Status exists = impl_->require_study(calibration.study_id); !exists) return exists.error();
-    Result<Statement*> s = impl_->stmt(
+    Result<BoundStatement> s = impl_->bound(
         "INSERT INTO calibrations (study_id, algorithm, settings, seed, state, best_parameters, best_objective, "
-        "stop_reason, created_at) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9)");
+        "stop_reason, created_at) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9)",
+        calibration.study_id, calibration.algorithm, calibration.settings_json, calibration.seed,
+        to_string(calibration.state), TextOrNull{calibration.best_parameters_json}, calibration.best_objective,
+        TextOrNull{calibration.stop_reason}, calibration.created_at != 0 ? calibration.created_at : impl_->now());
     if (!s) return s.error();
-    StatementReset reset(**s);
-    (*s)->bind(1, calibration.study_id);
-    (*s)->bind(2, calibration.algorithm);
-    (*s)->bind(3, calibration.settings_json);
-    (*s)->bind(4, calibration.seed);
-    (*s)->bind(5, to_string(calibration.state));
-    (*s)->bind_text_or_null(6, calibration.best_parameters_json);
-    (*s)->bind(7, calibration.best_objective);
-    (*s)->bind_text_or_null(8, calibration.stop_reason);
-    (*s)->bind(9, calibration.created_at != 0 ? calibration.created_at : impl_->now());
     if (Status ran = (*s)->run(); !ran) return ran.error();
-    const std::int64_t id = impl_->last_rowid();
-    if (Status committed = tx->commit(); !committed) return committed.error();
-    return id;
+    return impl_->last_rowid();
   });
 }
 
 Status Store::add_evaluation(const EvaluationRow& evaluation) {
-  return impl_->retrying([&]() -> Status {
-    Result<Transaction> tx = Transaction::begin(impl_->conn, Transaction::Mode::immediate);
-    if (!tx) return tx.error();
-    Result<Statement*> s = impl_->stmt(
+  return impl_->writing([&]() -> Status {
+    Result<BoundStatement> s = impl_->bound(
         "INSERT INTO calibration_evaluations (calibration_id, iteration, parameters, objective, residuals, "
-        "point_ids, created_at, start, fidelity, role) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10)");
+        "point_ids, created_at, start, fidelity, role) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10)",
+        evaluation.calibration_id, evaluation.iteration, evaluation.parameters_json, evaluation.objective,
+        evaluation.residuals_json, ids_to_json(evaluation.point_ids),
+        evaluation.created_at != 0 ? evaluation.created_at : impl_->now(), static_cast<std::int64_t>(evaluation.start),
+        evaluation.fidelity, evaluation.role);
     if (!s) return s.error();
-    StatementReset reset(**s);
-    (*s)->bind(1, evaluation.calibration_id);
-    (*s)->bind(2, evaluation.iteration);
-    (*s)->bind(3, evaluation.parameters_json);
-    (*s)->bind(4, evaluation.objective);
-    (*s)->bind(5, evaluation.residuals_json);
-    (*s)->bind(6, ids_to_json(evaluation.point_ids));
-    (*s)->bind(7, evaluation.created_at != 0 ? evaluation.created_at : impl_->now());
-    (*s)->bind(8, static_cast<std::int64_t>(evaluation.start));
-    (*s)->bind(9, evaluation.fidelity);
-    (*s)->bind(10, evaluation.role);
     if (Status ran = (*s)->run(); !ran) {
       DbError e = ran.error();
       e.message = "cannot add evaluation " + std::to_string(evaluation.iteration) + " of calibration " +
@@ -92,79 +72,61 @@ Status Store::add_evaluation(const EvaluationRow& evaluation) {
                   " (the calibration must exist, iterations are unique): " + e.message;
       return e;
     }
-    return tx->commit();
+    return {};
   });
 }
 
 Status Store::finish_calibration(std::int64_t calibration_id, CalibrationState state,
                                  const std::string& best_parameters_json, std::optional<double> best_objective,
                                  const std::string& stop_reason) {
-  return impl_->retrying([&]() -> Status {
-    Result<Transaction> tx = Transaction::begin(impl_->conn, Transaction::Mode::immediate);
-    if (!tx) return tx.error();
-    Result<Statement*> s = impl_->stmt(
+  return impl_->writing([&]() -> Status {
+    Result<BoundStatement> s = impl_->bound(
         "UPDATE calibrations SET state = ?2, best_parameters = ?3, best_objective = ?4, stop_reason = ?5, "
-        "finished_at = ?6 WHERE id = ?1");
+        "finished_at = ?6 WHERE id = ?1",
+        calibration_id, to_string(state), TextOrNull{best_parameters_json}, best_objective, TextOrNull{stop_reason},
+        impl_->now());
     if (!s) return s.error();
-    StatementReset reset(**s);
-    (*s)->bind(1, calibration_id);
-    (*s)->bind(2, to_string(state));
-    (*s)->bind_text_or_null(3, best_parameters_json);
-    (*s)->bind(4, best_objective);
-    (*s)->bind_text_or_null(5, stop_reason);
-    (*s)->bind(6, impl_->now());
     if (Status ran = (*s)->run(); !ran) return ran;
     if (impl_->changes() == 0) {
       return make_db_error(DbErrorKind::not_found, "no calibration " + std::to_string(calibration_id));
     }
-    return tx->commit();
+    return {};
   });
 }
 
 Status Store::update_calibration_best(std::int64_t calibration_id, const std::string& best_parameters_json,
                                       double best_objective) {
-  return impl_->retrying([&]() -> Status {
-    Result<Transaction> tx = Transaction::begin(impl_->conn, Transaction::Mode::immediate);
-    if (!tx) return tx.error();
-    Result<Statement*> s =
-        impl_->stmt("UPDATE calibrations SET best_parameters = ?2, best_objective = ?3 WHERE id = ?1");
+  return impl_->writing([&]() -> Status {
+    Result<BoundStatement> s =
+        impl_->bound("UPDATE calibrations SET best_parameters = ?2, best_objective = ?3 WHERE id = ?1", calibration_id,
+                     best_parameters_json, best_objective);
     if (!s) return s.error();
-    StatementReset reset(**s);
-    (*s)->bind(1, calibration_id);
-    (*s)->bind(2, best_parameters_json);
-    (*s)->bind(3, best_objective);
     if (Status ran = (*s)->run(); !ran) return ran;
     if (impl_->changes() == 0) {
       return make_db_error(DbErrorKind::not_found, "no calibration " + std::to_string(calibration_id));
     }
-    return tx->commit();
+    return {};
   });
 }
 
 Status Store::set_calibration_space_mapping(std::int64_t calibration_id, const std::string& space_mapping_json) {
-  return impl_->retrying([&]() -> Status {
-    Result<Transaction> tx = Transaction::begin(impl_->conn, Transaction::Mode::immediate);
-    if (!tx) return tx.error();
-    Result<Statement*> s = impl_->stmt("UPDATE calibrations SET space_mapping = ?2 WHERE id = ?1");
+  return impl_->writing([&]() -> Status {
+    Result<BoundStatement> s = impl_->bound("UPDATE calibrations SET space_mapping = ?2 WHERE id = ?1", calibration_id,
+                                            TextOrNull{space_mapping_json});
     if (!s) return s.error();
-    StatementReset reset(**s);
-    (*s)->bind(1, calibration_id);
-    (*s)->bind_text_or_null(2, space_mapping_json);
     if (Status ran = (*s)->run(); !ran) return ran;
     if (impl_->changes() == 0) {
       return make_db_error(DbErrorKind::not_found, "no calibration " + std::to_string(calibration_id));
     }
-    return tx->commit();
+    return {};
   });
 }
 
 Result<CalibrationRow> Store::calibration(std::int64_t calibration_id) {
   return impl_->retrying([&]() -> Result<CalibrationRow> {
-    Result<Statement*> s =
-        impl_->stmt(std::string("SELECT ") + kCalibrationColumns + " FROM calibrations WHERE id = ?1");
+    Result<BoundStatement> s =
+        impl_->bound(std::string("SELECT ") + kCalibrationColumns + " FROM calibrations WHERE id = ?1", calibration_id);
     if (!s) return s.error();
-    StatementReset reset(**s);
-    (*s)->bind(1, calibration_id);
     Result<bool> row = (*s)->step();
     if (!row) return row.error();
     if (!*row) return make_db_error(DbErrorKind::not_found, "no calibration " + std::to_string(calibration_id));
@@ -174,9 +136,9 @@ Result<CalibrationRow> Store::calibration(std::int64_t calibration_id) {
 
 Result<std::vector<CalibrationRow>> Store::list_calibrations() {
   return impl_->retrying([&]() -> Result<std::vector<CalibrationRow>> {
-    Result<Statement*> s = impl_->stmt(std::string("SELECT ") + kCalibrationColumns + " FROM calibrations ORDER BY id");
+    Result<BoundStatement> s =
+        impl_->bound(std::string("SELECT ") + kCalibrationColumns + " FROM calibrations ORDER BY id");
     if (!s) return s.error();
-    StatementReset reset(**s);
     std::vector<CalibrationRow> rows;
     for (;;) {
       Result<bool> row = (*s)->step();
@@ -188,26 +150,22 @@ Result<std::vector<CalibrationRow>> Store::list_calibrations() {
 }
 
 Result<std::vector<EvaluationRow>> Store::calibration_history(std::int64_t calibration_id) {
-  return impl_->retrying([&]() -> Result<std::vector<EvaluationRow>> {
-    Result<Transaction> tx = Transaction::begin(impl_->conn, Transaction::Mode::deferred);
-    if (!tx) return tx.error();
+  return impl_->reading([&]() -> Result<std::vector<EvaluationRow>> {
     {
-      Result<Statement*> exists = impl_->stmt("SELECT 1 FROM calibrations WHERE id = ?1");
+      Result<BoundStatement> exists = impl_->bound("SELECT 1 FROM calibrations WHERE id = ?1", calibration_id);
       if (!exists) return exists.error();
-      StatementReset reset(**exists);
-      (*exists)->bind(1, calibration_id);
       Result<bool> row = (*exists)->step();
       if (!row) return row.error();
       if (!*row) return make_db_error(DbErrorKind::not_found, "no calibration " + std::to_string(calibration_id));
     }
     // json_each turns the stored id array back into rows, so no JSON parser is needed here.
-    Result<Statement*> s = impl_->stmt(
-        "SELECT e.iteration, e.parameters, e.objective, e.residuals, e.created_at, j.value, e.start, e.fidelity, e.role "
+    Result<BoundStatement> s = impl_->bound(
+        "SELECT e.iteration, e.parameters, e.objective, e.residuals, e.created_at, j.value, e.start, e.fidelity, "
+        "e.role "
         "FROM calibration_evaluations e LEFT JOIN json_each(e.point_ids) j "
-        "WHERE e.calibration_id = ?1 ORDER BY e.iteration, j.key");
+        "WHERE e.calibration_id = ?1 ORDER BY e.iteration, j.key",
+        calibration_id);
     if (!s) return s.error();
-    StatementReset reset(**s);
-    (*s)->bind(1, calibration_id);
     std::vector<EvaluationRow> rows;
     for (;;) {
       Result<bool> row = (*s)->step();

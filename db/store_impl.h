@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <optional>
 #include <random>
 #include <string>
 #include <thread>
@@ -49,6 +50,17 @@ struct Store::Impl {
     return &statements.emplace(sql, std::move(prepared).value()).first->second;
   }
 
+  // The kept statement for `sql` with `values` bound to ?1, ?2, ...; reset when the returned
+  // handle goes out of scope. Bind a parameter that only some calls use on the handle itself.
+  template <class... Values>
+  Result<BoundStatement> bound(const std::string& sql, const Values&... values) {
+    Result<Statement*> s = stmt(sql);
+    if (!s) return s.error();
+    BoundStatement use(**s);
+    bind_all(**s, values...);
+    return Result<BoundStatement>(std::move(use));
+  }
+
   std::int64_t changes() const { return sqlite3_changes64(conn.handle()); }
   std::int64_t last_rowid() const { return sqlite3_last_insert_rowid(conn.handle()); }
 
@@ -76,6 +88,32 @@ struct Store::Impl {
     }
   }
 
+  // Runs `body` in one BEGIN IMMEDIATE transaction (the write lock taken before the first
+  // read), committed when body succeeds and rolled back when it fails; the whole again while it
+  // fails retryably (retrying). body's statements are reset before the commit.
+  template <class F>
+  auto writing(F&& body) -> decltype(body()) {
+    return retrying([&]() -> decltype(body()) {
+      Result<Transaction> tx = Transaction::begin(conn, Transaction::Mode::immediate);
+      if (!tx) return tx.error();
+      auto result = body();
+      if (!result) return result;
+      if (Status committed = tx->commit(); !committed) return committed.error();
+      return result;
+    });
+  }
+
+  // Runs `body` in one deferred (read) transaction, so that its several reads see one snapshot
+  // even while runners commit; retried as `writing`. Nothing to commit: it ends by rollback.
+  template <class F>
+  auto reading(F&& body) -> decltype(body()) {
+    return retrying([&]() -> decltype(body()) {
+      Result<Transaction> tx = Transaction::begin(conn, Transaction::Mode::deferred);
+      if (!tx) return tx.error();
+      return body();
+    });
+  }
+
   // Paths under the database's folder are stored relative to it, so a database moved with
   // its results folder still finds its files; the API deals in absolute paths.
   std::string to_stored_path(const std::string& absolute) const;
@@ -84,6 +122,11 @@ struct Store::Impl {
   PointRow read_point(const Statement& s, int first_column = 0) const;
   // After an UPDATE guarded by "state = 'running' AND worker = ?" changed nothing: why.
   DbError lease_error(std::int64_t point_id, const WorkerId& worker, const char* action);
+  // Marks a point that `worker` holds done, with its series file (stored form) and, for a copy
+  // from the cache, the original it copies (else cached_from stays as it is); clears lease,
+  // checkpoint and error. Returns the point's study. Inside the caller's transaction.
+  Result<std::int64_t> mark_done(std::int64_t point_id, const WorkerId& worker, const std::string& stored_series_path,
+                                 std::optional<std::int64_t> cached_from);
   Status require_study(std::int64_t study_id);
 
   // Inserts points (scenario defaults to the study's); records new parameter columns and

@@ -30,10 +30,9 @@ StudyRow read_study(const Statement& s) {
 
 Result<StudyRow> Store::study(std::int64_t study_id) {
   return impl_->retrying([&]() -> Result<StudyRow> {
-    Result<Statement*> s = impl_->stmt(std::string("SELECT ") + kStudyColumns + " FROM studies WHERE id = ?1");
+    Result<BoundStatement> s =
+        impl_->bound(std::string("SELECT ") + kStudyColumns + " FROM studies WHERE id = ?1", study_id);
     if (!s) return s.error();
-    StatementReset reset(**s);
-    (*s)->bind(1, study_id);
     Result<bool> row = (*s)->step();
     if (!row) return row.error();
     if (!*row) return make_db_error(DbErrorKind::not_found, "no study " + std::to_string(study_id));
@@ -43,9 +42,8 @@ Result<StudyRow> Store::study(std::int64_t study_id) {
 
 Result<std::vector<StudyRow>> Store::list_studies() {
   return impl_->retrying([&]() -> Result<std::vector<StudyRow>> {
-    Result<Statement*> s = impl_->stmt(std::string("SELECT ") + kStudyColumns + " FROM studies ORDER BY id");
+    Result<BoundStatement> s = impl_->bound(std::string("SELECT ") + kStudyColumns + " FROM studies ORDER BY id");
     if (!s) return s.error();
-    StatementReset reset(**s);
     std::vector<StudyRow> rows;
     for (;;) {
       Result<bool> row = (*s)->step();
@@ -58,10 +56,9 @@ Result<std::vector<StudyRow>> Store::list_studies() {
 
 Result<PointRow> Store::point(std::int64_t point_id) {
   return impl_->retrying([&]() -> Result<PointRow> {
-    Result<Statement*> s = impl_->stmt(std::string("SELECT ") + kPointColumns + " FROM points WHERE id = ?1");
+    Result<BoundStatement> s =
+        impl_->bound(std::string("SELECT ") + kPointColumns + " FROM points WHERE id = ?1", point_id);
     if (!s) return s.error();
-    StatementReset reset(**s);
-    (*s)->bind(1, point_id);
     Result<bool> row = (*s)->step();
     if (!row) return row.error();
     if (!*row) return make_db_error(DbErrorKind::not_found, "no point " + std::to_string(point_id));
@@ -70,15 +67,11 @@ Result<PointRow> Store::point(std::int64_t point_id) {
 }
 
 Result<std::vector<PointRow>> Store::points_of(std::int64_t study_id) {
-  return impl_->retrying([&]() -> Result<std::vector<PointRow>> {
-    Result<Transaction> tx = Transaction::begin(impl_->conn, Transaction::Mode::deferred);
-    if (!tx) return tx.error();
+  return impl_->reading([&]() -> Result<std::vector<PointRow>> {
     if (Status exists = impl_->require_study(study_id); !exists) return exists.error();
-    Result<Statement*> s =
-        impl_->stmt(std::string("SELECT ") + kPointColumns + " FROM points WHERE study_id = ?1 ORDER BY idx");
+    Result<BoundStatement> s = impl_->bound(
+        std::string("SELECT ") + kPointColumns + " FROM points WHERE study_id = ?1 ORDER BY idx", study_id);
     if (!s) return s.error();
-    StatementReset reset(**s);
-    (*s)->bind(1, study_id);
     std::vector<PointRow> rows;
     for (;;) {
       Result<bool> row = (*s)->step();
@@ -92,11 +85,9 @@ Result<std::vector<PointRow>> Store::points_of(std::int64_t study_id) {
 
 Result<StateCounts> Store::counts(std::optional<std::int64_t> study_id) {
   return impl_->retrying([&]() -> Result<StateCounts> {
-    Result<Statement*> s = impl_->stmt(
-        "SELECT state, count(*) FROM points WHERE ?1 IS NULL OR study_id = ?1 GROUP BY state");
+    Result<BoundStatement> s =
+        impl_->bound("SELECT state, count(*) FROM points WHERE ?1 IS NULL OR study_id = ?1 GROUP BY state", study_id);
     if (!s) return s.error();
-    StatementReset reset(**s);
-    (*s)->bind(1, study_id);
     StateCounts counts;
     for (;;) {
       Result<bool> row = (*s)->step();
@@ -115,17 +106,14 @@ Result<StateCounts> Store::counts(std::optional<std::int64_t> study_id) {
 }
 
 Result<std::vector<PointResults>> Store::study_results(std::int64_t study_id) {
-  return impl_->retrying([&]() -> Result<std::vector<PointResults>> {
-    // One read transaction: the rows form one snapshot even while runners commit.
-    Result<Transaction> tx = Transaction::begin(impl_->conn, Transaction::Mode::deferred);
-    if (!tx) return tx.error();
+  // One read transaction: the rows form one snapshot even while runners commit.
+  return impl_->reading([&]() -> Result<std::vector<PointResults>> {
     if (Status exists = impl_->require_study(study_id); !exists) return exists.error();
-    Result<Statement*> s = impl_->stmt(
+    Result<BoundStatement> s = impl_->bound(
         "SELECT p.id, p.idx, p.state, p.parameters, p.cached_from, p.error, r.name, r.value, r.unit "
-        "FROM points p LEFT JOIN results r ON r.point_id = p.id WHERE p.study_id = ?1 ORDER BY p.idx, r.name");
+        "FROM points p LEFT JOIN results r ON r.point_id = p.id WHERE p.study_id = ?1 ORDER BY p.idx, r.name",
+        study_id);
     if (!s) return s.error();
-    StatementReset reset(**s);
-    (*s)->bind(1, study_id);
     std::vector<PointResults> rows;
     for (;;) {
       Result<bool> row = (*s)->step();
@@ -152,11 +140,9 @@ Result<std::vector<PointResults>> Store::study_results(std::int64_t study_id) {
 
 Result<std::vector<std::string>> Store::result_names(std::int64_t study_id) {
   return impl_->retrying([&]() -> Result<std::vector<std::string>> {
-    Result<Statement*> s = impl_->stmt(
-        "SELECT name FROM study_columns WHERE study_id = ?1 AND kind = 'result' ORDER BY name");
+    Result<BoundStatement> s =
+        impl_->bound("SELECT name FROM study_columns WHERE study_id = ?1 AND kind = 'result' ORDER BY name", study_id);
     if (!s) return s.error();
-    StatementReset reset(**s);
-    (*s)->bind(1, study_id);
     std::vector<std::string> names;
     for (;;) {
       Result<bool> row = (*s)->step();
@@ -168,25 +154,21 @@ Result<std::vector<std::string>> Store::result_names(std::int64_t study_id) {
 }
 
 Result<PointDetail> Store::show_point(std::int64_t point_id) {
-  return impl_->retrying([&]() -> Result<PointDetail> {
-    Result<Transaction> tx = Transaction::begin(impl_->conn, Transaction::Mode::deferred);
-    if (!tx) return tx.error();
+  return impl_->reading([&]() -> Result<PointDetail> {
     PointDetail detail;
     {
-      Result<Statement*> s = impl_->stmt(std::string("SELECT ") + kPointColumns + " FROM points WHERE id = ?1");
+      Result<BoundStatement> s =
+          impl_->bound(std::string("SELECT ") + kPointColumns + " FROM points WHERE id = ?1", point_id);
       if (!s) return s.error();
-      StatementReset reset(**s);
-      (*s)->bind(1, point_id);
       Result<bool> row = (*s)->step();
       if (!row) return row.error();
       if (!*row) return make_db_error(DbErrorKind::not_found, "no point " + std::to_string(point_id));
       detail.point = impl_->read_point(**s);
     }
     {
-      Result<Statement*> s = impl_->stmt("SELECT name, value, unit FROM results WHERE point_id = ?1 ORDER BY name");
+      Result<BoundStatement> s =
+          impl_->bound("SELECT name, value, unit FROM results WHERE point_id = ?1 ORDER BY name", point_id);
       if (!s) return s.error();
-      StatementReset reset(**s);
-      (*s)->bind(1, point_id);
       for (;;) {
         Result<bool> row = (*s)->step();
         if (!row) return row.error();
@@ -195,12 +177,11 @@ Result<PointDetail> Store::show_point(std::int64_t point_id) {
       }
     }
     {
-      Result<Statement*> s = impl_->stmt(
+      Result<BoundStatement> s = impl_->bound(
           "SELECT demcal_version, git_commit, solver_settings, host, wall_time_s, particle_count, rod_count, dt, "
-          "steps, energy_error, stop_reason FROM provenance WHERE point_id = ?1");
+          "steps, energy_error, stop_reason FROM provenance WHERE point_id = ?1",
+          point_id);
       if (!s) return s.error();
-      StatementReset reset(**s);
-      (*s)->bind(1, point_id);
       Result<bool> row = (*s)->step();
       if (!row) return row.error();
       if (*row) {
@@ -225,9 +206,8 @@ Result<PointDetail> Store::show_point(std::int64_t point_id) {
 
 Result<std::string> Store::integrity_check() {
   return impl_->retrying([&]() -> Result<std::string> {
-    Result<Statement*> s = impl_->stmt("PRAGMA integrity_check");
+    Result<BoundStatement> s = impl_->bound("PRAGMA integrity_check");
     if (!s) return s.error();
-    StatementReset reset(**s);
     std::string report;
     for (;;) {
       Result<bool> row = (*s)->step();

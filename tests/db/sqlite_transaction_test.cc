@@ -78,6 +78,58 @@ TEST(Statement, BindToAMissingParameterIsReportedByStep) {
   EXPECT_NE(row.error().message.find("bind"), std::string::npos) << row.error().message;
 }
 
+// A table of one column of each kind bind_all passes, beside memory_db's t.
+SqliteConnection typed_db() {
+  SqliteConnection conn = memory_db();
+  DbError error;
+  EXPECT_TRUE(conn.exec("CREATE TABLE u (i INTEGER, x REAL, s TEXT, o TEXT)", &error)) << error.message;
+  return conn;
+}
+
+TEST(BindAll, BindsEachValueToItsParameterInOrderAndTextOrNullEmptyAsNull) {
+  SqliteConnection conn = typed_db();
+  Result<Statement> insert = Statement::prepare(conn.handle(), "INSERT INTO u VALUES (?1, ?2, ?3, ?4)");
+  ASSERT_TRUE(insert.ok());
+  const std::string empty;
+  const std::string text = "abc";
+  bind_all(*insert, std::int64_t{7}, 2.5, text, TextOrNull{empty});
+  ASSERT_TRUE(insert->run().ok());
+  insert->reset();
+  bind_all(*insert, 8, std::optional<double>(), "lit", TextOrNull{text});
+  ASSERT_TRUE(insert->run().ok());
+
+  Result<Statement> rows = Statement::prepare(conn.handle(), "SELECT i, x, s, o FROM u ORDER BY i");
+  ASSERT_TRUE(rows->step().value());
+  EXPECT_EQ(rows->column_int(0), 7);
+  EXPECT_EQ(rows->column_double(1), 2.5);
+  EXPECT_EQ(rows->column_text(2), "abc");
+  EXPECT_TRUE(rows->is_null(3));  // optional text columns are NULL, not ''
+  ASSERT_TRUE(rows->step().value());
+  EXPECT_EQ(rows->column_int(0), 8);
+  EXPECT_TRUE(rows->is_null(1));  // an empty optional binds NULL
+  EXPECT_EQ(rows->column_text(2), "lit");
+  EXPECT_EQ(rows->column_text(3), "abc");
+}
+
+TEST(BoundStatement, ResetsItsStatementWhenTheLastOwnerLeavesTheScope) {
+  SqliteConnection conn = memory_db();
+  DbError error;
+  ASSERT_TRUE(conn.exec("INSERT INTO t VALUES (1), (2)", &error)) << error.message;
+  Result<Statement> select = Statement::prepare(conn.handle(), "SELECT x FROM t WHERE x >= ?1 ORDER BY x");
+  ASSERT_TRUE(select.ok());
+  {
+    BoundStatement first(*select);
+    bind_all(*first, 1);
+    ASSERT_TRUE(first->step().value());
+    BoundStatement moved(std::move(first));  // the moved-from handle resets nothing
+    EXPECT_NE(sqlite3_stmt_busy(select->handle()), 0);
+    EXPECT_EQ(moved->column_int(0), 1);
+  }
+  EXPECT_EQ(sqlite3_stmt_busy(select->handle()), 0);  // reset: it holds no read lock
+  // The bindings went with the reset: NULL compares to nothing.
+  EXPECT_FALSE(select->step().value());
+}
+
 TEST(Statement, PrepareErrorNamesTheSql) {
   SqliteConnection conn = memory_db();
   Result<Statement> s = Statement::prepare(conn.handle(), "SELEKT 1");
