@@ -85,6 +85,15 @@ std::string render_plot(const Plot& plot, const std::string& output) {
   if (multi) {
     script << "set multiplot layout " << plot.panels.size() << ",1 title " << quoted(plot.title) << "\n";
   }
+  // The right margin, in characters, that the widest legend of any panel needs (its title, the
+  // line sample and the box), so that stacked panels share it.
+  bool any_legend = false;
+  std::size_t legend_margin = 0;
+  for (const PlotPanel& panel : plot.panels) {
+    if (panel.lines.size() < 2) continue;
+    any_legend = true;
+    for (const PlotLine& line : panel.lines) legend_margin = std::max(legend_margin, line.title.size() + 10);
+  }
   int file_no = 0;
   for (const PlotPanel& panel : plot.panels) {
     script << "unset logscale\nunset colorbox\nunset cblabel\nunset arrow\nunset label\n";
@@ -96,8 +105,13 @@ std::string render_plot(const Plot& plot, const std::string& output) {
              << ", graph 0.06 left front\n";
     }
     if (!panel.note.empty()) script << "set label " << quoted(panel.note) << " at graph 0.02, graph 0.93 left front\n";
-    // A single line needs no legend (the axis labels say what it is); several get one inside.
-    script << (panel.lines.size() > 1 ? "set key inside top right opaque box\n" : "unset key\n");
+    // A single line needs no legend (the axis labels say what it is); several get one right of
+    // the axes, where it cannot hide a point (inside, the box covered the calibration's last
+    // evaluations beside the measured band, and the top of a sweep's lines; below, gnuplot puts
+    // it over the x label). Panels stacked in one plot keep the same margins, so that their x
+    // axes line up whichever of them has a legend.
+    script << (panel.lines.size() > 1 ? "set key outside right top vertical box\n" : "unset key\n");
+    if (multi && any_legend) script << "set lmargin 12\nset rmargin " << legend_margin << "\n";
     script << "set title " << quoted(multi ? panel.title : (plot.title.empty() ? panel.title : plot.title)) << "\n";
     script << "set xlabel " << quoted(panel.x_label) << "\nset ylabel " << quoted(panel.y_label) << "\n";
     if (panel.log_y) script << "set logscale y\n";
