@@ -5,7 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <ostream>
 
-#include "runner/scenario_catalog.h"
+#include "runner/point_translation.h"
 #include "studies/expansion.h"
 #include "studies/point.h"
 
@@ -95,20 +95,17 @@ std::vector<EvaluationOutcome> StoreObjective::evaluate_batch(const std::vector<
         break;
       }
       const auto scenario = entry->factory();
-      auto resolved = solver::resolve_parameters(*scenario, e.point.preset.value_or(""),
-                                                 to_solver_parameters(e.point.parameters));
+      auto resolved = resolve_point(*scenario, e.point);
       if (const auto* refused = std::get_if<solver::ScenarioError>(&resolved)) {
         outcome.error = refused->message;  // a refused parameter set: a failed evaluation
         p.experiment_points.push_back(0);
         continue;
       }
-      const studies::ParamMap full = to_study_parameters(std::get<solver::ParameterSet>(resolved));
-      const std::string parameters_json = studies::canonical_json(full);
-      const std::string hash =
-          studies::config_hash(studies::canonical_config(e.point.scenario, std::nullopt, full), cache_version(*entry));
+      const StoredParameters stored =
+          stored_parameters(*entry, e.point.scenario, std::get<solver::ParameterSet>(resolved));
       bool must_run = false;
       std::string error;
-      auto id = point_for(e.point.scenario, parameters_json, hash, &must_run, &error);
+      auto id = point_for(e.point.scenario, stored.parameters_json, stored.config_hash, &must_run, &error);
       if (!id) {
         stop = true;  // the store failed: nothing sensible to do but stop
         stop_error = error;

@@ -12,10 +12,9 @@
 
 #include "db/series_file.h"
 #include "db/snapshot_file.h"
-#include "demcal_version.h"
 #include "runner/point_files.h"
+#include "runner/point_translation.h"
 #include "runner/progress_reporter.h"
-#include "runner/scenario_catalog.h"
 #include "runner/snapshot_capture.h"
 
 namespace demcal::runner {
@@ -29,23 +28,6 @@ using SteadyClock = std::chrono::steady_clock;
 
 double seconds_since(SteadyClock::time_point t) {
   return std::chrono::duration<double>(SteadyClock::now() - t).count();
-}
-
-db::Provenance to_db_provenance(const solver::ScenarioProvenance& p, const std::string& settings_json,
-                                double wall_time_s, const std::string& host) {
-  db::Provenance d;
-  d.demcal_version = DEMCAL_VERSION;
-  d.git_commit = DEMCAL_GIT_COMMIT;
-  d.solver_settings_json = settings_json;
-  d.host = host.empty() ? db::WorkerId::current().host : host;
-  d.wall_time_s = p.wall_time > 0 ? p.wall_time : wall_time_s;
-  d.particle_count = p.particles;
-  d.rod_count = p.rods;
-  d.dt = p.time_step;
-  d.steps = p.steps;
-  d.energy_error = p.energy_balance_error;
-  d.stop_reason = p.stop_reason;
-  return d;
 }
 
 // One run_queue call: the points this runner holds, and the steps of its loop (claim, start,
@@ -256,10 +238,8 @@ void QueueRun::record_completion(PointCompletion& c) {
   auto& output = std::get<solver::ScenarioOutput>(c.result);
   std::string series_path;
   if (!store_series(row, c, output, snapshot_path, has_snapshots, &series_path)) return;
-  std::vector<db::ResultValue> results;
-  for (const auto& s : output.scalars) results.push_back({s.name, s.value, s.unit});
   auto status =
-      store_.complete(row.id, worker_, results,
+      store_.complete(row.id, worker_, to_db_results(output.scalars),
                       to_db_provenance(output.provenance, row.parameters_json, c.wall_time_s, c.host), series_path);
   if (!status) {
     if (status.error().kind == db::DbErrorKind::lease_lost) {

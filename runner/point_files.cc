@@ -9,22 +9,10 @@
 #include <cstring>
 #include <filesystem>
 
+#include "runner/point_translation.h"
 #include "solver/scenarios/scenario_checkpoint.h"
 
 namespace demcal::runner {
-
-std::vector<db::Series> to_db_series(const std::vector<solver::SeriesResult>& series) {
-  std::vector<db::Series> out;
-  for (const auto& s : series) {
-    db::Series d;
-    d.name = s.name;
-    for (std::size_t c = 0; c < s.columns.size(); ++c) {
-      d.columns.push_back({s.columns[c], c < s.units.size() ? s.units[c] : "", s.values.at(c)});
-    }
-    out.push_back(std::move(d));
-  }
-  return out;
-}
 
 db::Result<std::string> write_series_temporary(const std::string& final_path,
                                                const std::vector<solver::SeriesResult>& series, bool sync) {

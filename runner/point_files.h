@@ -1,8 +1,8 @@
 #pragma once
 // The files a point leaves beside the database, as the runner and its workers handle them:
-// the scenario's series turned into the store's Series, written to a temporary name (by the
-// worker that ran the point, so the flushes of several workers run in parallel), and the
-// point's checkpoint files removed when it is done.
+// the scenario's series written to a temporary name (by the worker that ran the point, so the
+// flushes of several workers run in parallel) and renamed into place, and the point's
+// checkpoint files removed when it is done.
 #include <string>
 #include <vector>
 
@@ -11,8 +11,6 @@
 #include "solver/scenarios/scenario.h"
 
 namespace demcal::runner {
-
-std::vector<db::Series> to_db_series(const std::vector<solver::SeriesResult>& series);
 
 // Writes the series into a complete file named "<final_path>.tmp-<pid>-<n>" (a name that
 // db::remove_stale_series_temporaries removes once this process is gone) and returns its path.

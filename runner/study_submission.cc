@@ -2,10 +2,9 @@
 
 #include <algorithm>
 #include <cstdlib>
-#include <fstream>
-#include <sstream>
 
 #include "runner/command_support.h"
+#include "runner/point_translation.h"
 #include "runner/scenario_catalog.h"
 #include "studies/expansion.h"
 #include "studies/study_canonical.h"
@@ -13,14 +12,6 @@
 
 namespace demcal::runner {
 namespace {
-
-std::string read_file(const std::string& path, bool* ok) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  *ok = static_cast<bool>(in) || in.eof();
-  return text.str();
-}
 
 // "particle_radius = 0.0011, notch_depth = 0.002": the values of `names` in the set.
 std::string named_values(const solver::ParameterSet& set, const std::vector<std::string>& names) {
@@ -53,9 +44,10 @@ std::optional<studies::Calibration> stored_calibration_settings(const db::Calibr
 std::variant<PreparedStudy, InputError> prepare_study(const std::string& path,
                                                        const solver::ScenarioRegistry& registry) {
   const studies::Catalog catalog = catalog_from_registry(registry);
-  bool readable = false;
-  const std::string text = read_file(path, &readable);
-  auto parsed = studies::load_study(path, catalog);
+  // Read once: the text parsed is the text stored.
+  const studies::Result<std::string> text = studies::read_study_file(path);
+  if (!text) return InputError{text.error().message()};
+  auto parsed = studies::parse_study(*text, path, catalog);
   if (!parsed) return InputError{parsed.error().message()};
   const studies::Study& study = *parsed;
   if (study.calibrate) {
@@ -66,7 +58,7 @@ std::variant<PreparedStudy, InputError> prepare_study(const std::string& path,
   prepared.row.name = study.name;
   prepared.row.scenario = study.scenario;
   prepared.row.file_name = path;
-  prepared.row.submitted_text = readable ? text : std::string();
+  prepared.row.submitted_text = *text;
   prepared.row.kind = db::StudyKind::sweep;
   prepared.row.submitted_by = current_user();
   prepared.row.host = db::WorkerId::current().host;
@@ -78,8 +70,7 @@ std::variant<PreparedStudy, InputError> prepare_study(const std::string& path,
     const solver::ScenarioEntry* entry = registry.find(point.scenario);
     if (entry == nullptr) return InputError{path + ": scenario: unknown scenario '" + point.scenario + "'"};
     const std::unique_ptr<solver::Scenario> scenario = entry->factory();
-    auto resolved = solver::resolve_parameters(*scenario, point.preset.value_or(""),
-                                               to_solver_parameters(point.parameters));
+    auto resolved = resolve_point(*scenario, point);
     if (const auto* error = std::get_if<solver::ScenarioError>(&resolved)) {
       return InputError{path + ": point " + std::to_string(point.index) + ": " + error->message};
     }
@@ -90,14 +81,13 @@ std::variant<PreparedStudy, InputError> prepare_study(const std::string& path,
                         named_values(std::get<solver::ParameterSet>(resolved), refusal->parameters) +
                         ") would be refused when it runs: " + refusal->message};
     }
-    const studies::ParamMap full = to_study_parameters(std::get<solver::ParameterSet>(resolved));
+    StoredParameters stored = stored_parameters(*entry, point.scenario, std::get<solver::ParameterSet>(resolved));
     PreparedPoint p;
     p.idx = static_cast<std::int64_t>(point.index);
     p.scenario = point.scenario;
     p.snapshots = study.snapshots;
-    p.parameters_json = studies::canonical_json(full);
-    p.config_hash = studies::config_hash(studies::canonical_config(point.scenario, std::nullopt, full),
-                                         cache_version(*entry));
+    p.parameters_json = std::move(stored.parameters_json);
+    p.config_hash = std::move(stored.config_hash);
     prepared.points.push_back(std::move(p));
   }
   return prepared;
@@ -135,8 +125,7 @@ std::optional<InputError> check_calibration_box(const studies::Study& study, con
       const solver::ScenarioEntry* entry = registry.find(e.point.scenario);
       if (entry == nullptr) return InputError{path + ": scenario: unknown scenario '" + e.point.scenario + "'"};
       const auto scenario = entry->factory();
-      auto resolved = solver::resolve_parameters(*scenario, e.point.preset.value_or(""),
-                                                 to_solver_parameters(e.point.parameters));
+      auto resolved = resolve_point(*scenario, e.point);
       const std::string where = std::string(x == start ? "the start" : "the corner") +
                                 (fidelity == studies::Fidelity::cheap ? " on the cheap fidelity" : "");
       if (const auto* error = std::get_if<solver::ScenarioError>(&resolved)) {

@@ -1133,7 +1133,7 @@ Result<Study> parse_study(std::string_view text, std::string_view file, const Ca
   }
 }
 
-Result<Study> load_study(const std::string& path, const Catalog& catalog) {
+Result<std::string> read_study_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return StudyError{path, "", "cannot open the file for reading", 0, 0};
   std::error_code ec;
@@ -1147,7 +1147,13 @@ Result<Study> load_study(const std::string& path, const Catalog& catalog) {
   std::ostringstream content;
   content << in.rdbuf();
   if (in.bad()) return StudyError{path, "", "cannot read the file", 0, 0};
-  return parse_study(content.str(), path, catalog);
+  return content.str();
+}
+
+Result<Study> load_study(const std::string& path, const Catalog& catalog) {
+  Result<std::string> text = read_study_file(path);
+  if (!text) return text.error();
+  return parse_study(*text, path, catalog);
 }
 
 }  // namespace demcal::studies

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <fstream>
 
 #include "studies/test_catalog.h"
 
@@ -320,6 +322,23 @@ TEST(LoadStudy, MissingFileIsAnErrorValue) {
   Result<Study> r = load_study("/nonexistent/dir/study.json", catalog);
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.error().message(), "/nonexistent/dir/study.json: cannot open the file for reading");
+}
+
+// submit reads the file once and stores the very text it parsed (read_study_file + parse_study).
+TEST(ReadStudyFile, GivesTheBytesOfTheFileOrTheSameRefusalAsLoadStudy) {
+  const std::string path = ::testing::TempDir() + "demcal_read_study_file.json";
+  const std::string text = "{\"name\": \"x\",\r\n \"scenario\": \"probe\"}\n";
+  {
+    std::ofstream out(path, std::ios::binary);
+    out << text;
+  }
+  Result<std::string> read = read_study_file(path);
+  ASSERT_TRUE(read.ok()) << read.error().message();
+  EXPECT_EQ(*read, text);
+  std::remove(path.c_str());
+  Result<std::string> missing = read_study_file("/nonexistent/dir/study.json");
+  ASSERT_FALSE(missing.ok());
+  EXPECT_EQ(missing.error().message(), "/nonexistent/dir/study.json: cannot open the file for reading");
 }
 
 }  // namespace
