@@ -172,32 +172,25 @@ DbError Store::Impl::lease_error(std::int64_t point_id, const WorkerId& worker, 
 }
 
 Status Store::Impl::require_study(std::int64_t study_id) {
-  Result<BoundStatement> s = bound("SELECT 1 FROM studies WHERE id = ?1", study_id);
-  if (!s) return s.error();
-  Result<bool> row = (*s)->step();
-  if (!row) return row.error();
-  if (!*row) return make_db_error(DbErrorKind::not_found, "no study " + std::to_string(study_id));
+  Result<bool> exists =
+      row_by_id("SELECT 1 FROM studies WHERE id = ?1", study_id, "study", [](const Statement&) { return true; });
+  if (!exists) return exists.error();
   return {};
 }
 
 namespace {
-// SQL text literal and identifier quoting for the generated view (names come from users).
-std::string quote_literal(const std::string& text) {
-  std::string out = "'";
+// SQL quoting for the generated view (names come from users): `text` between `quote`s, each
+// quote inside doubled; ' makes a text literal, " an identifier.
+std::string sql_quoted(const std::string& text, char quote) {
+  std::string out(1, quote);
   for (char c : text) {
-    if (c == '\'') out += '\'';
+    if (c == quote) out += quote;
     out += c;
   }
-  return out + "'";
+  return out + quote;
 }
-std::string quote_identifier(const std::string& text) {
-  std::string out = "\"";
-  for (char c : text) {
-    if (c == '"') out += '"';
-    out += c;
-  }
-  return out + "\"";
-}
+std::string quote_literal(const std::string& text) { return sql_quoted(text, '\''); }
+std::string quote_identifier(const std::string& text) { return sql_quoted(text, '"'); }
 }  // namespace
 
 Status Store::Impl::rebuild_view(std::int64_t study_id) {
@@ -304,16 +297,10 @@ Result<SubmitReceipt> Store::submit_study(const StudyRow& study, const std::vect
 
 Result<std::vector<std::int64_t>> Store::add_points(std::int64_t study_id, const std::vector<NewPoint>& points) {
   return impl_->writing([&]() -> Result<std::vector<std::int64_t>> {
-    std::string scenario;
-    {
-      Result<BoundStatement> s = impl_->bound("SELECT scenario FROM studies WHERE id = ?1", study_id);
-      if (!s) return s.error();
-      Result<bool> row = (*s)->step();
-      if (!row) return row.error();
-      if (!*row) return make_db_error(DbErrorKind::not_found, "no study " + std::to_string(study_id));
-      scenario = (*s)->column_text(0);
-    }
-    return impl_->insert_points(study_id, scenario, points);
+    Result<std::string> scenario = impl_->row_by_id("SELECT scenario FROM studies WHERE id = ?1", study_id, "study",
+                                                    [](const Statement& s) { return s.column_text(0); });
+    if (!scenario) return scenario.error();
+    return impl_->insert_points(study_id, *scenario, points);
   });
 }
 

@@ -124,13 +124,8 @@ Status Store::set_calibration_space_mapping(std::int64_t calibration_id, const s
 
 Result<CalibrationRow> Store::calibration(std::int64_t calibration_id) {
   return impl_->retrying([&]() -> Result<CalibrationRow> {
-    Result<BoundStatement> s =
-        impl_->bound(std::string("SELECT ") + kCalibrationColumns + " FROM calibrations WHERE id = ?1", calibration_id);
-    if (!s) return s.error();
-    Result<bool> row = (*s)->step();
-    if (!row) return row.error();
-    if (!*row) return make_db_error(DbErrorKind::not_found, "no calibration " + std::to_string(calibration_id));
-    return read_calibration(**s);
+    return impl_->row_by_id(std::string("SELECT ") + kCalibrationColumns + " FROM calibrations WHERE id = ?1",
+                            calibration_id, "calibration", read_calibration);
   });
 }
 
@@ -151,13 +146,9 @@ Result<std::vector<CalibrationRow>> Store::list_calibrations() {
 
 Result<std::vector<EvaluationRow>> Store::calibration_history(std::int64_t calibration_id) {
   return impl_->reading([&]() -> Result<std::vector<EvaluationRow>> {
-    {
-      Result<BoundStatement> exists = impl_->bound("SELECT 1 FROM calibrations WHERE id = ?1", calibration_id);
-      if (!exists) return exists.error();
-      Result<bool> row = (*exists)->step();
-      if (!row) return row.error();
-      if (!*row) return make_db_error(DbErrorKind::not_found, "no calibration " + std::to_string(calibration_id));
-    }
+    Result<bool> exists = impl_->row_by_id("SELECT 1 FROM calibrations WHERE id = ?1", calibration_id, "calibration",
+                                           [](const Statement&) { return true; });
+    if (!exists) return exists.error();
     // json_each turns the stored id array back into rows, so no JSON parser is needed here.
     Result<BoundStatement> s = impl_->bound(
         "SELECT e.iteration, e.parameters, e.objective, e.residuals, e.created_at, j.value, e.start, e.fidelity, "

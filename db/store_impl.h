@@ -9,7 +9,9 @@
 #include <random>
 #include <string>
 #include <thread>
+#include <type_traits>
 #include <unordered_map>
+#include <utility>
 
 #include "db/sqlite_connection.h"
 #include "db/sqlite_statement.h"
@@ -59,6 +61,19 @@ struct Store::Impl {
     BoundStatement use(**s);
     bind_all(**s, values...);
     return Result<BoundStatement>(std::move(use));
+  }
+
+  // The row `sql` selects with `id` bound to ?1, as `read` makes it of the statement; a
+  // not_found "no <what> <id>" when there is none.
+  template <class Read>
+  auto row_by_id(const std::string& sql, std::int64_t id, const char* what, Read&& read)
+      -> Result<std::decay_t<decltype(read(std::declval<const Statement&>()))>> {
+    Result<BoundStatement> s = bound(sql, id);
+    if (!s) return s.error();
+    Result<bool> row = (*s)->step();
+    if (!row) return row.error();
+    if (!*row) return make_db_error(DbErrorKind::not_found, std::string("no ") + what + " " + std::to_string(id));
+    return read(**s);
   }
 
   std::int64_t changes() const { return sqlite3_changes64(conn.handle()); }

@@ -30,13 +30,8 @@ StudyRow read_study(const Statement& s) {
 
 Result<StudyRow> Store::study(std::int64_t study_id) {
   return impl_->retrying([&]() -> Result<StudyRow> {
-    Result<BoundStatement> s =
-        impl_->bound(std::string("SELECT ") + kStudyColumns + " FROM studies WHERE id = ?1", study_id);
-    if (!s) return s.error();
-    Result<bool> row = (*s)->step();
-    if (!row) return row.error();
-    if (!*row) return make_db_error(DbErrorKind::not_found, "no study " + std::to_string(study_id));
-    return read_study(**s);
+    return impl_->row_by_id(std::string("SELECT ") + kStudyColumns + " FROM studies WHERE id = ?1", study_id, "study",
+                            read_study);
   });
 }
 
@@ -56,13 +51,8 @@ Result<std::vector<StudyRow>> Store::list_studies() {
 
 Result<PointRow> Store::point(std::int64_t point_id) {
   return impl_->retrying([&]() -> Result<PointRow> {
-    Result<BoundStatement> s =
-        impl_->bound(std::string("SELECT ") + kPointColumns + " FROM points WHERE id = ?1", point_id);
-    if (!s) return s.error();
-    Result<bool> row = (*s)->step();
-    if (!row) return row.error();
-    if (!*row) return make_db_error(DbErrorKind::not_found, "no point " + std::to_string(point_id));
-    return impl_->read_point(**s);
+    return impl_->row_by_id(std::string("SELECT ") + kPointColumns + " FROM points WHERE id = ?1", point_id, "point",
+                            [&](const Statement& s) { return impl_->read_point(s); });
   });
 }
 
@@ -157,13 +147,11 @@ Result<PointDetail> Store::show_point(std::int64_t point_id) {
   return impl_->reading([&]() -> Result<PointDetail> {
     PointDetail detail;
     {
-      Result<BoundStatement> s =
-          impl_->bound(std::string("SELECT ") + kPointColumns + " FROM points WHERE id = ?1", point_id);
-      if (!s) return s.error();
-      Result<bool> row = (*s)->step();
-      if (!row) return row.error();
-      if (!*row) return make_db_error(DbErrorKind::not_found, "no point " + std::to_string(point_id));
-      detail.point = impl_->read_point(**s);
+      Result<PointRow> point =
+          impl_->row_by_id(std::string("SELECT ") + kPointColumns + " FROM points WHERE id = ?1", point_id, "point",
+                           [&](const Statement& s) { return impl_->read_point(s); });
+      if (!point) return point.error();
+      detail.point = std::move(point).value();
     }
     {
       Result<BoundStatement> s =
