@@ -1,8 +1,8 @@
 #include "runner/job_codec.h"
 
 #include <cstdint>
-#include <cstring>
-#include <type_traits>
+
+#include "runner/byte_codec.h"
 
 namespace demcal::runner {
 namespace {
@@ -10,62 +10,34 @@ namespace {
 constexpr std::uint8_t kNumber = 0;
 constexpr std::uint8_t kText = 1;
 
-template <typename T>
-  requires std::is_trivially_copyable_v<T>
-void put(std::string& out, const T& v) {
-  out.append(reinterpret_cast<const char*>(&v), sizeof(T));
-}
-
-void put_string(std::string& out, const std::string& s) {
-  put<std::uint64_t>(out, s.size());
-  out += s;
-}
-
-template <typename T>
-  requires std::is_trivially_copyable_v<T>
-bool get(std::string_view& in, T& v) {
-  if (in.size() < sizeof(T)) return false;
-  std::memcpy(&v, in.data(), sizeof(T));
-  in.remove_prefix(sizeof(T));
-  return true;
-}
-
-bool get_string(std::string_view& in, std::string& s) {
-  std::uint64_t n = 0;
-  if (!get(in, n) || in.size() < n) return false;
-  s.assign(in.data(), n);
-  in.remove_prefix(n);
-  return true;
-}
-
 }  // namespace
 
 std::string encode_job(const PointJob& job) {
-  std::string out;
-  put(out, job.point_id);
-  put_string(out, job.scenario);
-  put(out, job.timeout_s);
-  put<std::int32_t>(out, job.threads);
+  ByteWriter w;
+  w.put(job.point_id);
+  w.put_string(job.scenario);
+  w.put(job.timeout_s);
+  w.put<std::int32_t>(job.threads);
   // Where the worker puts its files (empty when rank 0 writes them) and its snapshot schedule.
-  put_string(out, job.series_path);
-  put<std::uint8_t>(out, job.sync_series ? 1 : 0);
-  put_string(out, job.checkpoint_path);
-  put(out, job.checkpoint_interval_s);
-  put<std::uint8_t>(out, static_cast<std::uint8_t>(job.snapshots.kind));
-  put(out, job.snapshots.n);
-  put_string(out, job.snapshot_path);
-  put<std::uint64_t>(out, job.parameters.size());
+  w.put_string(job.series_path);
+  w.put<std::uint8_t>(job.sync_series ? 1 : 0);
+  w.put_string(job.checkpoint_path);
+  w.put(job.checkpoint_interval_s);
+  w.put<std::uint8_t>(static_cast<std::uint8_t>(job.snapshots.kind));
+  w.put(job.snapshots.n);
+  w.put_string(job.snapshot_path);
+  w.put<std::uint64_t>(job.parameters.size());
   for (const auto& [name, value] : job.parameters) {
-    put_string(out, name);
+    w.put_string(name);
     if (const auto* number = std::get_if<double>(&value)) {
-      put(out, kNumber);
-      put(out, *number);
+      w.put(kNumber);
+      w.put(*number);
     } else {
-      put(out, kText);
-      put_string(out, std::get<std::string>(value));
+      w.put(kText);
+      w.put_string(std::get<std::string>(value));
     }
   }
-  return out;
+  return w.take();
 }
 
 std::optional<PointJob> decode_job(std::string_view in, std::string* error) {
@@ -73,14 +45,15 @@ std::optional<PointJob> decode_job(std::string_view in, std::string* error) {
     if (error != nullptr) *error = std::string("malformed job message: ") + what;
     return std::nullopt;
   };
+  ByteReader r(in);
   PointJob job;
   std::int32_t threads = 0;
   std::uint64_t count = 0;
   std::uint8_t sync = 0, snapshot_kind = 0;
-  if (!get(in, job.point_id) || !get_string(in, job.scenario) || !get(in, job.timeout_s) || !get(in, threads) ||
-      !get_string(in, job.series_path) || !get(in, sync) || !get_string(in, job.checkpoint_path) ||
-      !get(in, job.checkpoint_interval_s) || !get(in, snapshot_kind) || !get(in, job.snapshots.n) ||
-      !get_string(in, job.snapshot_path) || !get(in, count)) {
+  if (!r.get(job.point_id) || !r.get_string(job.scenario) || !r.get(job.timeout_s) || !r.get(threads) ||
+      !r.get_string(job.series_path) || !r.get(sync) || !r.get_string(job.checkpoint_path) ||
+      !r.get(job.checkpoint_interval_s) || !r.get(snapshot_kind) || !r.get(job.snapshots.n) ||
+      !r.get_string(job.snapshot_path) || !r.get(count)) {
     return fail("header");
   }
   if (snapshot_kind > static_cast<std::uint8_t>(solver::SnapshotSchedule::Kind::kFrames)) return fail("snapshot kind");
@@ -89,24 +62,24 @@ std::optional<PointJob> decode_job(std::string_view in, std::string* error) {
   job.snapshots.kind = static_cast<solver::SnapshotSchedule::Kind>(snapshot_kind);
   // Each parameter takes at least a name length, a tag and 8 value bytes: a corrupt count
   // cannot make the loop outrun the message.
-  if (count > in.size() / 17) return fail("parameter count");
+  if (!r.plausible_count(count, 17)) return fail("parameter count");
   for (std::uint64_t i = 0; i < count; ++i) {
     std::string name;
     std::uint8_t tag = 0;
-    if (!get_string(in, name) || !get(in, tag)) return fail("parameter name");
+    if (!r.get_string(name) || !r.get(tag)) return fail("parameter name");
     if (tag == kNumber) {
       double v = 0;
-      if (!get(in, v)) return fail("parameter value");
+      if (!r.get(v)) return fail("parameter value");
       job.parameters[name] = v;
     } else if (tag == kText) {
       std::string v;
-      if (!get_string(in, v)) return fail("parameter value");
+      if (!r.get_string(v)) return fail("parameter value");
       job.parameters[name] = std::move(v);
     } else {
       return fail("parameter kind");
     }
   }
-  if (!in.empty()) return fail("trailing bytes");
+  if (!r.empty()) return fail("trailing bytes");
   return job;
 }
 

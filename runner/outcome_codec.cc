@@ -1,74 +1,18 @@
 #include "runner/outcome_codec.h"
 
-#include "runner/job_codec.h"
-
 #include <cstring>
-#include <type_traits>
+
+#include "runner/byte_codec.h"
+#include "runner/job_codec.h"
 
 namespace demcal::runner {
 namespace {
-
-class Writer {
- public:
-  template <typename T>
-    requires std::is_trivially_copyable_v<T>
-  void put(const T& v) {
-    out_.append(reinterpret_cast<const char*>(&v), sizeof(T));
-  }
-  void put_string(const std::string& s) {
-    put<std::uint64_t>(s.size());
-    out_.append(s);
-  }
-  void put_doubles(const std::vector<double>& v) {
-    put<std::uint64_t>(v.size());
-    out_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(double));
-  }
-  std::string take() { return std::move(out_); }
-
- private:
-  std::string out_;
-};
-
-class Reader {
- public:
-  explicit Reader(std::string_view in) : in_(in) {}
-  template <typename T>
-    requires std::is_trivially_copyable_v<T>
-  bool get(T& v) {
-    if (in_.size() < sizeof(T)) return false;
-    std::memcpy(&v, in_.data(), sizeof(T));
-    in_.remove_prefix(sizeof(T));
-    return true;
-  }
-  bool get_string(std::string& s) {
-    std::uint64_t n = 0;
-    if (!get(n) || in_.size() < n) return false;
-    s.assign(in_.data(), n);
-    in_.remove_prefix(n);
-    return true;
-  }
-  bool get_doubles(std::vector<double>& v) {
-    std::uint64_t n = 0;
-    if (!get(n) || in_.size() / sizeof(double) < n) return false;
-    v.resize(n);
-    std::memcpy(v.data(), in_.data(), n * sizeof(double));
-    in_.remove_prefix(n * sizeof(double));
-    return true;
-  }
-  // Guards a count read from the wire before it sizes a vector: each element takes at least
-  // `min_bytes`, so a corrupt count cannot ask for more memory than the message holds.
-  bool plausible_count(std::uint64_t n, std::size_t min_bytes) const { return n <= in_.size() / min_bytes; }
-  [[nodiscard]] bool empty() const { return in_.empty(); }
-
- private:
-  std::string_view in_;
-};
 
 constexpr std::uint8_t kTagOutput = 1;
 constexpr std::uint8_t kTagError = 2;
 
 std::string frame(FrameKind kind, const std::string& payload) {
-  Writer w;
+  ByteWriter w;
   w.put(static_cast<std::uint8_t>(kind));
   w.put<std::uint64_t>(payload.size());
   std::string out = w.take();
@@ -79,7 +23,7 @@ std::string frame(FrameKind kind, const std::string& payload) {
 }  // namespace
 
 std::string encode_result(const solver::ScenarioResult& result) {
-  Writer w;
+  ByteWriter w;
   if (const auto* out = std::get_if<solver::ScenarioOutput>(&result)) {
     w.put(kTagOutput);
     w.put<std::uint64_t>(out->scalars.size());
@@ -114,7 +58,7 @@ std::string encode_result(const solver::ScenarioResult& result) {
 }
 
 std::optional<solver::ScenarioResult> decode_result(std::string_view bytes, std::string* error) {
-  Reader r(bytes);
+  ByteReader r(bytes);
   auto fail = [&](const char* what) -> std::optional<solver::ScenarioResult> {
     if (error != nullptr) *error = std::string("malformed result message: ") + what;
     return std::nullopt;
@@ -178,7 +122,7 @@ std::string encode_series_file_frame(const std::string& temporary_path) {
 std::string encode_job_frame(const PointJob& job) { return frame(FrameKind::kJob, encode_job(job)); }
 
 std::string encode_progress_frame(double simulated_time, double end_time) {
-  Writer w;
+  ByteWriter w;
   w.put(simulated_time);
   w.put(end_time);
   return frame(FrameKind::kProgress, w.take());
@@ -204,7 +148,7 @@ std::optional<DecodedFrame> take_frame(std::string& buffer, std::string* error) 
   DecodedFrame f;
   f.kind = kind;
   if (kind == FrameKind::kProgress) {
-    Reader r(payload);
+    ByteReader r(payload);
     if (!r.get(f.simulated_time) || !r.get(f.end_time)) {
       if (error != nullptr) *error = "malformed progress frame";
       return std::nullopt;
