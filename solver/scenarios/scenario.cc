@@ -2,17 +2,9 @@
 
 #include <cmath>
 #include <optional>
-#include <sstream>
 
 namespace demcal::solver {
 namespace {
-
-std::string format_number(double v) {
-  std::ostringstream os;
-  os.precision(6);
-  os << v;
-  return os.str();
-}
 
 ScenarioError refused(std::string name, std::string rule) {
   ScenarioError e;
@@ -45,10 +37,10 @@ std::string check_value(const ParamSpec& spec, const ParamValue& value) {
   if (number == nullptr) return "expects a number, got text";
   if (!std::isfinite(*number)) return "must be a finite number";
   if (spec.kind == ParamKind::kInteger && std::floor(*number) != *number) {
-    return format_number(*number) + " must be a whole number";
+    return num(*number) + " must be a whole number";
   }
-  if (*number < spec.min) return format_number(*number) + " is below the minimum " + format_number(spec.min);
-  if (*number > spec.max) return format_number(*number) + " is above the maximum " + format_number(spec.max);
+  if (*number < spec.min) return num(*number) + " is below the minimum " + num(spec.min);
+  if (*number > spec.max) return num(*number) + " is above the maximum " + num(spec.max);
   return "";
 }
 
