@@ -211,8 +211,10 @@ MeshContactStepEnergy MeshContacts::accumulate(Particles& p, std::vector<RigidBo
       ++energy.contacts;
       current_.push_back({static_cast<std::uint32_t>(b), static_cast<std::uint32_t>(i), stretch.x(), stretch.y(),
                           stretch.z()});
-      spots_.push_back({static_cast<std::uint32_t>(b), static_cast<std::uint32_t>(i), overlap, best_q.x(), best_q.y(),
-                        best_q.z()});
+      if (record_spots_) {
+        spots_.push_back({static_cast<std::uint32_t>(b), static_cast<std::uint32_t>(i), overlap, best_q.x(), best_q.y(),
+                          best_q.z()});
+      }
     }
   }
   return energy;

@@ -96,15 +96,19 @@ class MeshContacts {
   // Contacts alive after the last accumulate(), sorted by (body, particle).
   [[nodiscard]] const std::vector<MeshContactState>& history() const noexcept { return current_; }
   void restore_history(std::vector<MeshContactState> states) { current_ = std::move(states); }
-  // The same contacts' spots, in the same order; not in a checkpoint (the next step's
-  // accumulate() makes them again before the heat pass reads them).
+  // The same contacts' spots, in the same order, when record_spots(true) asked for them (only
+  // a body's thermal surface reads them: recording costs 3 % of the quick cutting slice's
+  // speed); not in a checkpoint (the next step's accumulate() makes them again before the
+  // heat pass reads them).
   [[nodiscard]] const std::vector<MeshContactSpot>& spots() const noexcept { return spots_; }
+  void record_spots(bool on) noexcept { record_spots_ = on; }
 
  private:
   double alpha_ = 0.0;
   double alpha_restitution_ = -1.0;  // the restitution alpha_ was solved for
   std::vector<MeshContactState> current_, previous_;
   std::vector<MeshContactSpot> spots_;
+  bool record_spots_ = false;
   std::vector<int> candidates_;
 };
 

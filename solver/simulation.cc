@@ -271,6 +271,7 @@ std::optional<ParameterError> Simulation::set_surface_heat(std::size_t body, Sur
   if (!options_.heat.enabled) return ParameterError{{"heat"}, "a body's thermal surface needs heat enabled"};
   if (surface_heat_.size() < bodies_.size()) surface_heat_.resize(bodies_.size());
   surface_heat_[body] = std::move(heat);
+  mesh_contacts_.record_spots(true);
   return std::nullopt;
 }
 

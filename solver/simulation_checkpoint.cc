@@ -133,6 +133,7 @@ std::unique_ptr<Simulation> Simulation::resume(const std::string& path, const Si
   s.surface_heat_.resize(n_surfaces);
   for (SurfaceHeat& surface : s.surface_heat_) {
     if (!surface.load(in)) return fail("a thermal surface is truncated or corrupt");
+    if (surface.patches() > 0) s.mesh_contacts_.record_spots(true);
   }
   s.derive_laws();
   s.allocate_scratch();
