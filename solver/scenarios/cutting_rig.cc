@@ -213,8 +213,10 @@ ScenarioResult run_cutting_rig(const ParamValues& v, const RunContext& context, 
       }
     };
     add_face(rake_length, -std::sin(alpha), std::cos(alpha));
-    // Table 14.1's point: 0.25 mm up the rake face from the edge (the last patch when the face is shorter).
-    rake_zone_patch = std::min<std::size_t>(patches.size() - 1, static_cast<std::size_t>(std::max(0.0, kRakeZoneDistance / (rake_length / static_cast<double>(patches.size())))));
+    // Table 14.1's point: the rake patch 0.25 mm up the face from the edge (the last one when the
+    // face is shorter); the rake patches come first, of equal length.
+    const std::size_t rake_patches = patches.size();
+    rake_zone_patch = std::min(rake_patches - 1, static_cast<std::size_t>(kRakeZoneDistance * rake_patches / rake_length));
     add_face(spec.flank_face_length, -std::cos(clearance), std::sin(clearance));
     SurfaceHeat surface;
     const SurfaceHeatMaterial tool_material{v.real("tool_conductivity"), v.real("tool_density"), v.real("tool_specific_heat")};
