@@ -44,24 +44,16 @@ constexpr const char* kMultiFidelity = R"({
   }
 })";
 
-// The same calibration on the expensive model alone, stopped once the objective is below 1
-// (both targets within 1 sigma).
-constexpr const char* kOneFidelity = R"({
-  "name": "tensile-one-fidelity",
-  "scenario": "tensile",
-  "preset": "quick",
-  "parameters": { "workpiece_length": "6 mm" },
-  "calibrate": {
-    "free": { "rod_modulus": { "min": "30 GPa", "max": "90 GPa", "start": "45 GPa" },
-              "yield_strain": { "min": 0.002, "max": 0.005, "start": 0.0035 } },
-    "targets": [ { "quantity": "youngs_modulus", "value": "40 GPa", "sigma": "0.2 GPa" },
-                 { "quantity": "yield_stress", "value": "250 MPa", "sigma": "2.5 MPa" } ],
-    "algorithm": "LN_BOBYQA",
-    "max_evaluations": 60,
-    "x_tolerance": 1e-3,
-    "stop_value": 1
-  }
-})";
+// The same calibration on the expensive model alone (the study above without its cheap
+// fidelity), stopped once the objective is below 1 (both targets within 1 sigma).
+std::string one_fidelity_study() {
+  auto study = nlohmann::json::parse(kMultiFidelity);
+  study["name"] = "tensile-one-fidelity";
+  study["calibrate"].erase("cheap_fidelity");
+  study["calibrate"].erase("max_expensive_evaluations");
+  study["calibrate"]["stop_value"] = 1;
+  return study.dump();
+}
 
 class CalibrateMultiFidelity : public ::testing::Test {
  protected:
@@ -112,7 +104,7 @@ TEST_F(CalibrateMultiFidelity, MeetsTheTargetsWithFewerExpensiveRunsThanBobyqaOn
   EXPECT_TRUE(mapped.at("uncertainty").at("available").get<bool>()) << mapped.at("uncertainty").dump();
 
   // Plain BOBYQA on the expensive model alone, from the same start, to within 1 sigma.
-  const std::string plain_study = write("one-fidelity.json", kOneFidelity);
+  const std::string plain_study = write("one-fidelity.json", one_fidelity_study());
   auto plain_run = run_demcal("calibrate " + plain_study + " --jobs 1 --format json --db " + db);
   ASSERT_EQ(plain_run.exit_status, 0) << plain_run.output;
   const auto plain = last_json_line(plain_run.output);
