@@ -31,6 +31,9 @@ struct IterationReport {
   // one has optimisation steps and noise replicates on the study's own model).
   studies::Fidelity fidelity = studies::Fidelity::expensive;
   EvaluationRole role = EvaluationRole::optimisation;
+  // What `objective` is, where a progress line should not call it the objective or, for an
+  // extraction, the misfit to the expensive run (nullptr: by the role).
+  const char* objective_label = nullptr;
 };
 
 // One start of a multi-start calibration (calibrate.starts; a single-start calibration has one).

@@ -1,5 +1,7 @@
 #include "runner/calibration_space_mapping.h"
 
+#include <Eigen/Dense>
+
 #include <algorithm>
 #include <cmath>
 #include <exception>
@@ -49,6 +51,17 @@ std::vector<double> declared(const studies::Calibration& c, const std::vector<do
   for (std::size_t i = 0; i < u.size(); ++i) x[i] = from_scaled(c.free[i], u[i]);
   return x;
 }
+
+// The direct phase's first Jacobian takes the cheap model's slopes by central differences
+// over 10 % of the box (p +- 0.05 in every scaled variable). A cheap model of a contact
+// problem is chaotic at small scales (the quick Charpy bar's energy jumps by 0.14 J between
+// max_strain values 2e-5 apart, docs/calibration.md) and smooth over larger ones: over 10 %
+// of max_strain's box its energy moves by about 1.3 J, so the noise is a fifth of the slope,
+// which Broyden's updates from the expensive runs then correct.
+constexpr double kCheapJacobianStep = 0.05;
+
+// The direct phase's first trust radius: the NLopt driver's first step, a fifth of the box.
+constexpr double kDirectFirstRadius = 0.2;
 
 double norm(const std::vector<double>& v) {
   double s = 0;
@@ -115,6 +128,24 @@ class PhaseObjective final : public Objective {
   std::int64_t first_;
   const std::vector<double>* expensive_simulated_;
 };
+
+// The residuals in sigmas, sqrt(w_t) (sim_t - value_t), whose squares sum to the objective;
+// nullopt when one is missing.
+std::optional<Eigen::VectorXd> whitened_residuals(const studies::Calibration& c, const EvaluationOutcome& o) {
+  Eigen::VectorXd r(static_cast<Eigen::Index>(c.targets.size()));
+  for (std::size_t t = 0; t < c.targets.size(); ++t) {
+    const double v = t < o.residuals.size() ? o.residuals[t] : std::nan("");
+    if (!std::isfinite(v)) return std::nullopt;
+    r[static_cast<Eigen::Index>(t)] = std::sqrt(c.targets[t].residual_weight()) * v;
+  }
+  return r;
+}
+
+Eigen::VectorXd to_eigen(const std::vector<double>& v) {
+  return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
+}
+
+std::vector<double> to_std(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
 
 // Within 1 sigma on every target (a weighted target's sigma is 1/sqrt(weight)).
 bool within_one_sigma(const studies::Calibration& c, const EvaluationOutcome& o) {
@@ -187,6 +218,47 @@ bool broyden_update(std::vector<std::vector<double>>& b, const std::vector<doubl
     return false;
   }
   return true;
+}
+
+void broyden_update_jacobian(std::vector<std::vector<double>>& j, const std::vector<double>& h,
+                             const std::vector<double>& dr) {
+  double hh = 0;
+  for (double v : h) hh += v * v;
+  if (!(hh > 0)) return;
+  for (std::size_t t = 0; t < j.size(); ++t) {
+    double jh = 0;
+    for (std::size_t i = 0; i < h.size(); ++i) jh += j[t][i] * h[i];
+    const double miss = dr[t] - jh;
+    for (std::size_t i = 0; i < h.size(); ++i) j[t][i] += miss * h[i] / hh;
+  }
+}
+
+DirectStep direct_step(const std::vector<double>& x, const std::vector<double>& r,
+                       const std::vector<std::vector<double>>& j, double radius) {
+  const auto m = static_cast<Eigen::Index>(r.size());
+  const auto n = static_cast<Eigen::Index>(x.size());
+  Eigen::MatrixXd a(m, n);
+  for (Eigen::Index t = 0; t < m; ++t) {
+    for (Eigen::Index i = 0; i < n; ++i) a(t, i) = j[static_cast<std::size_t>(t)][static_cast<std::size_t>(i)];
+  }
+  const Eigen::VectorXd rv = to_eigen(r);
+  // The least-squares step with the least length: fewer targets than parameters leave a
+  // subspace free, and the step does not wander along it.
+  Eigen::VectorXd d = a.completeOrthogonalDecomposition().solve(-rv);
+  if (!d.allFinite()) d.setZero();
+  if (d.norm() > radius) d *= radius / d.norm();
+  DirectStep out;
+  out.x.resize(x.size());
+  Eigen::VectorXd taken(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    out.x[k] = std::clamp(x[k] + d[i], 0.0, 1.0);
+    taken[i] = out.x[k] - x[k];
+  }
+  out.length = taken.norm();
+  out.predicted_objective = (rv + a * taken).squaredNorm();
+  out.predicted_shift = (a * taken).norm();
+  return out;
 }
 
 MultiFidelitySummary run_space_mapping(const studies::Calibration& settings, Objective& objective,
@@ -267,10 +339,23 @@ MultiFidelitySummary run_space_mapping(const studies::Calibration& settings, Obj
   const double tolerance = settings.x_tolerance.value_or(kDefaultMappingTolerance);
   extraction.x_tolerance = 0.1 * tolerance;
 
-  // 2.-4. The mapping.
+  // 2.-4. The mapping, then (4b) the direct phase.
   mapping.broyden.assign(n, std::vector<double>(n, 0.0));
   for (std::size_t i = 0; i < n; ++i) mapping.broyden[i][i] = 1.0;
   std::vector<double> x = z, p = z, x_prev, f_prev;
+  // The expensive runs' whitened residuals: the last one's, and the best one's with its x
+  // (scaled), for the direct phase.
+  std::vector<double> r_prev, r_best, u_best;  // r_best, u_best: of `best`
+  bool direct = false;
+  double radius = kDirectFirstRadius;
+  // The replicates' scatter of the targets in sigmas, over all targets (0: not measured).
+  double residual_noise = 0;
+  for (std::size_t t = 0; t < settings.targets.size() && t < summary.target_noise.size(); ++t) {
+    const double v = summary.target_noise[t];
+    if (std::isfinite(v)) residual_noise += settings.targets[t].residual_weight() * v * v;
+  }
+  residual_noise = std::sqrt(residual_noise);
+  double last_direct_length = 0;
   for (;;) {
     if (mapping.expensive_evaluations >= settings.max_expensive_evaluations) {
       return finish("MAX_EXPENSIVE_EVALUATIONS_REACHED", true);
@@ -288,17 +373,25 @@ MultiFidelitySummary run_space_mapping(const studies::Calibration& settings, Obj
     }
     ++mapping.expensive_evaluations;
     mapping.expensive_simulations += outcome.simulations;
-    const bool ok = outcome.objective && std::isfinite(*outcome.objective);
+    const auto whitened = whitened_residuals(settings, outcome);
+    const bool ok = outcome.objective && std::isfinite(*outcome.objective) && whitened.has_value();
     SpaceMappingStep step;
     step.iteration = request.iteration;
     step.x = request.x;
     step.objective = ok ? outcome.objective : std::nullopt;
     step.mismatch = std::nan("");
+    step.direct = direct;
     mapping.steps.push_back(step);
+    if (direct) ++mapping.direct_steps;
+    // The direct phase's base: the best run before this one.
+    const std::optional<double> base_objective = best;
+    const std::vector<double> u_base = u_best, r_base = r_best;
     if (ok && (!best || *outcome.objective < *best)) {
       best = outcome.objective;
       best_x = request.x;
       best_step = mapping.steps.size() - 1;
+      u_best = x;
+      r_best = to_std(*whitened);
     }
     IterationReport report;
     report.iteration = request.iteration;
@@ -314,57 +407,158 @@ MultiFidelitySummary run_space_mapping(const studies::Calibration& settings, Obj
     if (outcome.stop) return finish(outcome.error.empty() ? "stopped" : "stopped: " + outcome.error, false);
     if (!ok) return finish("expensive evaluation " + std::to_string(request.iteration + 1) + " failed: " + outcome.error, false);
     if (within_one_sigma(settings, outcome)) return finish("TARGETS_WITHIN_1_SIGMA", true);
-    // The most the mapping can still gain: from here down to the cheap model's optimum, which
-    // is what e(x) approaches as p(x) approaches z*. Less than the noise floor cannot be told
-    // from the noise.
-    if (summary.noise_floor > 0 && *outcome.objective - *coarse.best_objective < summary.noise_floor) {
-      return finish("NOISE_FLOOR_REACHED", true);
+    const std::vector<double> r = to_std(*whitened);
+
+    if (direct) {
+      // 4b. Broyden's update from the step just taken (from the best run before it), then
+      // the trust radius: wider after a step that paid, half the step after one that did not.
+      std::vector<double> h(n), dr(r.size());
+      for (std::size_t i = 0; i < n; ++i) h[i] = x[i] - u_base[i];
+      for (std::size_t t = 0; t < r.size(); ++t) dr[t] = r[t] - r_base[t];
+      broyden_update_jacobian(mapping.expensive_jacobian, h, dr);
+      if (*outcome.objective < *base_objective) {
+        radius = std::min(kDirectFirstRadius, std::max(radius, 2.0 * last_direct_length));
+      } else {
+        radius = 0.5 * last_direct_length;
+      }
+    } else {
+      // The most the mapping can still gain: from here down to the cheap model's optimum,
+      // which is what e(x) approaches as p(x) approaches z*. Less than the noise floor cannot
+      // be told from the noise.
+      if (summary.noise_floor > 0 && *outcome.objective - *coarse.best_objective < summary.noise_floor) {
+        return finish("NOISE_FLOOR_REACHED", true);
+      }
+
+      // Parameter extraction at x_k, from the previous p.
+      studies::Calibration at = extraction;
+      const std::vector<double> p_declared = declared(settings, p);
+      for (std::size_t i = 0; i < n; ++i) at.free[i].start = p_declared[i];
+      PhaseObjective extract_objective(objective, settings, EvaluationRole::extraction, next_iteration,
+                                       &outcome.simulated);
+      // Its first step: after a Broyden step the answer is about |f_{k-1}| from p_{k-1} (with
+      // an exact B, p_k = z*, so p_k - p_{k-1} = -f_{k-1}); the first extraction does not know
+      // the shift and starts with the driver's fifth of the box.
+      const double first_step = f_prev.empty() ? 0.2 : std::clamp(norm(f_prev), 10.0 * tolerance, 0.2);
+      const CalibrationSummary extracted = run_calibration(
+          at, extract_objective, phase_reporter(EvaluationRole::extraction, next_iteration), first_step);
+      next_iteration += extracted.evaluations;
+      mapping.cheap_evaluations += extract_objective.evaluations;
+      mapping.cheap_simulations += extract_objective.simulations;
+      mapping.extraction_evaluations += extract_objective.evaluations;
+      if (extracted.stop_reason.rfind("stopped", 0) == 0) return finish(extracted.stop_reason, false);
+      if (!extracted.best_objective) return finish("parameter extraction failed: " + extracted.stop_reason, false);
+      const std::vector<double> p_before = p;
+      p = scaled(settings, extracted.best_x);
+      mapping.steps.back().extracted = extracted.best_x;
+      std::vector<double> f(n);
+      for (std::size_t i = 0; i < n; ++i) f[i] = p[i] - z[i];
+      mapping.steps.back().mismatch = norm(f);
+      if (!x_prev.empty()) {
+        std::vector<double> h(n), df(n);
+        for (std::size_t i = 0; i < n; ++i) h[i] = x[i] - x_prev[i], df[i] = f[i] - f_prev[i];
+        broyden_update(mapping.broyden, h, df);
+      }
+      // The mapping has told all it can when p_k = z* (the expensive run is where the cheap
+      // model puts the optimum, yet its targets are not within 1 sigma) or when the cheap
+      // model cannot tell this expensive run from the last one: on a noisy cheap model the
+      // extraction then returns (nearly) the same p for a different x, and another mapping
+      // step would only repeat the last one. The expensive runs themselves still resolve the
+      // step: the direct phase takes it from them.
+      bool stalled = norm(f) < tolerance;
+      if (!x_prev.empty()) {
+        std::vector<double> dp(n);
+        for (std::size_t i = 0; i < n; ++i) dp[i] = p[i] - p_before[i];
+        stalled = stalled || norm(dp) < 0.1 * tolerance;
+      }
+      if (!stalled) {
+        const std::vector<double> next = space_mapping_step(x, mapping.broyden, f);
+        if (next == x) return finish("BOX_LIMITED (the step leaves the box where x already is)", true);
+        x_prev = x;
+        f_prev = f;
+        r_prev = r;
+        x = next;
+        continue;
+      }
+      // 4b. The direct phase starts: the expensive model's Jacobian is the cheap one's at p,
+      // mapped through B (e(x) ~ c(p(x)), dp/dx ~ B), updated by Broyden with the secant of
+      // the last two expensive runs.
+      direct = true;
+      mapping.direct_from_iteration = request.iteration;
+      std::vector<EvaluationRequest> stencil;
+      std::vector<double> lo(n), hi(n);
+      for (std::size_t i = 0; i < n; ++i) {
+        lo[i] = std::max(0.0, p[i] - kCheapJacobianStep);
+        hi[i] = std::min(1.0, p[i] + kCheapJacobianStep);
+        for (double u : {lo[i], hi[i]}) {
+          std::vector<double> q = p;
+          q[i] = u;
+          stencil.push_back({declared(settings, q), static_cast<std::int64_t>(stencil.size()), 0,
+                             studies::Fidelity::cheap, EvaluationRole::extraction});
+        }
+      }
+      PhaseObjective stencil_objective(objective, settings, EvaluationRole::extraction, next_iteration, nullptr);
+      const std::vector<EvaluationOutcome> sides = stencil_objective.evaluate_batch(stencil);
+      for (std::size_t k = 0; k < stencil.size(); ++k) {
+        IterationReport sr;
+        sr.iteration = next_iteration + static_cast<std::int64_t>(k);
+        sr.x = stencil[k].x;
+        const bool side_ok = k < sides.size() && sides[k].objective.has_value();
+        sr.objective = side_ok ? *sides[k].objective : std::numeric_limits<double>::quiet_NaN();
+        sr.failed = !side_ok;
+        sr.best_objective = best.value_or(sr.objective);
+        sr.best_x = best_x;
+        sr.outcome = k < sides.size() ? &sides[k] : nullptr;
+        sr.fidelity = studies::Fidelity::cheap;
+        sr.role = EvaluationRole::extraction;
+        sr.objective_label = "slope run for the direct phase, objective";
+        if (on_iteration) on_iteration(sr);
+        if (k < sides.size() && sides[k].stop) {
+          return finish(sides[k].error.empty() ? "stopped" : "stopped: " + sides[k].error, false);
+        }
+      }
+      next_iteration += static_cast<std::int64_t>(stencil.size());
+      mapping.cheap_evaluations += stencil_objective.evaluations;
+      mapping.cheap_simulations += stencil_objective.simulations;
+      mapping.extraction_evaluations += stencil_objective.evaluations;
+      std::vector<std::vector<double>> jc(r.size(), std::vector<double>(n, 0.0));
+      for (std::size_t i = 0; i < n; ++i) {
+        const auto minus = sides.size() > 2 * i ? whitened_residuals(settings, sides[2 * i]) : std::nullopt;
+        const auto plus = sides.size() > 2 * i + 1 ? whitened_residuals(settings, sides[2 * i + 1]) : std::nullopt;
+        if (!minus || !plus || !(hi[i] > lo[i])) {
+          return finish("the cheap model failed beside the extracted parameters, so the direct phase has no slopes", false);
+        }
+        for (std::size_t t = 0; t < r.size(); ++t) {
+          jc[t][i] = ((*plus)[static_cast<Eigen::Index>(t)] - (*minus)[static_cast<Eigen::Index>(t)]) / (hi[i] - lo[i]);
+        }
+      }
+      mapping.expensive_jacobian.assign(r.size(), std::vector<double>(n, 0.0));
+      for (std::size_t t = 0; t < r.size(); ++t) {
+        for (std::size_t j = 0; j < n; ++j) {
+          for (std::size_t i = 0; i < n; ++i) mapping.expensive_jacobian[t][j] += jc[t][i] * mapping.broyden[i][j];
+        }
+      }
+      if (!x_prev.empty() && r_prev.size() == r.size()) {
+        std::vector<double> h(n), dr(r.size());
+        for (std::size_t i = 0; i < n; ++i) h[i] = x[i] - x_prev[i];
+        for (std::size_t t = 0; t < r.size(); ++t) dr[t] = r[t] - r_prev[t];
+        broyden_update_jacobian(mapping.expensive_jacobian, h, dr);
+      }
     }
 
-    // Parameter extraction at x_k, from the previous p.
-    studies::Calibration at = extraction;
-    const std::vector<double> p_declared = declared(settings, p);
-    for (std::size_t i = 0; i < n; ++i) at.free[i].start = p_declared[i];
-    PhaseObjective extract_objective(objective, settings, EvaluationRole::extraction, next_iteration,
-                                     &outcome.simulated);
-    // Its first step: after a Broyden step the answer is about |f_{k-1}| from p_{k-1} (with an
-    // exact B, p_k = z*, so p_k - p_{k-1} = -f_{k-1}); the first extraction does not know the
-    // shift and starts with the driver's fifth of the box.
-    const double first_step =
-        f_prev.empty() ? 0.2 : std::clamp(norm(f_prev), 10.0 * tolerance, 0.2);
-    const CalibrationSummary extracted = run_calibration(
-        at, extract_objective, phase_reporter(EvaluationRole::extraction, next_iteration), first_step);
-    next_iteration += extracted.evaluations;
-    mapping.cheap_evaluations += extract_objective.evaluations;
-    mapping.cheap_simulations += extract_objective.simulations;
-    mapping.extraction_evaluations += extract_objective.evaluations;
-    if (extracted.stop_reason.rfind("stopped", 0) == 0) return finish(extracted.stop_reason, false);
-    if (!extracted.best_objective) return finish("parameter extraction failed: " + extracted.stop_reason, false);
-    const std::vector<double> p_before = p;
-    p = scaled(settings, extracted.best_x);
-    mapping.steps.back().extracted = extracted.best_x;
-    std::vector<double> f(n);
-    for (std::size_t i = 0; i < n; ++i) f[i] = p[i] - z[i];
-    mapping.steps.back().mismatch = norm(f);
-    if (!x_prev.empty()) {
-      std::vector<double> h(n), df(n);
-      for (std::size_t i = 0; i < n; ++i) h[i] = x[i] - x_prev[i], df[i] = f[i] - f_prev[i];
-      broyden_update(mapping.broyden, h, df);
+    // 4b. The Gauss-Newton step from the best expensive run so far, inside the trust radius.
+    const DirectStep next = direct_step(u_best, r_best, mapping.expensive_jacobian, radius);
+    if (next.length < tolerance) {
+      return finish("XTOL_REACHED (the direct phase's step is below x_tolerance)", true);
     }
-    if (norm(f) < tolerance) return finish("XTOL_REACHED", true);
-    // The cheap model cannot tell this expensive run from the last one: on a noisy model the
-    // extraction then returns (nearly) the same p for a different x, and the mapping has come
-    // as close as the noise lets it; another step would only repeat the last one.
-    if (!x_prev.empty()) {
-      std::vector<double> dp(n);
-      for (std::size_t i = 0; i < n; ++i) dp[i] = p[i] - p_before[i];
-      if (norm(dp) < 0.1 * tolerance) return finish("NOISE_FLOOR_REACHED (the extraction no longer resolves the step)", true);
+    // A step that moves the targets, by the Jacobian, by less than their measured noise (in
+    // sigmas, over all targets) asks the next run a question its own scatter answers.
+    if (residual_noise > 0 && next.predicted_shift < residual_noise) {
+      return finish("NOISE_FLOOR_REACHED (the direct step moves the targets less than their noise)", true);
     }
-    const std::vector<double> next = space_mapping_step(x, mapping.broyden, f);
-    if (next == x) return finish("BOX_LIMITED (the step leaves the box where x already is)", true);
+    last_direct_length = next.length;
     x_prev = x;
-    f_prev = f;
-    x = next;
+    r_prev = r;
+    x = next.x;
   }
 }
 

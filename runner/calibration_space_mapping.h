@@ -17,6 +17,21 @@
 // 4. f_k = p_k - z*; stop when |f_k| < x_tolerance (default 1e-3). Broyden's update
 //    B_k = B_{k-1} + (f_k - f_{k-1} - B_{k-1} h) h^T / (h^T h), h = x_k - x_{k-1}, B_0 = I;
 //    x_{k+1} = clamp(x_k - B_k^-1 f_k) to the box. At most max_expensive_evaluations runs of e.
+// 4b. When the extraction no longer resolves the step (|p_k - p_{k-1}| < x_tolerance / 10
+//    for a different x: a cheap model whose noise is larger than the shift between two
+//    expensive runs), the mapping has told all it can, but the expensive runs still resolve
+//    the step. The direct phase (Bakr et al., "A hybrid aggressive space-mapping algorithm
+//    for EM optimization", IEEE Trans. MTT 47 (1999)) works on the expensive residuals
+//    r_t = (e_t - value_t) / sigma_t themselves: a Jacobian J = J_c(p_k) B, with J_c the
+//    cheap model's slopes by central differences over 10 % of the box around p_k (2 n cheap
+//    runs), updated by Broyden with the secant of the last two expensive runs and then with
+//    every step's (in one parameter: the secant method), and Gauss-Newton steps from the best
+//    expensive run, the least-squares step of least length, inside a trust radius (a fifth of
+//    the box; doubled up to that after a step that lowered the objective, half the step after
+//    one that did not). It stops when every target is within 1 sigma, when the step is below
+//    x_tolerance, or when the step moves the residuals, by J, less than the replicates' scatter
+//    of the targets (in sigmas, over all targets: the next run could not tell the step from
+//    its own noise).
 // 5. The best expensive evaluation is the result.
 //
 // Iterations are numbered in the order the runs are asked for (coarse search, then each
@@ -39,6 +54,7 @@ struct SpaceMappingStep {
   std::optional<double> objective;  // the calibration's objective there; nullopt: failed
   std::vector<double> extracted;    // p_k, declared units; empty where no extraction ran
   double mismatch = 0;              // |f_k| = |p_k - z*| (scaled); NaN where no extraction ran
+  bool direct = false;              // asked for by the direct phase (4b), not by the mapping
 };
 
 struct SpaceMappingReport {
@@ -48,6 +64,12 @@ struct SpaceMappingReport {
   // declared units; empty when its extraction did not run (the loop stopped there first).
   std::vector<double> extracted_at_best;
   std::vector<SpaceMappingStep> steps;       // one per expensive run, in order
+  // The direct phase (4b): the evaluation (0-based) whose stalled extraction started it (-1:
+  // it did not run), the expensive runs it asked for, and its last Jacobian of the expensive residuals
+  // in sigmas over the scaled variables (targets x parameters; empty where it did not run).
+  std::int64_t direct_from_iteration = -1;
+  std::int64_t direct_steps = 0;
+  std::vector<std::vector<double>> expensive_jacobian;
   std::int64_t cheap_evaluations = 0, expensive_evaluations = 0;
   std::int64_t cheap_simulations = 0, expensive_simulations = 0;
   std::int64_t coarse_evaluations = 0, extraction_evaluations = 0, noise_evaluations = 0;
@@ -72,6 +94,23 @@ std::vector<double> space_mapping_step(const std::vector<double>& x, const std::
 // for different x, and the secant then says the map does not move, which is the noise's
 // doing, not the models'.
 bool broyden_update(std::vector<std::vector<double>>& b, const std::vector<double>& h, const std::vector<double>& df);
+
+// Broyden's rank-one update of a rectangular Jacobian (targets x parameters):
+// J + (dr - J h) h^T / (h^T h), so that J h = dr afterwards; nothing when h is 0.
+void broyden_update_jacobian(std::vector<std::vector<double>>& j, const std::vector<double>& h,
+                             const std::vector<double>& dr);
+
+// The direct phase's step from x (scaled) with residuals r and Jacobian j: the least-squares
+// Gauss-Newton step of least length, shortened to `radius`, clamped to the box; with its
+// length as taken and the objective |r + J d|^2 that J predicts there.
+struct DirectStep {
+  std::vector<double> x;
+  double length = 0;
+  double predicted_objective = 0;
+  double predicted_shift = 0;  // |J d|: how far the step moves the residuals, in sigmas
+};
+DirectStep direct_step(const std::vector<double>& x, const std::vector<double>& r,
+                       const std::vector<std::vector<double>>& j, double radius);
 
 // Runs the whole multi-fidelity calibration. Precondition: settings.cheap_fidelity is set
 // (parse_study guarantees starts == 1 then). `on_iteration` (may be empty) sees every

@@ -100,11 +100,16 @@ nlohmann::json space_mapping_json(const studies::Calibration& c, const SpaceMapp
                      {"x", params_json(c, s.x)},
                      {"objective", s.objective ? nlohmann::json(*s.objective) : nlohmann::json()},
                      {"extracted", s.extracted.empty() ? nlohmann::json() : params_json(c, s.extracted)},
-                     {"mismatch", std::isfinite(s.mismatch) ? nlohmann::json(s.mismatch) : nlohmann::json()}});
+                     {"mismatch", std::isfinite(s.mismatch) ? nlohmann::json(s.mismatch) : nlohmann::json()},
+                     {"phase", s.direct ? "direct" : "mapping"}});
   }
   return {{"coarse_optimum", params_json(c, m.coarse_optimum)},
           {"broyden", m.broyden},
           {"extracted_at_best", m.extracted_at_best.empty() ? nlohmann::json() : params_json(c, m.extracted_at_best)},
+          {"direct_from_evaluation",
+           m.direct_from_iteration >= 0 ? nlohmann::json(m.direct_from_iteration + 1) : nlohmann::json()},
+          {"direct_steps", m.direct_steps},
+          {"expensive_jacobian", m.expensive_jacobian},
           {"steps", steps}};
 }
 
@@ -185,7 +190,28 @@ StoredAnalysis analyse_history(const studies::Calibration& c, const std::vector<
       for (const auto& f : c.free) p.push_back(m[at].value(f.name, std::nan("")));
       b = m["broyden"].get<std::vector<std::vector<double>>>();
     }
-    if (p.size() != c.free.size() || b.size() != c.free.size()) {
+    // The direct phase's Jacobian, where it ran, is the expensive model's own (Broyden's
+    // secants of the expensive runs, in sigmas over the scaled box): better than the cheap
+    // slopes mapped, which carry the cheap model's noise.
+    std::vector<std::vector<double>> jacobian;
+    if (m.is_object() && m.contains("expensive_jacobian") && m["expensive_jacobian"].is_array()) {
+      jacobian = m["expensive_jacobian"].get<std::vector<std::vector<double>>>();
+    }
+    bool jacobian_ok = jacobian.size() == c.targets.size() && !jacobian.empty();
+    for (const auto& row : jacobian) jacobian_ok = jacobian_ok && row.size() == c.free.size();
+    if (jacobian_ok) {
+      a.sensitivity.available = true;
+      a.sensitivity.samples = static_cast<int>(samples.size());
+      for (std::size_t t = 0; t < c.targets.size(); ++t) {
+        std::vector<double> slope(c.free.size());
+        const double scale = std::sqrt(c.targets[t].residual_weight());
+        for (std::size_t i = 0; i < c.free.size(); ++i) slope[i] = jacobian[t][i] / scale;
+        a.sensitivity.slope.push_back(slope);
+        a.sensitivity.in_sigmas.push_back(jacobian[t]);
+      }
+      a.sensitivity_source = "secant slopes of the expensive runs (the direct phase's Broyden Jacobian, from " +
+                             std::to_string(samples.size()) + " expensive runs)";
+    } else if (p.size() != c.free.size() || b.size() != c.free.size()) {
       a.sensitivity.reason = "no space mapping stored (the calibration did not finish)";
     } else {
       const Sensitivity cheap = estimate_sensitivity(c, cheap_samples, p);
@@ -458,7 +484,10 @@ int run_calibrate(const CalibrateOptions& o, MpiCluster* cluster) {
         expensive ? "expensive " + std::to_string(expensive_seen) + " of " + std::to_string(c.max_expensive_evaluations)
                   : std::string("cheap, ") + std::string(to_string(r.role));
     std::snprintf(line, sizeof line, "  evaluation %3lld [%s]: %s %-12.6g", static_cast<long long>(r.iteration + 1),
-                  phase.c_str(), r.role == EvaluationRole::extraction ? "misfit to the expensive run" : "objective",
+                  phase.c_str(),
+                  r.objective_label != nullptr                ? r.objective_label
+                  : r.role == EvaluationRole::extraction ? "misfit to the expensive run"
+                                                          : "objective",
                   r.objective);
     log << line;
     if (expensive) log << " best expensive " << number_text(r.best_objective, Digits::shown);
@@ -578,7 +607,11 @@ int run_calibrate(const CalibrateOptions& o, MpiCluster* cluster) {
       std::cout << "fidelities: " << m.cheap_evaluations << " cheap evaluations (" << m.coarse_evaluations << " coarse, "
                 << m.extraction_evaluations << " parameter extraction, " << m.noise_evaluations << " noise; "
                 << m.cheap_simulations << " simulations), " << m.expensive_evaluations << " expensive ("
-                << m.expensive_simulations << " simulations)\ncoarse optimum (cheap model):";
+                << m.expensive_simulations << " simulations"
+                << (m.direct_steps > 0 ? ", " + std::to_string(m.direct_steps) + " of them asked for by the direct phase from evaluation " +
+                                             std::to_string(m.direct_from_iteration + 1)
+                                       : std::string())
+                << ")\ncoarse optimum (cheap model):";
       for (std::size_t i = 0; i < c.free.size() && i < m.coarse_optimum.size(); ++i)
         std::cout << " " << c.free[i].name << " = " << number_text(m.coarse_optimum[i], Digits::shown);
       std::cout << "\n";

@@ -261,6 +261,109 @@ TEST(SpaceMapping, StopsOnTheNoiseFloorWhenTheNoiseHidesOneSigma) {
   EXPECT_NEAR(s.summary.best_x[0], 0.126, 1.5e-3);
 }
 
+// The paper Charpy pair in miniature (docs/calibration.md, "Multi-fidelity"): a cheap bar
+// whose energy jumps by up to +-0.3 J at the slightest change of max_strain, and a smooth
+// expensive one (run-to-run scatter 0.0014 J) at 0.97 x + 0.004, against 6.99 +- 0.02 J. Where
+// the cheap jitter is larger than the expensive runs' remaining misfit, the extraction finds a
+// p that matches an expensive run anywhere near its start: it can return z* itself for an
+// expensive run 6 sigma off (the mapping alone then stopped at once, "converged"), or the
+// same p for two different x. The expensive runs still resolve the step.
+class ChaoticCheapSmoothExpensive final : public Objective {
+ public:
+  EvaluationOutcome evaluate(const std::vector<double>& x, std::int64_t iteration) override {
+    return evaluate_batch({{x, iteration, 0, studies::Fidelity::expensive, EvaluationRole::optimisation}}).at(0);
+  }
+  std::vector<EvaluationOutcome> evaluate_batch(const std::vector<EvaluationRequest>& batch) override {
+    std::vector<EvaluationOutcome> out;
+    for (const EvaluationRequest& r : batch) {
+      const bool cheap = r.fidelity == studies::Fidelity::cheap;
+      expensive_runs += cheap ? 0 : 1;
+      const double p = cheap ? r.x[0] : 0.97 * r.x[0] + 0.004;
+      const double h = std::sin(r.x[0] * (cheap ? 1.29898e10 : 7.8233e9)) * 43758.5453;
+      const double jump = 2 * (h - std::floor(h)) - 1;
+      const double energy = 6.99 * std::pow(p / 0.257, 1.5) + (cheap ? 0.3 : 0.0014) * jump;
+      EvaluationOutcome o;
+      o.simulations = 1;
+      o.simulated = {energy};
+      o.residuals = {energy - 6.99};
+      o.objective = (energy - 6.99) * (energy - 6.99) / (0.02 * 0.02);
+      out.push_back(std::move(o));
+    }
+    return out;
+  }
+  int expensive_runs = 0;
+};
+
+studies::Calibration charpy_pair() {
+  studies::Calibration c;
+  c.free = {{"max_strain", 0.05, 0.4, 0.257, studies::Scale::Linear}};
+  studies::Target t;
+  t.quantity = "absorbed_energy";
+  t.value = 6.99;
+  t.sigma = 0.02;
+  c.targets = {t};
+  c.algorithm = "LN_BOBYQA";
+  c.max_evaluations = 30;
+  c.f_tolerance = 1e-4;
+  c.cheap_fidelity = studies::CheapFidelity{};
+  c.max_expensive_evaluations = 10;
+  return c;
+}
+
+TEST(SpaceMapping, DirectPhaseTakesTheStepFromTheExpensiveRunsWhereTheCheapNoiseHidesIt) {
+  const auto c = charpy_pair();
+  ChaoticCheapSmoothExpensive f;
+  const MultiFidelitySummary s = run_space_mapping(c, f, {});
+  std::cout << "chaotic cheap, smooth expensive: " << s.mapping.expensive_evaluations << " expensive runs ("
+            << s.mapping.direct_steps << " direct), " << s.mapping.cheap_evaluations << " cheap, best "
+            << s.summary.best_x[0] << " at " << *s.summary.best_objective << ", " << s.summary.stop_reason << "\n";
+  EXPECT_EQ(s.summary.stop_reason, "TARGETS_WITHIN_1_SIGMA");
+  EXPECT_LE(s.mapping.expensive_evaluations, 6);
+  // The expensive root: 0.97 x + 0.004 = 0.257, to 1 sigma of energy over the slope.
+  EXPECT_NEAR(s.summary.best_x[0], (0.257 - 0.004) / 0.97, 0.02 / (1.5 * 6.99 / 0.257 * 0.97));
+  ASSERT_GE(s.mapping.direct_from_iteration, 0) << "the mapping did not stall: the pair does not test the direct phase";
+  EXPECT_GE(s.mapping.direct_steps, 1);
+  EXPECT_TRUE(s.mapping.steps.back().direct);
+  ASSERT_EQ(s.mapping.expensive_jacobian.size(), 1u);
+  // The expensive slope in sigmas over the box near the root, 1.5 E / p * 0.97 * 0.35 / 0.02
+  // = 693, from the secants of the expensive runs: within the curvature between them.
+  EXPECT_NEAR(s.mapping.expensive_jacobian[0][0], 1.5 * 6.99 / 0.257 * 0.97 * 0.35 / 0.02, 0.1 * 693.0);
+}
+
+TEST(SpaceMappingStep, DirectStepSolvesALinearModelAndKeepsInsideRadiusAndBox) {
+  // r(x) = J (x - x*) with x* = (0.6, 0.3): one step from anywhere lands on x*.
+  const std::vector<std::vector<double>> j{{2.0, 0.5}, {-1.0, 3.0}, {0.5, 0.5}};
+  const std::vector<double> x{0.5, 0.5}, star{0.6, 0.3};
+  std::vector<double> r(3);
+  for (int t = 0; t < 3; ++t) r[t] = j[t][0] * (x[0] - star[0]) + j[t][1] * (x[1] - star[1]);
+  const DirectStep full = direct_step(x, r, j, 1.0);
+  EXPECT_NEAR(full.x[0], 0.6, 1e-12);
+  EXPECT_NEAR(full.x[1], 0.3, 1e-12);
+  EXPECT_NEAR(full.predicted_objective, 0.0, 1e-20);
+  EXPECT_NEAR(full.length, std::hypot(0.1, 0.2), 1e-12);
+  const DirectStep short_step = direct_step(x, r, j, 0.05);
+  EXPECT_NEAR(short_step.length, 0.05, 1e-12);
+  EXPECT_NEAR((short_step.x[0] - 0.5) / (short_step.x[1] - 0.5), 0.1 / -0.2, 1e-12) << "same direction";
+  // A root outside the box: clamped, and the length is the step as taken.
+  const std::vector<double> edge{0.95, 0.5};
+  std::vector<double> r_edge(3);
+  for (int t = 0; t < 3; ++t) r_edge[t] = j[t][0] * (edge[0] - 1.2) + j[t][1] * (edge[1] - 0.5);
+  const DirectStep clamped = direct_step(edge, r_edge, j, 1.0);
+  EXPECT_DOUBLE_EQ(clamped.x[0], 1.0);
+  EXPECT_NEAR(clamped.length, 0.05, 1e-12);
+}
+
+TEST(SpaceMappingStep, JacobianBroydenUpdateMeetsTheSecantEquationAndKeepsTheOrthogonalPart) {
+  std::vector<std::vector<double>> j{{1.0, 0.0}, {0.0, 1.0}, {1.0, 1.0}};
+  const std::vector<double> h{0.2, 0.0}, dr{0.6, -0.1, 0.1};
+  broyden_update_jacobian(j, h, dr);
+  for (int t = 0; t < 3; ++t) EXPECT_NEAR(j[t][0] * h[0] + j[t][1] * h[1], dr[t], 1e-14);
+  // Broyden changes J only along h: the column of the parameter h does not move stays.
+  EXPECT_DOUBLE_EQ(j[0][1], 0.0);
+  EXPECT_DOUBLE_EQ(j[1][1], 1.0);
+  EXPECT_DOUBLE_EQ(j[2][1], 1.0);
+}
+
 TEST(SpaceMapping, ProgressReportsSayTheFidelityAndThePhase) {
   const auto c = two_parameters(1e-4);
   TwoFidelityObjective f(c);
