@@ -346,6 +346,8 @@ MultiFidelitySummary run_space_mapping(const studies::Calibration& settings, Obj
   // The expensive runs' whitened residuals: the last one's, and the best one's with its x
   // (scaled), for the direct phase.
   std::vector<double> r_prev, r_best, u_best;  // r_best, u_best: of `best`
+  const bool direct_only =
+      settings.cheap_fidelity && settings.cheap_fidelity->correction == studies::CheapFidelity::Correction::direct;
   bool direct = false;
   double radius = kDirectFirstRadius;
   // The replicates' scatter of the targets in sigmas, over all targets (0: not measured).
@@ -422,62 +424,66 @@ MultiFidelitySummary run_space_mapping(const studies::Calibration& settings, Obj
         radius = 0.5 * last_direct_length;
       }
     } else {
-      // The most the mapping can still gain: from here down to the cheap model's optimum,
-      // which is what e(x) approaches as p(x) approaches z*. Less than the noise floor cannot
-      // be told from the noise.
-      if (summary.noise_floor > 0 && *outcome.objective - *coarse.best_objective < summary.noise_floor) {
-        return finish("NOISE_FLOOR_REACHED", true);
-      }
+      // With correction "direct" the first expensive run starts the direct phase at p = z*
+      // (B = I); otherwise the mapping goes on until it stalls.
+      if (!direct_only) {
+        // The most the mapping can still gain: from here down to the cheap model's optimum,
+        // which is what e(x) approaches as p(x) approaches z*. Less than the noise floor cannot
+        // be told from the noise.
+        if (summary.noise_floor > 0 && *outcome.objective - *coarse.best_objective < summary.noise_floor) {
+          return finish("NOISE_FLOOR_REACHED", true);
+        }
 
-      // Parameter extraction at x_k, from the previous p.
-      studies::Calibration at = extraction;
-      const std::vector<double> p_declared = declared(settings, p);
-      for (std::size_t i = 0; i < n; ++i) at.free[i].start = p_declared[i];
-      PhaseObjective extract_objective(objective, settings, EvaluationRole::extraction, next_iteration,
-                                       &outcome.simulated);
-      // Its first step: after a Broyden step the answer is about |f_{k-1}| from p_{k-1} (with
-      // an exact B, p_k = z*, so p_k - p_{k-1} = -f_{k-1}); the first extraction does not know
-      // the shift and starts with the driver's fifth of the box.
-      const double first_step = f_prev.empty() ? 0.2 : std::clamp(norm(f_prev), 10.0 * tolerance, 0.2);
-      const CalibrationSummary extracted = run_calibration(
-          at, extract_objective, phase_reporter(EvaluationRole::extraction, next_iteration), first_step);
-      next_iteration += extracted.evaluations;
-      mapping.cheap_evaluations += extract_objective.evaluations;
-      mapping.cheap_simulations += extract_objective.simulations;
-      mapping.extraction_evaluations += extract_objective.evaluations;
-      if (extracted.stop_reason.rfind("stopped", 0) == 0) return finish(extracted.stop_reason, false);
-      if (!extracted.best_objective) return finish("parameter extraction failed: " + extracted.stop_reason, false);
-      const std::vector<double> p_before = p;
-      p = scaled(settings, extracted.best_x);
-      mapping.steps.back().extracted = extracted.best_x;
-      std::vector<double> f(n);
-      for (std::size_t i = 0; i < n; ++i) f[i] = p[i] - z[i];
-      mapping.steps.back().mismatch = norm(f);
-      if (!x_prev.empty()) {
-        std::vector<double> h(n), df(n);
-        for (std::size_t i = 0; i < n; ++i) h[i] = x[i] - x_prev[i], df[i] = f[i] - f_prev[i];
-        broyden_update(mapping.broyden, h, df);
-      }
-      // The mapping has told all it can when p_k = z* (the expensive run is where the cheap
-      // model puts the optimum, yet its targets are not within 1 sigma) or when the cheap
-      // model cannot tell this expensive run from the last one: on a noisy cheap model the
-      // extraction then returns (nearly) the same p for a different x, and another mapping
-      // step would only repeat the last one. The expensive runs themselves still resolve the
-      // step: the direct phase takes it from them.
-      bool stalled = norm(f) < tolerance;
-      if (!x_prev.empty()) {
-        std::vector<double> dp(n);
-        for (std::size_t i = 0; i < n; ++i) dp[i] = p[i] - p_before[i];
-        stalled = stalled || norm(dp) < 0.1 * tolerance;
-      }
-      if (!stalled) {
-        const std::vector<double> next = space_mapping_step(x, mapping.broyden, f);
-        if (next == x) return finish("BOX_LIMITED (the step leaves the box where x already is)", true);
-        x_prev = x;
-        f_prev = f;
-        r_prev = r;
-        x = next;
-        continue;
+        // Parameter extraction at x_k, from the previous p.
+        studies::Calibration at = extraction;
+        const std::vector<double> p_declared = declared(settings, p);
+        for (std::size_t i = 0; i < n; ++i) at.free[i].start = p_declared[i];
+        PhaseObjective extract_objective(objective, settings, EvaluationRole::extraction, next_iteration,
+                                         &outcome.simulated);
+        // Its first step: after a Broyden step the answer is about |f_{k-1}| from p_{k-1} (with
+        // an exact B, p_k = z*, so p_k - p_{k-1} = -f_{k-1}); the first extraction does not know
+        // the shift and starts with the driver's fifth of the box.
+        const double first_step = f_prev.empty() ? 0.2 : std::clamp(norm(f_prev), 10.0 * tolerance, 0.2);
+        const CalibrationSummary extracted = run_calibration(
+            at, extract_objective, phase_reporter(EvaluationRole::extraction, next_iteration), first_step);
+        next_iteration += extracted.evaluations;
+        mapping.cheap_evaluations += extract_objective.evaluations;
+        mapping.cheap_simulations += extract_objective.simulations;
+        mapping.extraction_evaluations += extract_objective.evaluations;
+        if (extracted.stop_reason.rfind("stopped", 0) == 0) return finish(extracted.stop_reason, false);
+        if (!extracted.best_objective) return finish("parameter extraction failed: " + extracted.stop_reason, false);
+        const std::vector<double> p_before = p;
+        p = scaled(settings, extracted.best_x);
+        mapping.steps.back().extracted = extracted.best_x;
+        std::vector<double> f(n);
+        for (std::size_t i = 0; i < n; ++i) f[i] = p[i] - z[i];
+        mapping.steps.back().mismatch = norm(f);
+        if (!x_prev.empty()) {
+          std::vector<double> h(n), df(n);
+          for (std::size_t i = 0; i < n; ++i) h[i] = x[i] - x_prev[i], df[i] = f[i] - f_prev[i];
+          broyden_update(mapping.broyden, h, df);
+        }
+        // The mapping has told all it can when p_k = z* (the expensive run is where the cheap
+        // model puts the optimum, yet its targets are not within 1 sigma) or when the cheap
+        // model cannot tell this expensive run from the last one: on a noisy cheap model the
+        // extraction then returns (nearly) the same p for a different x, and another mapping
+        // step would only repeat the last one. The expensive runs themselves still resolve the
+        // step: the direct phase takes it from them.
+        bool stalled = norm(f) < tolerance;
+        if (!x_prev.empty()) {
+          std::vector<double> dp(n);
+          for (std::size_t i = 0; i < n; ++i) dp[i] = p[i] - p_before[i];
+          stalled = stalled || norm(dp) < 0.1 * tolerance;
+        }
+        if (!stalled) {
+          const std::vector<double> next = space_mapping_step(x, mapping.broyden, f);
+          if (next == x) return finish("BOX_LIMITED (the step leaves the box where x already is)", true);
+          x_prev = x;
+          f_prev = f;
+          r_prev = r;
+          x = next;
+          continue;
+        }
       }
       // 4b. The direct phase starts: the expensive model's Jacobian is the cheap one's at p,
       // mapped through B (e(x) ~ c(p(x)), dp/dx ~ B), updated by Broyden with the secant of

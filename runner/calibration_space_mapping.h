@@ -32,6 +32,10 @@
 //    x_tolerance, or when the step moves the residuals, by J, less than the replicates' scatter
 //    of the targets (in sigmas, over all targets: the next run could not tell the step from
 //    its own noise).
+//    With cheap_fidelity.correction = "direct" the direct phase starts at the first expensive
+//    run, x_0 = p = z*, B = I: no extraction at all. For n parameters an extraction is an
+//    n-dimensional search of its own (hundreds of cheap runs for four), and a cheap model
+//    whose response differs in shape, not only by a shift, gives extractions that mislead.
 // 5. The best expensive evaluation is the result.
 //
 // Iterations are numbered in the order the runs are asked for (coarse search, then each

@@ -151,6 +151,14 @@ struct CheapFidelity {
   std::optional<std::string> preset;
   ParamMap parameters;
   std::string note;  // free text
+  // How the expensive runs correct the cheap model (runner/calibration_space_mapping.h):
+  // space_mapping: aggressive space mapping, a parameter extraction on cheap runs after each
+  // expensive run, then the direct phase if the extraction stalls; direct: the direct phase
+  // from the coarse optimum on (Gauss-Newton on the expensive residuals with the cheap
+  // Jacobian, corrected by Broyden), no extraction: for several parameters, where each
+  // extraction is a search of its own, or for a cheap model too unlike the expensive one.
+  enum class Correction { space_mapping, direct };
+  Correction correction = Correction::space_mapping;
 };
 
 // The optimizer's settings; field names and meanings follow NLopt's (runner/ maps them).

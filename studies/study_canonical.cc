@@ -119,6 +119,9 @@ std::string calibration(const Calibration& c) {
     Members fm{{"parameters", canonical_json(c.cheap_fidelity->parameters)}};
     if (c.cheap_fidelity->preset) fm["preset"] = json_quote(*c.cheap_fidelity->preset);
     if (!c.cheap_fidelity->note.empty()) fm["note"] = json_quote(c.cheap_fidelity->note);
+    // Only where it is not the default: the canonical texts (and so the study hashes) of
+    // calibrations stored before the choice existed stay as they were.
+    if (c.cheap_fidelity->correction == CheapFidelity::Correction::direct) fm["correction"] = json_quote("direct");
     m["cheap_fidelity"] = object(fm);
     m["max_expensive_evaluations"] = std::to_string(c.max_expensive_evaluations);
   }

@@ -890,7 +890,7 @@ void Parser::cheap_fidelity(Calibration& c, const Study& study, const ScenarioSp
   }
   const std::string cp = child(path, "cheap_fidelity");
   const Json& entry = require_object(j["cheap_fidelity"], cp);
-  check_keys(entry, cp, {"preset", "parameters", "note"});
+  check_keys(entry, cp, {"preset", "parameters", "note", "correction"});
   if (c.starts > 1) {
     refuse(child(path, "starts"), std::to_string(c.starts) +
                                       " starts: a multi-fidelity calibration runs one coarse search and one space "
@@ -956,6 +956,18 @@ void Parser::cheap_fidelity(Calibration& c, const Study& study, const ScenarioSp
   if (entry.contains("note")) {
     if (!entry["note"].is_string()) refuse(child(cp, "note"), "expected a string, got " + type_name(entry["note"]));
     f.note = entry["note"].get<std::string>();
+  }
+  if (entry.contains("correction")) {
+    const std::string rp = child(cp, "correction");
+    const Json& corr = entry["correction"];
+    const std::string name = corr.is_string() ? corr.get<std::string>() : std::string();
+    if (name == "space_mapping") f.correction = CheapFidelity::Correction::space_mapping;
+    else if (name == "direct") f.correction = CheapFidelity::Correction::direct;
+    else {
+      refuse(rp, (corr.is_string() ? "'" + name + "' is no correction" : "expected a string, got " + type_name(corr)) +
+                     "; one of: space_mapping (extraction on cheap runs after each expensive run), direct "
+                     "(Gauss-Newton on the expensive runs with the cheap model's slopes)");
+    }
   }
   if (j.contains("max_expensive_evaluations")) {
     const std::int64_t n = integer(j["max_expensive_evaluations"], mp, 1);

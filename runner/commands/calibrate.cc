@@ -431,7 +431,11 @@ int run_calibrate(const CalibrateOptions& o, MpiCluster* cluster) {
   log << "calibration " << calibration_id << " (study " << study_id << "): " << c.algorithm << " on";
   for (const auto& p : c.free) log << " " << p.name;
   if (c.cheap_fidelity) {
-    log << ": multi-fidelity (aggressive space mapping): the search on the cheap model (";
+    log << ": multi-fidelity ("
+        << (c.cheap_fidelity->correction == studies::CheapFidelity::Correction::direct
+                ? "direct correction: Gauss-Newton on the expensive runs with the cheap slopes"
+                : "aggressive space mapping")
+        << "): the search on the cheap model (";
     std::string cheap;
     if (c.cheap_fidelity->preset) cheap = "preset " + *c.cheap_fidelity->preset;
     for (const auto& [name, v] : c.cheap_fidelity->parameters) {

@@ -330,6 +330,22 @@ TEST(SpaceMapping, DirectPhaseTakesTheStepFromTheExpensiveRunsWhereTheCheapNoise
   EXPECT_NEAR(s.mapping.expensive_jacobian[0][0], 1.5 * 6.99 / 0.257 * 0.97 * 0.35 / 0.02, 0.1 * 693.0);
 }
 
+TEST(SpaceMapping, DirectCorrectionReachesTheExpensiveOptimumWithoutAnExtraction) {
+  auto c = two_parameters(1e-4);
+  c.cheap_fidelity->correction = studies::CheapFidelity::Correction::direct;
+  TwoFidelityObjective f(c);
+  const MultiFidelitySummary s = run_space_mapping(c, f, {});
+  std::cout << "direct correction: " << s.mapping.expensive_evaluations << " expensive + "
+            << s.mapping.cheap_evaluations << " cheap runs, " << s.summary.stop_reason << "\n";
+  EXPECT_EQ(s.summary.stop_reason, "TARGETS_WITHIN_1_SIGMA");
+  EXPECT_EQ(s.mapping.direct_from_iteration, s.mapping.coarse_evaluations) << "from the first expensive run";
+  // The only cheap runs after the coarse search are the 2 n slope runs.
+  EXPECT_EQ(s.mapping.extraction_evaluations, 4);
+  EXPECT_LE(s.mapping.expensive_evaluations, 8);
+  EXPECT_NEAR(s.summary.best_x[0], kExpensiveOptimum[0], 1e-3);
+  EXPECT_NEAR(s.summary.best_x[1], kExpensiveOptimum[1], 1e-3);
+}
+
 TEST(SpaceMappingStep, DirectStepSolvesALinearModelAndKeepsInsideRadiusAndBox) {
   // r(x) = J (x - x*) with x* = (0.6, 0.3): one step from anywhere lands on x*.
   const std::vector<std::vector<double>> j{{2.0, 0.5}, {-1.0, 3.0}, {0.5, 0.5}};
