@@ -30,13 +30,13 @@ using namespace demcal::solver;
 
 namespace {
 
-struct Result {
+struct Timing {  // one run_once: its step rate, and whether the run passed the benchmark's checks
   double rate = 0;
   bool same_problem = false;
 };
 
 // scale: the box's sides over the benchmark's (1: the benchmark problem itself).
-Result run_once(int threads, std::uint64_t steps, bool lean, bool beam, double scale = 1.0) {
+Timing run_once(int threads, std::uint64_t steps, bool lean, bool beam, double scale = 1.0) {
   Particles p;
   FccBlock block;
   block.size_x *= scale, block.size_y *= scale, block.size_z *= scale;
@@ -59,12 +59,12 @@ Result run_once(int threads, std::uint64_t steps, bool lean, bool beam, double s
   const double m = 2700 * 4.0 / 3.0 * std::numbers::pi * r * r * r;
   const double k = 5.31e10 * std::numbers::pi * r * r / (2 * r);
   o.time_step = 0.1 * std::sqrt(m / k);
-  demcal::solver::ParameterError error;
-  auto sim = Simulation::create(std::move(p), o, &error);
-  if (!sim) {
-    std::fprintf(stderr, "refused: %s\n", error.message().c_str());
+  auto created = Simulation::create(std::move(p), o);
+  if (!created) {
+    std::fprintf(stderr, "refused: %s\n", created.error().message().c_str());
     std::exit(1);
   }
+  std::unique_ptr<Simulation> sim = std::move(created).value();
   const ParticleGroup impactor = sim->select([&](double x, double y, double z) {
     return std::hypot(x - cx, y - cx) <= 2e-3 && z >= top - 2e-3 && z <= top + 1e-3;
   });
@@ -112,7 +112,7 @@ Result run_once(int threads, std::uint64_t steps, bool lean, bool beam, double s
                 sim->bytes_per_particle() + sim->bytes_per_rod() * static_cast<double>(sim->rods().size()) / static_cast<double>(n));
   }
   std::fflush(stdout);
-  Result res;
+  Timing res;
   res.rate = rate;
   res.same_problem = rep.broken_rods == 0 && std::abs(e1 / e0 - 1) < 0.01 && rep.ok();
   if (!res.same_problem) std::printf("WARNING: the run does not pass the benchmark's checks\n");
@@ -168,7 +168,7 @@ int main(int argc, char** argv) {
   bool ok = true;
   std::vector<double> rates;
   for (int t : threads) {
-    const Result r = run_once(t, steps, false, beam);
+    const Timing r = run_once(t, steps, false, beam);
     ok = ok && r.same_problem;
     rates.push_back(r.rate);
     if (lean) run_once(t, steps, true, beam);

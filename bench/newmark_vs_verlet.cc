@@ -39,12 +39,12 @@ Outcome pull(Integrator integrator, double factor, double speed, double strain) 
   o.newmark.step_factor = factor;
   o.rods.rod_damping = 0.05;
   o.heat.enabled = false;
-  ParameterError error;
-  auto sim = Simulation::create(std::move(p), o, &error);
-  if (!sim) {
-    std::fprintf(stderr, "newmark_vs_verlet: %s\n", error.message().c_str());
+  auto created = Simulation::create(std::move(p), o);
+  if (!created) {
+    std::fprintf(stderr, "newmark_vs_verlet: %s\n", created.error().message().c_str());
     std::exit(2);
   }
+  std::unique_ptr<Simulation> sim = std::move(created).value();
   double z_max = 0;
   for (double z : sim->particles().z) z_max = std::max(z_max, z);
   sim->fix(sim->select([](double, double, double z) { return z < 0.1 * r; }));

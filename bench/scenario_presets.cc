@@ -50,29 +50,29 @@ int main(int argc, char** argv) {
     const auto scenario = entry.factory();
     for (const std::string& preset : presets) {
       const auto resolved = resolve_parameters(*scenario, preset, given);
-      if (const auto* e = std::get_if<ScenarioError>(&resolved)) {
-        std::printf("%-22s %-6s refused: %s\n", entry.name.c_str(), preset.c_str(), e->message.c_str());
+      if (!resolved.ok()) {
+        std::printf("%-22s %-6s refused: %s\n", entry.name.c_str(), preset.c_str(), resolved.error().message.c_str());
         ++failures;
         continue;
       }
-      const ScenarioResult result = scenario->run(std::get<ParameterSet>(resolved), [&] {
+      const ScenarioResult result = scenario->run(resolved.value(), [&] {
         RunContext context;
         context.threads = threads;
         return context;
       }());
-      if (const auto* e = std::get_if<ScenarioError>(&result)) {
-        std::printf("%-22s %-6s failed: %s\n", entry.name.c_str(), preset.c_str(), e->message.c_str());
+      if (!result.ok()) {
+        std::printf("%-22s %-6s failed: %s\n", entry.name.c_str(), preset.c_str(), result.error().message.c_str());
         ++failures;
         continue;
       }
-      const ScenarioProvenance& p = std::get<ScenarioOutput>(result).provenance;
+      const ScenarioProvenance& p = result.value().provenance;
       std::printf("%-22s %-6s %10lld %8lld %10lld %9.2f %10.2e  %s\n", entry.name.c_str(), preset.c_str(), p.particles,
                   p.rods, p.steps, p.wall_time, p.energy_balance_error, p.stop_reason.c_str());
-      for (const ScalarResult& s : std::get<ScenarioOutput>(result).scalars) {
+      for (const ScalarResult& s : result.value().scalars) {
         std::printf("    %s = %.*g %s\n", s.name.c_str(), digits, s.value, s.unit.c_str());
       }
       if (!series_dir.empty()) {  // one CSV per series: <dir>/<scenario>_<preset>_<series>.csv
-        for (const SeriesResult& series : std::get<ScenarioOutput>(result).series) {
+        for (const SeriesResult& series : result.value().series) {
           const std::string path = series_dir + "/" + entry.name + "_" + preset + "_" + series.name + ".csv";
           std::error_code ec;
           std::filesystem::create_directories(series_dir, ec);

@@ -61,7 +61,7 @@ double run_sweep(const std::filesystem::path& dir, int points, int workers, doub
     json.precision(17);
     json << "{";
     bool first = true;
-    for (const auto& [name, value] : std::get<solver::ParameterSet>(resolved)) {
+    for (const auto& [name, value] : resolved.value()) {
       json << (first ? "" : ",") << "\"" << name << "\":";
       if (const auto* d = std::get_if<double>(&value)) json << *d;
       else json << "\"" << std::get<std::string>(value) << "\"";

@@ -96,13 +96,13 @@ std::vector<EvaluationOutcome> StoreObjective::evaluate_batch(const std::vector<
       }
       const auto scenario = entry->factory();
       auto resolved = resolve_point(*scenario, e.point);
-      if (const auto* refused = std::get_if<solver::ScenarioError>(&resolved)) {
-        outcome.error = refused->message;  // a refused parameter set: a failed evaluation
+      if (!resolved.ok()) {
+        outcome.error = resolved.error().message;  // a refused parameter set: a failed evaluation
         p.experiment_points.push_back(0);
         continue;
       }
       const StoredParameters stored =
-          stored_parameters(*entry, e.point.scenario, std::get<solver::ParameterSet>(resolved));
+          stored_parameters(*entry, e.point.scenario, resolved.value());
       bool must_run = false;
       std::string error;
       auto id = point_for(e.point.scenario, stored.parameters_json, stored.config_hash, &must_run, &error);

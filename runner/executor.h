@@ -37,7 +37,8 @@ struct PointCompletion {
   std::int64_t point_id = 0;
   // The scenario's output or error; a crash, a timeout or a lost worker arrive as
   // ScenarioError{kInternal} with a message that says which ("killed by signal 11 (SIGSEGV)").
-  solver::ScenarioResult result;
+  // An empty output until an executor fills it in (a Result has no empty state of its own).
+  solver::ScenarioResult result = solver::ScenarioOutput{};
   double wall_time_s = 0.0;
   // The point did not run to an end through no fault of its own (the MPI rank running it was
   // lost): the runner puts it back in the queue instead of recording `result` as its error.

@@ -197,11 +197,11 @@ void QueueRun::start(const db::PointRow& row, const solver::ScenarioEntry& entry
   }
   const std::unique_ptr<solver::Scenario> scenario = entry.factory();
   auto resolved = solver::resolve_parameters(*scenario, "", job.parameters);
-  if (const auto* e = std::get_if<solver::ScenarioError>(&resolved)) {
-    fail_point(row, e->message);
+  if (!resolved.ok()) {
+    fail_point(row, resolved.error().message);
     return;
   }
-  job.parameters = std::get<solver::ParameterSet>(std::move(resolved));
+  job.parameters = std::move(resolved).value();
   const std::string snapshot_path = job.snapshot_path;
   const std::string job_checkpoint = job.checkpoint_path;
   executor_.start(std::move(job));
@@ -221,21 +221,21 @@ void QueueRun::record_completion(PointCompletion& c) {
   if (c.retry) {
     // Lost with its worker (an MPI rank that died): back to the queue for another worker.
     if (has_snapshots) std::filesystem::remove(snapshot_path, no_throw);
-    const std::string why = std::holds_alternative<solver::ScenarioError>(c.result)
-                                ? std::get<solver::ScenarioError>(c.result).message
+    const std::string why = !c.result.ok()
+                                ? c.result.error().message
                                 : std::string("its worker was lost");
     if (put_back(row.id)) out_ << "point " << row.id << " goes back to the queue: " << why << "\n";
     return;
   }
-  if (auto* error = std::get_if<solver::ScenarioError>(&c.result)) {
+  if (!c.result.ok()) {
     if (has_snapshots) std::filesystem::remove(snapshot_path, no_throw);
     if (!c.series_file.empty()) std::filesystem::remove(c.series_file, no_throw);
-    fail_point(row, error->message);
+    fail_point(row, c.result.error().message);
     // A failed point starts over when retried: its checkpoint may be what failed it.
     remove_point_checkpoint(checkpoint_path);
     return;
   }
-  auto& output = std::get<solver::ScenarioOutput>(c.result);
+  auto& output = c.result.value();
   std::string series_path;
   if (!store_series(row, c, output, snapshot_path, has_snapshots, &series_path)) return;
   auto status =

@@ -24,16 +24,17 @@ std::string frame(FrameKind kind, const std::string& payload) {
 
 std::string encode_result(const solver::ScenarioResult& result) {
   ByteWriter w;
-  if (const auto* out = std::get_if<solver::ScenarioOutput>(&result)) {
+  if (result.ok()) {
+    const solver::ScenarioOutput& out = result.value();
     w.put(kTagOutput);
-    w.put<std::uint64_t>(out->scalars.size());
-    for (const auto& s : out->scalars) {
+    w.put<std::uint64_t>(out.scalars.size());
+    for (const auto& s : out.scalars) {
       w.put_string(s.name);
       w.put(s.value);
       w.put_string(s.unit);
     }
-    w.put<std::uint64_t>(out->series.size());
-    for (const auto& s : out->series) {
+    w.put<std::uint64_t>(out.series.size());
+    for (const auto& s : out.series) {
       w.put_string(s.name);
       w.put<std::uint64_t>(s.columns.size());
       for (std::size_t c = 0; c < s.columns.size(); ++c) {
@@ -42,12 +43,12 @@ std::string encode_result(const solver::ScenarioResult& result) {
         w.put_doubles(c < s.values.size() ? s.values[c] : std::vector<double>());
       }
     }
-    const auto& p = out->provenance;
+    const auto& p = out.provenance;
     w.put(p.particles), w.put(p.rods), w.put(p.time_step), w.put(p.steps), w.put(p.simulated_time);
     w.put(p.wall_time), w.put(p.energy_balance_error), w.put(p.threads);
     w.put_string(p.stop_reason);
   } else {
-    const auto& e = std::get<solver::ScenarioError>(result);
+    const auto& e = result.error();
     w.put(kTagError);
     w.put(static_cast<std::int32_t>(e.kind));
     w.put<std::uint64_t>(e.parameters.size());

@@ -42,8 +42,8 @@ bool parse_parameters_json(const std::string& text, solver::ParameterSet* out, s
   return true;
 }
 
-std::variant<solver::ParameterSet, solver::ScenarioError> resolve_point(const solver::Scenario& scenario,
-                                                                        const studies::Point& point) {
+solver::Result<solver::ParameterSet, solver::ScenarioError> resolve_point(const solver::Scenario& scenario,
+                                                                          const studies::Point& point) {
   return solver::resolve_parameters(scenario, point.preset.value_or(""), to_solver_parameters(point.parameters));
 }
 

@@ -28,8 +28,8 @@ bool parse_parameters_json(const std::string& text, solver::ParameterSet* out, s
 
 // An expanded study point's parameters resolved by its scenario: defaults < the point's
 // preset < its own values, or the scenario's refusal of one of them.
-std::variant<solver::ParameterSet, solver::ScenarioError> resolve_point(const solver::Scenario& scenario,
-                                                                        const studies::Point& point);
+solver::Result<solver::ParameterSet, solver::ScenarioError> resolve_point(const solver::Scenario& scenario,
+                                                                          const studies::Point& point);
 
 // ---- the stored form of a point ----
 

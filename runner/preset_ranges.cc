@@ -22,8 +22,8 @@ double boundary(double inside, double outside, bool geometric, const std::functi
 std::vector<ImpliedRange> implied_ranges(const solver::Scenario& scenario, const std::string& preset) {
   std::vector<ImpliedRange> out;
   const auto resolved = solver::resolve_parameters(scenario, preset, {});
-  if (!std::holds_alternative<solver::ParameterSet>(resolved)) return out;
-  const solver::ParameterSet& base = std::get<solver::ParameterSet>(resolved);
+  if (!resolved.ok()) return out;
+  const solver::ParameterSet& base = resolved.value();
   if (scenario.check(base)) return out;  // the preset itself is refused: nothing to say around it
   for (const solver::ParamSpec& spec : scenario.parameters()) {
     if (spec.kind != solver::ParamKind::kReal) continue;

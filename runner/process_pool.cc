@@ -109,7 +109,7 @@ std::optional<DecodedFrame> read_frame(int fd, std::string& buffer) {
     // cannot write it (an unwritable or full results folder), the series go back in the result
     // and the runner writes them itself, so that it stops with the folder's reason and puts the
     // point back (docs/reliability.md) instead of failing a point that did nothing wrong.
-    auto* output = std::get_if<solver::ScenarioOutput>(&result);
+    solver::ScenarioOutput* output = result.ok() ? &result.value() : nullptr;
     if (output != nullptr && !output->series.empty() && !job.series_path.empty()) {
       auto temp = write_series_temporary(job.series_path, output->series, job.sync_series);
       if (temp) {
@@ -140,7 +140,7 @@ solver::ScenarioResult run_job(const solver::ScenarioRegistry& registry, const P
     with_frames.frames = &capture;
     solver::ScenarioResult result = scenario->run(job.parameters, with_frames);
     db::Status finished = capture.finish();
-    if (std::holds_alternative<solver::ScenarioOutput>(result) && !finished) {
+    if (result.ok() && !finished) {
       return internal_error("snapshots: " + finished.error().message);
     }
     return result;

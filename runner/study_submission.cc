@@ -71,17 +71,17 @@ std::variant<PreparedStudy, InputError> prepare_study(const std::string& path,
     if (entry == nullptr) return InputError{path + ": scenario: unknown scenario '" + point.scenario + "'"};
     const std::unique_ptr<solver::Scenario> scenario = entry->factory();
     auto resolved = resolve_point(*scenario, point);
-    if (const auto* error = std::get_if<solver::ScenarioError>(&resolved)) {
-      return InputError{path + ": point " + std::to_string(point.index) + ": " + error->message};
+    if (!resolved.ok()) {
+      return InputError{path + ": point " + std::to_string(point.index) + ": " + resolved.error().message};
     }
     // What the run would refuse before its first step (Scenario::check), so the study is
     // refused now and not point by point after hours of running.
-    if (const auto refusal = scenario->check(std::get<solver::ParameterSet>(resolved))) {
+    if (const auto refusal = scenario->check(resolved.value())) {
       return InputError{path + ": point " + std::to_string(point.index) + " (" +
-                        named_values(std::get<solver::ParameterSet>(resolved), refusal->parameters) +
+                        named_values(resolved.value(), refusal->parameters) +
                         ") would be refused when it runs: " + refusal->message};
     }
-    StoredParameters stored = stored_parameters(*entry, point.scenario, std::get<solver::ParameterSet>(resolved));
+    StoredParameters stored = stored_parameters(*entry, point.scenario, resolved.value());
     PreparedPoint p;
     p.idx = static_cast<std::int64_t>(point.index);
     p.scenario = point.scenario;
@@ -128,11 +128,11 @@ std::optional<InputError> check_calibration_box(const studies::Study& study, con
       auto resolved = resolve_point(*scenario, e.point);
       const std::string where = std::string(x == start ? "the start" : "the corner") +
                                 (fidelity == studies::Fidelity::cheap ? " on the cheap fidelity" : "");
-      if (const auto* error = std::get_if<solver::ScenarioError>(&resolved)) {
+      if (!resolved.ok()) {
         return InputError{path + ": calibrate.free: " + where + " (" +
-                          named_values(to_solver_parameters(e.point.parameters), free_names) + ") is refused: " + error->message};
+                          named_values(to_solver_parameters(e.point.parameters), free_names) + ") is refused: " + resolved.error().message};
       }
-      const auto& set = std::get<solver::ParameterSet>(resolved);
+      const auto& set = resolved.value();
       if (const auto refusal = scenario->check(set)) {
         std::vector<std::string> names = free_names;  // and the others the rule involves
         for (const std::string& name : refusal->parameters) {

@@ -119,7 +119,7 @@ Mesh make_rectangle(double half_x, double half_y) {
   return m;
 }
 
-std::optional<ParameterError> make_prism(const std::vector<Eigen::Vector2d>& profile, double half_width, Mesh* mesh) {
+Result<Mesh, ParameterError> make_prism(const std::vector<Eigen::Vector2d>& profile, double half_width) {
   if (!(half_width > 0)) {
     return ParameterError{{"half_width"}, "half_width = " + std::to_string(half_width) + " must be > 0"};
   }
@@ -159,11 +159,10 @@ std::optional<ParameterError> make_prism(const std::vector<Eigen::Vector2d>& pro
     }
   }
   m.finalize();
-  *mesh = std::move(m);
-  return std::nullopt;
+  return m;
 }
 
-std::optional<ParameterError> make_cylinder(double radius, double half_length, int segments, Mesh* mesh) {
+Result<Mesh, ParameterError> make_cylinder(double radius, double half_length, int segments) {
   if (!(radius > 0)) return ParameterError{{"radius"}, "radius = " + std::to_string(radius) + " must be > 0"};
   if (segments < 3) {
     return ParameterError{{"segments"}, "segments = " + std::to_string(segments) + " must be at least 3"};
@@ -173,15 +172,15 @@ std::optional<ParameterError> make_cylinder(double radius, double half_length, i
     const double phi = 2 * std::numbers::pi * k / segments;
     profile.emplace_back(radius * std::cos(phi), radius * std::sin(phi));
   }
-  if (auto e = make_prism(profile, half_length, mesh)) {
-    if (e->names == std::vector<std::string>{"half_width"}) e->names = {"half_length"};
-    return e;
-  }
-  return std::nullopt;
+  auto prism = make_prism(profile, half_length);
+  if (prism) return prism;
+  ParameterError e = std::move(prism).error();
+  if (e.names == std::vector<std::string>{"half_width"}) e.names = {"half_length"};
+  return e;
 }
 
-std::optional<ParameterError> make_rounded_wedge(double tip_radius, double included_angle, double height,
-                                                 double half_width, int segments, Mesh* mesh) {
+Result<Mesh, ParameterError> make_rounded_wedge(double tip_radius, double included_angle, double height,
+                                                double half_width, int segments) {
   if (!(tip_radius > 0)) {
     return ParameterError{{"tip_radius"}, "tip_radius = " + std::to_string(tip_radius) + " m must be > 0"};
   }
@@ -209,7 +208,7 @@ std::optional<ParameterError> make_rounded_wedge(double tip_radius, double inclu
   const double rise = (height - tangent_z) / std::cos(half);
   profile.push_back(profile.back() + rise * Eigen::Vector2d(std::sin(half), std::cos(half)));
   profile.push_back(profile.front() + rise * Eigen::Vector2d(-std::sin(half), std::cos(half)));
-  return make_prism(profile, half_width, mesh);
+  return make_prism(profile, half_width);
 }
 
 std::optional<ParameterError> CuttingToolSpec::validate() const {
@@ -267,8 +266,8 @@ ToolFrame tool_frame(const CuttingToolSpec& s) {
 
 }  // namespace
 
-std::optional<ParameterError> make_cutting_tool(const CuttingToolSpec& spec, Mesh* mesh) {
-  if (auto e = spec.validate()) return e;
+Result<Mesh, ParameterError> make_cutting_tool(const CuttingToolSpec& spec) {
+  if (auto e = spec.validate()) return std::move(*e);
   const ToolFrame f = tool_frame(spec);
   std::vector<Eigen::Vector2d> profile;
   const Eigen::Vector2d flank_end = f.u_flank * spec.flank_face_length, rake_end = f.u_rake * spec.rake_face_length;
@@ -290,7 +289,7 @@ std::optional<ParameterError> make_cutting_tool(const CuttingToolSpec& spec, Mes
       (corner - flank_end).norm() > 1e-12 * spec.flank_face_length) {
     profile.push_back(corner);
   }
-  return make_prism(profile, spec.half_width, mesh);
+  return make_prism(profile, spec.half_width);
 }
 
 Eigen::Vector3d cutting_tool_lowest_point(const CuttingToolSpec& spec) {

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "solver/parameter_error.h"
+#include "solver/result.h"
 
 namespace demcal::solver {
 
@@ -68,14 +69,13 @@ class Mesh {
 // A convex polygon `profile` in the body x-z plane, listed counter-clockwise (x right, z up),
 // extruded along y over [-half_width, half_width]. Refused when it has fewer than 3 points,
 // is not strictly convex and counter-clockwise, or half_width <= 0.
-[[nodiscard]] std::optional<ParameterError> make_prism(const std::vector<Eigen::Vector2d>& profile, double half_width,
-                                                       Mesh* mesh);
+[[nodiscard]] Result<Mesh, ParameterError> make_prism(const std::vector<Eigen::Vector2d>& profile, double half_width);
 
 // Cylinder of `radius` about the body y axis, y in [-half_length, half_length]: a prism of
 // a regular polygon with `segments` vertices on the circle (inscribed, so the faceted surface
 // lies at most radius*(1 - cos(pi/segments)) inside the true one: 0.5% of the radius at 32).
 // For the Charpy striker edge and the anvils' rounded edges.
-[[nodiscard]] std::optional<ParameterError> make_cylinder(double radius, double half_length, int segments, Mesh* mesh);
+[[nodiscard]] Result<Mesh, ParameterError> make_cylinder(double radius, double half_length, int segments);
 
 // A striker edge (ISO 148-1: 2 mm radius, 30 degrees included angle): a wedge pointing down
 // (-z) whose two faces open symmetrically at included_angle and meet in a circular edge of
@@ -83,8 +83,8 @@ class Mesh {
 // the wedge is cut off flat at `height` above it, extruded along y over [-half_width,
 // half_width]. Refused unless tip_radius > 0, included_angle in (0, 180), segments >= 1 and
 // height above the arc's tangent points.
-[[nodiscard]] std::optional<ParameterError> make_rounded_wedge(double tip_radius, double included_angle, double height,
-                                                               double half_width, int segments, Mesh* mesh);
+[[nodiscard]] Result<Mesh, ParameterError> make_rounded_wedge(double tip_radius, double included_angle, double height,
+                                                              double half_width, int segments);
 
 // The tool of orthogonal cutting (Fig. 14.15/14.16), a prism along y over [-half_width,
 // half_width]. Body frame: the tool cuts in +x, z is up; the wedge's (virtual, sharp) tip is
@@ -105,7 +105,7 @@ struct CuttingToolSpec {
 
   [[nodiscard]] std::optional<ParameterError> validate() const;
 };
-[[nodiscard]] std::optional<ParameterError> make_cutting_tool(const CuttingToolSpec& spec, Mesh* mesh);
+[[nodiscard]] Result<Mesh, ParameterError> make_cutting_tool(const CuttingToolSpec& spec);
 
 // The tool's cutting-edge point in body coordinates: the virtual tip (origin) when sharp,
 // else the lowest point of the rounded edge (the point that sets the depth of cut).

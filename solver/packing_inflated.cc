@@ -105,8 +105,8 @@ struct Loop {
 
 }  // namespace
 
-std::optional<ParameterError> make_inflated_packing(const InflatedPackingOptions& o, InflatedPacking* out) {
-  if (auto e = o.validate()) return e;
+Result<InflatedPacking, ParameterError> make_inflated_packing(const InflatedPackingOptions& o) {
+  if (auto e = o.validate()) return std::move(*e);
   const double unit = o.mean_radius;
   Loop s;
   s.box = (o.upper - o.lower) / unit;
@@ -311,8 +311,7 @@ std::optional<ParameterError> make_inflated_packing(const InflatedPackingOptions
   result.coordination = 2.0 * static_cast<double>(pairs) / static_cast<double>(s.n);
   result.rattler_fraction = static_cast<double>(rattlers) / static_cast<double>(s.n);
   result.max_overlap = max_overlap;
-  *out = std::move(result);
-  return std::nullopt;
+  return result;
 }
 
 }  // namespace demcal::solver

@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "solver/parameter_error.h"
+#include "solver/result.h"
 
 namespace demcal::solver {
 
@@ -57,9 +58,8 @@ struct InflatedPacking {
   std::size_t steps = 0;         // force evaluations taken
 };
 
-// Fills *out. Refuses invalid options (naming the field) and a run that does not reach the
-// threshold within max_steps.
-[[nodiscard]] std::optional<ParameterError> make_inflated_packing(const InflatedPackingOptions& options,
-                                                                  InflatedPacking* out);
+// Refuses invalid options (naming the field) and a run that does not reach the threshold
+// within max_steps.
+[[nodiscard]] Result<InflatedPacking, ParameterError> make_inflated_packing(const InflatedPackingOptions& options);
 
 }  // namespace demcal::solver

@@ -14,15 +14,12 @@
 
 namespace demcal::solver {
 
-std::unique_ptr<Simulation> Simulation::create(Particles particles, const SimulationOptions& options,
-                                               ParameterError* error) {
+Result<std::unique_ptr<Simulation>, ParameterError> Simulation::create(Particles particles,
+                                                                       const SimulationOptions& options) {
   std::unique_ptr<Simulation> sim(new Simulation());
   sim->p_ = std::move(particles);
   sim->options_ = options;
-  if (auto e = sim->set_up()) {
-    if (error != nullptr) *error = *e;
-    return nullptr;
-  }
+  if (auto e = sim->set_up()) return std::move(*e);
   return sim;
 }
 
@@ -252,15 +249,15 @@ void Simulation::set_velocity(std::span<const std::uint32_t> group, const Vec3& 
   }
 }
 
-std::optional<ParameterError> Simulation::add_body(RigidBody body, std::size_t* index) {
-  if (auto e = body.validate()) return e;
+Result<std::size_t, ParameterError> Simulation::add_body(RigidBody body) {
+  if (auto e = body.validate()) return std::move(*e);
   if (options_.integrator == Integrator::kNewmark) {
     return ParameterError{{"integrator"}, "integrator = newmark: rigid bodies are not supported by the implicit step; use velocity Verlet"};
   }
-  if (index != nullptr) *index = bodies_.size();
+  const std::size_t index = bodies_.size();
   body_load_work_ += body.load_work();
   bodies_.push_back(std::move(body));
-  return std::nullopt;
+  return index;
 }
 
 std::optional<ParameterError> Simulation::set_surface_heat(std::size_t body, SurfaceHeat heat) {

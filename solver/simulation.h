@@ -42,6 +42,7 @@
 #include "solver/parameter_error.h"
 #include "solver/particles.h"
 #include "solver/periodic.h"
+#include "solver/result.h"
 #include "solver/rod_law.h"
 #include "solver/rod_pass.h"
 #include "solver/rigid_body.h"
@@ -73,10 +74,9 @@ class Simulation {
 
   // Validates options and particles (positive radii, finite positions, at least one
   // particle), assigns mass = density / packing_fraction * volume, heat capacity and the
-  // initial temperature, joins the rods and chooses the time step. Returns null and fills
-  // *error when refused.
-  static std::unique_ptr<Simulation> create(Particles particles, const SimulationOptions& options,
-                                            ParameterError* error);
+  // initial temperature, joins the rods and chooses the time step. Never null when ok().
+  static Result<std::unique_ptr<Simulation>, ParameterError> create(Particles particles,
+                                                                    const SimulationOptions& options);
 
   // --- set-up helpers (also usable between steps) -------------------------------------
   void fix(std::span<const std::uint32_t> group);
@@ -87,8 +87,8 @@ class Simulation {
   // simply becomes part of E_0).
   void set_velocity(std::span<const std::uint32_t> group, const Vec3& v);
   // Adds a rigid body (its mesh meets the spheres with the run's contact law); refused with
-  // the body's own validation message. Returns the body's index.
-  std::optional<ParameterError> add_body(RigidBody body, std::size_t* index = nullptr);
+  // the body's own validation message. Gives the body's index.
+  Result<std::size_t, ParameterError> add_body(RigidBody body);
   [[nodiscard]] const std::vector<RigidBody>& bodies() const noexcept { return bodies_; }
   [[nodiscard]] std::vector<RigidBody>& mutable_bodies() noexcept { return bodies_; }
   // Gives body `body` a thermal surface (surface_heat.h): the heat pass then conducts between
@@ -119,8 +119,8 @@ class Simulation {
   [[nodiscard]] std::optional<ParameterError> save_checkpoint(const std::string& path) const;
   // Continues a checkpointed run; `options` must be those the run was created with (the
   // thread count may differ, which changes results at round-off only).
-  static std::unique_ptr<Simulation> resume(const std::string& path, const SimulationOptions& options,
-                                            ParameterError* error);
+  static Result<std::unique_ptr<Simulation>, ParameterError> resume(const std::string& path,
+                                                                    const SimulationOptions& options);
 
   // --- state and probes -------------------------------------------------------------------
   [[nodiscard]] const Particles& particles() const noexcept { return p_; }

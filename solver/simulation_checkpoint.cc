@@ -63,16 +63,12 @@ std::optional<ParameterError> Simulation::save_checkpoint(const std::string& pat
   return std::nullopt;
 }
 
-std::unique_ptr<Simulation> Simulation::resume(const std::string& path, const SimulationOptions& options,
-                                               ParameterError* error) {
+Result<std::unique_ptr<Simulation>, ParameterError> Simulation::resume(const std::string& path,
+                                                                       const SimulationOptions& options) {
   const auto fail = [&](const std::string& rule) {
-    if (error != nullptr) *error = ParameterError{{"checkpoint"}, "checkpoint " + path + ": " + rule};
-    return nullptr;
+    return ParameterError{{"checkpoint"}, "checkpoint " + path + ": " + rule};
   };
-  if (auto e = validate(options)) {
-    if (error != nullptr) *error = *e;
-    return nullptr;
-  }
+  if (auto e = validate(options)) return std::move(*e);
   std::ifstream in(path, std::ios::binary);
   if (!in) return fail("cannot be opened");
   char magic[8];

@@ -8,9 +8,10 @@
 
 namespace demcal::solver {
 
-std::optional<ParameterError> SurfaceHeat::create(std::vector<SurfacePatch> patches, const SurfaceHeatMaterial& material,
-                                                  const SurfaceColumnGrid& grid, double initial_temperature,
-                                                  SurfaceHeat* out, SurfaceContact contact) {
+Result<SurfaceHeat, ParameterError> SurfaceHeat::create(std::vector<SurfacePatch> patches,
+                                                        const SurfaceHeatMaterial& material,
+                                                        const SurfaceColumnGrid& grid, double initial_temperature,
+                                                        SurfaceContact contact) {
   const auto refuse = [](const char* name, const std::string& rule) { return ParameterError{{name}, rule}; };
   if (patches.empty()) return refuse("surface_patches", "a body's thermal surface needs at least one patch");
   for (const SurfacePatch& p : patches) {
@@ -61,8 +62,7 @@ std::optional<ParameterError> SurfaceHeat::create(std::vector<SurfacePatch> patc
   }
   s.pending_.assign(s.patches_.size(), 0.0);
   s.a_.resize(s.cells_), s.b_.resize(s.cells_), s.c_.resize(s.cells_), s.d_.resize(s.cells_);
-  *out = std::move(s);
-  return std::nullopt;
+  return s;
 }
 
 double SurfaceHeat::contact_conductance(double lambda, double r, double delta) const {

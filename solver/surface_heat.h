@@ -28,6 +28,7 @@
 #include <Eigen/Core>
 
 #include "solver/parameter_error.h"
+#include "solver/result.h"
 
 namespace demcal::solver {
 
@@ -65,11 +66,11 @@ class SurfaceHeat {
   SurfaceHeat() = default;
   // Refuses an empty patch list, a non-positive area or material value, or a grid outside
   // its ranges, naming the field.
-  [[nodiscard]] static std::optional<ParameterError> create(std::vector<SurfacePatch> patches,
-                                                            const SurfaceHeatMaterial& material,
-                                                            const SurfaceColumnGrid& grid, double initial_temperature,
-                                                            SurfaceHeat* out,
-                                                            SurfaceContact contact = SurfaceContact::kSpot);
+  [[nodiscard]] static Result<SurfaceHeat, ParameterError> create(std::vector<SurfacePatch> patches,
+                                                                  const SurfaceHeatMaterial& material,
+                                                                  const SurfaceColumnGrid& grid,
+                                                                  double initial_temperature,
+                                                                  SurfaceContact contact = SurfaceContact::kSpot);
 
   [[nodiscard]] std::size_t patches() const noexcept { return patches_.size(); }
   [[nodiscard]] const SurfacePatch& patch(std::size_t k) const { return patches_[k]; }

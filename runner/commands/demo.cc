@@ -32,12 +32,12 @@ int run_demo(const DemoOptions& o) {
   options.contact.restitution = 0.8;
   options.contact.friction = 0.3;
   options.threads = o.threads;
-  ParameterError error;
-  auto sim = Simulation::create(std::move(p), options, &error);
-  if (!sim) {
-    std::cerr << "demcal demo: " << error.message() << "\n";
+  auto created = Simulation::create(std::move(p), options);
+  if (!created) {
+    std::cerr << "demcal demo: " << created.error().message() << "\n";
     return kExitUsage;
   }
+  std::unique_ptr<Simulation> sim = std::move(created).value();
   const ParticleGroup base = sim->select([](double, double, double z) { return z < 0.1e-3; });
   sim->fix(base);
   ParticleGroup impactor;

@@ -97,8 +97,8 @@ CharpyScenario::CharpyScenario() {
 
 ScenarioResult CharpyScenario::run(const ParameterSet& given, const RunContext& context) const {
   auto resolved = complete(*this, given);
-  if (auto* e = std::get_if<ScenarioError>(&resolved)) return *e;
-  const ParamValues v(std::get<ParameterSet>(resolved));
+  if (!resolved) return resolved.error();
+  const ParamValues v(resolved.value());
   const double r = v.real("particle_radius");
   const double height = v.real("workpiece_height");
   const double notch = v.real("notch_depth"), half_angle = 0.5 * v.real("notch_angle") * std::numbers::pi / 180;
@@ -107,8 +107,8 @@ ScenarioResult CharpyScenario::run(const ParameterSet& given, const RunContext& 
 
   // Specimen, centred on x = 0 with a lattice plane there (charpy.h).
   auto packed = pack_box(v, specimen_box(v));
-  if (auto* e = std::get_if<ScenarioError>(&packed)) return *e;
-  PackedBlock& block = std::get<PackedBlock>(packed);
+  if (!packed) return packed.error();
+  PackedBlock& block = packed.value();
   const Particles& raw = block.particles;
   const double z_bottom = *std::min_element(raw.z.begin(), raw.z.end());
   const double z_top = *std::max_element(raw.z.begin(), raw.z.end());
@@ -124,40 +124,36 @@ ScenarioResult CharpyScenario::run(const ParameterSet& given, const RunContext& 
   const auto specimen_count = static_cast<std::uint32_t>(particles.size());
 
   auto material = material_options(v, context.threads);
-  if (auto* e = std::get_if<ScenarioError>(&material)) return *e;
-  SimulationOptions options = std::get<SimulationOptions>(material);
+  if (!material) return material.error();
+  SimulationOptions options = material.value();
   options.packing_fraction = block.packing_fraction;
   options.rods.gap_tolerance = block.gap_tolerance;
-  ParameterError error;
-  auto sim = Simulation::create(std::move(particles), options, &error);
-  if (sim == nullptr) return refuse(error);
+  auto created = Simulation::create(std::move(particles), options);
+  if (!created) return refuse(created.error());
+  std::unique_ptr<Simulation> sim = std::move(created).value();
 
   // Fixtures (charpy.h), a small gap (5% of a radius) away from the specimen's envelope.
   const double gap = 0.05 * r, y_mid = 0.5 * (y_lo + y_hi), half_length = 0.5 * (y_hi - y_lo) + 2 * r;
   const Eigen::Matrix3d identity = Eigen::Matrix3d::Identity();
   for (const double side : {-1.0, 1.0}) {
-    Mesh anvil;
-    if (auto e = make_cylinder(kAnvilRadius, half_length, kFacets, &anvil)) return refuse(*e);
+    auto anvil = make_cylinder(kAnvilRadius, half_length, kFacets);
+    if (!anvil) return refuse(anvil.error());
     const Eigen::Vector3d at(side * 0.5 * span, y_mid, z_bottom - r - gap - kAnvilRadius);
-    if (auto e = sim->add_body(RigidBody::kinematic(std::move(anvil), at, identity, KinematicMotion{}))) {
-      return refuse(*e);
-    }
+    auto added = sim->add_body(RigidBody::kinematic(std::move(anvil).value(), at, identity, KinematicMotion{}));
+    if (!added) return refuse(added.error());
   }
   const double mass = v.real("hammer_mass"), v0 = v.real("hammer_velocity");
   const double striker_z0 = z_top + r + gap;  // the striker edge's lowest point
   {
-    Mesh edge;
-    if (auto e = make_rounded_wedge(kStrikerRadius, kStrikerAngle, height, half_length, kFacets, &edge)) {
-      return refuse(*e);
-    }
+    auto edge = make_rounded_wedge(kStrikerRadius, kStrikerAngle, height, half_length, kFacets);
+    if (!edge) return refuse(edge.error());
     TranslatingMotion motion;
     motion.mass = mass;
     motion.velocity = Eigen::Vector3d(0, 0, -v0);
     motion.axis = Eigen::Vector3d::UnitZ();
-    if (auto e = sim->add_body(RigidBody::translating(std::move(edge), Eigen::Vector3d(0, y_mid, striker_z0), identity,
-                                                      motion))) {
-      return refuse(*e);
-    }
+    auto added = sim->add_body(
+        RigidBody::translating(std::move(edge).value(), Eigen::Vector3d(0, y_mid, striker_z0), identity, motion));
+    if (!added) return refuse(added.error());
   }
   const std::size_t striker = 2;
 

@@ -56,8 +56,8 @@ std::optional<ScenarioError> CuttingScenario::check(const ParameterSet& given) c
 
 ScenarioResult CuttingScenario::run(const ParameterSet& given, const RunContext& context) const {
   auto resolved = complete(*this, given);
-  if (auto* e = std::get_if<ScenarioError>(&resolved)) return *e;
-  return run_cutting_rig(ParamValues(std::get<ParameterSet>(resolved)), context, false);
+  if (!resolved) return resolved.error();
+  return run_cutting_rig(ParamValues(resolved.value()), context, false);
 }
 
 }  // namespace demcal::solver

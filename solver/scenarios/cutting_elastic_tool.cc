@@ -39,8 +39,8 @@ std::optional<ScenarioError> CuttingElasticToolScenario::check(const ParameterSe
 
 ScenarioResult CuttingElasticToolScenario::run(const ParameterSet& given, const RunContext& context) const {
   auto resolved = complete(*this, given);
-  if (auto* e = std::get_if<ScenarioError>(&resolved)) return *e;
-  return run_cutting_rig(ParamValues(std::get<ParameterSet>(resolved)), context, true);
+  if (!resolved) return resolved.error();
+  return run_cutting_rig(ParamValues(resolved.value()), context, true);
 }
 
 }  // namespace demcal::solver

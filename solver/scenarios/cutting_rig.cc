@@ -137,8 +137,8 @@ ScenarioResult run_cutting_rig(const ParamValues& v, const RunContext& context, 
   const double a = fcc_lattice_constant(r);
   const double period = periodic_period(v);
   auto packed = pack_box(v, rig_box(v));
-  if (auto* e = std::get_if<ScenarioError>(&packed)) return *e;
-  PackedBlock& block = std::get<PackedBlock>(packed);
+  if (!packed) return packed.error();
+  PackedBlock& block = packed.value();
   Particles particles = std::move(block.particles);
   const auto workpiece = static_cast<std::uint32_t>(particles.size());
   const double z_bottom = *std::min_element(particles.z.begin(), particles.z.end());
@@ -154,14 +154,14 @@ ScenarioResult run_cutting_rig(const ParamValues& v, const RunContext& context, 
   const std::vector<double> z_start(particles.z.begin(), particles.z.end());
 
   auto material = material_options(v, context.threads);
-  if (auto* e = std::get_if<ScenarioError>(&material)) return *e;
-  SimulationOptions options = std::get<SimulationOptions>(material);
+  if (!material) return material.error();
+  SimulationOptions options = material.value();
   options.packing_fraction = block.packing_fraction;
   options.rods.gap_tolerance = block.gap_tolerance;
   if (periodic) options.periodic_y = period, options.periodic_y_origin = -0.25 * a;
-  ParameterError error;
-  auto sim = Simulation::create(std::move(particles), options, &error);
-  if (sim == nullptr) return refuse(error);
+  auto created = Simulation::create(std::move(particles), options);
+  if (!created) return refuse(created.error());
+  std::unique_ptr<Simulation> sim = std::move(created).value();
   const ParticleGroup held = sim->select([&](double, double, double z) { return z < z_bottom + 2 * r; });
   sim->fix(held);
 
@@ -171,8 +171,9 @@ ScenarioResult run_cutting_rig(const ParamValues& v, const RunContext& context, 
   // Wider than the slice: with periodic sides particles may drift past the period's edges.
   const CuttingToolSpec spec = tool_spec(v, 0.5 * (y_hi - y_lo) + (periodic ? 10 : 2) * r);
   const double rake_length = spec.rake_face_length;
-  Mesh tool_mesh;
-  if (auto e = make_cutting_tool(spec, &tool_mesh)) return refuse(*e);
+  auto made_tool = make_cutting_tool(spec);
+  if (!made_tool) return refuse(made_tool.error());
+  Mesh tool_mesh = std::move(made_tool).value();
   const Eigen::Vector3d edge = cutting_tool_lowest_point(spec);  // body frame, origin = virtual tip
   const double gap = 0.05 * r;
   const Eigen::Vector3d tip0(x_left - gap, 0.5 * (y_lo + y_hi), z_top - h - edge.z());
@@ -192,11 +193,13 @@ ScenarioResult run_cutting_rig(const ParamValues& v, const RunContext& context, 
     pivot.damping = 2 * v.real("support_damping_ratio") * inertia * omega * scale;
     pivot.carrier_velocity = Eigen::Vector3d(speed, 0, 0);
     pivot.coupling_steps = static_cast<int>(v.integer("coupling_steps"));
-    if (auto e = sim->add_body(RigidBody::pivoting(std::move(tool_mesh), tip0, identity, pivot))) return refuse(*e);
+    auto added = sim->add_body(RigidBody::pivoting(std::move(tool_mesh), tip0, identity, pivot));
+    if (!added) return refuse(added.error());
   } else {
     KinematicMotion feed;
     feed.velocity = Eigen::Vector3d(speed, 0, 0);
-    if (auto e = sim->add_body(RigidBody::kinematic(std::move(tool_mesh), tip0, identity, feed))) return refuse(*e);
+    auto added = sim->add_body(RigidBody::kinematic(std::move(tool_mesh), tip0, identity, feed));
+    if (!added) return refuse(added.error());
   }
   // The tool's thermal surface (cutting_rig.h): patches of one particle_radius along the rake
   // face and the flank from the edge, each a column 1 mm into the tool.
@@ -218,14 +221,12 @@ ScenarioResult run_cutting_rig(const ParamValues& v, const RunContext& context, 
     const std::size_t rake_patches = patches.size();
     rake_zone_patch = std::min(rake_patches - 1, static_cast<std::size_t>(kRakeZoneDistance * rake_patches / rake_length));
     add_face(spec.flank_face_length, -std::cos(clearance), std::sin(clearance));
-    SurfaceHeat surface;
     const SurfaceHeatMaterial tool_material{v.real("tool_conductivity"), v.real("tool_density"), v.real("tool_specific_heat")};
     const SurfaceColumnGrid grid{.depth = 1e-3, .first_cell = r / 8, .growth = 1.2};
     const SurfaceContact contact = v.choice("tool_contact") == "face" ? SurfaceContact::kFace : SurfaceContact::kSpot;
-    if (auto e = SurfaceHeat::create(std::move(patches), tool_material, grid, kRoomTemperature, &surface, contact)) {
-      return refuse(*e);
-    }
-    if (auto e = sim->set_surface_heat(0, std::move(surface))) return refuse(*e);
+    auto surface = SurfaceHeat::create(std::move(patches), tool_material, grid, kRoomTemperature, contact);
+    if (!surface) return refuse(surface.error());
+    if (auto e = sim->set_surface_heat(0, std::move(surface).value())) return refuse(*e);
   }
   // A pointer, not a reference: a resume from a checkpoint replaces the simulation.
   const RigidBody* tool = &sim->bodies().front();

@@ -46,8 +46,8 @@ std::string check_value(const ParamSpec& spec, const ParamValue& value) {
 
 }  // namespace
 
-std::variant<ParameterSet, ScenarioError> resolve_parameters(const Scenario& scenario, const std::string& preset,
-                                                             const ParameterSet& given) {
+Result<ParameterSet, ScenarioError> resolve_parameters(const Scenario& scenario, const std::string& preset,
+                                                       const ParameterSet& given) {
   const std::vector<ParamSpec>& specs = scenario.parameters();
   ParameterSet resolved;
   for (const ParamSpec& s : specs) {

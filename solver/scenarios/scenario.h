@@ -9,10 +9,10 @@
 #include <map>
 #include <optional>
 #include <string>
-#include <variant>
 #include <vector>
 
 #include "solver/parameter_error.h"
+#include "solver/result.h"
 #include "solver/scenarios/param_spec.h"
 
 namespace demcal::solver {
@@ -58,7 +58,7 @@ struct ScenarioError {
   std::string message;                  // names the parameters and the rule, or step/time/reason
 };
 
-using ScenarioResult = std::variant<ScenarioOutput, ScenarioError>;
+using ScenarioResult = Result<ScenarioOutput, ScenarioError>;
 
 class Simulation;
 
@@ -141,7 +141,7 @@ class DeclaredScenario : public Scenario {
 
 // Defaults, then the preset's values, then `given`: a complete set, or the error naming an
 // unknown parameter, an unknown preset, a wrong type or a value outside its range.
-std::variant<ParameterSet, ScenarioError> resolve_parameters(const Scenario& scenario, const std::string& preset,
-                                                             const ParameterSet& given);
+Result<ParameterSet, ScenarioError> resolve_parameters(const Scenario& scenario, const std::string& preset,
+                                                       const ParameterSet& given);
 
 }  // namespace demcal::solver

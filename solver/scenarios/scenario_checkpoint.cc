@@ -36,12 +36,12 @@ bool ScenarioCheckpoint::resume(std::unique_ptr<Simulation>& sim) {
   if (!checkpoint::get(in, name) || !checkpoint::get(in, loop_count) || !checkpoint::get(in, state)) return false;
   sim_file.assign(name.begin(), name.end());
   const std::string sim_path = (fs::path(path_).parent_path() / sim_file).string();
-  ParameterError error;
-  std::unique_ptr<Simulation> resumed = Simulation::resume(sim_path, sim->options(), &error);
-  if (resumed == nullptr) return false;
+  // A checkpoint that does not read back is no checkpoint: the run starts over.
+  auto resumed = Simulation::resume(sim_path, sim->options());
+  if (!resumed) return false;
   std::istringstream state_in(std::string(state.begin(), state.end()), std::ios::binary);
   if (!load_state(state_in)) return false;
-  sim = std::move(resumed);
+  sim = std::move(resumed).value();
   resumed_ = true;
   loop_count_ = loop_count;
   last_sim_file_ = sim_file;

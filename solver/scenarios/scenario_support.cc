@@ -30,11 +30,11 @@ ScenarioError refuse(std::vector<std::string> names, const std::string& rule) {
 
 ScenarioError refuse(const ParameterError& error) { return refuse(error.names, error.rule); }
 
-std::variant<ParameterSet, ScenarioError> complete(const Scenario& scenario, const ParameterSet& given) {
+Result<ParameterSet, ScenarioError> complete(const Scenario& scenario, const ParameterSet& given) {
   return resolve_parameters(scenario, "", given);
 }
 
-std::variant<SimulationOptions, ScenarioError> material_options(const ParamValues& v, int threads) {
+Result<SimulationOptions, ScenarioError> material_options(const ParamValues& v, int threads) {
   SimulationOptions o;
   const auto set = [&](const char* name, double& field) {
     const double x = v.real(name);
@@ -108,8 +108,8 @@ std::optional<ScenarioError> box_refusal(const ParamValues& v, const Box& box) {
 
 std::optional<ScenarioError> material_refusal(const ParamValues& v) {
   auto material = material_options(v, 1);
-  if (auto* e = std::get_if<ScenarioError>(&material)) return *e;
-  if (auto e = validate(std::get<SimulationOptions>(material))) return refuse(*e);
+  if (!material) return material.error();
+  if (auto e = validate(*material)) return refuse(*e);
   return std::nullopt;
 }
 
@@ -118,8 +118,8 @@ std::optional<ScenarioError> check_before_run(
     const std::function<std::optional<ScenarioError>(const ParamValues&)>& specimen,
     const std::function<Box(const ParamValues&)>& box) {
   auto resolved = complete(scenario, given);
-  if (auto* e = std::get_if<ScenarioError>(&resolved)) return *e;
-  const ParamValues v(std::get<ParameterSet>(resolved));
+  if (!resolved) return resolved.error();
+  const ParamValues v(*resolved);
   if (specimen) {
     if (auto e = specimen(v)) return e;
   }
@@ -127,7 +127,7 @@ std::optional<ScenarioError> check_before_run(
   return material_refusal(v);
 }
 
-std::variant<PackedBlock, ScenarioError> pack_box(const ParamValues& v, const Box& box) {
+Result<PackedBlock, ScenarioError> pack_box(const ParamValues& v, const Box& box) {
   const double r = v.real("particle_radius");
   const std::string packing = v.choice("packing").empty() ? "fcc" : v.choice("packing");
   PackedBlock out;
@@ -181,10 +181,12 @@ std::variant<PackedBlock, ScenarioError> pack_box(const ParamValues& v, const Bo
     o.upper = {box.x1, box.y1, box.z1};
     o.mean_radius = r;
     o.seed = static_cast<std::uint64_t>(v.integer("seed"));
-    InflatedPacking packed;
-    if (auto e = make_inflated_packing(o, &packed)) {
-      return refuse({"packing", "particle_radius", "seed"}, "packing = inflated could not be built: " + e->message());
+    auto made = make_inflated_packing(o);
+    if (!made) {
+      return refuse({"packing", "particle_radius", "seed"},
+                    "packing = inflated could not be built: " + made.error().message());
     }
+    const InflatedPacking& packed = *made;
     out.particles.reserve(packed.x.size());
     for (std::size_t i = 0; i < packed.x.size(); ++i) {
       out.particles.add(packed.x[i], packed.y[i], packed.z[i], packed.radius[i], 1.0, 0.0, 293.15);

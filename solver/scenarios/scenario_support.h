@@ -26,13 +26,13 @@ namespace demcal::solver {
 
 // Re-resolves `given` against the scenario's declarations (defaults for what is missing,
 // refusal of unknown or out-of-range names), so run() never trusts its caller blindly.
-[[nodiscard]] std::variant<ParameterSet, ScenarioError> complete(const Scenario& scenario, const ParameterSet& given);
+[[nodiscard]] Result<ParameterSet, ScenarioError> complete(const Scenario& scenario, const ParameterSet& given);
 
 // Material, rods, contact, heat and time-step safety from the shared names; names the
 // scenario did not declare keep SimulationOptions' defaults. With max_strain_radius > 0 the
 // rods' rupture strain is max_strain scaled to particle_radius (rod_law.h); refused when the
 // scaled strain does not exceed yield_strain.
-[[nodiscard]] std::variant<SimulationOptions, ScenarioError> material_options(const ParamValues& v, int threads);
+[[nodiscard]] Result<SimulationOptions, ScenarioError> material_options(const ParamValues& v, int threads);
 
 // An axis-aligned box of material [m] to fill with spheres.
 struct Box {
@@ -76,7 +76,7 @@ inline constexpr std::uint64_t kMaxSteps = 1000000000;
 
 // Fills `box` with spheres of particle_radius by the chosen packing. fcc: the lattice from
 // the box's lower corner (packing_fcc.h). Refuses what box_refusal() refuses.
-[[nodiscard]] std::variant<PackedBlock, ScenarioError> pack_box(const ParamValues& v, const Box& box);
+[[nodiscard]] Result<PackedBlock, ScenarioError> pack_box(const ParamValues& v, const Box& box);
 
 // Drives Simulation::step() for a scenario: after every step the scenario's own per-step
 // work (a striker's dynamics, sampling), and every `check_interval` steps the cancel flag,

@@ -66,22 +66,22 @@ TensileScenario::TensileScenario() {
 
 ScenarioResult TensileScenario::run(const ParameterSet& given, const RunContext& context) const {
   auto resolved = complete(*this, given);
-  if (auto* e = std::get_if<ScenarioError>(&resolved)) return *e;
-  const ParameterSet& values = std::get<ParameterSet>(resolved);
+  if (!resolved) return resolved.error();
+  const ParameterSet& values = resolved.value();
   const ParamValues v(values);
   const double r = v.real("particle_radius");
   if (auto e = specimen_refusal(v)) return *e;
   auto packed = pack_box(v, specimen_box(v));
-  if (auto* e = std::get_if<ScenarioError>(&packed)) return *e;
-  PackedBlock& block = std::get<PackedBlock>(packed);
+  if (!packed) return packed.error();
+  PackedBlock& block = packed.value();
   auto material = material_options(v, context.threads);
-  if (auto* e = std::get_if<ScenarioError>(&material)) return *e;
-  SimulationOptions options = std::get<SimulationOptions>(material);
+  if (!material) return material.error();
+  SimulationOptions options = material.value();
   options.packing_fraction = block.packing_fraction;
   options.rods.gap_tolerance = block.gap_tolerance;
-  ParameterError error;
-  auto sim = Simulation::create(std::move(block.particles), options, &error);
-  if (sim == nullptr) return refuse(error);
+  auto created = Simulation::create(std::move(block.particles), options);
+  if (!created) return refuse(created.error());
+  std::unique_ptr<Simulation> sim = std::move(created).value();
 
   const Particles& p = sim->particles();
   const double z_lo = *std::min_element(p.z.begin(), p.z.end());

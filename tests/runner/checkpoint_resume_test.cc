@@ -27,7 +27,7 @@ solver::ParameterSet quick(const std::string& name) {
   const solver::ScenarioEntry* entry = solver::ScenarioRegistry::builtin().find(name);
   auto scenario = entry->factory();
   auto resolved = solver::resolve_parameters(*scenario, "quick", {});
-  return std::get<solver::ParameterSet>(resolved);
+  return resolved.value();
 }
 solver::ParameterSet tensile_quick() { return quick("tensile"); }
 
@@ -56,8 +56,8 @@ void expect_identical(const solver::ScenarioOutput& a, const solver::ScenarioOut
 }
 
 const solver::ScenarioOutput& output(const solver::ScenarioResult& r) {
-  if (const auto* e = std::get_if<solver::ScenarioError>(&r)) ADD_FAILURE() << e->message;
-  return std::get<solver::ScenarioOutput>(r);
+  if (!r.ok()) ADD_FAILURE() << r.error().message;
+  return r.value();
 }
 
 // The step of the simulation file a checkpoint names ("<path>.sim-<step>"), 0 if none.
@@ -92,8 +92,8 @@ void expect_stopped_run_resumes_bit_identical(const std::string& name) {
   first.cancel = &cancel;
   first.checkpoint = &settings;
   const solver::ScenarioResult stopped = scenario->run(parameters, first);
-  ASSERT_TRUE(std::holds_alternative<solver::ScenarioError>(stopped));
-  EXPECT_EQ(std::get<solver::ScenarioError>(stopped).kind, solver::ScenarioError::Kind::kCancelled);
+  ASSERT_TRUE(!stopped.ok());
+  EXPECT_EQ(stopped.error().kind, solver::ScenarioError::Kind::kCancelled);
   ASSERT_TRUE(fs::exists(path));
   const std::uint64_t step = checkpointed_step(path);
   ASSERT_GT(step, 0u);

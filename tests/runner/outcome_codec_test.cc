@@ -23,7 +23,7 @@ TEST(OutcomeCodec, OutputRoundTripsBitForBit) {
   std::string error;
   auto back = decode_result(bytes, &error);
   ASSERT_TRUE(back) << error;
-  const auto& out = std::get<solver::ScenarioOutput>(*back);
+  const auto& out = (*back).value();
   ASSERT_EQ(out.scalars.size(), 2u);
   EXPECT_EQ(out.scalars[0].name, "absorbed_energy");
   EXPECT_EQ(out.scalars[0].value, 6.99);
@@ -42,7 +42,7 @@ TEST(OutcomeCodec, ErrorRoundTrips) {
   e.message = "diverged at step 12 (t = 1e-7 s): kinetic energy grew without bound";
   auto back = decode_result(encode_result(e), nullptr);
   ASSERT_TRUE(back);
-  const auto& got = std::get<solver::ScenarioError>(*back);
+  const auto& got = (*back).error();
   EXPECT_EQ(got.kind, e.kind);
   EXPECT_EQ(got.parameters, e.parameters);
   EXPECT_EQ(got.message, e.message);

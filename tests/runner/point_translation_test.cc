@@ -26,8 +26,8 @@ TEST(PointTranslation, StoredParametersAreTheCanonicalJsonOfEveryResolvedValueAn
   point.parameters = {{"rake_angle", 10.0}};
   const auto scenario = entry->factory();
   auto resolved = resolve_point(*scenario, point);
-  ASSERT_TRUE(std::holds_alternative<solver::ParameterSet>(resolved));
-  const auto& set = std::get<solver::ParameterSet>(resolved);
+  ASSERT_TRUE(resolved.ok());
+  const auto& set = resolved.value();
   EXPECT_EQ(set.size(), scenario->parameters().size()) << "every declared parameter resolved";
   EXPECT_EQ(std::get<double>(set.at("rake_angle")), 10.0);
 
@@ -49,8 +49,8 @@ TEST(PointTranslation, AnOutOfRangeValueIsTheScenariosRefusal) {
   point.scenario = "cutting";
   point.parameters = {{"particle_radius", -1.0}};
   auto resolved = resolve_point(*scenario, point);
-  ASSERT_TRUE(std::holds_alternative<solver::ScenarioError>(resolved));
-  EXPECT_NE(std::get<solver::ScenarioError>(resolved).message.find("particle_radius"), std::string::npos);
+  ASSERT_TRUE(!resolved.ok());
+  EXPECT_NE(resolved.error().message.find("particle_radius"), std::string::npos);
 }
 
 TEST(PointTranslation, ARunsOutputBecomesTheStoresRows) {

@@ -45,10 +45,10 @@ TEST(ProcessPool, RunsPointsInChildrenAndReturnsTheirResults) {
   auto done = run_all(pool, jobs);
   ASSERT_EQ(done.size(), 6u);
   for (int i = 1; i <= 6; ++i) {
-    const auto* out = std::get_if<solver::ScenarioOutput>(&done.at(i).result);
-    ASSERT_NE(out, nullptr) << std::get<solver::ScenarioError>(done.at(i).result).message;
-    EXPECT_EQ(out->scalars.at(0).value, 2.0 * i * i);
-    EXPECT_EQ(out->series.at(0).values.at(1).at(2), 2.0 * i * i);
+    const solver::ScenarioResult& result = done.at(i).result;
+    ASSERT_TRUE(result.ok()) << result.error().message;
+    EXPECT_EQ(result.value().scalars.at(0).value, 2.0 * i * i);
+    EXPECT_EQ(result.value().series.at(0).values.at(1).at(2), 2.0 * i * i);
   }
 }
 
@@ -57,16 +57,16 @@ TEST(ProcessPool, ASegfaultingPointFailsAloneAndTheOthersFinish) {
   auto done = run_all(pool, {job_of(1, probe_parameters(1), 0),
                              job_of(2, probe_parameters(2, /*mode=*/1), 0),
                              job_of(3, probe_parameters(3), 0)});
-  const auto& crashed = std::get<solver::ScenarioError>(done.at(2).result);
+  const auto& crashed = done.at(2).result.error();
   EXPECT_EQ(crashed.message, "worker process killed by signal 11 (SIGSEGV)");
-  EXPECT_TRUE(std::holds_alternative<solver::ScenarioOutput>(done.at(1).result));
-  EXPECT_TRUE(std::holds_alternative<solver::ScenarioOutput>(done.at(3).result));
+  EXPECT_TRUE(done.at(1).result.ok());
+  EXPECT_TRUE(done.at(3).result.ok());
 }
 
 TEST(ProcessPool, AnExceptionBecomesThePointsError) {
   ProcessPool pool(probe_registry(), 1);
   auto done = run_all(pool, {job_of(7, probe_parameters(1, /*mode=*/2), 0)});
-  EXPECT_EQ(std::get<solver::ScenarioError>(done.at(7).result).message,
+  EXPECT_EQ(done.at(7).result.error().message,
             "scenario 'probe' threw: probe asked to throw");
 }
 
@@ -76,7 +76,7 @@ TEST(ProcessPool, APointPastItsTimeoutIsStoppedAndReported) {
   auto done = run_all(pool, {job_of(9, probe_parameters(1, /*mode=*/3, /*seconds=*/60), 0.3)});
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_LT(elapsed, 5.0);
-  EXPECT_NE(std::get<solver::ScenarioError>(done.at(9).result).message.find("timed out"), std::string::npos);
+  EXPECT_NE(done.at(9).result.error().message.find("timed out"), std::string::npos);
 }
 
 TEST(ProcessPool, ProgressOfALongPointIsReported) {
@@ -110,7 +110,7 @@ TEST(ProcessPool, WorkersAreLongLivedAndRunManyPoints) {
   for (int i = 1; i <= 20; ++i) jobs.push_back(job_of(i, probe_parameters(i, /*mode=*/5), 0));
   auto done = run_all(pool, jobs);
   std::set<double> pids;
-  for (const auto& [id, c] : done) pids.insert(std::get<solver::ScenarioOutput>(c.result).scalars.at(0).value);
+  for (const auto& [id, c] : done) pids.insert(c.result.value().scalars.at(0).value);
   // Two workers ran the twenty points (not one child per point), and neither is this process.
   EXPECT_LE(pids.size(), 2u);
   EXPECT_EQ(pids.count(static_cast<double>(::getpid())), 0u);
@@ -120,13 +120,13 @@ TEST(ProcessPool, AWorkerThatCrashesIsReplacedAndTheNextPointsRun) {
   ProcessPool pool(probe_registry(), 1);
   auto before = run_all(pool, {job_of(1, probe_parameters(1, 5), 0)});
   auto crashed = run_all(pool, {job_of(2, probe_parameters(2, /*mode=*/1), 0)});
-  EXPECT_EQ(std::get<solver::ScenarioError>(crashed.at(2).result).message,
+  EXPECT_EQ(crashed.at(2).result.error().message,
             "worker process killed by signal 11 (SIGSEGV)");
   auto after = run_all(pool, {job_of(3, probe_parameters(3, 5), 0), job_of(4, probe_parameters(4), 0)});
-  const double pid_before = std::get<solver::ScenarioOutput>(before.at(1).result).scalars.at(0).value;
-  const double pid_after = std::get<solver::ScenarioOutput>(after.at(3).result).scalars.at(0).value;
+  const double pid_before = before.at(1).result.value().scalars.at(0).value;
+  const double pid_after = after.at(3).result.value().scalars.at(0).value;
   EXPECT_NE(pid_before, pid_after);  // a fresh worker
-  EXPECT_EQ(std::get<solver::ScenarioOutput>(after.at(4).result).scalars.at(0).value, 2.0 * 4 * 4);
+  EXPECT_EQ(after.at(4).result.value().scalars.at(0).value, 2.0 * 4 * 4);
 }
 
 TEST(ProcessPool, AWorkerWritesTheSeriesFileUnderATemporaryName) {
@@ -138,7 +138,7 @@ TEST(ProcessPool, AWorkerWritesTheSeriesFileUnderATemporaryName) {
   job.series_path = final_path;
   auto done = run_all(pool, {job});
   const auto& c = done.at(5);
-  const auto& out = std::get<solver::ScenarioOutput>(c.result);
+  const auto& out = c.result.value();
   EXPECT_TRUE(out.series.empty());  // in the file, not in the message
   ASSERT_FALSE(c.series_file.empty());
   EXPECT_NE(c.series_file, final_path);

@@ -29,14 +29,15 @@ std::unique_ptr<solver::Simulation> two_spheres_and_a_moving_plate() {
   o.packing_fraction = 1;
   o.heat.enabled = false;
   o.time_step = 1e-8;
-  solver::ParameterError error;
-  auto sim = solver::Simulation::create(std::move(p), o, &error);
-  EXPECT_NE(sim, nullptr) << error.message();
+  auto created = solver::Simulation::create(std::move(p), o);
+  EXPECT_TRUE(created.ok()) << created.error().message();
+  auto sim = created ? std::move(created).value() : nullptr;
   solver::KinematicMotion motion;
   motion.velocity = Eigen::Vector3d(1.0, 0, 0);
-  const auto e = sim->add_body(solver::RigidBody::kinematic(solver::make_rectangle(5e-3, 5e-3), Eigen::Vector3d::Zero(),
-                                                            Eigen::Matrix3d::Identity(), motion));
-  EXPECT_FALSE(e.has_value()) << e->message();
+  const auto added = sim->add_body(solver::RigidBody::kinematic(solver::make_rectangle(5e-3, 5e-3),
+                                                                Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity(),
+                                                                motion));
+  EXPECT_TRUE(added.ok()) << added.error().message();
   const std::uint32_t held[] = {1};
   sim->fix(held);
   return sim;

@@ -50,9 +50,9 @@ Particles chain(int bonds) {
 // rotation held, the root clamped: the tip is moved over ten periods of the first mode (so
 // that little vibration is left) and held, the reaction averaged over twenty more.
 double fixed_guided_reaction(BondModel model, int bonds, double delta) {
-  ParameterError error;
-  auto sim = Simulation::create(chain(bonds), elastic_options(model), &error);
-  EXPECT_NE(sim, nullptr) << error.message();
+  auto created = Simulation::create(chain(bonds), elastic_options(model));
+  EXPECT_TRUE(created.ok()) << created.error().message();
+  auto sim = created ? std::move(created).value() : nullptr;
   if (!sim) return NAN;
   const ParticleGroup root{0}, tip{static_cast<std::uint32_t>(bonds)};
   sim->fix(root);
@@ -104,13 +104,13 @@ double ringing_period(const Vec3& velocity, const Vec3& spin, int axis, double* 
   Particles p = chain(1);
   p.vx[1] = velocity[0], p.vy[1] = velocity[1], p.vz[1] = velocity[2];
   p.wx[1] = spin[0], p.wy[1] = spin[1], p.wz[1] = spin[2];
-  ParameterError error;
   SimulationOptions o = elastic_options(BondModel::kBeam);
   // Verlet's energy error oscillates with (omega dt)^2 / 8 of the stiffest mode: at 0.02 of
   // the stable limit that is below 2e-4, so a drift above 1e-3 would be the bond's.
   o.time_step_safety = 0.02;
-  auto sim = Simulation::create(std::move(p), o, &error);
-  EXPECT_NE(sim, nullptr) << error.message();
+  auto created = Simulation::create(std::move(p), o);
+  EXPECT_TRUE(created.ok()) << created.error().message();
+  auto sim = created ? std::move(created).value() : nullptr;
   if (!sim) return NAN;
   sim->fix(ParticleGroup{0});
   const std::vector<double>* w[] = {&sim->particles().wx, &sim->particles().wy, &sim->particles().wz};
@@ -172,11 +172,11 @@ TEST(BeamBonds, FreePairTumblingInThreeDimensionsKeepsItsEnergy) {
   p.wx[0] = 0.3 * w, p.wy[0] = -0.7 * w, p.wz[0] = 0.2 * w;
   p.wx[1] = -0.5 * w, p.wy[1] = 0.1 * w, p.wz[1] = 0.9 * w;
   p.vz[1] = 1.5;
-  ParameterError error;
   SimulationOptions o = elastic_options(BondModel::kBeam);
   o.time_step_safety = 0.2;
-  auto sim = Simulation::create(std::move(p), o, &error);
-  ASSERT_NE(sim, nullptr) << error.message();
+  auto created = Simulation::create(std::move(p), o);
+  ASSERT_TRUE(created.ok()) << created.error().message();
+  auto sim = std::move(created).value();
   const EnergyBook b0 = sim->energy();
   double worst = 0;
   for (int k = 0; k < 20; ++k) {
@@ -207,9 +207,9 @@ struct Pull {
 Pull pull_apart(BondModel model) {
   SimulationOptions o = elastic_options(model);
   o.rods.yield_strain = 0.003, o.rods.hardening_ratio = 0.01, o.rods.max_strain = 0.02;
-  ParameterError error;
-  auto sim = Simulation::create(chain(1), o, &error);
-  EXPECT_NE(sim, nullptr) << error.message();
+  auto created = Simulation::create(chain(1), o);
+  EXPECT_TRUE(created.ok()) << created.error().message();
+  auto sim = created ? std::move(created).value() : nullptr;
   Pull out;
   if (!sim) return out;
   sim->fix(ParticleGroup{0});
@@ -254,9 +254,9 @@ Sweep sweep_bar(int threads) {
   o.heat.enabled = true;  // plastic heating booked; no conduction (its sub-steps would dominate the cost)
   o.material.conductivity = 0;
   o.threads = threads;
-  ParameterError error;
-  auto sim = Simulation::create(std::move(p), o, &error);
-  EXPECT_NE(sim, nullptr) << error.message();
+  auto created = Simulation::create(std::move(p), o);
+  EXPECT_TRUE(created.ok()) << created.error().message();
+  auto sim = created ? std::move(created).value() : nullptr;
   Sweep out;
   if (!sim) return out;
   const ParticleGroup root = sim->select([](double x, double, double) { return x < 1e-3; });
@@ -292,9 +292,9 @@ TEST(BeamBonds, ResumedRunWithBeamBondsIsBitIdenticalToTheUninterruptedOne) {
   const auto make = [&] {
     Particles p;
     add_fcc_block(p, {.radius = r, .size_x = 12e-3, .size_y = 3e-3, .size_z = 3e-3});
-    ParameterError error;
-    auto sim = Simulation::create(std::move(p), o, &error);
-    EXPECT_NE(sim, nullptr) << error.message();
+    auto created = Simulation::create(std::move(p), o);
+    EXPECT_TRUE(created.ok()) << created.error().message();
+    auto sim = created ? std::move(created).value() : nullptr;
     sim->fix(sim->select([](double x, double, double) { return x < 1e-3; }));
     sim->prescribe_velocity(sim->select([](double x, double, double) { return x > 11e-3; }), {0, 0, 5.0});
     return sim;
@@ -305,12 +305,12 @@ TEST(BeamBonds, ResumedRunWithBeamBondsIsBitIdenticalToTheUninterruptedOne) {
       (std::filesystem::temp_directory_path() / ("demcal_beam_checkpoint_" + std::to_string(::getpid()))).string();
   ASSERT_FALSE(first->save_checkpoint(path).has_value());
   first.reset();
-  ParameterError error;
-  auto resumed = Simulation::resume(path, o, &error);
-  ASSERT_NE(resumed, nullptr) << error.message();
+  auto resumption = Simulation::resume(path, o);
+  ASSERT_TRUE(resumption.ok()) << resumption.error().message();
+  auto resumed = std::move(resumption).value();
   SimulationOptions rods_only = o;
   rods_only.rods.bond_model = BondModel::kRod;
-  EXPECT_EQ(Simulation::resume(path, rods_only, &error), nullptr) << "a beam checkpoint resumed as rods";
+  EXPECT_FALSE(Simulation::resume(path, rods_only).ok()) << "a beam checkpoint resumed as rods";
   std::filesystem::remove(path);
   whole->advance(3000), resumed->advance(3000);
   EXPECT_GT(whole->broken_rods(), 0u);
@@ -330,9 +330,9 @@ TEST(BeamBonds, ResumedRunWithBeamBondsIsBitIdenticalToTheUninterruptedOne) {
 TEST(BeamBonds, BondTurnedAtOneEndBreaksWhereItsExtremeFibreReachesMaxStrain) {
   SimulationOptions o = elastic_options(BondModel::kBeam);
   o.rods.yield_strain = 0.003, o.rods.max_strain = 0.02;
-  ParameterError error;
-  auto sim = Simulation::create(chain(1), o, &error);
-  ASSERT_NE(sim, nullptr) << error.message();
+  auto created = Simulation::create(chain(1), o);
+  ASSERT_TRUE(created.ok()) << created.error().message();
+  auto sim = std::move(created).value();
   sim->fix(ParticleGroup{0});
   const double spin = 100.0;  // rad/s, held
   sim->mutable_particles().wy[1] = spin;

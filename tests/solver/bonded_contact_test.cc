@@ -41,9 +41,9 @@ Bounce bounce(bool bonded_pairs, double speed) {
   // The pair's period is 2 pi sqrt(m*/k) = 1.6 us: 1 ns steps resolve it 1,600 times, so
   // Verlet's energy error (dt^2) stays far below the tolerances.
   o.time_step = 1e-9;
-  ParameterError error;
-  auto sim = Simulation::create(std::move(p), o, &error);
-  EXPECT_NE(sim, nullptr) << error.message();
+  auto created = Simulation::create(std::move(p), o);
+  EXPECT_TRUE(created.ok()) << created.error().message();
+  auto sim = created ? std::move(created).value() : nullptr;
   if (!sim) return {};
   EXPECT_EQ(sim->rods().size(), 1u);
   const Particles& q = sim->particles();
@@ -105,8 +105,9 @@ TEST(BondedContact, TheImplicitIntegratorRefusesItNamingBoth) {
   SimulationOptions o;
   o.contact.bonded_pairs = true;
   o.integrator = Integrator::kNewmark;
-  ParameterError error;
-  EXPECT_EQ(Simulation::create(std::move(p), o, &error), nullptr);
+  const auto created = Simulation::create(std::move(p), o);
+  ASSERT_FALSE(created.ok());
+  const ParameterError& error = created.error();
   EXPECT_NE(error.message().find("bonded_contact"), std::string::npos) << error.message();
   EXPECT_NE(error.message().find("integrator"), std::string::npos) << error.message();
 }

@@ -36,9 +36,9 @@ TEST(Checkpoint, ResumedRunIsBitIdenticalToTheUninterruptedOne) {
   const std::string path = temp_path("demcal_checkpoint_");
   ASSERT_FALSE(first->save_checkpoint(path).has_value());
   first.reset();
-  ParameterError error;
-  auto resumed = Simulation::resume(path, impact_options(), &error);
-  ASSERT_NE(resumed, nullptr) << error.message();
+  auto resumption = Simulation::resume(path, impact_options());
+  ASSERT_TRUE(resumption.ok()) << resumption.error().message();
+  auto resumed = std::move(resumption).value();
   std::filesystem::remove(path);
   for (int s = 0; s < 1500; ++s) whole->step(), resumed->step();
   EXPECT_GT(whole->broken_rods(), 0u);
@@ -63,20 +63,20 @@ std::unique_ptr<Simulation> block_with_bodies() {
   const double r = 0.4e-3, a = fcc_lattice_constant(r);
   Particles p;
   add_fcc_block(p, {.radius = r, .size_x = 4 * a, .size_y = 3 * a, .size_z = 3 * a, .origin_z = 1.001 * r});
-  ParameterError error;
-  auto sim = Simulation::create(std::move(p), impact_options(), &error);
-  EXPECT_NE(sim, nullptr) << error.message();
+  auto created = Simulation::create(std::move(p), impact_options());
+  EXPECT_TRUE(created.ok()) << created.error().message();
+  auto sim = created ? std::move(created).value() : nullptr;
   const auto add = [&](RigidBody b) {
-    const auto e = sim->add_body(std::move(b));
-    EXPECT_FALSE(e.has_value()) << e->message();
+    const auto added = sim->add_body(std::move(b));
+    EXPECT_TRUE(added.ok()) << added.error().message();
   };
   add(RigidBody::kinematic(make_rectangle(10 * a, 10 * a), Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity(), {}));
-  Mesh striker;
-  EXPECT_FALSE(make_cylinder(2 * r, 3 * a, 16, &striker).has_value());
+  auto striker = make_cylinder(2 * r, 3 * a, 16);
+  EXPECT_TRUE(striker.ok());
   double z_top = 0;
   for (double z : sim->particles().z) z_top = std::max(z_top, z);
   // The striker's edge starts 0.1 r above the top spheres and comes down at 20 m/s.
-  add(RigidBody::translating(std::move(striker), Eigen::Vector3d(2 * a, 1.5 * a, z_top + 3.1 * r),
+  add(RigidBody::translating(std::move(striker).value(), Eigen::Vector3d(2 * a, 1.5 * a, z_top + 3.1 * r),
                              Eigen::Matrix3d::Identity(),
                              {.mass = 2e-3, .velocity = Eigen::Vector3d(0, 0, -20.0), .axis = Eigen::Vector3d::UnitZ()}));
   add(RigidBody::pivoting(make_box(Eigen::Vector3d(r, 3 * a, a)), Eigen::Vector3d(-1.9 * r, 1.5 * a, 2 * a), Eigen::Matrix3d::Identity(),
@@ -101,9 +101,9 @@ TEST(Checkpoint, RunWithRigidBodiesResumesBitIdentically) {
   const std::string path = temp_path("demcal_checkpoint_bodies_");
   ASSERT_FALSE(first->save_checkpoint(path).has_value());
   first.reset();
-  ParameterError error;
-  auto resumed = Simulation::resume(path, impact_options(), &error);
-  ASSERT_NE(resumed, nullptr) << error.message();
+  auto resumption = Simulation::resume(path, impact_options());
+  ASSERT_TRUE(resumption.ok()) << resumption.error().message();
+  auto resumed = std::move(resumption).value();
   std::filesystem::remove(path);
   ASSERT_EQ(resumed->bodies().size(), 3u);
   for (int s = 0; s < 1500; ++s) whole->step(), resumed->step();
@@ -134,20 +134,21 @@ TEST(Checkpoint, TruncatedCheckpointIsRefusedNotHalfRead) {
   const std::string path = temp_path("demcal_checkpoint_truncated_");
   ASSERT_FALSE(sim->save_checkpoint(path).has_value());
   std::filesystem::resize_file(path, std::filesystem::file_size(path) - 40);
-  ParameterError error;
-  EXPECT_EQ(Simulation::resume(path, impact_options(), &error), nullptr);
-  EXPECT_EQ(error.message(), "checkpoint: checkpoint " + path + ": truncated or corrupt");
+  const auto resumed = Simulation::resume(path, impact_options());
+  ASSERT_FALSE(resumed.ok());
+  EXPECT_EQ(resumed.error().message(), "checkpoint: checkpoint " + path + ": truncated or corrupt");
   std::filesystem::remove(path);
 }
 
 TEST(Checkpoint, AFileThatIsNotACheckpointIsRefusedByName) {
   const std::string path = temp_path("demcal_not_a_checkpoint_");
   std::ofstream(path) << "hello";
-  ParameterError error;
-  EXPECT_EQ(Simulation::resume(path, impact_options(), &error), nullptr);
-  EXPECT_EQ(error.message(), "checkpoint: checkpoint " + path + ": not a demcal checkpoint");
+  const auto resumed = Simulation::resume(path, impact_options());
+  ASSERT_FALSE(resumed.ok());
+  EXPECT_EQ(resumed.error().message(), "checkpoint: checkpoint " + path + ": not a demcal checkpoint");
   std::filesystem::remove(path);
 }
+
 
 }  // namespace
 }  // namespace demcal::solver

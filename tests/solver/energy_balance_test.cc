@@ -25,9 +25,9 @@ TEST(EnergyBalance, UndampedElasticBlockConservesEnergyOver1e5Steps) {
   // Verlet's energy error oscillates with amplitude ~ (omega dt)^2 without drifting; at 0.1 of
   // the stability limit it is 4x smaller than at the default 0.2 (2.7e-4 for this block).
   o.time_step_safety = 0.1;
-  ParameterError error;
-  auto sim = Simulation::create(std::move(p), o, &error);
-  ASSERT_NE(sim, nullptr) << error.message();
+  auto created = Simulation::create(std::move(p), o);
+  ASSERT_TRUE(created.ok()) << created.error().message();
+  auto sim = std::move(created).value();
   // A smooth bending and stretching velocity field (the block's low modes).
   Particles& q = sim->mutable_particles();
   for (std::size_t i = 0; i < q.size(); ++i) {
@@ -58,9 +58,9 @@ TEST(EnergyBalance, PlasticDampedTensionBooksEveryJoule) {
   SimulationOptions o;
   o.rods.rod_damping = 0.05;
   o.heat.taylor_quinney = 0.9;
-  ParameterError error;
-  auto sim = Simulation::create(std::move(p), o, &error);
-  ASSERT_NE(sim, nullptr) << error.message();
+  auto created = Simulation::create(std::move(p), o);
+  ASSERT_TRUE(created.ok()) << created.error().message();
+  auto sim = std::move(created).value();
   const ParticleGroup bottom = sim->select([](double, double, double z) { return z < 0.1 * kA; });
   const ParticleGroup top = sim->select([&](double, double, double z) { return z > lz - 0.1 * kA; });
   sim->fix(bottom);
@@ -94,9 +94,9 @@ TEST(EnergyBalance, BrokenRodsKeepTheirEnergyInTheBook) {
   o.rods.yield_strain = 0.01;
   o.rods.max_strain = 0.02;
   o.heat.enabled = false;
-  ParameterError error;
-  auto sim = Simulation::create(std::move(p), o, &error);
-  ASSERT_NE(sim, nullptr) << error.message();
+  auto created = Simulation::create(std::move(p), o);
+  ASSERT_TRUE(created.ok()) << created.error().message();
+  auto sim = std::move(created).value();
   ASSERT_EQ(sim->rods().size(), 1u);
   sim->fix(ParticleGroup{0});
   sim->prescribe_velocity(ParticleGroup{1}, {0.5, 0, 0});

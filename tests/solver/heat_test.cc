@@ -24,9 +24,9 @@ TEST(Heat, SemiInfiniteBarFollowsErfcWithTheChainsDiffusivity) {
   const int n = 80;
   for (int i = 0; i < n; ++i) p.add(2 * kR * i, 0, 0, kR, 1, 0, 0);
   SimulationOptions o = heat_only();
-  ParameterError error;
-  auto sim = Simulation::create(std::move(p), o, &error);
-  ASSERT_NE(sim, nullptr) << error.message();
+  auto created = Simulation::create(std::move(p), o);
+  ASSERT_TRUE(created.ok()) << created.error().message();
+  auto sim = std::move(created).value();
   ASSERT_EQ(sim->rods().size(), static_cast<std::size_t>(n - 1));
   const double ts = 400, t0 = 300;
   sim->hold_temperature(ParticleGroup{0}, ts);
@@ -56,9 +56,9 @@ TEST(Heat, TwoParticlesEquilibrateExponentially) {
   p.add(2 * kR, 0, 0, kR, 1, 0, 0);
   SimulationOptions o = heat_only();
   o.heat.time_step_safety = 0.01;  // forward Euler close to the exact exponential
-  ParameterError error;
-  auto sim = Simulation::create(std::move(p), o, &error);
-  ASSERT_NE(sim, nullptr) << error.message();
+  auto created = Simulation::create(std::move(p), o);
+  ASSERT_TRUE(created.ok()) << created.error().message();
+  auto sim = std::move(created).value();
   sim->mutable_particles().temperature[0] = 400;
   const Particles& q = sim->particles();
   const double g = o.material.conductivity / o.conductivity_factor * std::numbers::pi * kR * kR / (2 * kR);
@@ -74,9 +74,9 @@ TEST(Heat, IsolatedBlockConservesHeatToRoundOff) {
   Particles p;
   const double a = fcc_lattice_constant(kR);
   add_fcc_block(p, {.radius = kR, .size_x = 3 * a, .size_y = 3 * a, .size_z = 3 * a});
-  ParameterError error;
-  auto sim = Simulation::create(std::move(p), heat_only(), &error);
-  ASSERT_NE(sim, nullptr) << error.message();
+  auto created = Simulation::create(std::move(p), heat_only());
+  ASSERT_TRUE(created.ok()) << created.error().message();
+  auto sim = std::move(created).value();
   Particles& q = sim->mutable_particles();
   std::uint64_t state = 12345;
   for (double& t : q.temperature) {
@@ -107,9 +107,9 @@ TEST(Heat, FccBulkConductivityIsTheHandbookValue) {
   const double lz = 10 * a;
   add_fcc_block(p, {.radius = kR, .size_x = 3 * a, .size_y = 3 * a, .size_z = lz});
   SimulationOptions o = heat_only();
-  ParameterError error;
-  auto sim = Simulation::create(std::move(p), o, &error);
-  ASSERT_NE(sim, nullptr) << error.message();
+  auto created = Simulation::create(std::move(p), o);
+  ASSERT_TRUE(created.ok()) << created.error().message();
+  auto sim = std::move(created).value();
   const ParticleGroup cold = sim->select([](double, double, double z) { return z < 0.1 * 1.2e-3; });
   const ParticleGroup hot = sim->select([&](double, double, double z) { return z > lz - 0.1e-3; });
   sim->hold_temperature(cold, 300);

@@ -48,9 +48,9 @@ Impact collide(double speed, double restitution, double dt) {
   Particles p = steel_pair(speed);
   SimulationOptions o = steel_options(dt);
   o.contact.restitution = restitution;
-  ParameterError error;
-  auto sim = Simulation::create(std::move(p), o, &error);
-  EXPECT_NE(sim, nullptr) << error.message();
+  auto created = Simulation::create(std::move(p), o);
+  EXPECT_TRUE(created.ok()) << created.error().message();
+  auto sim = created ? std::move(created).value() : nullptr;
   if (!sim) return {};
   EXPECT_EQ(sim->rods().size(), 0u);
   const Particles& q = sim->particles();
@@ -143,9 +143,9 @@ SpinningImpact spinning_impact(double mu_r, double spin) {
   p.wz[0] = spin, p.wz[1] = -spin;
   SimulationOptions o = steel_options(1e-9);
   o.contact.sphere_rolling_friction = mu_r;
-  ParameterError error;
-  auto sim = Simulation::create(std::move(p), o, &error);
-  EXPECT_NE(sim, nullptr) << error.message();
+  auto created = Simulation::create(std::move(p), o);
+  EXPECT_TRUE(created.ok()) << created.error().message();
+  auto sim = created ? std::move(created).value() : nullptr;
   if (!sim) return {};
   const Particles& q = sim->particles();
   const double rotational0 = sim->energy().rotational;

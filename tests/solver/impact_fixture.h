@@ -30,9 +30,9 @@ inline std::unique_ptr<Simulation> impact_block(const SimulationOptions& options
   const std::size_t target = p.size();
   add_fcc_block(p, {.radius = r, .size_x = a, .size_y = a, .size_z = a, .origin_x = a, .origin_y = a,
                     .origin_z = 4 * a + 2.2 * r});
-  ParameterError error;
-  auto sim = Simulation::create(std::move(p), options, &error);
-  EXPECT_NE(sim, nullptr) << error.message();
+  auto created = Simulation::create(std::move(p), options);
+  EXPECT_TRUE(created.ok()) << created.error().message();
+  auto sim = created ? std::move(created).value() : nullptr;
   if (sim == nullptr) return sim;
   ParticleGroup cluster;
   for (std::uint32_t i = static_cast<std::uint32_t>(target); i < sim->particles().size(); ++i) cluster.push_back(i);

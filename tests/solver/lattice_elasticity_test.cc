@@ -60,9 +60,9 @@ SimulationOptions elastic_options() {
 std::array<double, 9> affine_stress(double exx, double eyy, double ezz) {
   Particles p;
   add_fcc_block(p, {.radius = kR, .size_x = 5 * kA, .size_y = 5 * kA, .size_z = 5 * kA});
-  ParameterError error;
-  auto sim = Simulation::create(std::move(p), elastic_options(), &error);
-  EXPECT_NE(sim, nullptr) << error.message();
+  auto created = Simulation::create(std::move(p), elastic_options());
+  EXPECT_TRUE(created.ok()) << created.error().message();
+  auto sim = created ? std::move(created).value() : nullptr;
   Particles& q = sim->mutable_particles();
   for (std::size_t i = 0; i < q.size(); ++i) q.x[i] *= 1 + exx, q.y[i] *= 1 + eyy, q.z[i] *= 1 + ezz;
   const ParticleGroup interior = sim->select([](double x, double y, double z) {

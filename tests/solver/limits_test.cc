@@ -10,13 +10,13 @@
 namespace demcal::solver {
 namespace {
 
-std::variant<ScenarioOutput, ScenarioError> run(const std::string& name, const ParameterSet& given) {
+ScenarioResult run(const std::string& name, const ParameterSet& given) {
   const ScenarioEntry* entry = ScenarioRegistry::builtin().find(name);
   EXPECT_NE(entry, nullptr);
   auto scenario = entry->factory();
   auto resolved = resolve_parameters(*scenario, "quick", given);
-  if (auto* e = std::get_if<ScenarioError>(&resolved)) return *e;
-  return scenario->run(std::get<ParameterSet>(resolved), RunContext{});
+  if (!resolved) return resolved.error();
+  return scenario->run(resolved.value(), RunContext{});
 }
 
 class EveryScenarioLimit : public ::testing::TestWithParam<std::string> {};
@@ -46,8 +46,8 @@ TEST_P(EveryScenarioLimit, TooManyParticlesAreRefusedByNameWithoutRunningOutOfMe
   auto r = run(GetParam(), {{"particle_radius", 1e-6}, {"workpiece_length", 0.1}, {"workpiece_height", 0.1},
                             {"workpiece_width", 0.1}});
   if (!sanitized) setrlimit(RLIMIT_AS, &old);
-  ASSERT_TRUE(std::holds_alternative<ScenarioError>(r));
-  const ScenarioError& e = std::get<ScenarioError>(r);
+  ASSERT_TRUE(!r.ok());
+  const ScenarioError& e = r.error();
   EXPECT_EQ(e.kind, ScenarioError::Kind::kRefusedParameters) << e.message;
   EXPECT_NE(e.message.find("more than the limit " + std::to_string(kMaxParticles)), std::string::npos) << e.message;
   EXPECT_NE(e.message.find("particle_radius"), std::string::npos) << e.message;
@@ -61,8 +61,8 @@ TEST(StepLimit, ARunOfMoreThanTheStepLimitIsRefusedBeforeItStarts) {
   // to run for 10 s: some 1e11 steps.
   auto r = run("tensile", {{"particle_radius", 3e-6}, {"workpiece_length", 2e-4}, {"workpiece_height", 1e-4},
                            {"workpiece_width", 1e-4}, {"end_time", 10.0}});
-  ASSERT_TRUE(std::holds_alternative<ScenarioError>(r));
-  const ScenarioError& e = std::get<ScenarioError>(r);
+  ASSERT_TRUE(!r.ok());
+  const ScenarioError& e = r.error();
   EXPECT_EQ(e.kind, ScenarioError::Kind::kRefusedParameters) << e.message;
   EXPECT_NE(e.message.find("more than the limit " + std::to_string(kMaxSteps)), std::string::npos) << e.message;
 }

@@ -169,8 +169,9 @@ TEST(MeshContacts, RakeFacePushesAlongItsNormal) {
   CuttingToolSpec spec;
   spec.rake_angle = 8, spec.clearance_angle = 4, spec.edge_radius = 20e-6;
   spec.rake_face_length = spec.flank_face_length = 5e-3, spec.half_width = 5e-3;
-  Mesh tool;
-  ASSERT_FALSE(make_cutting_tool(spec, &tool).has_value());
+  auto made = make_cutting_tool(spec);
+  ASSERT_TRUE(made.ok()) << made.error().message();
+  Mesh tool = std::move(made).value();
   World w;
   w.bodies.push_back(StaticBody(std::move(tool)));
   const double a = 8 * std::numbers::pi / 180;
@@ -194,8 +195,9 @@ TEST(MeshContacts, SphereOnSpringSupportedToolKeepsTotalEnergy) {
   m.axis = {0, 1, 0}, m.stiffness = 50.0, m.inertia = 2e-7, m.coupling_steps = 10;
   CuttingToolSpec spec;
   spec.rake_face_length = spec.flank_face_length = 5e-3, spec.half_width = 5e-3;
-  Mesh tool;
-  ASSERT_FALSE(make_cutting_tool(spec, &tool).has_value());
+  auto made = make_cutting_tool(spec);
+  ASSERT_TRUE(made.ok()) << made.error().message();
+  Mesh tool = std::move(made).value();
   w.bodies.push_back(RigidBody::pivoting(std::move(tool), Vector3d::Zero(), Eigen::Matrix3d::Identity(), m));
   ASSERT_FALSE(w.bodies[0].validate().has_value());
   const double a = 8 * std::numbers::pi / 180;
@@ -231,8 +233,9 @@ TEST(MeshContacts, ReactionOnTheBodyIsMinusTheForceOnTheParticles) {
   w.law.friction = 0.4;
   const Eigen::Matrix3d rot = Eigen::AngleAxisd(0.3, Vector3d(1, 2, 3).normalized()).toRotationMatrix();
   w.bodies.push_back(StaticBody(make_box({0.01, 0.01, 0.01}), {0.001, 0.002, 0.003}, rot));
-  Mesh cyl;
-  ASSERT_FALSE(make_cylinder(0.005, 0.01, 24, &cyl).has_value());
+  auto made = make_cylinder(0.005, 0.01, 24);
+  ASSERT_TRUE(made.ok()) << made.error().message();
+  Mesh cyl = std::move(made).value();
   w.bodies.push_back(StaticBody(std::move(cyl), {0.0, 0.0, 0.03}));
   // Particles sprinkled over the box's surface and the cylinder, moving and spinning.
   unsigned state = 7;
@@ -261,8 +264,9 @@ TEST(MeshContacts, ContactLoadsSplitByFaceAddUpToTheBodysForce) {
   // results use to name the force on one face of a tool, loses nothing: it sums to body.force.
   World w;
   w.law.friction = 0.4;
-  Mesh cyl;
-  ASSERT_FALSE(make_cylinder(0.005, 0.01, 24, &cyl).has_value());
+  auto made = make_cylinder(0.005, 0.01, 24);
+  ASSERT_TRUE(made.ok()) << made.error().message();
+  Mesh cyl = std::move(made).value();
   w.bodies.push_back(StaticBody(std::move(cyl)));
   unsigned state = 11;
   auto u = [&state] { state = state * 1664525u + 1013904223u; return (state >> 8) / double(1 << 24) - 0.5; };

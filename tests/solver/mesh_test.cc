@@ -60,8 +60,9 @@ TEST(Mesh, RectangleFacesPlusZ) {
 }
 
 TEST(Mesh, CylinderPrismHasTheInscribedPolygonsVolume) {
-  Mesh c;
-  ASSERT_FALSE(make_cylinder(2e-3, 5e-3, 32, &c).has_value());
+  auto made = make_cylinder(2e-3, 5e-3, 32);
+  ASSERT_TRUE(made.ok()) << made.error().message();
+  Mesh c = std::move(made).value();
   EXPECT_TRUE(IsClosedAndConsistent(c));
   EXPECT_TRUE(NormalsPointAwayFromCentroid(c));
   const double polygon_area = 0.5 * 32 * 4e-6 * std::sin(2 * std::numbers::pi / 32);
@@ -70,15 +71,13 @@ TEST(Mesh, CylinderPrismHasTheInscribedPolygonsVolume) {
 }
 
 TEST(Mesh, RefusesBadCylinderAndNonConvexProfile) {
-  Mesh m;
-  auto e = make_cylinder(-1.0, 1.0, 16, &m);
-  ASSERT_TRUE(e.has_value());
-  EXPECT_EQ(e->names, std::vector<std::string>{"radius"});
-  e = make_prism({{0, 0}, {1, 0}, {0.2, 0.2}, {0, 1}}, 1.0, &m);  // dent at (0.2, 0.2)
-  ASSERT_TRUE(e.has_value());
-  EXPECT_EQ(e->names, std::vector<std::string>{"profile"});
-  e = make_prism({{0, 0}, {0, 1}, {1, 0}}, 1.0, &m);  // clockwise
-  EXPECT_TRUE(e.has_value());
+  const auto negative = make_cylinder(-1.0, 1.0, 16);
+  ASSERT_FALSE(negative.ok());
+  EXPECT_EQ(negative.error().names, std::vector<std::string>{"radius"});
+  const auto dented = make_prism({{0, 0}, {1, 0}, {0.2, 0.2}, {0, 1}}, 1.0);  // dent at (0.2, 0.2)
+  ASSERT_FALSE(dented.ok());
+  EXPECT_EQ(dented.error().names, std::vector<std::string>{"profile"});
+  EXPECT_FALSE(make_prism({{0, 0}, {0, 1}, {1, 0}}, 1.0).ok());  // clockwise
 }
 
 // The rake face's outward normal is (cos a, 0, sin a) and the flank's (-sin g, 0, -cos g):
@@ -86,8 +85,9 @@ TEST(Mesh, RefusesBadCylinderAndNonConvexProfile) {
 TEST(Mesh, CuttingToolFacesCarryTheRakeAndClearanceAngles) {
   CuttingToolSpec spec;
   spec.rake_angle = 8, spec.clearance_angle = 4;
-  Mesh tool;
-  ASSERT_FALSE(make_cutting_tool(spec, &tool).has_value());
+  auto made = make_cutting_tool(spec);
+  ASSERT_TRUE(made.ok()) << made.error().message();
+  Mesh tool = std::move(made).value();
   EXPECT_TRUE(IsClosedAndConsistent(tool));
   EXPECT_TRUE(NormalsPointAwayFromCentroid(tool));
   const double a = 8 * std::numbers::pi / 180, g = 4 * std::numbers::pi / 180;
@@ -117,8 +117,9 @@ TEST(Mesh, RoundedCuttingEdgeIsTangentToBothFaces) {
   CuttingToolSpec spec;
   spec.edge_radius = 20e-6;
   spec.edge_segments = 64;
-  Mesh tool;
-  ASSERT_FALSE(make_cutting_tool(spec, &tool).has_value());
+  auto made = make_cutting_tool(spec);
+  ASSERT_TRUE(made.ok()) << made.error().message();
+  Mesh tool = std::move(made).value();
   EXPECT_TRUE(IsClosedAndConsistent(tool));
   // The lowest vertex lies on the arc, at most r(1 - cos(dphi/2)) above the true lowest point.
   const Vector3d low = cutting_tool_lowest_point(spec);
@@ -133,8 +134,9 @@ TEST(Mesh, RoundedCuttingEdgeIsTangentToBothFaces) {
 }
 
 TEST(Mesh, StrikerWedgeHasItsEdgeAtTheOriginAndFacesAtTheIncludedAngle) {
-  Mesh w;
-  ASSERT_FALSE(make_rounded_wedge(2e-3, 30.0, 10e-3, 5e-3, 16, &w).has_value());
+  auto made = make_rounded_wedge(2e-3, 30.0, 10e-3, 5e-3, 16);
+  ASSERT_TRUE(made.ok()) << made.error().message();
+  Mesh w = std::move(made).value();
   EXPECT_TRUE(IsClosedAndConsistent(w));
   EXPECT_TRUE(NormalsPointAwayFromCentroid(w));
   EXPECT_NEAR(w.lower().z(), 0.0, 1e-18);  // 16 facets: a vertex sits at the bottom of the arc
@@ -146,25 +148,25 @@ TEST(Mesh, StrikerWedgeHasItsEdgeAtTheOriginAndFacesAtTheIncludedAngle) {
     faces += (n - Vector3d(-std::cos(h), 0, -std::sin(h))).norm() < 1e-12;
   }
   EXPECT_EQ(faces, 4);
-  EXPECT_TRUE(make_rounded_wedge(2e-3, 30.0, 1e-5, 5e-3, 16, &w).has_value());  // height inside the arc
+  EXPECT_FALSE(make_rounded_wedge(2e-3, 30.0, 1e-5, 5e-3, 16).ok());  // height inside the arc
 }
 
 TEST(Mesh, CuttingToolRefusesRakeOfNinetyDegrees) {
   CuttingToolSpec spec;
   spec.rake_angle = 90;
-  Mesh tool;
-  auto e = make_cutting_tool(spec, &tool);
-  ASSERT_TRUE(e.has_value());
-  EXPECT_EQ(e->names, std::vector<std::string>{"rake_angle"});
+  const auto ninety = make_cutting_tool(spec);
+  ASSERT_FALSE(ninety.ok());
+  EXPECT_EQ(ninety.error().names, std::vector<std::string>{"rake_angle"});
   spec.rake_angle = 60, spec.clearance_angle = 35;
-  e = make_cutting_tool(spec, &tool);
-  ASSERT_TRUE(e.has_value());
-  EXPECT_EQ(e->names, (std::vector<std::string>{"rake_angle", "clearance_angle"}));
+  const auto no_wedge = make_cutting_tool(spec);
+  ASSERT_FALSE(no_wedge.ok());
+  EXPECT_EQ(no_wedge.error().names, (std::vector<std::string>{"rake_angle", "clearance_angle"}));
 }
 
 TEST(Mesh, CandidatesIncludeEveryTriangleWhoseBoxOverlapsTheQuery) {
-  Mesh c;
-  ASSERT_FALSE(make_cylinder(1.0, 3.0, 48, &c).has_value());
+  auto made = make_cylinder(1.0, 3.0, 48);
+  ASSERT_TRUE(made.ok()) << made.error().message();
+  Mesh c = std::move(made).value();
   std::vector<int> got;
   for (int q = 0; q < 50; ++q) {
     const Vector3d centre(std::cos(q) * 1.1, 0.13 * q - 3.2, std::sin(1.7 * q) * 0.9);

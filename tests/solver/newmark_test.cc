@@ -41,10 +41,10 @@ Column vibrating_column(const SimulationOptions& o, double speed) {
   const double a = fcc_lattice_constant(kR);
   Particles p;
   add_fcc_block(p, {.radius = kR, .size_x = 2 * a, .size_y = 2 * a, .size_z = 40 * a});
-  ParameterError error;
   Column c;
-  c.sim = Simulation::create(std::move(p), o, &error);
-  EXPECT_NE(c.sim, nullptr) << error.message();
+  auto created = Simulation::create(std::move(p), o);
+  EXPECT_TRUE(created.ok()) << created.error().message();
+  c.sim = created ? std::move(created).value() : nullptr;
   if (!c.sim) return c;
   double z_max = 0;
   for (double z : c.sim->particles().z) z_max = std::max(z_max, z);

@@ -35,9 +35,9 @@ double MaxPairOverlap(const InflatedPacking& p) {
 
 TEST(InflatedPacking, MonodisperseReachesRandomClosePackingWithoutOverlap) {
   const auto start = std::chrono::steady_clock::now();
-  InflatedPacking p;
-  const auto err = make_inflated_packing(Cube(0.0, 42), &p);
-  ASSERT_FALSE(err.has_value()) << err->message();
+  const auto made = make_inflated_packing(Cube(0.0, 42));
+  ASSERT_TRUE(made.ok()) << made.error().message();
+  const InflatedPacking& p = *made;
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::cout << "[ figure ] mono 2000: fraction " << p.packing_fraction << ", coordination " << p.coordination
             << ", rattlers " << p.rattler_fraction << ", pressure/E " << p.wall_pressure << ", max overlap/r "
@@ -64,23 +64,26 @@ TEST(InflatedPacking, MonodisperseReachesRandomClosePackingWithoutOverlap) {
 TEST(InflatedPacking, SameSeedSameBitsOtherSeedOtherPacking) {
   InflatedPackingOptions o = Cube(0.2, 7);
   o.count = 500;
-  InflatedPacking a, b, c;
-  ASSERT_FALSE(make_inflated_packing(o, &a).has_value());
-  ASSERT_FALSE(make_inflated_packing(o, &b).has_value());
+  const auto made_a = make_inflated_packing(o), made_b = make_inflated_packing(o);
+  ASSERT_TRUE(made_a.ok() && made_b.ok());
+  const InflatedPacking &a = *made_a, &b = *made_b;
   EXPECT_EQ(a.x, b.x);
   EXPECT_EQ(a.y, b.y);
   EXPECT_EQ(a.z, b.z);
   EXPECT_EQ(a.radius, b.radius);
   o.seed = 8;
-  ASSERT_FALSE(make_inflated_packing(o, &c).has_value());
+  const auto made_c = make_inflated_packing(o);
+  ASSERT_TRUE(made_c.ok());
+  const InflatedPacking& c = *made_c;
   EXPECT_NE(a.x, c.x);
 }
 
 TEST(InflatedPacking, PolydisperseRadiiKeepTheirSpread) {
   InflatedPackingOptions o = Cube(0.3, 3);
   o.count = 800;
-  InflatedPacking p;
-  ASSERT_FALSE(make_inflated_packing(o, &p).has_value());
+  const auto made = make_inflated_packing(o);
+  ASSERT_TRUE(made.ok());
+  const InflatedPacking& p = *made;
   const auto [lo, hi] = std::minmax_element(p.radius.begin(), p.radius.end());
   const double mean = 0.4e-3 * p.radius_scale;
   EXPECT_GE(*lo, mean * 0.7 * (1 - 1e-12));
@@ -94,10 +97,9 @@ TEST(InflatedPacking, PolydisperseRadiiKeepTheirSpread) {
 TEST(InflatedPacking, RefusesParticlesLargerThanTheBox) {
   InflatedPackingOptions o = Cube(0.0, 1);
   o.mean_radius = 6e-3;
-  InflatedPacking p;
-  const auto e = make_inflated_packing(o, &p);
-  ASSERT_TRUE(e.has_value());
-  EXPECT_EQ(e->names.front(), "mean_radius");
+  const auto made = make_inflated_packing(o);
+  ASSERT_FALSE(made.ok());
+  EXPECT_EQ(made.error().names.front(), "mean_radius");
 }
 
 }  // namespace

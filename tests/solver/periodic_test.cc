@@ -64,9 +64,9 @@ TEST(PeriodicY, EveryParticleAwayFromTheFreeFacesHasTwelveRods) {
 // Virial stress after the affine strain eps_xx = exx (rods joined in the unstrained lattice,
 // then every x scaled), over the particles away from the free x and z faces, all y.
 std::array<double, 9> affine_stress(double exx, double period) {
-  ParameterError error;
-  auto sim = Simulation::create(periodic_block(), elastic_options(period), &error);
-  EXPECT_NE(sim, nullptr) << error.message();
+  auto created = Simulation::create(periodic_block(), elastic_options(period));
+  EXPECT_TRUE(created.ok()) << created.error().message();
+  auto sim = created ? std::move(created).value() : nullptr;
   if (sim == nullptr) return {};
   Particles& q = sim->mutable_particles();
   for (std::size_t i = 0; i < q.size(); ++i) q.x[i] *= 1 + exx;
@@ -102,9 +102,9 @@ TEST(PeriodicY, ABondAcrossTheBoundaryHoldsWhileItsParticleCrossesIt) {
   p.vy[1] = 0.5;
   SimulationOptions o = elastic_options(period);
   o.time_step_safety = 0.05;
-  ParameterError error;
-  auto sim = Simulation::create(std::move(p), o, &error);
-  ASSERT_NE(sim, nullptr) << error.message();
+  auto created = Simulation::create(std::move(p), o);
+  ASSERT_TRUE(created.ok()) << created.error().message();
+  auto sim = std::move(created).value();
   ASSERT_EQ(sim->rods().size(), 1u);
   const double e0 = sim->energy().stored();
   double y_max = 0, strain_max = 0;
@@ -134,9 +134,9 @@ TEST(PeriodicY, UnbondedSpheresCollideThroughTheBoundary) {
   p.add(0, 1.5 * kR, 0, kR, 1, 0, 293.15);
   p.vy[0] = 1.0;
   SimulationOptions o = elastic_options(period);
-  ParameterError error;
-  auto sim = Simulation::create(std::move(p), o, &error);
-  ASSERT_NE(sim, nullptr) << error.message();
+  auto created = Simulation::create(std::move(p), o);
+  ASSERT_TRUE(created.ok()) << created.error().message();
+  auto sim = std::move(created).value();
   ASSERT_EQ(sim->rods().size(), 0u);
   while (sim->time() < 3 * kR / 1.0) sim->step();
   EXPECT_NEAR(sim->particles().vy[1], 1.0, 1e-3);
@@ -147,9 +147,9 @@ TEST(PeriodicY, UnbondedSpheresCollideThroughTheBoundary) {
 TEST(PeriodicY, APeriodShorterThanTwiceTheCutoffIsRefused) {
   Particles p;
   p.add(0, 0, 0, kR, 1, 0, 293.15);
-  ParameterError error;
-  EXPECT_EQ(Simulation::create(std::move(p), elastic_options(3 * kR), &error), nullptr);
-  EXPECT_EQ(error.names, std::vector<std::string>{"periodic_y"});
+  const auto created = Simulation::create(std::move(p), elastic_options(3 * kR));
+  ASSERT_FALSE(created.ok());
+  EXPECT_EQ(created.error().names, std::vector<std::string>{"periodic_y"});
 }
 
 }  // namespace

@@ -11,11 +11,11 @@
 namespace demcal::solver {
 namespace {
 
-std::variant<ScenarioOutput, ScenarioError> run_charpy(const std::string& preset, const ParameterSet& given) {
+ScenarioResult run_charpy(const std::string& preset, const ParameterSet& given) {
   auto scenario = ScenarioRegistry::builtin().find("charpy")->factory();
   auto resolved = resolve_parameters(*scenario, preset, given);
-  if (auto* e = std::get_if<ScenarioError>(&resolved)) return *e;
-  return scenario->run(std::get<ParameterSet>(resolved), RunContext{});
+  if (!resolved) return resolved.error();
+  return scenario->run(resolved.value(), RunContext{});
 }
 
 double scalar(const ScenarioOutput& out, const std::string& name) {
@@ -37,12 +37,12 @@ ParameterSet chapters_rods(ParameterSet given) {
   return given;
 }
 
-ScenarioOutput output(const std::variant<ScenarioOutput, ScenarioError>& r) {
-  if (auto* e = std::get_if<ScenarioError>(&r)) {
-    ADD_FAILURE() << e->message;
+ScenarioOutput output(const ScenarioResult& r) {
+  if (!r.ok()) {
+    ADD_FAILURE() << r.error().message;
     return {};
   }
-  return std::get<ScenarioOutput>(r);
+  return r.value();
 }
 
 TEST(CharpyScenario, PresetBarBreaksAndItsEnergyRisesWithMaxStrainAsInFig1413) {
@@ -118,8 +118,8 @@ TEST(CharpyScenario, MaxStrainRadiusMakesTheAbsorbedEnergyIndependentOfTheSphere
 
 TEST(CharpyScenario, AScaledRuptureStrainBelowYieldIsRefusedNamingTheScaling) {
   const auto r = run_charpy("quick", {{"max_strain", 0.004}, {"max_strain_radius", 0.1e-3}});
-  ASSERT_TRUE(std::holds_alternative<ScenarioError>(r));
-  const std::string& message = std::get<ScenarioError>(r).message;
+  ASSERT_TRUE(!r.ok());
+  const std::string& message = r.error().message;
   for (const char* name : {"max_strain", "max_strain_radius", "particle_radius", "yield_strain"}) {
     EXPECT_NE(message.find(name), std::string::npos) << name << " in: " << message;
   }
@@ -149,8 +149,8 @@ TEST(CharpyScenario, InflatedSpecimenAbsorbsEnergyAndClosesItsBooks) {
 
 TEST(CharpyScenario, ParticlesTooLargeForTheNotchAreRefusedNamingBoth) {
   const auto r = run_charpy("quick", {{"particle_radius", 1.5e-3}});
-  ASSERT_TRUE(std::holds_alternative<ScenarioError>(r));
-  const auto& e = std::get<ScenarioError>(r);
+  ASSERT_TRUE(!r.ok());
+  const auto& e = r.error();
   EXPECT_EQ(e.kind, ScenarioError::Kind::kRefusedParameters);
   EXPECT_EQ(e.parameters, (std::vector<std::string>{"particle_radius", "notch_depth"}));
   EXPECT_EQ(e.message.rfind("particle_radius, notch_depth: particle_radius = 0.0015 is too large", 0), 0u) << e.message;
@@ -158,11 +158,11 @@ TEST(CharpyScenario, ParticlesTooLargeForTheNotchAreRefusedNamingBoth) {
 
 TEST(CharpyScenario, NotchDeeperThanHalfTheBarAndSpanWiderThanTheBarAreRefused) {
   const auto deep = run_charpy("quick", {{"notch_depth", 6e-3}});
-  ASSERT_TRUE(std::holds_alternative<ScenarioError>(deep));
-  EXPECT_EQ(std::get<ScenarioError>(deep).parameters, (std::vector<std::string>{"notch_depth", "workpiece_height"}));
+  ASSERT_TRUE(!deep.ok());
+  EXPECT_EQ(deep.error().parameters, (std::vector<std::string>{"notch_depth", "workpiece_height"}));
   const auto wide = run_charpy("quick", {{"span", 0.06}});
-  ASSERT_TRUE(std::holds_alternative<ScenarioError>(wide));
-  EXPECT_EQ(std::get<ScenarioError>(wide).parameters, (std::vector<std::string>{"span", "workpiece_length"}));
+  ASSERT_TRUE(!wide.ok());
+  EXPECT_EQ(wide.error().parameters, (std::vector<std::string>{"span", "workpiece_length"}));
 }
 
 }  // namespace

@@ -76,8 +76,8 @@ TEST_P(EveryScenario, HasQuickAndPaperPresetsThatResolve) {
   const auto scenario = make();
   for (const char* preset : {"quick", "paper"}) {
     const auto resolved = resolve_parameters(*scenario, preset, {});
-    EXPECT_TRUE(std::holds_alternative<ParameterSet>(resolved))
-        << preset << ": " << std::get<ScenarioError>(resolved).message;
+    EXPECT_TRUE(resolved.ok())
+        << preset << ": " << resolved.error().message;
   }
 }
 
@@ -87,8 +87,8 @@ TEST_P(EveryScenario, ItsPresetsAndDefaultsPassTheChecksBeforeARun) {
   for (const auto& [name, values] : scenario->presets()) presets.push_back(name);
   for (const std::string& preset : presets) {
     const auto resolved = resolve_parameters(*scenario, preset, {});
-    ASSERT_TRUE(std::holds_alternative<ParameterSet>(resolved)) << preset;
-    const auto refusal = scenario->check(std::get<ParameterSet>(resolved));
+    ASSERT_TRUE(resolved.ok()) << preset;
+    const auto refusal = scenario->check(resolved.value());
     EXPECT_FALSE(refusal.has_value()) << preset << ": " << refusal->message;
   }
 }
@@ -111,15 +111,15 @@ TEST_P(EveryScenario, ChecksBeforeARunAsTheRunItselfRefuses) {
   }
   for (const ParameterSet& given : cases) {
     const auto resolved = resolve_parameters(*scenario, "quick", given);
-    ASSERT_TRUE(std::holds_alternative<ParameterSet>(resolved));
-    const ParameterSet& set = std::get<ParameterSet>(resolved);
+    ASSERT_TRUE(resolved.ok());
+    const ParameterSet& set = resolved.value();
     const auto refusal = scenario->check(set);
     ASSERT_TRUE(refusal.has_value()) << given.begin()->first;
     const ScenarioResult ran = scenario->run(set, RunContext{});
-    ASSERT_TRUE(std::holds_alternative<ScenarioError>(ran)) << given.begin()->first;
-    EXPECT_EQ(std::get<ScenarioError>(ran).kind, ScenarioError::Kind::kRefusedParameters);
-    EXPECT_EQ(refusal->message, std::get<ScenarioError>(ran).message);
-    EXPECT_EQ(refusal->parameters, std::get<ScenarioError>(ran).parameters);
+    ASSERT_TRUE(!ran.ok()) << given.begin()->first;
+    EXPECT_EQ(ran.error().kind, ScenarioError::Kind::kRefusedParameters);
+    EXPECT_EQ(refusal->message, ran.error().message);
+    EXPECT_EQ(refusal->parameters, ran.error().parameters);
   }
 }
 
@@ -130,8 +130,8 @@ TEST_P(EveryScenario, RefusesEveryOutOfRangeNumberByName) {
     const double above = spec.max + std::abs(spec.max) + 1;
     // run() re-checks its input, so a caller that skipped resolve_parameters is refused too.
     const ScenarioResult result = scenario->run({{spec.name, above}}, RunContext{});
-    ASSERT_TRUE(std::holds_alternative<ScenarioError>(result)) << spec.name;
-    const auto& error = std::get<ScenarioError>(result);
+    ASSERT_TRUE(!result.ok()) << spec.name;
+    const auto& error = result.error();
     EXPECT_EQ(error.kind, ScenarioError::Kind::kRefusedParameters) << spec.name;
     EXPECT_EQ(error.parameters, std::vector<std::string>{spec.name});
     EXPECT_EQ(error.message.rfind(spec.name + ": ", 0), 0u) << error.message;
@@ -141,11 +141,11 @@ TEST_P(EveryScenario, RefusesEveryOutOfRangeNumberByName) {
 TEST_P(EveryScenario, RunsItsQuickPresetClosesItsEnergyBookAndRepeatsBitForBit) {
   const auto scenario = make();
   const auto resolved = resolve_parameters(*scenario, "quick", {});
-  ASSERT_TRUE(std::holds_alternative<ParameterSet>(resolved));
-  const ParameterSet& parameters = std::get<ParameterSet>(resolved);
+  ASSERT_TRUE(resolved.ok());
+  const ParameterSet& parameters = resolved.value();
   const ScenarioResult first = scenario->run(parameters, RunContext{});
-  ASSERT_TRUE(std::holds_alternative<ScenarioOutput>(first)) << std::get<ScenarioError>(first).message;
-  const auto& a = std::get<ScenarioOutput>(first);
+  ASSERT_TRUE(first.ok()) << first.error().message;
+  const auto& a = first.value();
   for (const auto& [name, unit] : scenario->results()) {
     // Captured by copy: clang 14 (scripts/tsan.sh) cannot capture a structured binding.
     const auto it = std::find_if(a.scalars.begin(), a.scalars.end(),
@@ -171,8 +171,8 @@ TEST_P(EveryScenario, RunsItsQuickPresetClosesItsEnergyBookAndRepeatsBitForBit) 
   }
 
   const ScenarioResult second = scenario->run(parameters, RunContext{});
-  ASSERT_TRUE(std::holds_alternative<ScenarioOutput>(second));
-  const auto& b = std::get<ScenarioOutput>(second);
+  ASSERT_TRUE(second.ok());
+  const auto& b = second.value();
   ASSERT_EQ(a.scalars.size(), b.scalars.size());
   for (std::size_t i = 0; i < a.scalars.size(); ++i) {
     EXPECT_EQ(a.scalars[i].value, b.scalars[i].value) << a.scalars[i].name;  // bit for bit
@@ -188,9 +188,9 @@ TEST_P(EveryScenario, StopsWhenCancelled) {
   std::atomic<bool> cancel{true};
   RunContext context;
   context.cancel = &cancel;
-  const ScenarioResult result = scenario->run(std::get<ParameterSet>(resolved), context);
-  ASSERT_TRUE(std::holds_alternative<ScenarioError>(result));
-  EXPECT_EQ(std::get<ScenarioError>(result).kind, ScenarioError::Kind::kCancelled);
+  const ScenarioResult result = scenario->run(resolved.value(), context);
+  ASSERT_TRUE(!result.ok());
+  EXPECT_EQ(result.error().kind, ScenarioError::Kind::kCancelled);
 }
 
 INSTANTIATE_TEST_SUITE_P(Registry, EveryScenario, ::testing::ValuesIn(registered_names()),

@@ -12,19 +12,19 @@
 namespace demcal::solver {
 namespace {
 
-std::variant<ScenarioOutput, ScenarioError> run(const std::string& name, const ParameterSet& given) {
+ScenarioResult run(const std::string& name, const ParameterSet& given) {
   auto scenario = ScenarioRegistry::builtin().find(name)->factory();
   auto resolved = resolve_parameters(*scenario, "quick", given);
-  if (auto* e = std::get_if<ScenarioError>(&resolved)) return *e;
-  return scenario->run(std::get<ParameterSet>(resolved), RunContext{});
+  if (!resolved) return resolved.error();
+  return scenario->run(resolved.value(), RunContext{});
 }
 
-double scalar(const std::variant<ScenarioOutput, ScenarioError>& r, const std::string& name) {
-  if (auto* e = std::get_if<ScenarioError>(&r)) {
-    ADD_FAILURE() << e->message;
+double scalar(const ScenarioResult& r, const std::string& name) {
+  if (!r.ok()) {
+    ADD_FAILURE() << r.error().message;
     return 0;
   }
-  for (const ScalarResult& s : std::get<ScenarioOutput>(r).scalars) {
+  for (const ScalarResult& s : r.value().scalars) {
     if (s.name == name) return s.value;
   }
   ADD_FAILURE() << "no scalar " << name;
@@ -40,7 +40,7 @@ TEST(CuttingScenario, CuttingForceGrowsWithDepthOfCut) {
                 h * 1e3, fc, scalar(r, "passive_force"), scalar(r, "chip_compression"),
                 scalar(r, "chip_largest_piece_share"));
     EXPECT_GT(fc, previous) << h;
-    EXPECT_LT(std::get<ScenarioOutput>(r).provenance.energy_balance_error, 0.01);
+    EXPECT_LT(r.value().provenance.energy_balance_error, 0.01);
     previous = fc;
     // The passive force split by face loses nothing, and the rake face's friction stays
     // within Coulomb's bound (the preset's friction 0.3).
@@ -84,27 +84,26 @@ TEST(CuttingScenario, PlasticWorkHeatsTheChipMoreThanTheDeepMaterial) {
 
 TEST(CuttingScenario, UnbuildableToolsAndDepthsAreRefusedNamingTheParameters) {
   const auto deep = run("cutting", {{"depth_of_cut", 2e-3}});
-  ASSERT_TRUE(std::holds_alternative<ScenarioError>(deep));
-  EXPECT_EQ(std::get<ScenarioError>(deep).parameters, (std::vector<std::string>{"depth_of_cut", "workpiece_height"}));
+  ASSERT_TRUE(!deep.ok());
+  EXPECT_EQ(deep.error().parameters, (std::vector<std::string>{"depth_of_cut", "workpiece_height"}));
   const auto flat = run("cutting", {{"rake_angle", 90.0}});
-  ASSERT_TRUE(std::holds_alternative<ScenarioError>(flat));
-  EXPECT_EQ(std::get<ScenarioError>(flat).parameters, std::vector<std::string>{"rake_angle"});
+  ASSERT_TRUE(!flat.ok());
+  EXPECT_EQ(flat.error().parameters, std::vector<std::string>{"rake_angle"});
   const auto blunt = run("cutting", {{"rake_angle", 60.0}, {"clearance_angle", 30.0}});
-  ASSERT_TRUE(std::holds_alternative<ScenarioError>(blunt));
-  EXPECT_EQ(std::get<ScenarioError>(blunt).parameters, (std::vector<std::string>{"rake_angle", "clearance_angle"}));
+  ASSERT_TRUE(!blunt.ok());
+  EXPECT_EQ(blunt.error().parameters, (std::vector<std::string>{"rake_angle", "clearance_angle"}));
   // One lattice cell (0.17 mm of 0.06 mm spheres) would be a period shorter than twice the
   // contact cut-off (a sphere would meet its own image): the period takes the 2 cells it needs.
-  EXPECT_FALSE(std::holds_alternative<ScenarioError>(run("cutting", {{"workpiece_width", 0.17e-3}, {"end_time", 1e-7}})));
+  EXPECT_FALSE(!(run("cutting", {{"workpiece_width", 0.17e-3}, {"end_time", 1e-7}})).ok());
   // With free sides the same slice is buildable.
-  EXPECT_FALSE(std::holds_alternative<ScenarioError>(
-      run("cutting", {{"workpiece_width", 0.17e-3}, {"periodic_sides", 0.0}, {"end_time", 1e-7}})));
+  EXPECT_FALSE(!(run("cutting", {{"workpiece_width", 0.17e-3}, {"periodic_sides", 0.0}, {"end_time", 1e-7}})).ok());
 }
 
 // The depth of cut against tool travel, read off the scenario's depth_of_cut series at the
 // first sample at or beyond `travel`.
-double depth_at(const std::variant<ScenarioOutput, ScenarioError>& r, double travel) {
-  if (std::holds_alternative<ScenarioError>(r)) return 0;
-  for (const SeriesResult& s : std::get<ScenarioOutput>(r).series) {
+double depth_at(const ScenarioResult& r, double travel) {
+  if (!r.ok()) return 0;
+  for (const SeriesResult& s : r.value().series) {
     if (s.name != "depth_of_cut") continue;
     for (std::size_t k = 0; k < s.values[0].size(); ++k) {
       if (s.values[0][k] >= travel) return s.values[1][k];
@@ -119,7 +118,7 @@ TEST(CuttingElasticToolScenario, DepthOfCutGrowsWithFeedAsInFig1423) {
   // cutting moment pulls the tip in, and the deeper cut pulls harder, so the depth keeps
   // growing with feed (cutting_elastic_tool.h gives the gain of that feedback).
   const auto r = run("cutting_elastic_tool", {});
-  EXPECT_LT(std::get<ScenarioOutput>(r).provenance.energy_balance_error, 0.01);
+  EXPECT_LT(r.value().provenance.energy_balance_error, 0.01);
   const double d1 = depth_at(r, 1e-3), d2 = depth_at(r, 2e-3), d25 = depth_at(r, 2.5e-3);
   std::printf("depth of cut at 1 / 2 / 2.5 mm of travel: %.4f / %.4f / %.4f mm, tip drop %.4f mm\n", d1 * 1e3,
               d2 * 1e3, d25 * 1e3, scalar(r, "tool_tip_drop") * 1e3);

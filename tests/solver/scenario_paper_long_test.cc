@@ -16,13 +16,13 @@ namespace {
 ScenarioOutput run_paper(const std::string& name, const ParameterSet& given = {}) {
   auto scenario = ScenarioRegistry::builtin().find(name)->factory();
   auto resolved = resolve_parameters(*scenario, "paper", given);
-  EXPECT_TRUE(std::holds_alternative<ParameterSet>(resolved));
-  auto result = scenario->run(std::get<ParameterSet>(resolved), RunContext{});
-  if (auto* e = std::get_if<ScenarioError>(&result)) {
-    ADD_FAILURE() << e->message;
+  EXPECT_TRUE(resolved.ok());
+  auto result = scenario->run(resolved.value(), RunContext{});
+  if (!result.ok()) {
+    ADD_FAILURE() << result.error().message;
     return {};
   }
-  const auto& out = std::get<ScenarioOutput>(result);
+  const auto& out = result.value();
   std::printf("%s paper: %lld particles, %lld rods, %lld steps of %.3g s, %.1f s wall, energy error %.2e, %s\n",
               name.c_str(), out.provenance.particles, out.provenance.rods, out.provenance.steps,
               out.provenance.time_step, out.provenance.wall_time, out.provenance.energy_balance_error,

@@ -32,21 +32,21 @@ class DeclaringScenario final : public Scenario {
   std::vector<std::pair<std::string, std::string>> results_;
 };
 
-ScenarioError error_of(const std::variant<ParameterSet, ScenarioError>& r) {
-  EXPECT_TRUE(std::holds_alternative<ScenarioError>(r));
-  return std::holds_alternative<ScenarioError>(r) ? std::get<ScenarioError>(r) : ScenarioError{};
+ScenarioError error_of(const Result<ParameterSet, ScenarioError>& r) {
+  EXPECT_TRUE(!r.ok());
+  return !r.ok() ? r.error() : ScenarioError{};
 }
 
 TEST(ResolveParameters, DefaultsThenPresetThenGivenValues) {
   DeclaringScenario s;
   auto r = resolve_parameters(s, "quick", {{"packing", std::string("inflated")}});
-  ASSERT_TRUE(std::holds_alternative<ParameterSet>(r));
-  const auto& p = std::get<ParameterSet>(r);
+  ASSERT_TRUE(r.ok());
+  const auto& p = r.value();
   EXPECT_EQ(std::get<double>(p.at("max_strain")), 0.07);
   EXPECT_EQ(std::get<std::string>(p.at("packing")), "inflated");
   EXPECT_EQ(std::get<double>(p.at("seed")), 1.0);
   auto given = resolve_parameters(s, "quick", {{"max_strain", 0.09}});
-  EXPECT_EQ(std::get<double>(std::get<ParameterSet>(given).at("max_strain")), 0.09);
+  EXPECT_EQ(std::get<double>(given.value().at("max_strain")), 0.09);
 }
 
 TEST(ResolveParameters, UnknownParameterIsAnErrorNamingIt) {
@@ -85,8 +85,8 @@ TEST(ScenarioRegistry, AddReplacesByNameAndFindsByName) {
 
 SimulationOptions options_of(const ParameterSet& given) {
   auto o = material_options(ParamValues(given), 1);
-  EXPECT_TRUE(std::holds_alternative<SimulationOptions>(o));
-  return std::holds_alternative<SimulationOptions>(o) ? std::get<SimulationOptions>(o) : SimulationOptions{};
+  EXPECT_TRUE(o.ok());
+  return o.ok() ? o.value() : SimulationOptions{};
 }
 
 TEST(MaterialOptions, BondedContactOneSwitchesHertzOnBetweenBondedSpheresAndZeroOrAbsentLeavesItOff) {

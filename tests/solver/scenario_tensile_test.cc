@@ -18,13 +18,13 @@ ScenarioOutput run_tensile(const std::string& preset, const ParameterSet& given)
   EXPECT_NE(entry, nullptr);
   auto scenario = entry->factory();
   auto resolved = resolve_parameters(*scenario, preset, given);
-  EXPECT_TRUE(std::holds_alternative<ParameterSet>(resolved)) << std::get<ScenarioError>(resolved).message;
-  auto result = scenario->run(std::get<ParameterSet>(resolved), RunContext{});
-  if (auto* e = std::get_if<ScenarioError>(&result)) {
-    ADD_FAILURE() << e->message;
+  EXPECT_TRUE(resolved.ok()) << resolved.error().message;
+  auto result = scenario->run(resolved.value(), RunContext{});
+  if (!result.ok()) {
+    ADD_FAILURE() << result.error().message;
     return {};
   }
-  return std::get<ScenarioOutput>(result);
+  return result.value();
 }
 
 double scalar(const ScenarioOutput& out, const std::string& name) {
@@ -89,10 +89,10 @@ TEST(TensileScenario, NewmarkWithFrictionIsRefusedNamingBoth) {
   given["integrator"] = std::string("newmark");
   given["friction"] = 0.3;
   auto resolved = resolve_parameters(*scenario, "quick", given);
-  ASSERT_TRUE(std::holds_alternative<ParameterSet>(resolved));
-  auto result = scenario->run(std::get<ParameterSet>(resolved), RunContext{});
-  ASSERT_TRUE(std::holds_alternative<ScenarioError>(result));
-  const ScenarioError& e = std::get<ScenarioError>(result);
+  ASSERT_TRUE(resolved.ok());
+  auto result = scenario->run(resolved.value(), RunContext{});
+  ASSERT_TRUE(!result.ok());
+  const ScenarioError& e = result.error();
   EXPECT_NE(e.message.find("integrator"), std::string::npos) << e.message;
   EXPECT_NE(e.message.find("friction"), std::string::npos) << e.message;
 }
@@ -124,9 +124,9 @@ TEST(TensileScenario, TensileStrengthRisesWithMaxStrain) {
 TEST(TensileScenario, TooShortSpecimenIsRefusedNamingLengthAndRadius) {
   auto scenario = ScenarioRegistry::builtin().find("tensile")->factory();
   auto resolved = resolve_parameters(*scenario, "quick", {{"workpiece_length", 2e-3}});
-  auto result = scenario->run(std::get<ParameterSet>(resolved), RunContext{});
-  ASSERT_TRUE(std::holds_alternative<ScenarioError>(result));
-  const auto& e = std::get<ScenarioError>(result);
+  auto result = scenario->run(resolved.value(), RunContext{});
+  ASSERT_TRUE(!result.ok());
+  const auto& e = result.error();
   EXPECT_EQ(e.kind, ScenarioError::Kind::kRefusedParameters);
   EXPECT_EQ(e.parameters, (std::vector<std::string>{"workpiece_length", "particle_radius"}));
 }

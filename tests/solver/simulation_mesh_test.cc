@@ -33,12 +33,12 @@ std::unique_ptr<Simulation> sphere_above_plane(double speed, double restitution,
   o.heat.enabled = false;
   o.time_step = dt;
   if (adjust) adjust(o);
-  ParameterError error;
-  auto sim = Simulation::create(std::move(p), o, &error);
-  EXPECT_NE(sim, nullptr) << error.message();
-  const auto e = sim->add_body(RigidBody::kinematic(make_rectangle(5 * kR, 5 * kR), Eigen::Vector3d::Zero(),
-                                                    Eigen::Matrix3d::Identity(), KinematicMotion{}));
-  EXPECT_FALSE(e.has_value()) << e->message();
+  auto created = Simulation::create(std::move(p), o);
+  EXPECT_TRUE(created.ok()) << created.error().message();
+  auto sim = created ? std::move(created).value() : nullptr;
+  const auto added = sim->add_body(RigidBody::kinematic(make_rectangle(5 * kR, 5 * kR), Eigen::Vector3d::Zero(),
+                                                        Eigen::Matrix3d::Identity(), KinematicMotion{}));
+  EXPECT_TRUE(added.ok()) << added.error().message();
   return sim;
 }
 
@@ -80,13 +80,14 @@ TEST(SimulationMesh, MovingPlaneDoesWorkOnTheSphere) {
   o.contact.contact_modulus = kE;
   o.heat.enabled = false;
   o.time_step = 1e-9;
-  ParameterError error;
-  auto sim = Simulation::create(std::move(p), o, &error);
-  ASSERT_NE(sim, nullptr);
+  auto created = Simulation::create(std::move(p), o);
+  ASSERT_TRUE(created.ok()) << created.error().message();
+  auto sim = std::move(created).value();
   KinematicMotion up;
   up.velocity = Eigen::Vector3d(0, 0, 1.0);
-  ASSERT_FALSE(sim->add_body(RigidBody::kinematic(make_rectangle(5 * kR, 5 * kR), Eigen::Vector3d::Zero(),
-                                                  Eigen::Matrix3d::Identity(), up)));
+  ASSERT_TRUE(sim->add_body(RigidBody::kinematic(make_rectangle(5 * kR, 5 * kR), Eigen::Vector3d::Zero(),
+                                                 Eigen::Matrix3d::Identity(), up))
+                  .ok());
   RunControl c;
   c.end_time = 4e-5;
   const RunReport r = sim->run(c);

@@ -16,10 +16,9 @@ Particles small_block() {
 }
 
 ParameterError refused(Particles p, const SimulationOptions& o) {
-  ParameterError e;
-  auto sim = Simulation::create(std::move(p), o, &e);
-  EXPECT_EQ(sim, nullptr);
-  return e;
+  auto created = Simulation::create(std::move(p), o);
+  EXPECT_FALSE(created.ok());
+  return created ? ParameterError{} : std::move(created).error();
 }
 
 TEST(SimulationOptions, DefaultsAreValid) { EXPECT_FALSE(validate(SimulationOptions{}).has_value()); }

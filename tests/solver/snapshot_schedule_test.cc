@@ -28,12 +28,12 @@ struct CountingSink final : FrameSink {
 ScenarioResult run_with(const std::string& name, const RunContext& context) {
   auto scenario = ScenarioRegistry::builtin().find(name)->factory();
   auto resolved = resolve_parameters(*scenario, "quick", {});
-  return scenario->run(std::get<ParameterSet>(resolved), context);
+  return scenario->run(resolved.value(), context);
 }
 
 const ScenarioOutput& output(const ScenarioResult& r) {
-  if (const auto* e = std::get_if<ScenarioError>(&r)) ADD_FAILURE() << e->message;
-  return std::get<ScenarioOutput>(r);
+  if (!r.ok()) ADD_FAILURE() << r.error().message;
+  return r.value();
 }
 
 TEST(SnapshotSchedule, EveryNStepsCapturesTheStartEveryNthStepAndTheEnd) {
@@ -107,9 +107,9 @@ TEST(SnapshotSchedule, ASinkErrorStopsTheRunWithItsMessage) {
   context.frames = &sink;
   context.snapshots = {SnapshotSchedule::Kind::kEvery, 50};
   const ScenarioResult r = run_with("tensile", context);
-  ASSERT_TRUE(std::holds_alternative<ScenarioError>(r));
-  EXPECT_EQ(std::get<ScenarioError>(r).kind, ScenarioError::Kind::kInternal);
-  EXPECT_EQ(std::get<ScenarioError>(r).message, "snapshots: disk full (test)");
+  ASSERT_TRUE(!r.ok());
+  EXPECT_EQ(r.error().kind, ScenarioError::Kind::kInternal);
+  EXPECT_EQ(r.error().message, "snapshots: disk full (test)");
   EXPECT_EQ(sink.steps.size(), 2u);
 }
 

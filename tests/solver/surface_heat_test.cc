@@ -21,10 +21,9 @@ namespace {
 double ierfc(double u) { return std::exp(-u * u) / std::sqrt(std::numbers::pi) - u * std::erfc(u); }
 
 SurfaceHeat make_surface(std::vector<SurfacePatch> patches, const SurfaceColumnGrid& grid, double t0 = 300) {
-  SurfaceHeat s;
-  const auto e = SurfaceHeat::create(std::move(patches), SurfaceHeatMaterial{}, grid, t0, &s);
-  EXPECT_FALSE(e.has_value()) << e->message();
-  return s;
+  auto made = SurfaceHeat::create(std::move(patches), SurfaceHeatMaterial{}, grid, t0);
+  EXPECT_TRUE(made.ok()) << made.error().message();
+  return made ? std::move(made).value() : SurfaceHeat{};
 }
 
 TEST(SurfaceHeat, AHalfSpaceUnderAUniformFluxWarmsAsCarslawAndJaeger) {
@@ -78,15 +77,13 @@ TEST(SurfaceHeat, AContactPointBelongsToTheNearestPatch) {
 }
 
 TEST(SurfaceHeat, ABadMaterialOrGridIsRefusedNamingTheField) {
-  SurfaceHeat s;
-  auto e = SurfaceHeat::create({{Eigen::Vector3d::Zero(), 1e-8}}, {.conductivity = 0}, {}, 300, &s);
-  ASSERT_TRUE(e.has_value());
-  EXPECT_EQ(e->names.front(), "tool_conductivity");
-  e = SurfaceHeat::create({{Eigen::Vector3d::Zero(), 1e-8}}, {}, {.depth = 1e-6, .first_cell = 5e-6}, 300, &s);
-  ASSERT_TRUE(e.has_value());
-  EXPECT_NE(e->rule.find("first_cell"), std::string::npos) << e->rule;
-  e = SurfaceHeat::create({}, {}, {}, 300, &s);
-  ASSERT_TRUE(e.has_value());
+  const auto conductivity = SurfaceHeat::create({{Eigen::Vector3d::Zero(), 1e-8}}, {.conductivity = 0}, {}, 300);
+  ASSERT_FALSE(conductivity.ok());
+  EXPECT_EQ(conductivity.error().names.front(), "tool_conductivity");
+  const auto grid = SurfaceHeat::create({{Eigen::Vector3d::Zero(), 1e-8}}, {}, {.depth = 1e-6, .first_cell = 5e-6}, 300);
+  ASSERT_FALSE(grid.ok());
+  EXPECT_NE(grid.error().rule.find("first_cell"), std::string::npos) << grid.error().rule;
+  EXPECT_FALSE(SurfaceHeat::create({}, {}, {}, 300).ok());
 }
 
 // A sphere pressed into a plane by a fixed overlap, the plane's surface one lumped cell.
@@ -102,14 +99,14 @@ std::unique_ptr<Simulation> hot_sphere_on_plane(double overlap, double sphere_te
   o.packing_fraction = 1;
   o.contact.contact_modulus = 2.1e11;
   o.heat.initial_temperature = 300;
-  ParameterError error;
-  auto sim = Simulation::create(std::move(p), o, &error);
-  EXPECT_NE(sim, nullptr) << error.message();
+  auto created = Simulation::create(std::move(p), o);
+  EXPECT_TRUE(created.ok()) << created.error().message();
+  auto sim = created ? std::move(created).value() : nullptr;
   sim->fix(ParticleGroup{0});
-  auto e = sim->add_body(RigidBody::kinematic(make_rectangle(10 * kR, 10 * kR), Eigen::Vector3d::Zero(),
-                                              Eigen::Matrix3d::Identity(), KinematicMotion{}));
-  EXPECT_FALSE(e.has_value()) << e->message();
-  e = sim->set_surface_heat(0, std::move(surface));
+  const auto added = sim->add_body(RigidBody::kinematic(make_rectangle(10 * kR, 10 * kR), Eigen::Vector3d::Zero(),
+                                                        Eigen::Matrix3d::Identity(), KinematicMotion{}));
+  EXPECT_TRUE(added.ok()) << added.error().message();
+  const auto e = sim->set_surface_heat(0, std::move(surface));
   EXPECT_FALSE(e.has_value()) << e->message();
   sim->mutable_particles().temperature[0] = sphere_temperature;
   return sim;
@@ -126,11 +123,10 @@ TEST(SimulationSurfaceHeat, AHotSphereAndALumpedSurfaceRelaxAsTwoCapacitiesThrou
   for (const Case& c : {Case{SurfaceContact::kSpot, lambda * std::numbers::pi * kR * overlap / (kR - overlap),
                              2 * std::sqrt(kR * overlap) * k_body},
                         Case{SurfaceContact::kFace, lambda * std::numbers::pi * kR, 2 * kR * k_body}}) {
-    SurfaceHeat lumped;
-    ASSERT_FALSE(SurfaceHeat::create({{Eigen::Vector3d::Zero(), 1e-9}}, SurfaceHeatMaterial{},
-                                     {.depth = 1e-5, .first_cell = 1e-5}, 300, &lumped, c.contact)
-                     .has_value());
-    auto sim = hot_sphere_on_plane(overlap, 500, std::move(lumped));
+    auto lumped = SurfaceHeat::create({{Eigen::Vector3d::Zero(), 1e-9}}, SurfaceHeatMaterial{},
+                                      {.depth = 1e-5, .first_cell = 1e-5}, 300, c.contact);
+    ASSERT_TRUE(lumped.ok());
+    auto sim = hot_sphere_on_plane(overlap, 500, std::move(lumped).value());
     const SurfaceHeat& s = *sim->surface_heat(0);
     ASSERT_EQ(s.cells_per_column(), 1u);
     const double ci = sim->particles().heat_capacity[0], cs = s.surface_heat_capacity(0);
@@ -164,10 +160,10 @@ TEST(SimulationSurfaceHeat, ARunWithAThermalSurfaceResumesBitIdentically) {
   for (int k = 0; k < 3000; ++k) whole->step(), first->step();
   const std::string path = (std::filesystem::temp_directory_path() / "demcal_surface_heat_checkpoint").string();
   ASSERT_FALSE(first->save_checkpoint(path).has_value());
-  ParameterError error;
-  auto resumed = Simulation::resume(path, first->options(), &error);
+  auto resumption = Simulation::resume(path, first->options());
   std::filesystem::remove(path);
-  ASSERT_NE(resumed, nullptr) << error.message();
+  ASSERT_TRUE(resumption.ok()) << resumption.error().message();
+  auto resumed = std::move(resumption).value();
   for (int k = 0; k < 3000; ++k) whole->step(), resumed->step();
   ASSERT_NE(resumed->surface_heat(0), nullptr);
   EXPECT_EQ(resumed->particles().temperature, whole->particles().temperature);

@@ -18,25 +18,25 @@ ScenarioResult run(const std::string& name, int threads) {
   auto scenario = entry->factory();
   // 2 us of simulated time: some hundreds of steps at the quick presets' time steps.
   auto resolved = resolve_parameters(*scenario, "quick", {{"end_time", 2e-6}});
-  EXPECT_TRUE(std::holds_alternative<ParameterSet>(resolved));
+  EXPECT_TRUE(resolved.ok());
   RunContext context;
   context.threads = threads;
-  return scenario->run(std::get<ParameterSet>(resolved), context);
+  return scenario->run(resolved.value(), context);
 }
 
 class EveryScenarioThreads : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(EveryScenarioThreads, FourThreadsAgreeWithOneToRoundOff) {
   const ScenarioResult one = run(GetParam(), 1), four = run(GetParam(), 4);
-  ASSERT_EQ(one.index(), four.index());
-  if (const auto* e = std::get_if<ScenarioError>(&one)) {
+  ASSERT_EQ(one.ok(), four.ok());
+  if (!one.ok()) {
     // A run this short may be too short for the scenario's analysis: then both say the same.
-    EXPECT_EQ(e->kind, std::get<ScenarioError>(four).kind) << e->message;
-    std::cout << GetParam() << ": both refused the short run: " << e->message << "\n";
+    EXPECT_EQ(one.error().kind, four.error().kind) << one.error().message;
+    std::cout << GetParam() << ": both refused the short run: " << one.error().message << "\n";
     return;
   }
-  const auto& a = std::get<ScenarioOutput>(one);
-  const auto& b = std::get<ScenarioOutput>(four);
+  const auto& a = one.value();
+  const auto& b = four.value();
   EXPECT_EQ(a.provenance.steps, b.provenance.steps);
   std::cout << GetParam() << ": " << a.provenance.steps << " steps on 1 and on 4 threads\n";
   ASSERT_EQ(a.scalars.size(), b.scalars.size());

@@ -32,10 +32,10 @@ std::unique_ptr<Simulation> busy_block(int threads, bool plate) {
   auto sim = testing::impact_block(o);
   sim->prescribe_velocity(sim->select([](double x, double, double z) { return x < 1e-4 && z < 4e-3; }), {0, 0, -2.0});
   if (plate) {
-    const auto e = sim->add_body(RigidBody::kinematic(make_rectangle(4 * a, 4 * a), Eigen::Vector3d(1.5 * a, 1.5 * a, -1.3 * r),
-                                                      Eigen::Matrix3d::Identity(),
-                                                      KinematicMotion{Eigen::Vector3d(0, 0, 20.0), Eigen::Vector3d::Zero()}));
-    EXPECT_FALSE(e.has_value()) << e->message();
+    const auto added = sim->add_body(RigidBody::kinematic(make_rectangle(4 * a, 4 * a), Eigen::Vector3d(1.5 * a, 1.5 * a, -1.3 * r),
+                                                          Eigen::Matrix3d::Identity(),
+                                                          KinematicMotion{Eigen::Vector3d(0, 0, 20.0), Eigen::Vector3d::Zero()}));
+    EXPECT_TRUE(added.ok()) << added.error().message();
   }
   return sim;
 }
@@ -133,9 +133,9 @@ std::unique_ptr<Simulation> two_blocks(int threads, std::size_t* first_block) {
   SimulationOptions o;
   o.contact.friction = 0.2;
   o.threads = threads;
-  ParameterError error;
-  auto sim = Simulation::create(std::move(p), o, &error);
-  EXPECT_NE(sim, nullptr) << error.message();
+  auto created = Simulation::create(std::move(p), o);
+  EXPECT_TRUE(created.ok()) << created.error().message();
+  auto sim = created ? std::move(created).value() : nullptr;
   ParticleGroup second;
   for (std::uint32_t i = static_cast<std::uint32_t>(*first_block); i < sim->particles().size(); ++i) second.push_back(i);
   sim->set_velocity(second, {-20.0, 0, 0});
@@ -188,9 +188,9 @@ std::unique_ptr<Simulation> pulled_bar(int threads) {
   o.rods.max_strain = 0.5;  // yield, harden, never break
   o.heat.max_interval = 50;
   o.threads = threads;
-  ParameterError error;
-  auto sim = Simulation::create(std::move(p), o, &error);
-  EXPECT_NE(sim, nullptr) << error.message();
+  auto created = Simulation::create(std::move(p), o);
+  EXPECT_TRUE(created.ok()) << created.error().message();
+  auto sim = created ? std::move(created).value() : nullptr;
   sim->fix(sim->select([&](double, double, double z) { return z < 0.1 * a; }));
   sim->prescribe_velocity(sim->select([&](double, double, double z) { return z > 7.4 * a; }), {0, 0, 4.0});
   RunControl c;

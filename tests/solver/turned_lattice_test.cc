@@ -29,8 +29,8 @@ Turned pack(double angle_deg) {
   // image of the lower one (as the cutting rig cuts its slice).
   const Box box{0, 0, 0, 20 * kR, 2 * a - 0.25 * a, 12 * kR};
   auto packed = pack_box(v, box);
-  EXPECT_TRUE(std::holds_alternative<PackedBlock>(packed));
-  return {std::get<PackedBlock>(std::move(packed)), PeriodicY{2 * a, -0.25 * a}};
+  EXPECT_TRUE(packed.ok());
+  return {std::move(packed).value(), PeriodicY{2 * a, -0.25 * a}};
 }
 
 TEST(TurnedLattice, InteriorSpheresKeepTwelveNeighboursAndThePeriodHolds) {

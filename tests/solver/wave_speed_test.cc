@@ -24,9 +24,9 @@ TEST(WaveSpeed, LongitudinalWaveAlongCubeAxisMatchesSqrtC11OverRho) {
   o.rods.rod_modulus = kErod;
   o.rods.yield_strain = 0.01;
   o.heat.enabled = false;
-  ParameterError error;
-  auto sim = Simulation::create(std::move(p), o, &error);
-  ASSERT_NE(sim, nullptr) << error.message();
+  auto created = Simulation::create(std::move(p), o);
+  ASSERT_TRUE(created.ok()) << created.error().message();
+  auto sim = std::move(created).value();
   const double m = sim->particles().mass[0];
   const double k = kErod * std::numbers::pi * kR * kR / (2 * kR);
   const double v_expected = a * std::sqrt(k / (2 * m));
