@@ -10,8 +10,10 @@
 //   std::optional<E>  a check, or an action with no value to give back: nullopt when it passes
 //                     (validate(), set_surface_heat, save_checkpoint, Scenario::check). A
 //                     Result<void, E> would say the same at more length, so there is none.
-// E is ParameterError (input refused before a run, parameter_error.h) or ScenarioError (why a
-// scenario run gave no result: refused, diverged, cancelled, internal; scenarios/scenario.h).
+// E is one of three error types, one per kind of failure: ParameterError (input refused
+// before a run, parameter_error.h), CheckpointError (a checkpoint that cannot be written or
+// read back, checkpoint_error.h) and ScenarioError (why a scenario run gave no result:
+// refused, diverged, cancelled, internal; scenarios/scenario.h).
 #include <cassert>
 #include <type_traits>
 #include <utility>

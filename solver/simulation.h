@@ -35,6 +35,7 @@
 #include <vector>
 
 #include "solver/beam_bonds.h"
+#include "solver/checkpoint_error.h"
 #include "solver/energy_book.h"
 #include "solver/hertz_contact.h"
 #include "solver/mesh_contact.h"
@@ -116,11 +117,13 @@ class Simulation {
   // state, the mesh contacts' tangential history) to `path` (via path.tmp and a rename, so a
   // kill never leaves a half-written checkpoint), so that resume() continues bit-identically
   // to an uninterrupted run.
-  [[nodiscard]] std::optional<ParameterError> save_checkpoint(const std::string& path) const;
+  [[nodiscard]] std::optional<CheckpointError> save_checkpoint(const std::string& path) const;
   // Continues a checkpointed run; `options` must be those the run was created with (the
-  // thread count may differ, which changes results at round-off only).
-  static Result<std::unique_ptr<Simulation>, ParameterError> resume(const std::string& path,
-                                                                    const SimulationOptions& options);
+  // thread count may differ, which changes results at round-off only). Options that do not
+  // fit the file (another bond_model, or options create() would have refused) are the
+  // checkpoint's failure too: they cannot be those of the run that wrote it.
+  static Result<std::unique_ptr<Simulation>, CheckpointError> resume(const std::string& path,
+                                                                     const SimulationOptions& options);
 
   // --- state and probes -------------------------------------------------------------------
   [[nodiscard]] const Particles& particles() const noexcept { return p_; }

@@ -28,11 +28,11 @@ void for_each_particle_field(Particles& p, Stream& s, Fn&& fn) {
 }
 }  // namespace
 
-std::optional<ParameterError> Simulation::save_checkpoint(const std::string& path) const {
+std::optional<CheckpointError> Simulation::save_checkpoint(const std::string& path) const {
   const std::string tmp = path + ".tmp";
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) return ParameterError{{"checkpoint"}, "checkpoint " + tmp + ": cannot be opened for writing"};
+    if (!out) return CheckpointError{tmp, "cannot be opened for writing"};
     using checkpoint::put;
     out.write(kCheckpointMagic, sizeof kCheckpointMagic);
     put(out, kCheckpointVersion);
@@ -55,20 +55,20 @@ std::optional<ParameterError> Simulation::save_checkpoint(const std::string& pat
     beams_.save(out);
     put<std::uint64_t>(out, surface_heat_.size());
     for (const SurfaceHeat& surface : surface_heat_) surface.save(out);
-    if (!out) return ParameterError{{"checkpoint"}, "checkpoint " + tmp + ": write failed"};
+    if (!out) return CheckpointError{tmp, "write failed"};
   }
   std::error_code ec;
   std::filesystem::rename(tmp, path, ec);
-  if (ec) return ParameterError{{"checkpoint"}, "checkpoint " + path + ": rename failed: " + ec.message()};
+  if (ec) return CheckpointError{path, "rename failed: " + ec.message()};
   return std::nullopt;
 }
 
-Result<std::unique_ptr<Simulation>, ParameterError> Simulation::resume(const std::string& path,
-                                                                       const SimulationOptions& options) {
-  const auto fail = [&](const std::string& rule) {
-    return ParameterError{{"checkpoint"}, "checkpoint " + path + ": " + rule};
-  };
-  if (auto e = validate(options)) return std::move(*e);
+Result<std::unique_ptr<Simulation>, CheckpointError> Simulation::resume(const std::string& path,
+                                                                        const SimulationOptions& options) {
+  const auto fail = [&](std::string what) { return CheckpointError{path, std::move(what)}; };
+  // create() refused such options, so no run was written with them: they do not fit the file,
+  // as another bond_model does not (below).
+  if (auto e = validate(options)) return fail("options refused: " + e->message());
   std::ifstream in(path, std::ios::binary);
   if (!in) return fail("cannot be opened");
   char magic[8];

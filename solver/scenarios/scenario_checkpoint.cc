@@ -54,13 +54,13 @@ bool ScenarioCheckpoint::due() const {
          std::chrono::duration<double>(std::chrono::steady_clock::now() - last_).count() >= interval_s_;
 }
 
-std::string ScenarioCheckpoint::save(const Simulation& sim, std::uint64_t loop_count) {
+std::optional<CheckpointError> ScenarioCheckpoint::save(const Simulation& sim, std::uint64_t loop_count) {
   last_ = std::chrono::steady_clock::now();
   const std::string sim_file = fs::path(path_).filename().string() + ".sim-" + std::to_string(sim.steps());
   const std::string sim_path = (fs::path(path_).parent_path() / sim_file).string();
   if (auto e = sim.save_checkpoint(sim_path)) {
     refused_ = true;
-    return e->message();
+    return e;
   }
   std::ostringstream state(std::ios::binary);
   if (save_state) save_state(state);
@@ -74,21 +74,21 @@ std::string ScenarioCheckpoint::save(const Simulation& sim, std::uint64_t loop_c
     checkpoint::put(out, std::vector<char>(bytes.begin(), bytes.end()));
     if (!out) {
       refused_ = true;
-      return "checkpoint " + tmp + ": write failed";
+      return CheckpointError{tmp, "write failed"};
     }
   }
   std::error_code ec;
   fs::rename(tmp, path_, ec);
   if (ec) {
     refused_ = true;
-    return "checkpoint " + path_ + ": rename failed: " + ec.message();
+    return CheckpointError{path_, "rename failed: " + ec.message()};
   }
   if (!last_sim_file_.empty() && last_sim_file_ != sim_file) {
     fs::remove(fs::path(path_).parent_path() / last_sim_file_, ec);
   }
   last_sim_file_ = sim_file;
   if (context_.checkpoint != nullptr && context_.checkpoint->saved) context_.checkpoint->saved();
-  return "";
+  return std::nullopt;
 }
 
 void remove_checkpoint_files(const std::string& path) {

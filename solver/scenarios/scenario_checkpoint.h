@@ -18,9 +18,11 @@
 #include <functional>
 #include <istream>
 #include <memory>
+#include <optional>
 #include <ostream>
 #include <string>
 
+#include "solver/checkpoint_error.h"
 #include "solver/scenarios/scenario.h"
 #include "solver/simulation.h"
 
@@ -45,10 +47,10 @@ class ScenarioCheckpoint {
 
   // For StepLoop: whether the interval has passed since the last checkpoint (or the start).
   [[nodiscard]] bool due() const;
-  // Writes a checkpoint now; returns an error message ("" on success). A run whose
-  // simulation refuses to checkpoint stops trying and runs on without checkpoints. All four
+  // Writes a checkpoint now; nullopt on success. After a failure it stops trying and the run
+  // goes on without checkpoints (a checkpoint is insurance, not part of the result). All four
   // built-in scenarios opt in (rigid bodies are part of the Simulation's checkpoint).
-  std::string save(const Simulation& sim, std::uint64_t loop_count);
+  std::optional<CheckpointError> save(const Simulation& sim, std::uint64_t loop_count);
 
  private:
   const RunContext& context_;

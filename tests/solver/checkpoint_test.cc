@@ -136,7 +136,8 @@ TEST(Checkpoint, TruncatedCheckpointIsRefusedNotHalfRead) {
   std::filesystem::resize_file(path, std::filesystem::file_size(path) - 40);
   const auto resumed = Simulation::resume(path, impact_options());
   ASSERT_FALSE(resumed.ok());
-  EXPECT_EQ(resumed.error().message(), "checkpoint: checkpoint " + path + ": truncated or corrupt");
+  EXPECT_EQ(resumed.error().path, path);
+  EXPECT_EQ(resumed.error().message(), "checkpoint " + path + ": truncated or corrupt");
   std::filesystem::remove(path);
 }
 
@@ -145,10 +146,33 @@ TEST(Checkpoint, AFileThatIsNotACheckpointIsRefusedByName) {
   std::ofstream(path) << "hello";
   const auto resumed = Simulation::resume(path, impact_options());
   ASSERT_FALSE(resumed.ok());
-  EXPECT_EQ(resumed.error().message(), "checkpoint: checkpoint " + path + ": not a demcal checkpoint");
+  EXPECT_EQ(resumed.error().message(), "checkpoint " + path + ": not a demcal checkpoint");
   std::filesystem::remove(path);
 }
 
+// Checkpoint I/O failures were once reported as a ParameterError named "checkpoint", as if a
+// parameter had been refused: a CheckpointError names the file and what failed instead.
+TEST(Checkpoint, AFileThatCannotBeWrittenIsACheckpointErrorNamingTheTemporary) {
+  auto sim = block_with_bodies();
+  const std::string path = temp_path("demcal_no_such_folder_") + "/checkpoint";
+  const auto e = sim->save_checkpoint(path);
+  ASSERT_TRUE(e.has_value());
+  EXPECT_EQ(e->path, path + ".tmp");
+  EXPECT_EQ(e->message(), "checkpoint " + path + ".tmp: cannot be opened for writing");
+}
+
+TEST(Checkpoint, OptionsCreateWouldRefuseDoNotFitAnyCheckpoint) {
+  auto sim = block_with_bodies();
+  const std::string path = temp_path("demcal_checkpoint_bad_options_");
+  ASSERT_FALSE(sim->save_checkpoint(path).has_value());
+  SimulationOptions refused = impact_options();
+  refused.rods.max_strain = 0.5 * refused.rods.yield_strain;
+  const auto resumed = Simulation::resume(path, refused);
+  std::filesystem::remove(path);
+  ASSERT_FALSE(resumed.ok());
+  EXPECT_EQ(resumed.error().path, path);
+  EXPECT_EQ(resumed.error().what.rfind("options refused: ", 0), 0u) << resumed.error().what;
+}
 
 }  // namespace
 }  // namespace demcal::solver
