@@ -204,12 +204,18 @@ TEST(SpaceMapping, NoiseReplicatesRunOnTheCheapModelBeforeTheCoarseSearch) {
   EXPECT_EQ(s.summary.stop_reason, "TARGETS_WITHIN_1_SIGMA");
 }
 
-// A chaotic pair in miniature (calibration_driver_test's NoisyEnergy): an energy response of
-// max_strain with a noise of half-width 0.035 J that jumps at the slightest change of x, and
-// an expensive model that is the cheap one at 0.9 x + 0.01, against a sigma of 0.01 J, below
-// the noise: 1 sigma cannot be told apart, and the mapping must stop on the noise floor.
-class NoisyEnergyPair final : public Objective {
+// A one-target energy pair: energy = 6.99 (p / p_ref)^1.5 plus a jitter of the given half-width
+// that jumps at the slightest change of x (calibration_driver_test's NoisyEnergy), with the
+// expensive model the cheap one at p = a x + b, against 6.99 J +- sigma.
+struct EnergyPairShape {
+  double a, b, p_ref;
+  double cheap_jitter, expensive_jitter;
+  double sigma;
+};
+
+class EnergyPair final : public Objective {
  public:
+  explicit EnergyPair(EnergyPairShape shape) : shape_(shape) {}
   EvaluationOutcome evaluate(const std::vector<double>& x, std::int64_t iteration) override {
     return evaluate_batch({{x, iteration, 0, studies::Fidelity::expensive, EvaluationRole::optimisation}}).at(0);
   }
@@ -218,20 +224,30 @@ class NoisyEnergyPair final : public Objective {
     for (const EvaluationRequest& r : batch) {
       const bool cheap = r.fidelity == studies::Fidelity::cheap;
       expensive_runs += cheap ? 0 : 1;
-      const double p = cheap ? r.x[0] : 0.9 * r.x[0] + 0.01;
+      const double p = cheap ? r.x[0] : shape_.a * r.x[0] + shape_.b;
       const double h = std::sin(r.x[0] * (cheap ? 1.29898e10 : 7.8233e9)) * 43758.5453;
-      const double energy = 6.99 * std::pow(p / 0.1234, 1.5) + 0.035 * (2 * (h - std::floor(h)) - 1);
+      const double jump = 2 * (h - std::floor(h)) - 1;
+      const double energy = 6.99 * std::pow(p / shape_.p_ref, 1.5) +
+                            (cheap ? shape_.cheap_jitter : shape_.expensive_jitter) * jump;
       EvaluationOutcome o;
       o.simulations = 1;
       o.simulated = {energy};
       o.residuals = {energy - 6.99};
-      o.objective = (energy - 6.99) * (energy - 6.99) / (0.01 * 0.01);
+      o.objective = (energy - 6.99) * (energy - 6.99) / (shape_.sigma * shape_.sigma);
       out.push_back(std::move(o));
     }
     return out;
   }
   int expensive_runs = 0;
+
+ private:
+  EnergyPairShape shape_;
 };
+
+// A chaotic pair in miniature: a noise of half-width 0.035 J on both models, the expensive one
+// the cheap one at 0.9 x + 0.01, against a sigma of 0.01 J, below the noise: 1 sigma cannot be
+// told apart, and the mapping must stop on the noise floor.
+EnergyPair noisy_energy_pair() { return EnergyPair({0.9, 0.01, 0.1234, 0.035, 0.035, 0.01}); }
 
 TEST(SpaceMapping, StopsOnTheNoiseFloorWhenTheNoiseHidesOneSigma) {
   studies::Calibration c;
@@ -247,7 +263,7 @@ TEST(SpaceMapping, StopsOnTheNoiseFloorWhenTheNoiseHidesOneSigma) {
   c.noise = studies::NoiseEstimate{8, 1e-9};
   c.cheap_fidelity = studies::CheapFidelity{};
   c.max_expensive_evaluations = 10;
-  NoisyEnergyPair f;
+  EnergyPair f = noisy_energy_pair();
   const MultiFidelitySummary s = run_space_mapping(c, f, {});
   std::cout << "noisy pair: " << s.mapping.expensive_evaluations << " expensive runs, noise floor "
             << s.summary.noise_floor << ", best " << s.summary.best_x[0] << ", " << s.summary.stop_reason << "\n";
@@ -268,31 +284,7 @@ TEST(SpaceMapping, StopsOnTheNoiseFloorWhenTheNoiseHidesOneSigma) {
 // p that matches an expensive run anywhere near its start: it can return z* itself for an
 // expensive run 6 sigma off (the mapping alone then stopped at once, "converged"), or the
 // same p for two different x. The expensive runs still resolve the step.
-class ChaoticCheapSmoothExpensive final : public Objective {
- public:
-  EvaluationOutcome evaluate(const std::vector<double>& x, std::int64_t iteration) override {
-    return evaluate_batch({{x, iteration, 0, studies::Fidelity::expensive, EvaluationRole::optimisation}}).at(0);
-  }
-  std::vector<EvaluationOutcome> evaluate_batch(const std::vector<EvaluationRequest>& batch) override {
-    std::vector<EvaluationOutcome> out;
-    for (const EvaluationRequest& r : batch) {
-      const bool cheap = r.fidelity == studies::Fidelity::cheap;
-      expensive_runs += cheap ? 0 : 1;
-      const double p = cheap ? r.x[0] : 0.97 * r.x[0] + 0.004;
-      const double h = std::sin(r.x[0] * (cheap ? 1.29898e10 : 7.8233e9)) * 43758.5453;
-      const double jump = 2 * (h - std::floor(h)) - 1;
-      const double energy = 6.99 * std::pow(p / 0.257, 1.5) + (cheap ? 0.3 : 0.0014) * jump;
-      EvaluationOutcome o;
-      o.simulations = 1;
-      o.simulated = {energy};
-      o.residuals = {energy - 6.99};
-      o.objective = (energy - 6.99) * (energy - 6.99) / (0.02 * 0.02);
-      out.push_back(std::move(o));
-    }
-    return out;
-  }
-  int expensive_runs = 0;
-};
+EnergyPair chaotic_cheap_smooth_expensive() { return EnergyPair({0.97, 0.004, 0.257, 0.3, 0.0014, 0.02}); }
 
 studies::Calibration charpy_pair() {
   studies::Calibration c;
@@ -312,7 +304,7 @@ studies::Calibration charpy_pair() {
 
 TEST(SpaceMapping, DirectPhaseTakesTheStepFromTheExpensiveRunsWhereTheCheapNoiseHidesIt) {
   const auto c = charpy_pair();
-  ChaoticCheapSmoothExpensive f;
+  EnergyPair f = chaotic_cheap_smooth_expensive();
   const MultiFidelitySummary s = run_space_mapping(c, f, {});
   std::cout << "chaotic cheap, smooth expensive: " << s.mapping.expensive_evaluations << " expensive runs ("
             << s.mapping.direct_steps << " direct), " << s.mapping.cheap_evaluations << " cheap, best "
