@@ -249,20 +249,26 @@ class EnergyPair final : public Objective {
 // told apart, and the mapping must stop on the noise floor.
 EnergyPair noisy_energy_pair() { return EnergyPair({0.9, 0.01, 0.1234, 0.035, 0.035, 0.01}); }
 
-TEST(SpaceMapping, StopsOnTheNoiseFloorWhenTheNoiseHidesOneSigma) {
+// max_strain in [lo, hi] from `start` against 6.99 J +- sigma, two fidelities, BOBYQA.
+studies::Calibration energy_calibration(double lo, double hi, double start, double sigma, int max_evaluations) {
   studies::Calibration c;
-  c.free = {{"max_strain", 0.03, 0.2, 0.08, studies::Scale::Linear}};
+  c.free = {{"max_strain", lo, hi, start, studies::Scale::Linear}};
   studies::Target t;
   t.quantity = "absorbed_energy";
   t.value = 6.99;
-  t.sigma = 0.01;
+  t.sigma = sigma;
   c.targets = {t};
   c.algorithm = "LN_BOBYQA";
-  c.max_evaluations = 60;
-  c.x_tolerance = 1e-6;  // below what the noise lets the extraction resolve
-  c.noise = studies::NoiseEstimate{8, 1e-9};
+  c.max_evaluations = max_evaluations;
   c.cheap_fidelity = studies::CheapFidelity{};
   c.max_expensive_evaluations = 10;
+  return c;
+}
+
+TEST(SpaceMapping, StopsOnTheNoiseFloorWhenTheNoiseHidesOneSigma) {
+  studies::Calibration c = energy_calibration(0.03, 0.2, 0.08, 0.01, 60);
+  c.x_tolerance = 1e-6;  // below what the noise lets the extraction resolve
+  c.noise = studies::NoiseEstimate{8, 1e-9};
   EnergyPair f = noisy_energy_pair();
   const MultiFidelitySummary s = run_space_mapping(c, f, {});
   std::cout << "noisy pair: " << s.mapping.expensive_evaluations << " expensive runs, noise floor "
@@ -287,18 +293,8 @@ TEST(SpaceMapping, StopsOnTheNoiseFloorWhenTheNoiseHidesOneSigma) {
 EnergyPair chaotic_cheap_smooth_expensive() { return EnergyPair({0.97, 0.004, 0.257, 0.3, 0.0014, 0.02}); }
 
 studies::Calibration charpy_pair() {
-  studies::Calibration c;
-  c.free = {{"max_strain", 0.05, 0.4, 0.257, studies::Scale::Linear}};
-  studies::Target t;
-  t.quantity = "absorbed_energy";
-  t.value = 6.99;
-  t.sigma = 0.02;
-  c.targets = {t};
-  c.algorithm = "LN_BOBYQA";
-  c.max_evaluations = 30;
+  studies::Calibration c = energy_calibration(0.05, 0.4, 0.257, 0.02, 30);
   c.f_tolerance = 1e-4;
-  c.cheap_fidelity = studies::CheapFidelity{};
-  c.max_expensive_evaluations = 10;
   return c;
 }
 
