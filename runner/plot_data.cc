@@ -215,6 +215,28 @@ std::variant<Plot, std::string> study_plot(db::Store& store, std::int64_t study_
   return plot;
 }
 
+// A multi-fidelity calibration's points drawn per fidelity, each its own legend entry and
+// colour: the cheap model's runs (hundreds, on another model) and the expensive ones (the
+// handful that count) must not read as one cloud. `fidelity[k]` belongs to `line`'s point k.
+std::vector<PlotLine> split_by_fidelity(const PlotLine& line, const std::vector<std::string>& fidelity) {
+  bool several = false;
+  for (const auto& f : fidelity) several = several || f != fidelity.front();
+  if (!several) return {line};
+  std::vector<PlotLine> out;
+  for (const char* which : {"cheap", "expensive"}) {
+    PlotLine part;
+    part.title = line.title + ", " + which + " model";
+    part.points = line.points;
+    for (std::size_t k = 0; k < line.x.size() && k < fidelity.size(); ++k) {
+      if (fidelity[k] != which) continue;
+      part.x.push_back(line.x[k]);
+      part.y.push_back(line.y[k]);
+    }
+    if (!part.x.empty()) out.push_back(std::move(part));
+  }
+  return out;
+}
+
 std::variant<Plot, std::string> calibration_plot(db::Store& store, std::int64_t calibration_id) {
   auto calibration = store.calibration(calibration_id);
   if (!calibration) return calibration.error().message;
@@ -230,7 +252,9 @@ std::variant<Plot, std::string> calibration_plot(db::Store& store, std::int64_t 
   std::vector<std::string> names;
   std::map<std::string, PlotLine> parameters;
   double best_value = INFINITY;
+  std::vector<std::string> fidelity;  // per evaluation: "cheap" or "expensive"
   for (const auto& e : *history) {
+    fidelity.push_back(e.fidelity == "cheap" ? "cheap" : "expensive");
     const double it = static_cast<double>(e.iteration + 1);  // evaluations from 1, as the progress lines count them
     const double f = e.objective ? *e.objective : std::nan("");
     objective.x.push_back(it);
@@ -259,7 +283,8 @@ std::variant<Plot, std::string> calibration_plot(db::Store& store, std::int64_t 
   top.log_y = true;
   top.integer_x = true;
   for (double v : objective.y) top.log_y = top.log_y && (!std::isfinite(v) || v > 0);
-  top.lines = {objective, best};
+  top.lines = split_by_fidelity(objective, fidelity);
+  top.lines.push_back(best);
   plot.panels.push_back(std::move(top));
   for (const auto& n : names) {
     PlotPanel panel;
@@ -272,7 +297,7 @@ std::variant<Plot, std::string> calibration_plot(db::Store& store, std::int64_t 
     panel.y_label = axis_label(n, shown.unit);
     line.title = n;
     line.points = true;
-    panel.lines.push_back(std::move(line));
+    panel.lines = split_by_fidelity(line, fidelity);
     plot.panels.push_back(std::move(panel));
   }
 
@@ -313,7 +338,7 @@ std::variant<Plot, std::string> calibration_plot(db::Store& store, std::int64_t 
         l.y = {v * shown.factor, v * shown.factor};
         return l;
       };
-      panel.lines.push_back(std::move(simulated));
+      panel.lines = split_by_fidelity(simulated, fidelity);
       panel.lines.push_back(level("measured", target.value));
       if (sigma > 0) {
         panel.lines.push_back(level("measured + sigma", target.value + sigma));

@@ -114,7 +114,9 @@ std::string render_plot(const Plot& plot, const std::string& output) {
     if (multi && any_legend) script << "set lmargin 12\nset rmargin " << legend_margin << "\n";
     script << "set title " << quoted(multi ? panel.title : (plot.title.empty() ? panel.title : plot.title)) << "\n";
     script << "set xlabel " << quoted(panel.x_label) << "\nset ylabel " << quoted(panel.y_label) << "\n";
-    if (panel.log_y) script << "set logscale y\n";
+    // Log axes as powers of ten, 1e-6 (the terminals are noenhanced, so no superscripts):
+    // gnuplot's own format writes that decade as "0.0000010".
+    script << (panel.log_y ? "set logscale y\nset format y '1e%L'\n" : "set format y '%g'\n");
     script << (panel.padded ? "set offsets graph 0.05, graph 0.05, graph 0.05, graph 0.05\n" : "set offsets 0, 0, 0, 0\n");
     double x_max = 0;
     for (const PlotLine& line : panel.lines) {

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 
 #include "cli/cli_test_support.h"
@@ -130,6 +131,23 @@ TEST_F(CalibrateMultiFidelity, MeetsTheTargetsWithFewerExpensiveRunsThanBobyqaOn
       << table.output;
   auto csv = run_demcal("calibration 1 --format csv --db " + db);
   EXPECT_EQ(csv.output.rfind("evaluation,iteration,start,fidelity,role,objective,", 0), 0u) << csv.output;
+
+  // The plot draws each fidelity's runs as their own legend entry; the one-fidelity
+  // calibration's plot has no such split.
+  const std::string svg = (dir_ / "mapped.svg").string();
+  auto plot = run_demcal("plot 1 -o " + svg + " --db " + db);
+  ASSERT_EQ(plot.exit_status, 0) << plot.output;
+  std::ifstream in(svg);
+  const std::string drawn((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (const char* legend : {"objective, cheap model", "objective, expensive model", "yield_strain, expensive model",
+                             "simulated, cheap model", "simulated, expensive model"}) {
+    EXPECT_NE(drawn.find(legend), std::string::npos) << legend;
+  }
+  const std::string plain_svg = (dir_ / "plain.svg").string();
+  ASSERT_EQ(run_demcal("plot 2 -o " + plain_svg + " --db " + db).exit_status, 0);
+  std::ifstream plain_in(plain_svg);
+  const std::string plain_drawn((std::istreambuf_iterator<char>(plain_in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(plain_drawn.find("cheap model"), std::string::npos);
 }
 
 TEST_F(CalibrateMultiFidelity, RerunCostsNoSimulationAndGivesTheSameBestBitForBit) {
