@@ -368,6 +368,32 @@ TEST(SpaceMappingStep, JacobianBroydenUpdateMeetsTheSecantEquationAndKeepsTheOrt
   EXPECT_DOUBLE_EQ(j[2][1], 1.0);
 }
 
+// A rerun or a resume replays the stored evaluations from the cache, which only works if the
+// driver asks for the same requests in the same order given the same outcomes: here through
+// a stall, the slope runs and the direct phase's trust-radius changes.
+TEST(SpaceMapping, DirectPhaseReplaysTheSameRequestsInTheSameOrder) {
+  const auto c = charpy_pair();
+  EnergyPair first = chaotic_cheap_smooth_expensive(), second = chaotic_cheap_smooth_expensive();
+  std::vector<EvaluationRequest> asked_first, asked_second;
+  const auto a = run_space_mapping(c, first, [&](const IterationReport& r) {
+    asked_first.push_back({r.x, r.iteration, 0, r.fidelity, r.role});
+  });
+  const auto b = run_space_mapping(c, second, [&](const IterationReport& r) {
+    asked_second.push_back({r.x, r.iteration, 0, r.fidelity, r.role});
+  });
+  ASSERT_GE(a.mapping.direct_steps, 1) << "the pair must reach the direct phase";
+  ASSERT_EQ(asked_first.size(), asked_second.size());
+  for (std::size_t i = 0; i < asked_first.size(); ++i) {
+    EXPECT_EQ(asked_first[i].x, asked_second[i].x) << i;
+    // One numbering for the whole calibration, the slope runs included: a resume finds each
+    // stored evaluation by its number.
+    EXPECT_EQ(asked_first[i].iteration, static_cast<std::int64_t>(i)) << i;
+    EXPECT_EQ(asked_first[i].role, asked_second[i].role) << i;
+  }
+  EXPECT_EQ(a.summary.best_x, b.summary.best_x);
+  EXPECT_EQ(a.mapping.expensive_jacobian, b.mapping.expensive_jacobian);
+}
+
 TEST(SpaceMapping, ProgressReportsSayTheFidelityAndThePhase) {
   const auto c = two_parameters(1e-4);
   TwoFidelityObjective f(c);
