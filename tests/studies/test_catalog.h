@@ -80,6 +80,7 @@ inline Catalog test_catalog() {
   Catalog c;
   ScenarioSpec tensile{"tensile", "tensile test", common_params(), {}, {"quick", "paper"}};
   tensile.params.push_back(real("strain_rate", "1/s", 1.0, 1e-3, 1e4, "pulling strain rate"));
+  tensile.params.push_back(real("workpiece_length", "m", 0.03, 1e-4, 1, "specimen length along the pull"));
   tensile.results = {{"youngs_modulus", "Pa", ""}, {"yield_stress", "Pa", ""}, {"tensile_strength", "Pa", ""},
                      {"elongation_at_break", "", ""}};
   c.add(tensile);
