@@ -9,6 +9,7 @@
 #include <set>
 
 #include "db/series_file.h"
+#include "runner/calibration_analysis.h"
 #include "runner/command_support.h"
 #include "runner/display_units.h"
 #include "runner/study_submission.h"
@@ -347,6 +348,57 @@ std::variant<Plot, std::string> calibration_plot(db::Store& store, std::int64_t 
       plot.panels.push_back(std::move(panel));
     }
   }
+  return plot;
+}
+
+std::variant<Plot, std::string> uncertainty_plot(db::Store& store, std::int64_t calibration_id) {
+  auto calibration = store.calibration(calibration_id);
+  if (!calibration) return calibration.error().message;
+  auto history = store.calibration_history(calibration_id);
+  if (!history) return history.error().message;
+  auto study = store.study(calibration->study_id);
+  if (!study) return study.error().message;
+  std::string why;
+  const std::optional<studies::Calibration> settings = stored_calibration_settings(*calibration, *study, &why);
+  if (!settings) return "no uncertainty: " + why;
+  const auto stored_best = nlohmann::json::parse(calibration->best_parameters_json, nullptr, false);
+  std::vector<double> best_x;
+  for (const auto& f : settings->free) {
+    if (!stored_best.is_object() || !stored_best.contains(f.name) || !stored_best[f.name].is_number()) {
+      return "no uncertainty: calibration " + std::to_string(calibration_id) + " has no best point yet";
+    }
+    best_x.push_back(stored_best[f.name].get<double>());
+  }
+  const StoredAnalysis a = analyse_history(*settings, *history, best_x, calibration->space_mapping_json);
+  if (!a.uncertainty.available) return "no uncertainty: " + a.uncertainty.reason;
+  PlotPanel panel;
+  panel.title = "parameters at the best point, +- 1 sigma";
+  panel.x_label = "parameter";
+  panel.y_label = "relative to the best value [%]";
+  panel.integer_x = true;
+  panel.padded = true;
+  panel.legend = true;
+  // Where the slopes come from, in a few words (calibration ID prints the whole sentence).
+  panel.note = a.sensitivity_source.empty()                          ? "slopes: a plane through the stored evaluations"
+               : a.sensitivity_source.rfind("secant", 0) == 0 ? "slopes: the expensive runs' secants"
+                                                                  : "slopes: the cheap model's, through the mapping";
+  for (std::size_t i = 0; i < settings->free.size(); ++i) {
+    const std::string& name = settings->free[i].name;
+    const double x = static_cast<double>(i + 1);
+    const double relative = best_x[i] != 0 ? 100.0 * a.uncertainty.sigma[i] / std::abs(best_x[i]) : std::nan("");
+    const DisplayUnit shown = display_unit(parameter_unit(study->scenario, name), std::abs(best_x[i]));
+    PlotLine bar;
+    bar.title = name + " = " + number_text(best_x[i] * shown.factor, Digits::shown) + " +- " +
+                number_text(a.uncertainty.sigma[i] * shown.factor, Digits::shown) +
+                (shown.unit.empty() ? "" : " " + shown.unit);
+    bar.x = {x, x, x};
+    bar.y = {-relative, 0.0, relative};
+    bar.points = true;
+    panel.lines.push_back(std::move(bar));
+  }
+  Plot plot;
+  plot.title = "calibration " + std::to_string(calibration_id) + ": parameter uncertainty";
+  plot.panels.push_back(std::move(panel));
   return plot;
 }
 

@@ -17,6 +17,12 @@ std::variant<Plot, std::string> study_plot(db::Store& store, std::int64_t study_
                                            const std::string& y, const std::string& color);
 std::variant<Plot, std::string> calibration_plot(db::Store& store, std::int64_t calibration_id);
 
+// The best point's parameters with their 1-sigma uncertainty (calibration_analysis.h), as
+// error bars relative to the best value [%], one legend entry per parameter naming its
+// best value and sigma in its unit; `why` says why not, where the stored evaluations do not
+// give an uncertainty.
+std::variant<Plot, std::string> uncertainty_plot(db::Store& store, std::int64_t calibration_id);
+
 // The SI unit a study's scenario declares for parameter `name` ("" when unknown or dimensionless).
 std::string parameter_unit(const std::string& scenario, const std::string& name);
 

@@ -90,7 +90,7 @@ std::string render_plot(const Plot& plot, const std::string& output) {
   bool any_legend = false;
   std::size_t legend_margin = 0;
   for (const PlotPanel& panel : plot.panels) {
-    if (panel.lines.size() < 2) continue;
+    if (panel.lines.size() < 2 && !panel.legend) continue;
     any_legend = true;
     for (const PlotLine& line : panel.lines) legend_margin = std::max(legend_margin, line.title.size() + 10);
   }
@@ -110,7 +110,7 @@ std::string render_plot(const Plot& plot, const std::string& output) {
     // evaluations beside the measured band, and the top of a sweep's lines; below, gnuplot puts
     // it over the x label). Panels stacked in one plot keep the same margins, so that their x
     // axes line up whichever of them has a legend.
-    script << (panel.lines.size() > 1 ? "set key outside right top vertical box\n" : "unset key\n");
+    script << (panel.lines.size() > 1 || panel.legend ? "set key outside right top vertical box\n" : "unset key\n");
     if (multi && any_legend) script << "set lmargin 12\nset rmargin " << legend_margin << "\n";
     script << "set title " << quoted(multi ? panel.title : (plot.title.empty() ? panel.title : plot.title)) << "\n";
     script << "set xlabel " << quoted(panel.x_label) << "\nset ylabel " << quoted(panel.y_label) << "\n";

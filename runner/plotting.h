@@ -25,6 +25,7 @@ struct PlotPanel {
   std::string x_marks_title;    // written beside the first mark
   std::string note;             // a line of text in the panel's top left corner
   bool padded = false;          // 5 % of the range around the data (points, not curves to the edge)
+  bool legend = false;          // a legend even for one line (its title says what the axes do not)
 };
 
 struct Plot {

@@ -238,6 +238,13 @@ std::string build_report(db::Store& store, const ReportOptions& options, std::st
         } else {
           page << "<p class=\"error\">" << html(std::get<std::string>(plot)) << "</p>\n";
         }
+        // How well the targets pin the parameters down: a calibration whose uncertainty the
+        // stored evaluations cannot give says why, as a note, not as an error.
+        if (auto plot = uncertainty_plot(store, c.id); std::holds_alternative<Plot>(plot)) {
+          page << "<h3>Parameter uncertainty</h3>\n" << inline_svg(std::get<Plot>(plot));
+        } else {
+          page << "<p>" << html(std::get<std::string>(plot)) << "</p>\n";
+        }
       }
     }
   }

@@ -125,6 +125,26 @@ TEST_F(CalibrateDerivedTargets, EachEvaluationRunsBothExperimentsOnceAndStoresTh
   EXPECT_NE(drawn.find("youngs_modulus [GPa]"), std::string::npos) << "the target in engineering units";
   EXPECT_NE(drawn.find("measured + sigma"), std::string::npos);
 
+  // The report draws the best point's parameters with their uncertainty, the same sigma that
+  // calibration ID prints (both from calibration_analysis).
+  const std::string html_path = (dir_ / "report.html").string();
+  auto report = run_demcal("report 1 -o " + html_path + " --db " + db_);
+  ASSERT_EQ(report.exit_status, 0) << report.output;
+  std::ifstream page_in(html_path);
+  const std::string page((std::istreambuf_iterator<char>(page_in)), std::istreambuf_iterator<char>());
+  ASSERT_NE(page.find("<h3>Parameter uncertainty</h3>"), std::string::npos);
+  const std::size_t legend = page.find("rod_modulus = ", page.find("<h3>Parameter uncertainty</h3>"));
+  ASSERT_NE(legend, std::string::npos);
+  const std::size_t pm = page.find("+- ", legend);
+  ASSERT_NE(pm, std::string::npos);
+  const double drawn_sigma_gpa = std::stod(page.substr(pm + 3, 20));
+  auto shown = run_demcal("calibration 1 --format json --db " + db_);
+  ASSERT_EQ(shown.exit_status, 0) << shown.output;
+  const auto uncertainty = nlohmann::json::parse(shown.output).at("uncertainty");
+  ASSERT_TRUE(uncertainty.at("available").get<bool>()) << uncertainty.dump();
+  const double sigma_gpa = uncertainty.at("sigma").at("rod_modulus").get<double>() / 1e9;
+  EXPECT_NEAR(drawn_sigma_gpa, sigma_gpa, 1e-5 * sigma_gpa) << page.substr(legend, 80);
+
   auto rerun = run_demcal("calibrate --rerun 1 --jobs 2 --format json --db " + db_);
   ASSERT_EQ(rerun.exit_status, 0) << rerun.output;
   const auto b = last_json_line(rerun.output);
