@@ -9,17 +9,18 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "cli/cli_test_support.h"
+#include "cli/process_support.h"
 
 namespace demcal {
 namespace {
 
 namespace fs = std::filesystem;
 using testing::last_json_line;
+using testing::read_text;
 using testing::run_demcal;
 
 // The quick tensile specimen (about a second per run): its modulus, and the ratio of the
@@ -119,8 +120,7 @@ TEST_F(CalibrateDerivedTargets, EachEvaluationRunsBothExperimentsOnceAndStoresTh
   const std::string svg = (dir_ / "calibration.svg").string();
   auto plot = run_demcal("plot 1 -o " + svg + " --db " + db_);
   ASSERT_EQ(plot.exit_status, 0) << plot.output;
-  std::ifstream in(svg);
-  const std::string drawn((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string drawn = read_text(svg);
   EXPECT_NE(drawn.find("tensile_strength@slow / yield_stress"), std::string::npos);
   EXPECT_NE(drawn.find("youngs_modulus [GPa]"), std::string::npos) << "the target in engineering units";
   EXPECT_NE(drawn.find("measured + sigma"), std::string::npos);
@@ -130,8 +130,7 @@ TEST_F(CalibrateDerivedTargets, EachEvaluationRunsBothExperimentsOnceAndStoresTh
   const std::string html_path = (dir_ / "report.html").string();
   auto report = run_demcal("report 1 -o " + html_path + " --db " + db_);
   ASSERT_EQ(report.exit_status, 0) << report.output;
-  std::ifstream page_in(html_path);
-  const std::string page((std::istreambuf_iterator<char>(page_in)), std::istreambuf_iterator<char>());
+  const std::string page = read_text(html_path);
   ASSERT_NE(page.find("<h3>Parameter uncertainty</h3>"), std::string::npos);
   const std::size_t legend = page.find("rod_modulus = ", page.find("<h3>Parameter uncertainty</h3>"));
   ASSERT_NE(legend, std::string::npos);

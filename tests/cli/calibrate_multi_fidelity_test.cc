@@ -12,7 +12,6 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <nlohmann/json.hpp>
 
 #include "cli/cli_test_support.h"
@@ -23,6 +22,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using testing::last_json_line;
+using testing::read_text;
 using testing::run_demcal;
 
 // Young's modulus and yield stress of a short quick tensile specimen against rod_modulus and
@@ -137,16 +137,14 @@ TEST_F(CalibrateMultiFidelity, MeetsTheTargetsWithFewerExpensiveRunsThanBobyqaOn
   const std::string svg = (dir_ / "mapped.svg").string();
   auto plot = run_demcal("plot 1 -o " + svg + " --db " + db);
   ASSERT_EQ(plot.exit_status, 0) << plot.output;
-  std::ifstream in(svg);
-  const std::string drawn((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string drawn = read_text(svg);
   for (const char* legend : {"objective, cheap model", "objective, expensive model", "yield_strain, expensive model",
                              "simulated, cheap model", "simulated, expensive model"}) {
     EXPECT_NE(drawn.find(legend), std::string::npos) << legend;
   }
   const std::string plain_svg = (dir_ / "plain.svg").string();
   ASSERT_EQ(run_demcal("plot 2 -o " + plain_svg + " --db " + db).exit_status, 0);
-  std::ifstream plain_in(plain_svg);
-  const std::string plain_drawn((std::istreambuf_iterator<char>(plain_in)), std::istreambuf_iterator<char>());
+  const std::string plain_drawn = read_text(plain_svg);
   EXPECT_EQ(plain_drawn.find("cheap model"), std::string::npos);
 }
 
