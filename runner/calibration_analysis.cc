@@ -6,6 +6,16 @@
 
 namespace demcal::runner {
 
+std::vector<double> stored_best_x(const studies::Calibration& c, const std::string& best_parameters_json) {
+  const auto best = nlohmann::json::parse(best_parameters_json, nullptr, false);
+  std::vector<double> x;
+  for (const auto& f : c.free) {
+    const bool ok = best.is_object() && best.contains(f.name) && best[f.name].is_number();
+    x.push_back(ok ? best[f.name].get<double>() : std::nan(""));
+  }
+  return x;
+}
+
 StoredAnalysis analyse_history(const studies::Calibration& c, const std::vector<db::EvaluationRow>& history,
                                const std::vector<double>& best_x, const std::string& mapping_text) {
   StoredAnalysis a;
@@ -75,6 +85,7 @@ StoredAnalysis analyse_history(const studies::Calibration& c, const std::vector<
         a.sensitivity.slope.push_back(slope);
         a.sensitivity.in_sigmas.push_back(jacobian[t]);
       }
+      a.slope_source = StoredAnalysis::SlopeSource::expensive_secants;
       a.sensitivity_source = "secant slopes of the expensive runs (the direct phase's Broyden Jacobian, from " +
                              std::to_string(samples.size()) + " expensive runs)";
     } else if (p.size() != c.free.size() || b.size() != c.free.size()) {
@@ -93,6 +104,7 @@ StoredAnalysis analyse_history(const studies::Calibration& c, const std::vector<
           a.sensitivity.in_sigmas[t][j] = in_sigmas;
         }
       }
+      a.slope_source = StoredAnalysis::SlopeSource::cheap_through_mapping;
       a.sensitivity_source = std::string("slopes of the cheap model around ") +
                              (std::string(at) == "coarse_optimum" ? "its optimum" : "the parameters extracted at the best run") +
                              ", mapped through the space mapping's Broyden matrix";

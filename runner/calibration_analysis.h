@@ -22,8 +22,16 @@ struct StoredAnalysis {
   double noise_floor = 0;
   Sensitivity sensitivity;
   ParameterUncertainty uncertainty;
-  std::string sensitivity_source;  // multi-fidelity: where the slopes come from
+  std::string sensitivity_source;  // multi-fidelity: where the slopes come from, as a sentence
+  // The same, as a kind: a plane through the stored evaluations (one fidelity), the cheap
+  // model's slopes mapped through B, or the direct phase's Jacobian of the expensive runs.
+  enum class SlopeSource { stored_plane, cheap_through_mapping, expensive_secants };
+  SlopeSource slope_source = SlopeSource::stored_plane;
 };
+
+// A stored calibration's best parameters (calibrations.best_parameters) in the order of
+// `c.free`; NaN for a parameter it does not hold (no best point yet).
+std::vector<double> stored_best_x(const studies::Calibration& c, const std::string& best_parameters_json);
 
 // A multi-fidelity calibration has a handful of expensive runs, which cluster as the mapping
 // converges: too few and too close for a plane. Where its direct phase ran, the slopes are its

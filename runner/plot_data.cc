@@ -361,13 +361,9 @@ std::variant<Plot, std::string> uncertainty_plot(db::Store& store, std::int64_t 
   std::string why;
   const std::optional<studies::Calibration> settings = stored_calibration_settings(*calibration, *study, &why);
   if (!settings) return "no uncertainty: " + why;
-  const auto stored_best = nlohmann::json::parse(calibration->best_parameters_json, nullptr, false);
-  std::vector<double> best_x;
-  for (const auto& f : settings->free) {
-    if (!stored_best.is_object() || !stored_best.contains(f.name) || !stored_best[f.name].is_number()) {
-      return "no uncertainty: calibration " + std::to_string(calibration_id) + " has no best point yet";
-    }
-    best_x.push_back(stored_best[f.name].get<double>());
+  const std::vector<double> best_x = stored_best_x(*settings, calibration->best_parameters_json);
+  for (double x : best_x) {
+    if (!std::isfinite(x)) return "no uncertainty: calibration " + std::to_string(calibration_id) + " has no best point yet";
   }
   const StoredAnalysis a = analyse_history(*settings, *history, best_x, calibration->space_mapping_json);
   if (!a.uncertainty.available) return "no uncertainty: " + a.uncertainty.reason;
@@ -379,9 +375,11 @@ std::variant<Plot, std::string> uncertainty_plot(db::Store& store, std::int64_t 
   panel.padded = true;
   panel.legend = true;
   // Where the slopes come from, in a few words (calibration ID prints the whole sentence).
-  panel.note = a.sensitivity_source.empty()                          ? "slopes: a plane through the stored evaluations"
-               : a.sensitivity_source.rfind("secant", 0) == 0 ? "slopes: the expensive runs' secants"
-                                                                  : "slopes: the cheap model's, through the mapping";
+  switch (a.slope_source) {
+    case StoredAnalysis::SlopeSource::stored_plane: panel.note = "slopes: a plane through the stored evaluations"; break;
+    case StoredAnalysis::SlopeSource::cheap_through_mapping: panel.note = "slopes: the cheap model's, through the mapping"; break;
+    case StoredAnalysis::SlopeSource::expensive_secants: panel.note = "slopes: the expensive runs' secants"; break;
+  }
   for (std::size_t i = 0; i < settings->free.size(); ++i) {
     const std::string& name = settings->free[i].name;
     const double x = static_cast<double>(i + 1);

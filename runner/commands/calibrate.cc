@@ -619,10 +619,7 @@ int run_calibration_history(const std::string& db, const std::string& id_text, c
       scenario = study_row->scenario;
       settings = stored_calibration_settings(*row, *study_row, &why);
     }
-    const auto best = nlohmann::json::parse(row->best_parameters_json, nullptr, false);
-    for (const auto& f : settings ? settings->free : std::vector<studies::FreeParameter>{}) {
-      best_x.push_back(best.is_object() && best.contains(f.name) ? best[f.name].get<double>() : std::nan(""));
-    }
+    if (settings) best_x = stored_best_x(*settings, row->best_parameters_json);
   }
   // Units: the parameters' as their scenario declares them, the simulated targets' as parsed.
   for (const std::string& column : table.columns) {
