@@ -261,6 +261,77 @@ DirectStep direct_step(const std::vector<double>& x, const std::vector<double>& 
   return out;
 }
 
+namespace {
+
+// The cheap model's Jacobian of the whitened residuals at p (scaled), by central differences
+// over kCheapJacobianStep each way (one-sided where p is that close to the box), from 2 n cheap
+// runs numbered from `first_iteration`, each reported as a slope run of the direct phase.
+struct CheapSlopes {
+  std::vector<std::vector<double>> jacobian;  // targets x parameters
+  std::int64_t evaluations = 0, simulations = 0;
+  std::string stop;   // the objective asked to stop (Ctrl-C, store failure)
+  std::string error;  // a slope run failed
+};
+
+CheapSlopes cheap_slopes(Objective& objective, const studies::Calibration& settings, const std::vector<double>& p,
+                         std::int64_t first_iteration, const std::optional<double>& best,
+                         const std::vector<double>& best_x,
+                         const std::function<void(const IterationReport&)>& on_iteration) {
+  const std::size_t n = p.size();
+  std::vector<EvaluationRequest> stencil;
+  std::vector<double> lo(n), hi(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    lo[i] = std::max(0.0, p[i] - kCheapJacobianStep);
+    hi[i] = std::min(1.0, p[i] + kCheapJacobianStep);
+    for (double u : {lo[i], hi[i]}) {
+      std::vector<double> q = p;
+      q[i] = u;
+      stencil.push_back({declared(settings, q), static_cast<std::int64_t>(stencil.size()), 0,
+                         studies::Fidelity::cheap, EvaluationRole::extraction});
+    }
+  }
+  PhaseObjective stencil_objective(objective, settings, EvaluationRole::extraction, first_iteration, nullptr);
+  const std::vector<EvaluationOutcome> sides = stencil_objective.evaluate_batch(stencil);
+  CheapSlopes out;
+  out.evaluations = stencil_objective.evaluations;
+  out.simulations = stencil_objective.simulations;
+  for (std::size_t k = 0; k < stencil.size(); ++k) {
+    IterationReport sr;
+    sr.iteration = first_iteration + static_cast<std::int64_t>(k);
+    sr.x = stencil[k].x;
+    const bool side_ok = k < sides.size() && sides[k].objective.has_value();
+    sr.objective = side_ok ? *sides[k].objective : std::numeric_limits<double>::quiet_NaN();
+    sr.failed = !side_ok;
+    sr.best_objective = best.value_or(sr.objective);
+    sr.best_x = best_x;
+    sr.outcome = k < sides.size() ? &sides[k] : nullptr;
+    sr.fidelity = studies::Fidelity::cheap;
+    sr.role = EvaluationRole::extraction;
+    sr.objective_label = "slope run for the direct phase, objective";
+    if (on_iteration) on_iteration(sr);
+    if (k < sides.size() && sides[k].stop) {
+      out.stop = sides[k].error.empty() ? "stopped" : "stopped: " + sides[k].error;
+      return out;
+    }
+  }
+  out.jacobian.assign(settings.targets.size(), std::vector<double>(n, 0.0));
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto minus = sides.size() > 2 * i ? whitened_residuals(settings, sides[2 * i]) : std::nullopt;
+    const auto plus = sides.size() > 2 * i + 1 ? whitened_residuals(settings, sides[2 * i + 1]) : std::nullopt;
+    if (!minus || !plus || !(hi[i] > lo[i])) {
+      out.error = "the cheap model failed beside the parameters the direct phase starts from, so it has no slopes";
+      return out;
+    }
+    for (std::size_t t = 0; t < settings.targets.size(); ++t) {
+      const auto e = static_cast<Eigen::Index>(t);
+      out.jacobian[t][i] = ((*plus)[e] - (*minus)[e]) / (hi[i] - lo[i]);
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
 MultiFidelitySummary run_space_mapping(const studies::Calibration& settings, Objective& objective,
                                        const std::function<void(const IterationReport&)>& on_iteration) {
   MultiFidelitySummary out;
@@ -490,53 +561,15 @@ MultiFidelitySummary run_space_mapping(const studies::Calibration& settings, Obj
       // the last two expensive runs.
       direct = true;
       mapping.direct_from_iteration = request.iteration;
-      std::vector<EvaluationRequest> stencil;
-      std::vector<double> lo(n), hi(n);
-      for (std::size_t i = 0; i < n; ++i) {
-        lo[i] = std::max(0.0, p[i] - kCheapJacobianStep);
-        hi[i] = std::min(1.0, p[i] + kCheapJacobianStep);
-        for (double u : {lo[i], hi[i]}) {
-          std::vector<double> q = p;
-          q[i] = u;
-          stencil.push_back({declared(settings, q), static_cast<std::int64_t>(stencil.size()), 0,
-                             studies::Fidelity::cheap, EvaluationRole::extraction});
-        }
-      }
-      PhaseObjective stencil_objective(objective, settings, EvaluationRole::extraction, next_iteration, nullptr);
-      const std::vector<EvaluationOutcome> sides = stencil_objective.evaluate_batch(stencil);
-      for (std::size_t k = 0; k < stencil.size(); ++k) {
-        IterationReport sr;
-        sr.iteration = next_iteration + static_cast<std::int64_t>(k);
-        sr.x = stencil[k].x;
-        const bool side_ok = k < sides.size() && sides[k].objective.has_value();
-        sr.objective = side_ok ? *sides[k].objective : std::numeric_limits<double>::quiet_NaN();
-        sr.failed = !side_ok;
-        sr.best_objective = best.value_or(sr.objective);
-        sr.best_x = best_x;
-        sr.outcome = k < sides.size() ? &sides[k] : nullptr;
-        sr.fidelity = studies::Fidelity::cheap;
-        sr.role = EvaluationRole::extraction;
-        sr.objective_label = "slope run for the direct phase, objective";
-        if (on_iteration) on_iteration(sr);
-        if (k < sides.size() && sides[k].stop) {
-          return finish(sides[k].error.empty() ? "stopped" : "stopped: " + sides[k].error, false);
-        }
-      }
-      next_iteration += static_cast<std::int64_t>(stencil.size());
-      mapping.cheap_evaluations += stencil_objective.evaluations;
-      mapping.cheap_simulations += stencil_objective.simulations;
-      mapping.extraction_evaluations += stencil_objective.evaluations;
-      std::vector<std::vector<double>> jc(r.size(), std::vector<double>(n, 0.0));
-      for (std::size_t i = 0; i < n; ++i) {
-        const auto minus = sides.size() > 2 * i ? whitened_residuals(settings, sides[2 * i]) : std::nullopt;
-        const auto plus = sides.size() > 2 * i + 1 ? whitened_residuals(settings, sides[2 * i + 1]) : std::nullopt;
-        if (!minus || !plus || !(hi[i] > lo[i])) {
-          return finish("the cheap model failed beside the extracted parameters, so the direct phase has no slopes", false);
-        }
-        for (std::size_t t = 0; t < r.size(); ++t) {
-          jc[t][i] = ((*plus)[static_cast<Eigen::Index>(t)] - (*minus)[static_cast<Eigen::Index>(t)]) / (hi[i] - lo[i]);
-        }
-      }
+      const CheapSlopes slopes =
+          cheap_slopes(objective, settings, p, next_iteration, best, best_x, on_iteration);
+      if (!slopes.stop.empty()) return finish(slopes.stop, false);
+      next_iteration += slopes.evaluations;
+      mapping.cheap_evaluations += slopes.evaluations;
+      mapping.cheap_simulations += slopes.simulations;
+      mapping.extraction_evaluations += slopes.evaluations;
+      if (!slopes.error.empty()) return finish(slopes.error, false);
+      const std::vector<std::vector<double>>& jc = slopes.jacobian;
       mapping.expensive_jacobian.assign(r.size(), std::vector<double>(n, 0.0));
       for (std::size_t t = 0; t < r.size(); ++t) {
         for (std::size_t j = 0; j < n; ++j) {
