@@ -73,6 +73,9 @@ void BeamBonds::set_up(const Particles& p, const Rods& rods, const RodLawCoeffic
     for (auto* v : {&n0_[a], &t0_[a], &ei_[a], &ej_[a], &ti_[a], &tj_[a]}) v->assign(m, 0.0);
   }
   alive_.assign(m, 1);
+  pristine_.assign(m, 1);
+  loads_.assign(m, BondLoad{});
+  load_kind_.assign(m, 0);
   const double e = law.modulus, g = e / (2.0 * (1.0 + kBeamPoissonRatio));
   const double sigma_y = law.yield_stress, tau_y = sigma_y / std::sqrt(3.0);
   for (std::uint32_t i = 0; i < n; ++i) {
@@ -137,9 +140,8 @@ void BeamBonds::add_stiffness_bounds(const Particles& p, const Rods& rods, const
   }
 }
 
-void BeamBonds::turn_orientations(const Particles& p, double dt) {
-  const std::size_t n = p.size();
-  for (std::size_t i = 0; i < n; ++i) {
+void BeamBonds::turn_orientations(const Particles& p, double dt, std::uint32_t a, std::uint32_t b) {
+  for (std::uint32_t i = a; i < b; ++i) {
     const V3 phi{p.wx[i] * dt, p.wy[i] * dt, p.wz[i] * dt};
     const double angle = norm(phi);
     if (angle == 0) continue;
@@ -193,16 +195,19 @@ struct BeamLoads {
 #else
 #define DEMCAL_BEAM_PASS_CLONES
 #endif
-DEMCAL_BEAM_PASS_CLONES BeamPassSums BeamBonds::apply(Particles& p, Rods& rods, const Quad* g, const RodLawCoefficients& law,
-                              const PeriodicY& periodic, double dt, double taylor_quinney_half, double* pending_heat,
-                              double bonded_hertz_modulus) {
+DEMCAL_BEAM_PASS_CLONES BeamPassSums BeamBonds::compute(const Particles& p, Rods& rods, const Quad* g,
+                                                         const RodLawCoefficients& law, const PeriodicY& periodic,
+                                                         double dt, double taylor_quinney_half,
+                                                         double bonded_hertz_modulus, std::uint32_t row_a,
+                                                         std::uint32_t row_b) {
   BeamPassSums sums;
-  if (dt > 0) turn_orientations(p, dt);
   // Below this bound on eps_1 a bond cannot break (0.1 % margin for the bound's rounding).
   const double clear_strain = law.max_strain > 0 ? 0.999 * law.max_strain : -std::numeric_limits<double>::infinity();
-  // One bond, whatever its state: plastic returns, breaks, then its loads.
+  // One bond, whatever its state: plastic returns, breaks, then its loads into loads_[r].
   const auto bond = [&](std::uint32_t i, std::uint32_t j, std::uint32_t r) {
     {
+      BondLoad& out = loads_[r];
+      std::uint8_t kind = 0;
       Ends e = ends(p, periodic, i, j, r);
       const V3 nn = e.n;
       const double c = bend_[r], kt = twist_[r];
@@ -234,6 +239,7 @@ DEMCAL_BEAM_PASS_CLONES BeamPassSums BeamBonds::apply(Particles& p, Rods& rods, 
           work += my * norm(before - theta_i);
           e.ei = std::sqrt(std::max(0.0, 1.0 - dot(theta_i, theta_i))) * nn + cross(theta_i, nn);
           put3(ei_, r, rotate(e.wi, e.qi, e.ei, true));
+          pristine_[r] = 0;
           returned = true;
         }
         const V3 gj = c * (2.0 * theta_j + theta_i);
@@ -244,6 +250,7 @@ DEMCAL_BEAM_PASS_CLONES BeamPassSums BeamBonds::apply(Particles& p, Rods& rods, 
           work += my * norm(before - theta_j);
           e.ej = -std::sqrt(std::max(0.0, 1.0 - dot(theta_j, theta_j))) * nn + cross(nn, theta_j);
           put3(ej_, r, rotate(e.wj, e.qj, e.ej, true));
+          pristine_[r] = 0;
           returned = true;
         }
         // Perfectly plastic twist: i's reference turns about the axis until |k_t s| = T_y.
@@ -254,6 +261,7 @@ DEMCAL_BEAM_PASS_CLONES BeamPassSums BeamBonds::apply(Particles& p, Rods& rods, 
           const double ca = std::cos(alpha), sa = std::sin(alpha);
           e.ti = ca * e.ti + sa * cross(nn, e.ti) + ((1.0 - ca) * dot(nn, e.ti)) * nn;
           put3(ti_, r, rotate(e.wi, e.qi, e.ti, true));
+          pristine_[r] = 0;
           s = dot(nn, cross(e.ti, e.tj));
           returned = true;
         }
@@ -262,7 +270,8 @@ DEMCAL_BEAM_PASS_CLONES BeamPassSums BeamBonds::apply(Particles& p, Rods& rods, 
           rods.plastic_work[r] += work;  // the bond's record holds both parts' plastic work
           const double q = taylor_quinney_half * work;
           sums.heat += 2.0 * q;
-          pending_heat[i] += q, pending_heat[j] += q;
+          out.heat = q;  // to each end
+          kind |= kLoadHeat;
         }
       }
       // Eq. (5) at the extreme fibre, from the original tangents and twist references.
@@ -301,8 +310,8 @@ DEMCAL_BEAM_PASS_CLONES BeamPassSums BeamBonds::apply(Particles& p, Rods& rods, 
         } else {
           axial = V3{g[r].v[0], g[r].v[1], g[r].v[2]};
           if (overlap > 0) axial = axial + bonded_hertz_force(bonded_hertz_modulus, p.radius[i], p.radius[j], overlap) * nn;
-          p.fx[i] -= axial.x, p.fy[i] -= axial.y, p.fz[i] -= axial.z;
-          p.fx[j] += axial.x, p.fy[j] += axial.y, p.fz[j] += axial.z;
+          out.f[0] = -axial.x, out.f[1] = -axial.y, out.f[2] = -axial.z;  // taken back from i, given back to j
+          kind |= kLoadForce;
         }
         // The bond's energy at the break, less the work its loads would have done in the
         // half kick they are left out of (the velocities are the half step's): the bond goes
@@ -318,12 +327,13 @@ DEMCAL_BEAM_PASS_CLONES BeamPassSums BeamBonds::apply(Particles& p, Rods& rods, 
           ++sums.broken_count;
         }
         alive_[r] = 0;
+        load_kind_[r] = kind;
         return;
       }
-      p.fx[i] += f.x, p.fy[i] += f.y, p.fz[i] += f.z;
-      p.fx[j] -= f.x, p.fy[j] -= f.y, p.fz[j] -= f.z;
-      p.tx[i] += torque_i.x, p.ty[i] += torque_i.y, p.tz[i] += torque_i.z;
-      p.tx[j] += torque_j.x, p.ty[j] += torque_j.y, p.tz[j] += torque_j.z;
+      out.f[0] = f.x, out.f[1] = f.y, out.f[2] = f.z;
+      out.torque_i[0] = torque_i.x, out.torque_i[1] = torque_i.y, out.torque_i[2] = torque_i.z;
+      out.torque_j[0] = torque_j.x, out.torque_j[1] = torque_j.y, out.torque_j[2] = torque_j.z;
+      load_kind_[r] = kind | kLoadForce | kLoadTorques;
     }
   };
   // Most bonds in a step neither yield nor come near max_strain, and have never turned
@@ -332,12 +342,12 @@ DEMCAL_BEAM_PASS_CLONES BeamPassSums BeamBonds::apply(Particles& p, Rods& rods, 
   // dependence between bonds, so the compiler vectorises it and the core overlaps its
   // bonds' latencies (square root, division); the same operations in the same order as in
   // bond(), so the same bits. A bond that fails any of these tests goes through bond(),
-  // which decides as before; the particles get the loads in bond order either way.
+  // which decides as before. A pristine bond's vectors in its spheres are n0, -n0, t0, t0,
+  // so the loop reads those and not the four per-bond vectors.
   constexpr std::uint32_t kBatch = 64;
   std::uint64_t owner[kBatch], other[kBatch];  // i and j (64-bit: the vectoriser's gather indices)
   unsigned char quiet[kBatch];
   double load[9][kBatch];  // f on i, the torque on i, the torque on j
-  const std::uint32_t n = static_cast<std::uint32_t>(p.size());
   const std::uint32_t* const row_start = rods.row_start.data();
   const std::uint32_t* const second = rods.second.data();
   const std::uint8_t* const rod_broken = rods.broken.data();
@@ -346,25 +356,20 @@ DEMCAL_BEAM_PASS_CLONES BeamPassSums BeamBonds::apply(Particles& p, Rods& rods, 
   const double *const qw = qw_.data(), *const qx = qx_.data(), *const qy = qy_.data(), *const qz = qz_.data();
   const double *const bend = bend_.data(), *const twist = twist_.data(), *const radius = radius_.data();
   const double *const moment_yield = moment_yield_.data(), *const twist_yield = twist_yield_.data();
-  const double *const eix = ei_[0].data(), *const eiy = ei_[1].data(), *const eiz = ei_[2].data();
-  const double *const ejx = ej_[0].data(), *const ejy = ej_[1].data(), *const ejz = ej_[2].data();
-  const double *const tix = ti_[0].data(), *const tiy = ti_[1].data(), *const tiz = ti_[2].data();
-  const double *const tjx = tj_[0].data(), *const tjy = tj_[1].data(), *const tjz = tj_[2].data();
+  const std::uint8_t* const pristine = pristine_.data();
   const double *const n0x = n0_[0].data(), *const n0y = n0_[1].data(), *const n0z = n0_[2].data();
   const double *const t0x = t0_[0].data(), *const t0y = t0_[1].data(), *const t0z = t0_[2].data();
   const bool periodic_on = periodic.on();
   const double period = periodic_on ? periodic.length : 1.0;
-  std::uint32_t row = 0;
-  for (std::uint32_t r0 = row_start[0]; r0 < row_start[n]; r0 += kBatch) {
-    const std::uint32_t count = std::min(kBatch, row_start[n] - r0);
+  std::uint32_t row = row_a;
+  for (std::uint32_t r0 = row_start[row_a]; r0 < row_start[row_b]; r0 += kBatch) {
+    const std::uint32_t count = std::min(kBatch, row_start[row_b] - r0);
     for (std::uint32_t k = 0; k < count; ++k) {
       while (r0 + k >= row_start[row + 1]) ++row;
       owner[k] = row, other[k] = second[r0 + k];
     }
     for (std::uint32_t k = 0; k < count; ++k) {
       const std::uint64_t r = std::uint64_t{r0} + k, i = owner[k], j = other[k];
-      const V3 ei_body{eix[r], eiy[r], eiz[r]}, ej_body{ejx[r], ejy[r], ejz[r]};
-      const V3 ti_body{tix[r], tiy[r], tiz[r]}, tj_body{tjx[r], tjy[r], tjz[r]};
       const V3 n0{n0x[r], n0y[r], n0z[r]}, t0{t0x[r], t0y[r], t0z[r]};
       // ends()
       const double dy = y[j] - y[i];  // PeriodicY::image, its test a select rather than a branch
@@ -374,8 +379,8 @@ DEMCAL_BEAM_PASS_CLONES BeamPassSums BeamBonds::apply(Particles& p, Rods& rods, 
       const V3 nn = (1.0 / length) * d;
       const double wi = qw[i], wj = qw[j];
       const V3 qi{qx[i], qy[i], qz[i]}, qj{qx[j], qy[j], qz[j]};
-      const V3 ei = rotate(wi, qi, ei_body), ej = rotate(wj, qj, ej_body);
-      const V3 ti = rotate(wi, qi, ti_body), tj = rotate(wj, qj, tj_body);
+      const V3 ei = rotate(wi, qi, n0), ej = rotate(wj, qj, -1.0 * n0);
+      const V3 ti = rotate(wi, qi, t0), tj = rotate(wj, qj, t0);
       // bond(): no return, the failure check from the same vectors (they are n0, -n0, t0, t0)
       const double c = bend[r], kt = twist[r], my = moment_yield[r];
       const V3 theta_i = cross(nn, ei), theta_j = cross(ej, nn);
@@ -388,8 +393,7 @@ DEMCAL_BEAM_PASS_CLONES BeamPassSums BeamBonds::apply(Particles& p, Rods& rods, 
       const double fibre = strain + radius[r] * curvature;
       const double shear = std::abs(s) * radius[r] * inv_l0;
       quiet[k] = static_cast<unsigned char>(
-          (rod_broken[r] == 0) & same(ei_body, n0) & same(ej_body, -1.0 * n0) & same(ti_body, t0) &
-          same(tj_body, t0) & !(dot(gi, gi) > 0.98 * my * my) & !(dot(gj, gj) > 0.98 * my * my) &
+          (rod_broken[r] == 0) & (pristine[r] != 0) & !(dot(gi, gi) > 0.98 * my * my) & !(dot(gj, gj) > 0.98 * my * my) &
           !(kt * std::abs(s) > twist_yield[r]) & (0.5 * fibre + 0.5 * std::abs(fibre) + 0.5 * shear < clear_strain));
       const double ts = kt * s;
       const auto [f, torque_i, torque_j] = beam_loads(nn, ei, ej, ti, tj, gi, gj, ts, length);
@@ -399,19 +403,57 @@ DEMCAL_BEAM_PASS_CLONES BeamPassSums BeamBonds::apply(Particles& p, Rods& rods, 
     }
     for (std::uint32_t k = 0; k < count; ++k) {
       const std::uint32_t r = r0 + k;
-      if (!alive_[r]) continue;
-      const auto i = static_cast<std::uint32_t>(owner[k]), j = static_cast<std::uint32_t>(other[k]);
-      if (!quiet[k]) {
-        bond(i, j, r);
+      if (!alive_[r]) {
+        load_kind_[r] = 0;
         continue;
       }
-      p.fx[i] += load[0][k], p.fy[i] += load[1][k], p.fz[i] += load[2][k];
-      p.fx[j] -= load[0][k], p.fy[j] -= load[1][k], p.fz[j] -= load[2][k];
-      p.tx[i] += load[3][k], p.ty[i] += load[4][k], p.tz[i] += load[5][k];
-      p.tx[j] += load[6][k], p.ty[j] += load[7][k], p.tz[j] += load[8][k];
+      if (!quiet[k]) {
+        bond(static_cast<std::uint32_t>(owner[k]), static_cast<std::uint32_t>(other[k]), r);
+        continue;
+      }
+      BondLoad& out = loads_[r];
+      out.f[0] = load[0][k], out.f[1] = load[1][k], out.f[2] = load[2][k];
+      out.torque_i[0] = load[3][k], out.torque_i[1] = load[4][k], out.torque_i[2] = load[5][k];
+      out.torque_j[0] = load[6][k], out.torque_j[1] = load[7][k], out.torque_j[2] = load[8][k];
+      load_kind_[r] = kLoadForce | kLoadTorques;
     }
   }
   return sums;
+}
+
+void BeamBonds::gather(Particles& p, const Rods& rods, const std::uint32_t* incoming_start,
+                       const std::uint32_t* incoming_rod, double* pending_heat, std::uint32_t a,
+                       std::uint32_t b) const {
+  // A serial pass over the bonds in bond order would reach particle i first through the
+  // bonds whose second end it is (their first ends are lower, so their rows come first),
+  // then through its own row: the same additions in the same order here.
+  const BondLoad* const loads = loads_.data();
+  const std::uint8_t* const kinds = load_kind_.data();
+  for (std::uint32_t i = a; i < b; ++i) {
+    double fx = p.fx[i], fy = p.fy[i], fz = p.fz[i];
+    double tx = p.tx[i], ty = p.ty[i], tz = p.tz[i];
+    double q = pending_heat[i];
+    for (std::uint32_t k = incoming_start[i]; k < incoming_start[i + 1]; ++k) {
+      const std::uint32_t r = incoming_rod[k];
+      const std::uint8_t kind = kinds[r];
+      if (kind == 0) continue;
+      const BondLoad& l = loads[r];
+      if (kind & kLoadForce) fx -= l.f[0], fy -= l.f[1], fz -= l.f[2];
+      if (kind & kLoadTorques) tx += l.torque_j[0], ty += l.torque_j[1], tz += l.torque_j[2];
+      if (kind & kLoadHeat) q += l.heat;
+    }
+    for (std::uint32_t r = rods.row_start[i]; r < rods.row_start[i + 1]; ++r) {
+      const std::uint8_t kind = kinds[r];
+      if (kind == 0) continue;
+      const BondLoad& l = loads[r];
+      if (kind & kLoadForce) fx += l.f[0], fy += l.f[1], fz += l.f[2];
+      if (kind & kLoadTorques) tx += l.torque_i[0], ty += l.torque_i[1], tz += l.torque_i[2];
+      if (kind & kLoadHeat) q += l.heat;
+    }
+    p.fx[i] = fx, p.fy[i] = fy, p.fz[i] = fz;
+    p.tx[i] = tx, p.ty[i] = ty, p.tz[i] = tz;
+    pending_heat[i] = q;
+  }
 }
 
 double BeamBonds::elastic_energy(const Particles& p, const Rods& rods, const PeriodicY& periodic) const {
@@ -450,7 +492,18 @@ bool BeamBonds::load(std::istream& in, std::size_t particles, std::size_t rods) 
   for (int a = 0; ok && a < 3; ++a) {
     for (auto* v : {&n0_[a], &t0_[a], &ei_[a], &ej_[a], &ti_[a], &tj_[a]}) ok = ok && get(in, *v) && v->size() == rods;
   }
-  return ok && get(in, alive_) && alive_.size() == rods;
+  ok = ok && get(in, alive_) && alive_.size() == rods;
+  if (!ok) return false;
+  // Not stored: a bond is pristine while its vectors in the spheres are the original ones.
+  pristine_.assign(rods, 0);
+  for (std::size_t r = 0; r < rods; ++r) {
+    const V3 n0 = get3(n0_, r), t0 = get3(t0_, r);
+    pristine_[r] = same(get3(ei_, r), n0) & same(get3(ej_, r), -1.0 * n0) & same(get3(ti_, r), t0) &
+                   same(get3(tj_, r), t0);
+  }
+  loads_.assign(rods, BondLoad{});
+  load_kind_.assign(rods, 0);
+  return true;
 }
 
 }  // namespace demcal::solver

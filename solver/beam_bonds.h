@@ -40,15 +40,21 @@
 // Hertz, that would create energy). For a bond pulled along its axis eps_1 = eps_axial: eq. (5)
 // as written.
 //
-// The pass runs on one thread, after the contacts (Simulation puts it beside the mesh pass,
-// between two barriers); it first turns every sphere's orientation by its half-step angular
-// velocity over the step (the rotational drift), then adds its forces and torques straight
-// into the particles. It takes the bonds in batches of 64: a branch-free loop, vectorised in
-// the pass's AVX2 clone, computes the loads of the batch's quiet bonds (never turned
-// plastically, below their yield loads, clear of max_strain); then, bond after bond, a quiet
-// bond's loads are added and any other bond goes through the full path (returns, failure,
-// loads). The same operations in the same order either way, so the same bits as one bond at
-// a time (beam_bonds.cc). The rod pass, the solver's hot AVX2 loop, stays as it is.
+// The pass runs in three parts, each on every thread over its own rows, so that no two threads
+// write the same word and one thread adds the same numbers in the same order as a serial
+// pass over the bonds would (the same bits; beam_bonds.cc):
+//  - turn_orientations, in the drift: every sphere's orientation turns by its half-step
+//    angular velocity over the step (the rotational drift);
+//  - compute, after every thread has drifted: the loads of the bonds of the thread's rows
+//    into a per-bond buffer (force on the first end, the two ends' torques, the heat each end
+//    gets), with the returns and breaks of those bonds. It takes the bonds in batches of 64:
+//    a branch-free loop, vectorised in the pass's AVX2 clone, computes the loads of the
+//    batch's quiet bonds (never turned plastically, below their yield loads, clear of
+//    max_strain); any other bond goes through the full path (returns, failure, loads);
+//  - gather, after every thread has computed: each particle of the thread's rows adds the
+//    loads of its incoming bonds (those whose second end it is, in bond order), then of its
+//    own row's, exactly the order in which a serial pass over the bonds reaches it.
+// The rod pass, the solver's hot AVX2 loop, stays as it is.
 //
 // Units: SI; strains [1], rotations [rad], forces [N], moments [N m], energies [J].
 #include <cstddef>
@@ -88,16 +94,26 @@ class BeamBonds {
   void add_stiffness_bounds(const Particles& p, const Rods& rods, const PeriodicY& periodic, std::vector<double>& row,
                             std::vector<double>& rotational, std::vector<double>& coupling) const;
 
-  // One evaluation at the particles' present positions. dt > 0: every orientation first
-  // turns by the present (half-step) angular velocity over dt; dt = 0: the loads of the
-  // present state only (a run's first evaluation). Plastic returns, then breaks by the fibre
-  // criterion (taking back the axial force the rod pass applied this step from the per-rod
-  // buffer g, as the rod pass itself applies none to a rod it breaks), then adds the forces
-  // and torques of the intact bonds into p.f and p.t.
+  // The rotational drift of particles [a, b): each orientation turns by the present
+  // (half-step) angular velocity over dt.
+  void turn_orientations(const Particles& p, double dt, std::uint32_t a, std::uint32_t b);
+
+  // The bonds of rows [a, b) (the bonds whose first end is in them) at the particles' present
+  // positions and orientations: plastic returns, then breaks by the fibre criterion (taking
+  // back the axial force the rod pass applied this step from the per-rod buffer g, as the rod
+  // pass itself applies none to a rod it breaks), then the loads of the intact bonds, all into
+  // the per-bond load buffer that gather() reads. Writes no particle. dt: the step, for the
+  // booking of a break at the half step (0 at a run's first evaluation).
   // bonded_hertz_modulus: 4/3 E* of the bonded Hertz term (ContactParameters::bonded_pairs),
   // 0 when it is off.
-  BeamPassSums apply(Particles& p, Rods& rods, const Quad* g, const RodLawCoefficients& law, const PeriodicY& periodic,
-                     double dt, double taylor_quinney_half, double* pending_heat, double bonded_hertz_modulus);
+  BeamPassSums compute(const Particles& p, Rods& rods, const Quad* g, const RodLawCoefficients& law,
+                       const PeriodicY& periodic, double dt, double taylor_quinney_half, double bonded_hertz_modulus,
+                       std::uint32_t a, std::uint32_t b);
+  // Particles [a, b) add the loads compute() left for their bonds into p.f and p.t, and the
+  // bonds' plastic heat into pending_heat: first the incoming bonds' (incoming_rod
+  // [incoming_start[i], incoming_start[i + 1]), in bond order), then their own row's.
+  void gather(Particles& p, const Rods& rods, const std::uint32_t* incoming_start, const std::uint32_t* incoming_rod,
+              double* pending_heat, std::uint32_t a, std::uint32_t b) const;
 
   // Elastic energy of the bending and twist of the intact bonds at the present state [J].
   [[nodiscard]] double elastic_energy(const Particles& p, const Rods& rods, const PeriodicY& periodic) const;
@@ -105,15 +121,23 @@ class BeamBonds {
   void save(std::ostream& out) const;
   // Reads what save wrote; false on a mismatch (another bond_model, other sizes, truncation).
   [[nodiscard]] bool load(std::istream& in, std::size_t particles, std::size_t rods);
-  [[nodiscard]] double bytes_per_rod() const noexcept { return on_ ? 23.0 * sizeof(double) + 1.0 : 0.0; }
+  [[nodiscard]] double bytes_per_rod() const noexcept {
+    return on_ ? 23.0 * sizeof(double) + sizeof(BondLoad) + 3.0 : 0.0;
+  }
   [[nodiscard]] double bytes_per_particle() const noexcept { return on_ ? 4.0 * sizeof(double) : 0.0; }
 
  private:
   struct Ends;  // one bond's geometry at the present state (beam_bonds.cc)
   [[nodiscard]] Ends ends(const Particles& p, const PeriodicY& periodic, std::uint32_t i,
                           std::uint32_t j, std::size_t r) const;
-  void turn_orientations(const Particles& p, double dt);
 
+  // What compute() left for one bond: the force on its first end (minus it on the second),
+  // the torques on both ends, and the plastic heat each end gets [N, N m, J]; which of them
+  // apply is in load_kind_ (kLoad* bits), so that a bond that gives nothing adds nothing.
+  struct BondLoad {
+    double f[3], torque_i[3], torque_j[3], heat;
+  };
+  static constexpr std::uint8_t kLoadForce = 1, kLoadTorques = 2, kLoadHeat = 4;
   bool on_ = false;
   // Per particle: orientation quaternion (w, x, y, z), body to world.
   std::vector<double> qw_, qx_, qy_, qz_;
@@ -124,6 +148,11 @@ class BeamBonds {
   // Per bond, state: the ends' tangents and twist references in their spheres' frames.
   std::vector<double> ei_[3], ej_[3], ti_[3], tj_[3];
   std::vector<std::uint8_t> alive_;  // 0 once broken and its energy booked
+  // 1 while the bond has never turned plastically: its vectors in the spheres are still n0,
+  // -n0, t0, t0 (the batch loop's quiet test, without reading them).
+  std::vector<std::uint8_t> pristine_;
+  std::vector<BondLoad> loads_;
+  std::vector<std::uint8_t> load_kind_;
 };
 
 }  // namespace demcal::solver

@@ -239,10 +239,13 @@ class Simulation {
   void start_book();
   void update_external_power();
   void mesh_pass();
-  // The beam bonds' shear, bending and twist (bond_model = beam), on one thread, into the
-  // particles' forces and torques and thread 0's sums of the step; dt = 0 at the first
-  // evaluation (no motion to accumulate).
-  void beam_pass(int slot, double dt);
+  // The beam bonds' shear, bending and twist (bond_model = beam) in two parts, each on every
+  // thread over its rows with a barrier between (beam_bonds.h): the bonds of thread t's rows
+  // into the per-bond buffer and thread t's sums of the step (dt = 0 at the first evaluation:
+  // no motion to book a break's half step by), then thread t's particles' forces, torques and
+  // pending heat from it.
+  void beam_pass(int t, int slot, double dt);
+  void gather_beam_loads(int t);
 
   Particles p_;
   SimulationOptions options_;

@@ -342,18 +342,28 @@ void Simulation::heat_passes() {
   phases_.heat += seconds_since(t0);
 }
 
-void Simulation::beam_pass(int slot, double dt) {
-  // On thread 0 with the others waiting (verlet_steps): the beam bonds write both ends'
-  // forces and torques and the pending heat of any particle.
+void Simulation::beam_pass(int t, int slot, double dt) {
+  // The bonds of the thread's rows into the per-bond load buffer, once every thread has
+  // drifted (and turned its spheres); the sums into the thread's own slot.
   const auto clock0 = Clock::now();
+  const std::size_t ts = static_cast<std::size_t>(t);
   const double beta_half = options_.heat.enabled ? 0.5 * options_.heat.taylor_quinney : 0.0;
   const BeamPassSums sums =
-      beams_.apply(p_, rods_, rod_force_.data(), rod_law_, periodic_y(), dt, beta_half, heat_pending_.data(),
-                   options_.contact.bonded_pairs ? 4.0 / 3.0 * hertz_.effective_modulus : 0.0);
-  StepSums& out = scratch_[0].step[slot];
+      beams_.compute(p_, rods_, rod_force_.data(), rod_law_, periodic_y(), dt, beta_half,
+                     options_.contact.bonded_pairs ? 4.0 / 3.0 * hertz_.effective_modulus : 0.0, rows_[ts], rows_[ts + 1]);
+  StepSums& out = scratch_[ts].step[slot];
   out.plastic += sums.plastic, out.broken += sums.broken, out.heat += sums.heat;
   out.broken_count += sums.broken_count;
-  phases_.rods += seconds_since(clock0);
+  if (t == 0) phases_.rods += seconds_since(clock0);
+}
+
+void Simulation::gather_beam_loads(int t) {
+  // Once every thread's bonds are computed: the thread's rows add their bonds' loads and heat.
+  const auto clock0 = Clock::now();
+  const std::size_t ts = static_cast<std::size_t>(t);
+  beams_.gather(p_, rods_, incoming_start_.data(), incoming_rod_.data(), heat_pending_.data(), rows_[ts],
+                rows_[ts + 1]);
+  if (t == 0) phases_.rods += seconds_since(clock0);
 }
 
 }  // namespace demcal::solver

@@ -121,6 +121,8 @@ void Simulation::drift(int t, int slot) {
       wx[i] += u * tx[i], wy[i] += u * ty[i], wz[i] += u * tz[i];
       tx[i] = 0, ty[i] = 0, tz[i] = 0;
     }
+    // The rotational drift: the beam bonds read the orientations once every thread has drifted.
+    if (beams_.enabled()) beams_.turn_orientations(p, dt_, a, b);
   }
   ready.drifts.fetch_add(1, std::memory_order_release);
 }
@@ -178,8 +180,12 @@ void Simulation::evaluate_forces() {
     contact_pass(t, slot, rods);
     thread_barrier(parallel);
     reduce_halo(t);
+    if (beams_.enabled()) {
+      beam_pass(t, slot, 0.0);
+      thread_barrier(parallel);
+      gather_beam_loads(t);
+    }
   });
-  if (beams_.enabled()) beam_pass(slot, 0.0);
   fold_thread_sums(slot);
   flush_heat_halos();
   if (!bodies_.empty()) mesh_pass();
@@ -198,8 +204,10 @@ void Simulation::verlet_steps(std::uint64_t n) {
   //    waits). A rebuild takes two barriers and moves the rows, all rods being done;
   //  - contacts, then the kick. Only listed pairs across the rows (crossing_pairs_) or meshes
   //    make the threads meet at a barrier before the decision and another after the
-  //    contacts, where each adds the lower threads' halos into its rows; meshes add a
-  //    serial pass before the kick between two more;
+  //    contacts, where each adds the lower threads' halos into its rows; beam bonds add
+  //    their two halves, each thread over its rows behind a barrier each (the bonds read
+  //    both ends' drift, the gather every thread's bonds); meshes add a serial pass before
+  //    the kick between two more;
   //  - a heat step runs the conduction on thread 0 between two barriers.
   // Thread 0 folds a step's sums into the book at the next step's decision (or at a heat
   // step, or after the region), in thread order. Two slots of sums are enough: a thread
@@ -265,15 +273,21 @@ void Simulation::verlet_steps(std::uint64_t n) {
         thread_barrier(parallel);
         reduce_halo(t);
       }
-      if (meshes || beams) {  // the serial passes, on thread 0 between two barriers
+      if (beams) {  // every thread's rows, between the barriers that the bonds' two ends need
+        const auto t_beams = Clock::now();
+        thread_barrier(parallel);
+        beam_pass(t, slot, dt_);
+        thread_barrier(parallel);
+        gather_beam_loads(t);
+        if (t == 0) serial += seconds_since(t_beams);
+      }
+      if (meshes) {  // the serial pass, on thread 0 between two barriers
         thread_barrier(parallel);
         if (t == 0) {
-          const auto t_serial = Clock::now();
-          if (beams) beam_pass(slot, dt_);
           const auto t3 = Clock::now();
-          if (meshes) mesh_pass();
+          mesh_pass();
           phases_.meshes += seconds_since(t3);
-          serial = seconds_since(t_serial);
+          serial += seconds_since(t3);
         }
         thread_barrier(parallel);
       }

@@ -15,9 +15,12 @@
 #include <unistd.h>
 #include <memory>
 #include <numbers>
+#include <random>
 #include <vector>
 
+#include "solver/beam_bonds.h"
 #include "solver/packing_fcc.h"
+#include "solver/rods.h"
 #include "solver/simulation.h"
 
 namespace demcal::solver {
@@ -341,6 +344,84 @@ TEST(BeamBonds, BondTurnedAtOneEndBreaksWhereItsExtremeFibreReachesMaxStrain) {
   ASSERT_EQ(sim->broken_rods(), 1u);
   const double expected = std::asin(0.5 * o.rods.max_strain) / spin;  // the time of the break [s]
   EXPECT_NEAR(sim->time() / expected, 1.0, 0.01) << "broke at " << sim->time() << " s";
+}
+
+// The pass runs on every thread over its own rows (beam_bonds.h): a particle's loads come from
+// bonds that other threads computed, so the split must not change a bit. A block of bonds in
+// every state (quiet, yielding in bending and twist, breaking, turned plastically before)
+// computed and gathered in one piece, and again cut at an odd row into two pieces taken in
+// the other order, gives the same forces, torques, heat and sums to the last bit.
+TEST(BeamBonds, BondsComputedAndGatheredInPiecesGiveTheSameBitsAsInOnePiece) {
+  const double r = 0.5e-3;
+  Particles p0;
+  add_fcc_block(p0, {.radius = r, .size_x = 4e-3, .size_y = 3e-3, .size_z = 3e-3});
+  Rods rods0 = connect_touching_particles(p0, 1e-3);
+  const std::uint32_t n = static_cast<std::uint32_t>(p0.size());
+  ASSERT_GT(rods0.size(), 200u);
+  const RodLawCoefficients law = RodLawCoefficients::from(kE, 0.003, 0.01, 0.03);
+  BeamBonds beams0;
+  beams0.set_up(p0, rods0, law, PeriodicY{});
+  // Random displacements and spins large enough that some bonds yield and break.
+  std::mt19937 rng(7);
+  std::normal_distribution<double> jitter(0.0, 1.0);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    p0.x[i] += 0.01 * r * jitter(rng), p0.y[i] += 0.01 * r * jitter(rng), p0.z[i] += 0.01 * r * jitter(rng);
+    p0.wx[i] = 30 * jitter(rng), p0.wy[i] = 30 * jitter(rng), p0.wz[i] = 30 * jitter(rng);
+  }
+  const double dt = 1e-4;
+  std::vector<Quad> g(rods0.size(), Quad{{1e-3, -2e-3, 3e-3, 0}});  // the rod pass's axial forces
+  // Two turns: the first plastic returns leave bonds no longer pristine for the second.
+  for (int k = 0; k < 2; ++k) {
+    beams0.turn_orientations(p0, dt, 0, n);
+    const BeamPassSums warm = beams0.compute(p0, rods0, g.data(), law, PeriodicY{}, dt, 0.45, 0.0, 0, n);
+    EXPECT_GT(warm.plastic, 0.0);
+  }
+  // Then every fifth sphere turned ten times as far, so that some of its bonds break.
+  for (std::uint32_t i = 0; i < n; i += 5) p0.wx[i] *= 10, p0.wy[i] *= 10, p0.wz[i] *= 10;
+  beams0.turn_orientations(p0, dt, 0, n);
+  std::vector<std::uint32_t> in_start(n + 1, 0), in_rod(rods0.size());
+  for (std::uint32_t q = 0; q < rods0.size(); ++q) ++in_start[rods0.second[q] + 1];
+  for (std::uint32_t i = 0; i < n; ++i) in_start[i + 1] += in_start[i];
+  std::vector<std::uint32_t> next(in_start.begin(), in_start.end() - 1);
+  for (std::uint32_t q = 0; q < rods0.size(); ++q) in_rod[next[rods0.second[q]]++] = q;
+
+  Particles whole = p0, pieces = p0;
+  Rods rods_whole = rods0, rods_pieces = rods0;
+  BeamBonds beams_whole = beams0, beams_pieces = beams0;
+  std::vector<double> heat_whole(n, 1e-9), heat_pieces(n, 1e-9);
+  for (Particles* q : {&whole, &pieces}) {
+    for (std::uint32_t i = 0; i < n; ++i) q->fx[i] = 1e-3 * i, q->tz[i] = -1e-6 * i;
+  }
+  const BeamPassSums one = beams_whole.compute(whole, rods_whole, g.data(), law, PeriodicY{}, dt, 0.45, 0.0, 0, n);
+  beams_whole.gather(whole, rods_whole, in_start.data(), in_rod.data(), heat_whole.data(), 0, n);
+  const std::uint32_t cut = n / 2 + 1;
+  const BeamPassSums high = beams_pieces.compute(pieces, rods_pieces, g.data(), law, PeriodicY{}, dt, 0.45, 0.0, cut, n);
+  const BeamPassSums low = beams_pieces.compute(pieces, rods_pieces, g.data(), law, PeriodicY{}, dt, 0.45, 0.0, 0, cut);
+  beams_pieces.gather(pieces, rods_pieces, in_start.data(), in_rod.data(), heat_pieces.data(), cut, n);
+  beams_pieces.gather(pieces, rods_pieces, in_start.data(), in_rod.data(), heat_pieces.data(), 0, cut);
+
+  ASSERT_GT(one.broken_count, 0u) << "the test needs breaking bonds";
+  EXPECT_GT(one.plastic, 0.0);
+  EXPECT_EQ(low.broken_count + high.broken_count, one.broken_count);
+  EXPECT_NEAR(low.plastic + high.plastic, one.plastic, 1e-12 * one.plastic);
+  EXPECT_EQ(pieces.fx, whole.fx);
+  EXPECT_EQ(pieces.fy, whole.fy);
+  EXPECT_EQ(pieces.fz, whole.fz);
+  EXPECT_EQ(pieces.tx, whole.tx);
+  EXPECT_EQ(pieces.ty, whole.ty);
+  EXPECT_EQ(pieces.tz, whole.tz);
+  EXPECT_EQ(heat_pieces, heat_whole);
+  EXPECT_EQ(rods_pieces.broken, rods_whole.broken);
+  EXPECT_EQ(rods_pieces.plastic_work, rods_whole.plastic_work);
+  // Every joule of plastic heat the bonds booked reached a particle, once.
+  double heat_gathered = 0;
+  for (std::uint32_t i = 0; i < n; ++i) heat_gathered += heat_whole[i] - 1e-9;
+  EXPECT_GT(one.heat, 0.0);
+  EXPECT_NEAR(heat_gathered, one.heat, 1e-9 * one.heat);
+  // Newton's third law: the loads of the intact bonds sum to nothing.
+  double sum_fx = 0, scale = 0;
+  for (std::uint32_t i = 0; i < n; ++i) sum_fx += whole.fx[i] - p0.fx[i] - 1e-3 * i, scale += std::abs(whole.fx[i]);
+  EXPECT_LT(std::abs(sum_fx), 1e-9 * scale);
 }
 
 TEST(BeamBonds, NewmarkRefusesBeamBondsByName) {
