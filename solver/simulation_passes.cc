@@ -297,9 +297,12 @@ void Simulation::heat_pass(double h) {
     p.heat_rate[i] += qi;
   }
   if (!surface_heat_.empty()) surface_heat_exchange(h);
+  // heat_rate is spent here: left set, the mesh pass would move it into the pending heat
+  // with its friction heat and book this conduction a second time.
   for (std::size_t i = 0; i < n; ++i) {
     const double energy = h * p.heat_rate[i] + heat_pending_[i];
     heat_pending_[i] = 0;
+    p.heat_rate[i] = 0;
     if (held_temperature_[i]) {
       heat_through_held_ += energy;
     } else if (p.heat_capacity[i] > 0) {

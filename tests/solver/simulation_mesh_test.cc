@@ -69,6 +69,47 @@ TEST(SimulationMesh, DampedBounceOnPlaneHasConfiguredRestitution) {
   EXPECT_LT(std::abs(e.balance_error()), 1e-3);
 }
 
+// Eq. (7) between two bonded spheres is the same whether or not a third sphere rubs on a
+// plane elsewhere: the friction heat the mesh makes is its own, and the conduction rates of
+// the last heat step are not booked a second time with it (they were, once per heat step,
+// while the mesh pass moved every particle's heat_rate into the pending heat: an extra
+// conduction step of dt, 1 / heat_interval more conduction).
+TEST(SimulationMesh, FrictionOnAMeshElsewhereDoesNotChangeTheConductionBetweenTwoSpheres) {
+  const auto pair_cooling = [](double friction) {
+    Particles p;
+    p.add(20 * kR, 0, 5 * kR, kR, 1, 0, 0);
+    p.add(22 * kR, 0, 5 * kR, kR, 1, 0, 0);
+    p.add(0, 0, 0.99 * kR, kR, 1, 0, 0);  // pressed into the plane
+    SimulationOptions o;
+    o.material.density = kRho;
+    o.packing_fraction = 1;
+    o.contact.contact_modulus = kE;
+    o.contact.poisson_ratio = kNu;
+    o.contact.friction = friction;
+    o.heat.initial_temperature = 300;
+    o.heat.max_interval = 10;
+    o.time_step = 1e-8;  // the same steps whatever friction adds to the stability bound
+    auto created = Simulation::create(std::move(p), o);
+    EXPECT_TRUE(created.ok()) << created.error().message();
+    auto sim = std::move(created).value();
+    EXPECT_TRUE(sim->add_body(RigidBody::kinematic(make_rectangle(100 * kR, 100 * kR), Eigen::Vector3d::Zero(),
+                                                   Eigen::Matrix3d::Identity(), KinematicMotion{}))
+                    .ok());
+    EXPECT_EQ(sim->heat_interval(), 10);
+    sim->mutable_particles().temperature[0] = 400;
+    sim->prescribe_velocity(ParticleGroup{2}, {1.0, 0, 0});  // sliding along the plane throughout
+    sim->advance(2000);
+    const EnergyBook book = sim->energy();
+    return std::pair{400 - sim->particles().temperature[0], book.heat_generated};
+  };
+  const auto [still, no_heat] = pair_cooling(0.0);
+  const auto [rubbed, friction_heat] = pair_cooling(0.5);
+  ASSERT_GT(still, 0.0);
+  EXPECT_GT(friction_heat, 0.0) << "the third sphere must make friction heat for the test to mean anything";
+  EXPECT_NEAR(rubbed / still, 1.0, 1e-9) << "pair cooled by " << rubbed << " K with friction elsewhere, " << still
+                                         << " K without";
+}
+
 TEST(SimulationMesh, MovingPlaneDoesWorkOnTheSphere) {
   // A plane moving up at 1 m/s meets a sphere at rest: elastic, the sphere leaves at 2 m/s
   // (body infinitely heavy) and the book shows the body's work 1/2 m (2 v)^2.
