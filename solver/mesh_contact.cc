@@ -76,8 +76,30 @@ double mesh_damping_for_restitution(double restitution) {
   return 0.5 * (lo + hi);
 }
 
+MeshContacts::Reach MeshContacts::reach(const Particles& p, const RigidBody& body) {
+  if (r_max_count_ != p.size()) {
+    r_max_ = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) r_max_ = std::max(r_max_, p.radius[i]);
+    r_max_count_ = p.size();
+  }
+  const Mesh& mesh = body.mesh();
+  const Eigen::Matrix3d& rot = body.rotation();
+  const Eigen::Vector3d& pos = body.position();
+  // World bounding box of the body's box, grown by the largest radius.
+  Eigen::Vector3d wlo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), whi = -wlo;
+  for (int k = 0; k < 8; ++k) {
+    const Eigen::Vector3d corner((k & 1) ? mesh.upper().x() : mesh.lower().x(),
+                                 (k & 2) ? mesh.upper().y() : mesh.lower().y(),
+                                 (k & 4) ? mesh.upper().z() : mesh.lower().z());
+    const Eigen::Vector3d w = pos + rot * corner;
+    wlo = wlo.cwiseMin(w), whi = whi.cwiseMax(w);
+  }
+  wlo.array() -= r_max_, whi.array() += r_max_;
+  return {{wlo.x(), wlo.y(), wlo.z()}, {whi.x(), whi.y(), whi.z()}};
+}
+
 MeshContactStepEnergy MeshContacts::accumulate(Particles& p, std::vector<RigidBody>& bodies, const MeshContactLaw& law,
-                                               double dt) {
+                                               double dt, const MeshCandidateLists* candidates) {
   if (law.restitution != alpha_restitution_) {
     alpha_ = mesh_damping_for_restitution(law.restitution);
     alpha_restitution_ = law.restitution;
@@ -88,11 +110,10 @@ MeshContactStepEnergy MeshContacts::accumulate(Particles& p, std::vector<RigidBo
   std::swap(previous_, current_);
   current_.clear();
   spots_.clear();
+  touched_.clear();
   std::size_t cursor = 0;  // into previous_, sorted like the loop below
   MeshContactStepEnergy energy;
   const std::size_t n = p.size();
-  double r_max = 0;
-  for (std::size_t i = 0; i < n; ++i) r_max = std::max(r_max, p.radius[i]);
 
   for (std::size_t b = 0; b < bodies.size(); ++b) {
     RigidBody& body = bodies[b];
@@ -100,22 +121,20 @@ MeshContactStepEnergy MeshContacts::accumulate(Particles& p, std::vector<RigidBo
     if (mesh.size() == 0) continue;
     const Eigen::Matrix3d& rot = body.rotation();
     const Eigen::Vector3d& pos = body.position();
-    // World bounding box of the body's box, grown by the largest radius.
-    Eigen::Vector3d wlo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), whi = -wlo;
-    for (int k = 0; k < 8; ++k) {
-      const Eigen::Vector3d corner((k & 1) ? mesh.upper().x() : mesh.lower().x(),
-                                   (k & 2) ? mesh.upper().y() : mesh.lower().y(),
-                                   (k & 4) ? mesh.upper().z() : mesh.lower().z());
-      const Eigen::Vector3d w = pos + rot * corner;
-      wlo = wlo.cwiseMin(w), whi = whi.cwiseMax(w);
-    }
-    wlo.array() -= r_max, whi.array() += r_max;
-
-    for (std::size_t i = 0; i < n; ++i) {
-      if (p.x[i] < wlo.x() || p.x[i] > whi.x() || p.y[i] < wlo.y() || p.y[i] > whi.y() || p.z[i] < wlo.z() ||
-          p.z[i] > whi.z()) {
-        continue;
+    const Reach box = reach(p, body);
+    // The particles to test, ascending: every one, or the threads' lists one after another.
+    std::size_t list = 0, k = 0;
+    const std::vector<std::uint32_t>* current_list = nullptr;
+    const auto next_particle = [&](std::size_t* i) {
+      if (candidates == nullptr) return (*i = k++) < n;
+      while (true) {
+        if (current_list != nullptr && k < current_list->size()) return (*i = (*current_list)[k++]), true;
+        if (list >= candidates->threads) return false;
+        current_list = &candidates->lists[list++ * bodies.size() + b], k = 0;
       }
+    };
+    for (std::size_t i = 0; next_particle(&i);) {
+      if (!box.contains(p.x[i], p.y[i], p.z[i])) continue;
       const double r = p.radius[i];
       const Eigen::Vector3d c(p.x[i], p.y[i], p.z[i]);
       const Eigen::Vector3d cb = rot.transpose() * (c - pos);
@@ -211,11 +230,16 @@ MeshContactStepEnergy MeshContacts::accumulate(Particles& p, std::vector<RigidBo
       ++energy.contacts;
       current_.push_back({static_cast<std::uint32_t>(b), static_cast<std::uint32_t>(i), stretch.x(), stretch.y(),
                           stretch.z()});
+      touched_.push_back(static_cast<std::uint32_t>(i));
       if (record_spots_) {
         spots_.push_back({static_cast<std::uint32_t>(b), static_cast<std::uint32_t>(i), overlap, best_q.x(), best_q.y(),
                           best_q.z()});
       }
     }
+  }
+  if (bodies.size() > 1) {  // a particle may touch several bodies; each body's are ascending already
+    std::sort(touched_.begin(), touched_.end());
+    touched_.erase(std::unique(touched_.begin(), touched_.end()), touched_.end());
   }
   return energy;
 }

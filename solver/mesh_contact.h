@@ -85,13 +85,38 @@ struct MeshContactSpot {
   double bx = 0, by = 0, bz = 0;
 };
 
+// The particles a mesh pass tests against each body, found beforehand by the threads over
+// their own rows (so that the pass does not read every particle's position on one thread,
+// pulling the other threads' freshly drifted rows into its core at every step):
+// lists[t * bodies + b] are thread t's particles in body b's reach, ascending, and the threads'
+// rows follow one another, so the lists of t = 0, 1, ... are the particles in ascending order.
+struct MeshCandidateLists {
+  const std::vector<std::uint32_t>* lists = nullptr;
+  std::size_t threads = 0;
+};
+
 class MeshContacts {
  public:
   // Adds the contact forces and torques to p.f/p.t (and friction heat to p.heat_rate), and
   // the reactions to each body's force/torque (about its position()); does not clear either.
   // dt [s] is the step over which the tangential displacement accumulates. The law must have
-  // passed validate(); it is not checked here.
-  MeshContactStepEnergy accumulate(Particles& p, std::vector<RigidBody>& bodies, const MeshContactLaw& law, double dt);
+  // passed validate(); it is not checked here. With candidates, only the listed particles are
+  // tested (each must list every particle inside in_reach()); without, every particle.
+  MeshContactStepEnergy accumulate(Particles& p, std::vector<RigidBody>& bodies, const MeshContactLaw& law, double dt,
+                                   const MeshCandidateLists* candidates = nullptr);
+
+  // Whether a sphere centred at (x, y, z) can touch the body: inside the world bounding box of
+  // its mesh grown by the largest radius of p (the test accumulate() starts with).
+  struct Reach {
+    double lo[3], hi[3];
+    [[nodiscard]] bool contains(double x, double y, double z) const noexcept {
+      return !(x < lo[0] || x > hi[0] || y < lo[1] || y > hi[1] || z < lo[2] || z > hi[2]);
+    }
+  };
+  [[nodiscard]] Reach reach(const Particles& p, const RigidBody& body);
+
+  // The particles that touched a body in the last accumulate(), ascending, each once.
+  [[nodiscard]] const std::vector<std::uint32_t>& touched() const noexcept { return touched_; }
 
   // Contacts alive after the last accumulate(), sorted by (body, particle).
   [[nodiscard]] const std::vector<MeshContactState>& history() const noexcept { return current_; }
@@ -110,6 +135,11 @@ class MeshContacts {
   std::vector<MeshContactSpot> spots_;
   bool record_spots_ = false;
   std::vector<int> candidates_;
+  std::vector<std::uint32_t> touched_;
+  // The largest radius, of the particles when there were r_max_count_ of them (radii are
+  // fixed once a run is set up).
+  double r_max_ = 0;
+  std::size_t r_max_count_ = SIZE_MAX;
 };
 
 }  // namespace demcal::solver

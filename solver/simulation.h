@@ -238,7 +238,11 @@ class Simulation {
   void partition_rows();
   void start_book();
   void update_external_power();
-  void mesh_pass();
+  // The spheres against the bodies' meshes, on one thread (mesh_pass_thread). listed: test only the particles the
+  // threads found in each body's reach (find_mesh_candidates), else every particle.
+  void mesh_pass(bool listed = false);
+  void find_mesh_candidates(int t);
+  [[nodiscard]] int mesh_pass_thread() const;
   // The beam bonds' shear, bending and twist (bond_model = beam) in two parts, each on every
   // thread over its rows with a barrier between (beam_bonds.h): the bonds of thread t's rows
   // into the per-bond buffer and thread t's sums of the step (dt = 0 at the first evaluation:
@@ -272,6 +276,10 @@ class Simulation {
   std::vector<std::uint32_t> rows_;      // thread t owns rows [rows_[t], rows_[t+1])
   std::vector<std::uint32_t> halo_end_;  // thread t scatters into [rows_[t+1], halo_end_[t])
   std::vector<ThreadScratch> scratch_;
+  // Per thread t and body k, [t * bodies + k]: the thread's particles in the body's reach this
+  // step, and the reaches themselves (thread 0 computes them once the bodies moved).
+  std::vector<std::vector<std::uint32_t>> mesh_candidates_;
+  std::vector<MeshContacts::Reach> mesh_reach_;
   // The rod pass's arrays (solver/rod_pass.h): the first end of each rod, the incoming rods
   // of each particle (CSR, in rod order), each rod's force on its first end, and the Quad
   // mirrors of positions and velocities.

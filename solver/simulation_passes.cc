@@ -19,14 +19,49 @@ double seconds_since(Clock::time_point t0) { return std::chrono::duration<double
 
 }  // namespace
 
-void Simulation::mesh_pass() {
+void Simulation::find_mesh_candidates(int t) {
+  // The thread's rows that can touch each body (after the bodies moved for this step), for
+  // the mesh pass on thread 0: it then reads only the particles near a body, not every row.
+  const std::size_t ts = static_cast<std::size_t>(t), bodies = bodies_.size();
+  const std::uint32_t a = rows_[ts], b = rows_[ts + 1];
+  const double *const x = p_.x.data(), *const y = p_.y.data(), *const z = p_.z.data();
+  for (std::size_t k = 0; k < bodies; ++k) {
+    std::vector<std::uint32_t>& list = mesh_candidates_[ts * bodies + k];
+    list.clear();
+    const MeshContacts::Reach box = mesh_reach_[k];
+    for (std::uint32_t i = a; i < b; ++i) {
+      if (box.contains(x[i], y[i], z[i])) list.push_back(i);
+    }
+  }
+}
+
+int Simulation::mesh_pass_thread() const {
+  // The pass reads and writes the particles near the bodies; run on the thread whose rows
+  // hold most of them, those lines stay in its core (on thread 0 the cutting slice's contact
+  // zone, in the last thread's rows, crossed between the cores twice a step). Every thread
+  // computes the same answer from the lists, which are complete after the barrier before.
+  const std::size_t bodies = bodies_.size();
+  int best = 0;
+  std::size_t most = 0;
+  for (int t = 0; t < threads_; ++t) {
+    std::size_t count = 0;
+    for (std::size_t k = 0; k < bodies; ++k) count += mesh_candidates_[static_cast<std::size_t>(t) * bodies + k].size();
+    if (count > most) best = t, most = count;
+  }
+  return best;
+}
+
+void Simulation::mesh_pass(bool listed) {
   if (bodies_.empty()) return;
-  const MeshContactStepEnergy e = mesh_contacts_.accumulate(p_, bodies_, mesh_law_, dt_);
+  const MeshCandidateLists lists{mesh_candidates_.data(), static_cast<std::size_t>(threads_)};
+  const MeshContactStepEnergy e = mesh_contacts_.accumulate(p_, bodies_, mesh_law_, dt_, listed ? &lists : nullptr);
   viscous_ += e.damping_work;
   friction_ += e.friction_work;
   mesh_elastic_ = e.elastic_energy;
   if (mesh_law_.friction_heat_fraction > 0 && e.friction_work > 0) {
-    for (std::size_t i = 0; i < p_.size(); ++i) {
+    // Only a particle touching a body has friction heat in heat_rate (the heat step spends
+    // the rest), so the particles touched, in ascending order, book the same sum.
+    for (const std::uint32_t i : mesh_contacts_.touched()) {
       heat_pending_[i] += p_.heat_rate[i] * dt_;
       heat_generated_ += p_.heat_rate[i] * dt_;
       p_.heat_rate[i] = 0;

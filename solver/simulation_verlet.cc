@@ -222,6 +222,10 @@ void Simulation::verlet_steps(std::uint64_t n) {
   const bool heat = options_.heat.enabled;
   const double half_skin = 0.5 * nl_.skin();
   const std::uint64_t step0 = step_;
+  if (meshes) {  // sized here, outside the steps: threads and bodies are fixed within a region
+    mesh_candidates_.resize(static_cast<std::size_t>(threads_) * bodies_.size());
+    mesh_reach_.resize(bodies_.size());
+  }
   bool fold_due = false;  // thread 0's: the last step's sums are not in the book yet
   const auto fold_step = [&](int slot) {
     fold_thread_sums(slot);
@@ -254,7 +258,10 @@ void Simulation::verlet_steps(std::uint64_t n) {
       // A quiet step is one that cannot rebuild: update_neighbors' own test, evaluated alike.
       const bool quiet = !requested && !(bound + moved > half_skin);
       if (t == 0) {
-        if (meshes) move_bodies();  // the meshes only: the force passes do not read them
+        if (meshes) {  // the meshes only: the force passes do not read them
+          move_bodies();
+          for (std::size_t b = 0; b < bodies_.size(); ++b) mesh_reach_[b] = mesh_contacts_.reach(p_, bodies_[b]);
+        }
         if (quiet) displacement_bound_ = bound + moved;
       }
       if (quiet) {
@@ -270,8 +277,9 @@ void Simulation::verlet_steps(std::uint64_t n) {
       const auto t2 = Clock::now();
       double serial = 0;  // thread 0's beam and mesh passes, booked as rods and meshes, not integration
       if (meshes || crossing_pairs_ > 0) {
-        thread_barrier(parallel);
+        thread_barrier(parallel);  // the bodies moved (thread 0, before its contacts)
         reduce_halo(t);
+        if (meshes) find_mesh_candidates(t);
       }
       if (beams) {  // every thread's rows, between the barriers that the bonds' two ends need
         const auto t_beams = Clock::now();
@@ -281,15 +289,16 @@ void Simulation::verlet_steps(std::uint64_t n) {
         gather_beam_loads(t);
         if (t == 0) serial += seconds_since(t_beams);
       }
-      if (meshes) {  // the serial pass, on thread 0 between two barriers
+      if (meshes) {  // the serial pass, between two barriers, on the thread that owns most of its particles
+        const auto t3 = Clock::now();
         thread_barrier(parallel);
-        if (t == 0) {
-          const auto t3 = Clock::now();
-          mesh_pass();
-          phases_.meshes += seconds_since(t3);
-          serial += seconds_since(t3);
+        if (t == mesh_pass_thread()) {
+          const auto t4 = Clock::now();
+          mesh_pass(true);
+          phases_.meshes += seconds_since(t4);
         }
         thread_barrier(parallel);
+        if (t == 0) serial += seconds_since(t3);
       }
       kick(t);
       if (prescribed) scratch_[ts].step[slot].external_power = external_power_of(rows_[ts], rows_[ts + 1]);
