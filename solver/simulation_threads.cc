@@ -20,15 +20,23 @@ void Simulation::size_thread_scratch() {
 }
 
 void Simulation::partition_rows() {
-  // Equal shares of rods + listed pairs per thread, as contiguous row blocks.
+  // Equal shares of work per thread, as contiguous row blocks: a rod or a listed pair is one
+  // unit, and a particle's drift and kick (positions, velocities, spins, the rods' mirrors)
+  // 1.5 more. Measured on the paper cutting slice (perf, one thread): 0.85 samples per
+  // particle in drift and kick against 0.59 per rod in the rod kernel and its gather. Without
+  // the particle term, the thread whose rows hold the chip and the cut surface (fewer rods per
+  // particle) drifted twice the other's particles and the other waited for it at every step.
+  constexpr double kParticleWork = 1.5;
   const std::size_t n = p_.size();
-  const auto work = [&](std::size_t i) { return rods_.row_start[i] + nl_.row_start[i]; };
-  const double total = static_cast<double>(work(n));
+  const auto work = [&](std::size_t i) {
+    return static_cast<double>(rods_.row_start[i] + nl_.row_start[i]) + kParticleWork * static_cast<double>(i);
+  };
+  const double total = work(n);
   rows_.assign(static_cast<std::size_t>(threads_) + 1, 0);
   std::size_t i = 0;
   for (int t = 1; t < threads_; ++t) {
     const double target = total * t / threads_;
-    while (i < n && static_cast<double>(work(i)) < target) ++i;
+    while (i < n && work(i) < target) ++i;
     rows_[static_cast<std::size_t>(t)] = static_cast<std::uint32_t>(i);
   }
   rows_[static_cast<std::size_t>(threads_)] = static_cast<std::uint32_t>(n);
