@@ -11,7 +11,7 @@
 //   particle-step and the memory per particle against size (issue 19, docs/scaling.md); the
 //   steps per size are 2e8 / N (at least 200, at most --steps), so that each run takes seconds.
 //   --beam joins the spheres by beam bonds (bond_model = beam, solver/beam_bonds.h) instead of
-//   rods: the same problem with the beam pass, which runs on thread 0 alone, in every step.
+//   rods: the same problem with the beam pass (its two halves on every thread) in every step.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
