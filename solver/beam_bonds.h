@@ -48,7 +48,7 @@
 //  - compute, after every thread has drifted: the loads of the bonds of the thread's rows
 //    into a per-bond buffer (force on the first end, the two ends' torques, the heat each end
 //    gets), with the returns and breaks of those bonds. It takes the bonds in batches of 64:
-//    a branch-free loop, vectorised in the pass's AVX2 clone, computes the loads of the
+//    a branch-free loop, vectorised in the pass's AVX-512 and AVX2 clones, computes the loads of the
 //    batch's quiet bonds (never turned plastically, below their yield loads, clear of
 //    max_strain); any other bond goes through the full path (returns, failure, loads);
 //  - gather, after every thread has computed: each particle of the thread's rows adds the
