@@ -189,9 +189,10 @@ struct BeamLoads {
 // spared register copies by VEX's three-operand forms. No FMA contraction in any clone
 // (-ffp-contract=off), so all round alike: the four quick presets give the same 17 digits with
 // each. The AVX-512 clone made the paper Charpy 6 % faster than the AVX2 one (3.90-3.99 against
-// 3.67-3.76 M particle-steps/s, its first 0.1 ms, one thread, alternating; docs/scaling.md). GCC only: clang 14 emits a multiversioned function's dispatcher
-// only in the translation units that call it, so the call in simulation_passes.cc would not
-// link (the TSan and fuzz builds use clang); there the baseline pass is built alone.
+// 3.67-3.76 M particle-steps/s, its first 0.1 ms, one thread, alternating; docs/scaling.md).
+// GCC only: clang 14 emits a multiversioned function's dispatcher only in the translation
+// units that call it, so the call in simulation_passes.cc would not link (the TSan and fuzz
+// builds use clang); there the baseline pass is built alone.
 #if defined(__GNUC__) && !defined(__clang__)
 #define DEMCAL_BEAM_PASS_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
 #else

@@ -101,7 +101,8 @@ class MeshContacts {
   // the reactions to each body's force/torque (about its position()); does not clear either.
   // dt [s] is the step over which the tangential displacement accumulates. The law must have
   // passed validate(); it is not checked here. With candidates, only the listed particles are
-  // tested (each must list every particle inside in_reach()); without, every particle.
+  // tested (each list must hold every particle of its thread's rows inside reach()); without,
+  // every particle.
   MeshContactStepEnergy accumulate(Particles& p, std::vector<RigidBody>& bodies, const MeshContactLaw& law, double dt,
                                    const MeshCandidateLists* candidates = nullptr);
 

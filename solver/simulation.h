@@ -238,8 +238,9 @@ class Simulation {
   void partition_rows();
   void start_book();
   void update_external_power();
-  // The spheres against the bodies' meshes, on one thread (mesh_pass_thread). listed: test only the particles the
-  // threads found in each body's reach (find_mesh_candidates), else every particle.
+  // The spheres against the bodies' meshes, on one thread (mesh_pass_thread). listed: test
+  // only the particles the threads found in each body's reach (find_mesh_candidates), else
+  // every particle (the first evaluation, before any step has listed them).
   void mesh_pass(bool listed = false);
   void find_mesh_candidates(int t);
   [[nodiscard]] int mesh_pass_thread() const;

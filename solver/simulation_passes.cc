@@ -21,7 +21,8 @@ double seconds_since(Clock::time_point t0) { return std::chrono::duration<double
 
 void Simulation::find_mesh_candidates(int t) {
   // The thread's rows that can touch each body (after the bodies moved for this step), for
-  // the mesh pass on thread 0: it then reads only the particles near a body, not every row.
+  // the mesh pass on mesh_pass_thread(): it then reads only the particles near a body, not
+  // every row.
   const std::size_t ts = static_cast<std::size_t>(t), bodies = bodies_.size();
   const std::uint32_t a = rows_[ts], b = rows_[ts + 1];
   const double *const x = p_.x.data(), *const y = p_.y.data(), *const z = p_.z.data();
