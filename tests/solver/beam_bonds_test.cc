@@ -418,9 +418,10 @@ TEST(BeamBonds, BondsComputedAndGatheredInPiecesGiveTheSameBitsAsInOnePiece) {
   for (std::uint32_t i = 0; i < n; ++i) heat_gathered += heat_whole[i] - 1e-9;
   EXPECT_GT(one.heat, 0.0);
   EXPECT_NEAR(heat_gathered, one.heat, 1e-9 * one.heat);
-  // Newton's third law: the loads of the intact bonds sum to nothing.
+  // Newton's third law: the bonds' loads (less the forces the particles started with) sum
+  // to nothing.
   double sum_fx = 0, scale = 0;
-  for (std::uint32_t i = 0; i < n; ++i) sum_fx += whole.fx[i] - p0.fx[i] - 1e-3 * i, scale += std::abs(whole.fx[i]);
+  for (std::uint32_t i = 0; i < n; ++i) sum_fx += whole.fx[i] - 1e-3 * i, scale += std::abs(whole.fx[i]);
   EXPECT_LT(std::abs(sum_fx), 1e-9 * scale);
 }
 

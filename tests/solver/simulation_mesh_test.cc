@@ -105,6 +105,7 @@ TEST(SimulationMesh, FrictionOnAMeshElsewhereDoesNotChangeTheConductionBetweenTw
   const auto [still, no_heat] = pair_cooling(0.0);
   const auto [rubbed, friction_heat] = pair_cooling(0.5);
   ASSERT_GT(still, 0.0);
+  EXPECT_EQ(no_heat, 0.0) << "without friction nothing in the run makes heat";
   EXPECT_GT(friction_heat, 0.0) << "the third sphere must make friction heat for the test to mean anything";
   EXPECT_NEAR(rubbed / still, 1.0, 1e-9) << "pair cooled by " << rubbed << " K with friction elsewhere, " << still
                                          << " K without";
