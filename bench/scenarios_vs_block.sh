@@ -36,13 +36,13 @@ block() {  # block DIR THREADS [cpu]: the block's particle-steps per second
   [ $# -gt 2 ] && cmd=(taskset -c "$3" "${cmd[@]}")
   "${cmd[@]}" | sed -n 's/^particle-steps\/s: //p' | head -n 1
 }
-scenario() {  # scenario DIR THREADS NAME END: spheres x steps / wall of the paper preset
-  "$1/scenario_presets" --only "$3" --threads "$2" "end_time=$4" paper > "$out/last.txt" 2>&1 || {
-    echo "scenario_presets --only $3 failed: $out/last.txt" >&2
+scenario() {  # scenario DIR THREADS NAME END LOG: spheres x steps / wall of the paper preset
+  "$1/scenario_presets" --only "$3" --threads "$2" "end_time=$4" paper > "$5" 2>&1 || {
+    echo "scenario_presets --only $3 failed: $5" >&2
     echo nan
     return
   }
-  awk -v name="$3" '$1 == name && $3 + 0 > 0 {printf "%.4e\n", $3 * $5 / $6; exit}' "$out/last.txt"
+  awk -v name="$3" '$1 == name && $3 + 0 > 0 {printf "%.4e\n", $3 * $5 / $6; exit}' "$5"
 }
 
 echo "date $(date -Is); $(nproc) CPUs; $(lscpu | sed -n 's/^Model name: *//p'); charpy end_time $charpy_end s, cutting $cutting_end s, block $block_steps steps"
@@ -53,11 +53,12 @@ for k in $(seq 1 "$rounds"); do
   for b in $builds; do
     label=${b%%=*} d=${b#*=}
     b1=$(block "$d" 1)
-    c1=$(scenario "$d" 1 charpy "$charpy_end")
-    u1=$(scenario "$d" 1 cutting "$cutting_end")
+    log="$out/round$k-$label"  # each run's output (results, energy error) is kept
+    c1=$(scenario "$d" 1 charpy "$charpy_end" "$log-charpy-1.txt")
+    u1=$(scenario "$d" 1 cutting "$cutting_end" "$log-cutting-1.txt")
     b2=$(block "$d" 2)
-    c2=$(scenario "$d" 2 charpy "$charpy_end")
-    u2=$(scenario "$d" 2 cutting "$cutting_end")
+    c2=$(scenario "$d" 2 charpy "$charpy_end" "$log-charpy-2.txt")
+    u2=$(scenario "$d" 2 cutting "$cutting_end" "$log-cutting-2.txt")
     copies=nan
     if [ "$first" = 1 ]; then  # once a round: the two cores' capacity in this window
       block "$d" 1 0 > "$out/copy0" &
@@ -72,4 +73,4 @@ for k in $(seq 1 "$rounds"); do
               (cp == "nan" ? "-" : sprintf("%.3f", cp / b1))}'
   done
 done
-echo "logs in $out"
+echo "each scenario run's output (its scalars and energy error): $out"
