@@ -18,7 +18,7 @@ namespace {
 // path of its rare rods (yielding, breaking, bonded Hertz in overlap).
 inline void rod_full(const RodPass& p, std::uint32_t r, RodPassSums& s) {
   if (p.broken[r]) {
-    p.g[r & p.g_mask] = Quad{};
+    p.g[r] = Quad{};
     return;
   }
   const RodLawCoefficients& law = p.law;
@@ -37,7 +37,7 @@ inline void rod_full(const RodPass& p, std::uint32_t r, RodPassSums& s) {
       p.broken[r] = 1;
       ++s.broken_count;
       s.broken += rod_elastic_energy_density(law, strain, ep) * area / inv_l0;
-      p.g[r & p.g_mask] = Quad{};
+      p.g[r] = Quad{};
       return;
     }
     const RodStressUpdate u = rod_stress(law, strain, ep);
@@ -68,7 +68,7 @@ inline void rod_full(const RodPass& p, std::uint32_t r, RodPassSums& s) {
     if (overlap > 0) push = bonded_hertz_force(p.hertz_modulus, p.radius[i], p.radius[j], overlap);
   }
   const double f = (stress * area + c * vn - push) * inv_d;
-  p.g[r & p.g_mask] = Quad{{f * dx, f * dy, f * dz, 0.0}};
+  p.g[r] = Quad{{f * dx, f * dy, f * dz, 0.0}};
 }
 
 #ifdef DEMCAL_ROD_PASS_X86
@@ -111,7 +111,6 @@ __attribute__((target("avx2"))) void avx2_kernel(const RodPass& p, std::uint32_t
   const __m256d period = _mm256_set1_pd(p.periodic.length);
   __m256d viscous = _mm256_setzero_pd();
   std::uint32_t r = r0;
-  for (; r < r1 && (r & 3u) != 0; ++r) rod_full(p, r, s);  // to a multiple of four: no group wraps a ring
   for (; r + 4 <= r1; r += 4) {
     const std::uint32_t i0 = p.first[r], i1 = p.first[r + 1], i2 = p.first[r + 2], i3 = p.first[r + 3];
     const std::uint32_t j0 = p.second[r], j1 = p.second[r + 1], j2 = p.second[r + 2], j3 = p.second[r + 3];
@@ -153,7 +152,7 @@ __attribute__((target("avx2"))) void avx2_kernel(const RodPass& p, std::uint32_t
     const __m256d cvn = _mm256_mul_pd(c, vn);
     viscous = _mm256_add_pd(viscous, _mm256_andnot_pd(skip, _mm256_mul_pd(cvn, vn)));
     const __m256d f = _mm256_mul_pd(_mm256_add_pd(_mm256_mul_pd(stress, _mm256_loadu_pd(p.area + r)), cvn), inv_d);
-    store_four(p.g + (r & p.g_mask), _mm256_andnot_pd(broken, _mm256_mul_pd(f, dx)), _mm256_andnot_pd(broken, _mm256_mul_pd(f, dy)),
+    store_four(p.g + r, _mm256_andnot_pd(broken, _mm256_mul_pd(f, dx)), _mm256_andnot_pd(broken, _mm256_mul_pd(f, dy)),
                _mm256_andnot_pd(broken, _mm256_mul_pd(f, dz)));
     const int rare_lanes = _mm256_movemask_pd(_mm256_andnot_pd(broken, rare));
     if (rare_lanes != 0) [[unlikely]] {
@@ -170,7 +169,7 @@ __attribute__((target("avx2"))) void avx2_kernel(const RodPass& p, std::uint32_t
 
 __attribute__((target("avx2"))) void avx2_gather(const std::uint32_t* __restrict row,
                                                  const std::uint32_t* __restrict in_start,
-                                                 const std::uint32_t* __restrict in_rod, const RodForceView& g,
+                                                 const std::uint32_t* __restrict in_rod, const Quad* __restrict g,
                                                  std::uint32_t a, std::uint32_t b, double* __restrict fx,
                                                  double* __restrict fy, double* __restrict fz) {
   for (std::uint32_t i = a; i < b; ++i) {
@@ -211,8 +210,7 @@ void rod_forces(const RodPass& pass, std::uint32_t r0, std::uint32_t r1, RodPass
 }
 
 void gather_rod_forces(const std::uint32_t* row, const std::uint32_t* in_start, const std::uint32_t* in_rod,
-                       const RodForceView& g, std::uint32_t a, std::uint32_t b, double* fx, double* fy,
-                       double* fz) {
+                       const Quad* g, std::uint32_t a, std::uint32_t b, double* fx, double* fy, double* fz) {
 #ifdef DEMCAL_ROD_PASS_X86
   if (cpu_has_avx2()) return avx2_gather(row, in_start, in_rod, g, a, b, fx, fy, fz);
 #endif

@@ -150,8 +150,6 @@ class Simulation {
   [[nodiscard]] const PhaseTimes& phase_times() const noexcept { return phases_; }
   // Each thread's share of the work units its rows hold: equal unless balance_threads moved them.
   [[nodiscard]] std::vector<double> row_shares() const;
-  // Slots of the rods' force rings in use, over all threads (0: every rod has its own slot).
-  [[nodiscard]] std::size_t rod_ring_slots() const;
   // The energy book at the current state (O(particles + rods + pairs)).
   [[nodiscard]] EnergyBook energy() const;
   // Sum of the forces [N] the rest of the system exerts on the group in the last step: for a
@@ -197,11 +195,6 @@ class Simulation {
     // balance_threads: seconds spent on the thread's rows since the last balance, and those of
     // them it waited for another thread inside a pass (not counted).
     double row_seconds = 0, waited = 0;
-    // The rods' force ring of the thread's middle rows (partition_rows says which): the rods
-    // of rows [late_gather_end_, boundary_start_), where no other thread reads and this one
-    // gathers soon after the pass; the rest go to rod_force_, one slot per rod.
-    std::vector<Quad> rod_ring;
-    RodForceView rod_view;
     bool halo_dirty = false;       // the last contact pass wrote forces into the halo
     bool heat_halo_dirty = false;  // q holds heat that flush_heat_halos has not moved yet
   };
@@ -231,11 +224,7 @@ class Simulation {
   void flush_heat_halos();
   // Particles [a, b) add their rods' forces from the per-rod buffer (the second half of the
   // rod pass, solver/rod_pass.h): their own rows' g, less their incoming rods' g.
-  void gather_rod_forces(int t, std::uint32_t a, std::uint32_t b);
-  // The ring each thread's rod pass can use (or none), from the rows partition_rows has set.
-  void size_rod_rings();
-  // The rod pass takes a thread's rows in chunks of this many, each gathered right after.
-  static constexpr std::uint32_t kRodChunkRows = 128;
+  void gather_rod_forces(std::uint32_t a, std::uint32_t b);
   void refresh_mirrors(std::uint32_t a, std::uint32_t b);
   void index_rods();
   void reduce_halo(int t);

@@ -137,10 +137,6 @@ struct SimulationOptions {
   // The rows then depend on timing, and so the results, at round-off, from run to run: off by
   // default, so that a point run again with the same threads gives the same bits.
   bool balance_threads = false;
-  // true: the rods' forces between the pass and its gather go through a ring per thread that
-  // stays in cache (solver/rod_pass.h, RodForceView) wherever the rows allow one; false: one
-  // slot per rod. The same bits either way: false is the layout tests compare the ring with.
-  bool rod_force_ring = true;
   // Divergence: the run stops when |energy balance error| exceeds this share of the energy
   // scale (E_0 + |W_external|), or on a non-finite value, checked every check_interval steps.
   double divergence_tolerance = 0.5;

@@ -91,7 +91,6 @@ void Simulation::partition_rows() {
     while (turn < boundary && rods_.row_start[turn] < half) ++turn;
     boundary_turn_[static_cast<std::size_t>(t)] = turn;
   }
-  size_rod_rings();
   // Listed pairs across the rows make the contact pass write into halos, which costs the time
   // loop two barriers per step (verlet_steps); a bonded solid, as a rule, has none.
   crossing_pairs_ = 0;
@@ -157,50 +156,6 @@ void Simulation::fold_external_power(int slot) {
   external_power_ = power;
 }
 
-void Simulation::size_rod_rings() {
-  // A thread's middle rows [late, boundary) put their rods' forces into a ring that a slot
-  // leaves only once the rod's gather is done: each chunk's gather (rod_pass) reads back to
-  // its particles' earliest incoming rod in those rows while the ring holds up to the chunk's
-  // last rod; the boundary rows' gather, last, reads back from the middle's end. The ring is
-  // the smallest power of two that covers every such reach, and none where it would not be
-  // smaller than the rods it serves (or where the beam pass reads rod_force_ after the gather).
-  const std::uint32_t* const row = rods_.row_start.data();
-  for (int t = 0; t < threads_; ++t) {
-    ThreadScratch& s = scratch_[static_cast<std::size_t>(t)];
-    const std::uint32_t a = rows_[static_cast<std::size_t>(t)], b = rows_[static_cast<std::size_t>(t) + 1];
-    const std::uint32_t late = late_gather_end_[static_cast<std::size_t>(t)];
-    const std::uint32_t boundary = boundary_start_[static_cast<std::size_t>(t)];
-    s.rod_view = RodForceView{rod_force_.data(), nullptr, 0, 0, 0};
-    if (!options_.rod_force_ring || beams_.enabled() || late >= boundary) continue;
-    const std::uint32_t lo = row[late], hi = row[boundary];
-    // The earliest rod in the ring that particles [i0, i1) read: their own rows' first, or an
-    // incoming rod in [lo, hi).
-    const auto earliest = [&](std::uint32_t i0, std::uint32_t i1) {
-      std::uint32_t e = row[i0];
-      for (std::uint32_t i = i0; i < i1; ++i) {
-        for (std::uint32_t k = incoming_start_[i]; k < incoming_start_[i + 1]; ++k) {
-          const std::uint32_t r = incoming_rod_[k];
-          if (r >= lo && r < hi) e = std::min(e, r);
-        }
-      }
-      return e;
-    };
-    std::uint32_t reach = 4;
-    for (std::uint32_t c0 = a; c0 < boundary;) {
-      const std::uint32_t c1 = std::min(boundary, c0 + kRodChunkRows);
-      if (c1 > late) reach = std::max(reach, row[c1] - std::min(earliest(std::max(c0, late), c1), row[c1]));
-      c0 = c1;
-    }
-    const std::uint32_t tail = std::max(boundary, late);
-    if (tail < b) reach = std::max(reach, hi - std::min(earliest(tail, b), hi));
-    std::uint32_t size = 4;
-    while (size < reach) size *= 2;
-    if (size >= hi - lo) continue;
-    if (s.rod_ring.size() < size) s.rod_ring.resize(size);
-    s.rod_view = RodForceView{rod_force_.data(), s.rod_ring.data(), lo, hi - lo, size - 1};
-  }
-}
-
 void Simulation::balance_rows() {
   std::vector<double> shares = row_shares(), seconds(scratch_.size());
   for (std::size_t t = 0; t < scratch_.size(); ++t) seconds[t] = scratch_[t].row_seconds - scratch_[t].waited;
@@ -208,12 +163,6 @@ void Simulation::balance_rows() {
   flush_heat_halos();  // before the rows move
   partition_rows();
   for (ThreadScratch& s : scratch_) s.row_seconds = 0, s.waited = 0;
-}
-
-std::size_t Simulation::rod_ring_slots() const {
-  std::size_t slots = 0;
-  for (const ThreadScratch& s : scratch_) slots += s.rod_view.ring_span > 0 ? s.rod_view.ring_mask + std::size_t{1} : 0;
-  return slots;
 }
 
 std::vector<double> Simulation::row_shares() const {

@@ -138,10 +138,9 @@ void Simulation::refresh_mirrors(std::uint32_t a, std::uint32_t b) {
   }
 }
 
-void Simulation::gather_rod_forces(int t, std::uint32_t a, std::uint32_t b) {
-  solver::gather_rod_forces(rods_.row_start.data(), incoming_start_.data(), incoming_rod_.data(),
-                            scratch_[static_cast<std::size_t>(t)].rod_view, a, b, p_.fx.data(), p_.fy.data(),
-                            p_.fz.data());
+void Simulation::gather_rod_forces(std::uint32_t a, std::uint32_t b) {
+  solver::gather_rod_forces(rods_.row_start.data(), incoming_start_.data(), incoming_rod_.data(), rod_force_.data(), a,
+                            b, p_.fx.data(), p_.fy.data(), p_.fz.data());
 }
 
 void Simulation::update_neighbors(double moved) {

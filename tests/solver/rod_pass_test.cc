@@ -134,7 +134,7 @@ TEST(RodPassGather, EachParticleGetsItsRowsPullLessItsIncomingRodsPull) {
   const std::uint32_t n = static_cast<std::uint32_t>(b.p.size()), m = static_cast<std::uint32_t>(b.rods.size());
   rod_forces(b.pass(false, false), 0, m, sums);
   std::vector<double> fx(n, 0.0), fy(n, 0.0), fz(n, 0.0);
-  gather_rod_forces(b.rods.row_start.data(), b.in_start.data(), b.in_rod.data(), RodForceView{b.g.data()}, 0, n, fx.data(), fy.data(),
+  gather_rod_forces(b.rods.row_start.data(), b.in_start.data(), b.in_rod.data(), b.g.data(), 0, n, fx.data(), fy.data(),
                     fz.data());
   // The plain scatter: +g on the first end, -g on the second, summed in long double.
   std::vector<long double> ex(n, 0.0L), ey(n, 0.0L), ez(n, 0.0L);
@@ -167,7 +167,7 @@ TEST(RodPassGather, SumsTheOwnRowsThenTheIncomingRodsInRodOrder) {
   const std::uint32_t n = static_cast<std::uint32_t>(b.p.size()), m = static_cast<std::uint32_t>(b.rods.size());
   rod_forces_scalar(b.pass(false, false), 0, m, sums);
   std::vector<double> fx(n, 0.0), fy(n, 0.0), fz(n, 0.0);
-  gather_rod_forces(b.rods.row_start.data(), b.in_start.data(), b.in_rod.data(), RodForceView{b.g.data()}, 0, n, fx.data(), fy.data(),
+  gather_rod_forces(b.rods.row_start.data(), b.in_start.data(), b.in_rod.data(), b.g.data(), 0, n, fx.data(), fy.data(),
                     fz.data());
   for (std::uint32_t i = 0; i < n; ++i) {
     double own[3] = {0, 0, 0}, in[3] = {0, 0, 0};
