@@ -4,7 +4,7 @@
 // time split by phase; checks that it ran the same problem as LAMMPS (counts, no rod
 // broken, energy within 1 % of its start).
 //
-//   bonded_block [--threads 1,2] [--steps 12000] [--lean] [--beam] [--balance] [--sizes N,N,...]
+//   bonded_block [--threads 1,2] [--steps 12000] [--lean] [--beam] [--sizes N,N,...]
 //   --lean also times the run with plasticity, heat and the energy checks switched off.
 //   --sizes runs the same problem scaled to about N particles each (the box's three sides by
 //   (N / 15,876)^(1/3), spheres, impactor and time step unchanged), for the cost per
@@ -12,8 +12,6 @@
 //   steps per size are 2e8 / N (at least 200, at most --steps), so that each run takes seconds.
 //   --beam joins the spheres by beam bonds (bond_model = beam, solver/beam_bonds.h) instead of
 //   rods: the same problem with the beam pass (its two halves on every thread) in every step.
-//   --balance moves the threads' rows by their measured speed (SimulationOptions::
-//   balance_threads) and prints the shares they ended with.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -38,7 +36,7 @@ struct Timing {  // one run_once: its step rate, and whether the run passed the 
 };
 
 // scale: the box's sides over the benchmark's (1: the benchmark problem itself).
-Timing run_once(int threads, std::uint64_t steps, bool lean, bool beam, bool balance, double scale = 1.0) {
+Timing run_once(int threads, std::uint64_t steps, bool lean, bool beam, double scale = 1.0) {
   Particles p;
   FccBlock block;
   block.size_x *= scale, block.size_y *= scale, block.size_z *= scale;
@@ -57,7 +55,6 @@ Timing run_once(int threads, std::uint64_t steps, bool lean, bool beam, bool bal
   o.contact.poisson_ratio = 0.3;
   o.heat.enabled = !lean;
   o.threads = threads;
-  o.balance_threads = balance;
   const double r = 0.4e-3;
   const double m = 2700 * 4.0 / 3.0 * std::numbers::pi * r * r * r;
   const double k = 5.31e10 * std::numbers::pi * r * r / (2 * r);
@@ -107,11 +104,6 @@ Timing run_once(int threads, std::uint64_t steps, bool lean, bool beam, bool bal
   std::printf("energy: start %.5e J, end %.5e J (%+.3f %%), plastic %.3e J, broken rods %zu, neighbour builds %llu, stop %s\n",
               e0, e1, 100 * (e1 / e0 - 1), rep.energy.plastic, rep.broken_rods,
               static_cast<unsigned long long>(rep.neighbor_builds), std::string(to_string(rep.reason)).c_str());
-  if (balance) {
-    std::printf("row shares by measured speed:");
-    for (const double share : sim->row_shares()) std::printf(" %.3f", share);
-    std::printf("\n");
-  }
   std::printf("memory: %.1f bytes per particle, %.1f bytes per rod; rod kernel %s\n", sim->bytes_per_particle(),
               sim->bytes_per_rod(), rod_kernel_name());
   if (scale != 1.0) {
@@ -132,7 +124,7 @@ Timing run_once(int threads, std::uint64_t steps, bool lean, bool beam, bool bal
 int main(int argc, char** argv) {
   std::vector<int> threads{1, 2};
   std::uint64_t steps = 12000;
-  bool lean = false, beam = false, balance = false;
+  bool lean = false, beam = false;
   std::vector<double> sizes;
   for (int a = 1; a < argc; ++a) {
     if (std::strcmp(argv[a], "--threads") == 0 && a + 1 < argc) {
@@ -149,8 +141,6 @@ int main(int argc, char** argv) {
       lean = true;
     } else if (std::strcmp(argv[a], "--beam") == 0) {
       beam = true;
-    } else if (std::strcmp(argv[a], "--balance") == 0) {
-      balance = true;
     } else if (std::strcmp(argv[a], "--sizes") == 0 && a + 1 < argc) {
       std::string list = argv[++a];
       for (std::size_t pos = 0; pos <= list.size();) {
@@ -159,7 +149,7 @@ int main(int argc, char** argv) {
         pos = comma + 1;
       }
     } else {
-      std::fprintf(stderr, "usage: bonded_block [--threads 1,2] [--steps 12000] [--lean] [--beam] [--balance] [--sizes N,N,...]\n");
+      std::fprintf(stderr, "usage: bonded_block [--threads 1,2] [--steps 12000] [--lean] [--beam] [--sizes N,N,...]\n");
       return 2;
     }
   }
@@ -171,17 +161,17 @@ int main(int argc, char** argv) {
         return 2;
       }
       const auto size_steps = static_cast<std::uint64_t>(std::clamp(2e8 / size, 200.0, static_cast<double>(steps)));
-      for (int t : threads) ok = run_once(t, size_steps, false, beam, balance, std::cbrt(size / 15876.0)).same_problem && ok;
+      for (int t : threads) ok = run_once(t, size_steps, false, beam, std::cbrt(size / 15876.0)).same_problem && ok;
     }
     return ok ? 0 : 1;
   }
   bool ok = true;
   std::vector<double> rates;
   for (int t : threads) {
-    const Timing r = run_once(t, steps, false, beam, balance);
+    const Timing r = run_once(t, steps, false, beam);
     ok = ok && r.same_problem;
     rates.push_back(r.rate);
-    if (lean) run_once(t, steps, true, beam, balance);
+    if (lean) run_once(t, steps, true, beam);
   }
   if (rates.size() > 1) std::printf("speed-up %d vs %d threads: %.2f\n", threads.back(), threads.front(), rates.back() / rates.front());
   return ok ? 0 : 1;

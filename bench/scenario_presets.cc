@@ -1,10 +1,8 @@
 // Wall time and particle count of each scenario preset (issue 4, "Speed"). Prints one line per
-// run; asserts nothing. Usage: scenario_presets [--only NAME] [--threads N] [--balance]
-// [--series DIR] [--digits D] [name=value ...] [preset ...] (default preset: quick);
-// name=value overrides a parameter of the preset (a number, or a choice such as
-// packing=inflated); --digits prints the scalar results with D significant digits (default 6;
-// 17 compares two builds bit for bit);
-// --balance moves the threads' rows by their measured speed (RunContext::balance_threads). The
+// run; asserts nothing. Usage: scenario_presets [--only NAME] [--threads N] [--series DIR]
+// [--digits D] [name=value ...] [preset ...] (default preset: quick); name=value overrides a
+// parameter of the preset (a number, or a choice such as packing=inflated); --digits prints the
+// scalar results with D significant digits (default 6; 17 compares two builds bit for bit). The
 // paper presets run for minutes each (docs/validation.md, "Scenarios", has the measured figures).
 #include <cstdio>
 #include <cstdlib>
@@ -19,7 +17,6 @@ int main(int argc, char** argv) {
   std::vector<std::string> presets;
   std::string only, series_dir;
   int threads = 1, digits = 6;
-  bool balance = false;
   ParameterSet given;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
@@ -29,8 +26,6 @@ int main(int argc, char** argv) {
       series_dir = argv[++i];
     } else if (arg == "--threads" && i + 1 < argc) {
       threads = std::atoi(argv[++i]);
-    } else if (arg == "--balance") {
-      balance = true;
     } else if (arg == "--digits" && i + 1 < argc) {
       digits = std::atoi(argv[++i]);
     } else if (const auto eq = arg.find('='); eq != std::string::npos) {
@@ -63,7 +58,6 @@ int main(int argc, char** argv) {
       const ScenarioResult result = scenario->run(resolved.value(), [&] {
         RunContext context;
         context.threads = threads;
-        context.balance_threads = balance;
         return context;
       }());
       if (!result.ok()) {

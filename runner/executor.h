@@ -17,7 +17,6 @@ struct PointJob {
   solver::ParameterSet parameters;  // complete: resolve_parameters has run
   double timeout_s = 0.0;           // wall-clock limit of the run; 0: none
   int threads = 1;                  // OpenMP threads the solver may use
-  bool balance_threads = false;     // their rows by measured speed (solver/row_balance.h)
   // Snapshots (issue 8): when on and snapshot_path is set, the run writes its frames to that
   // HDF5 file (snapshot_capture.h); the runner later adds the series to it.
   solver::SnapshotSchedule snapshots;

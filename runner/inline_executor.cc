@@ -11,7 +11,6 @@ void InlineExecutor::start(PointJob job) {
   const auto t0 = std::chrono::steady_clock::now();
   solver::RunContext context;
   context.threads = job.threads;
-  context.balance_threads = job.balance_threads;
   solver::CheckpointSettings checkpoint;
   if (!job.checkpoint_path.empty()) {
     checkpoint.path = job.checkpoint_path;

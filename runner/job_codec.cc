@@ -18,7 +18,6 @@ std::string encode_job(const PointJob& job) {
   w.put_string(job.scenario);
   w.put(job.timeout_s);
   w.put<std::int32_t>(job.threads);
-  w.put<std::uint8_t>(job.balance_threads ? 1 : 0);
   // Where the worker puts its files (empty when rank 0 writes them) and its snapshot schedule.
   w.put_string(job.series_path);
   w.put<std::uint8_t>(job.sync_series ? 1 : 0);
@@ -50,8 +49,8 @@ std::optional<PointJob> decode_job(std::string_view in, std::string* error) {
   PointJob job;
   std::int32_t threads = 0;
   std::uint64_t count = 0;
-  std::uint8_t sync = 0, snapshot_kind = 0, balance = 0;
-  if (!r.get(job.point_id) || !r.get_string(job.scenario) || !r.get(job.timeout_s) || !r.get(threads) || !r.get(balance) ||
+  std::uint8_t sync = 0, snapshot_kind = 0;
+  if (!r.get(job.point_id) || !r.get_string(job.scenario) || !r.get(job.timeout_s) || !r.get(threads) ||
       !r.get_string(job.series_path) || !r.get(sync) || !r.get_string(job.checkpoint_path) ||
       !r.get(job.checkpoint_interval_s) || !r.get(snapshot_kind) || !r.get(job.snapshots.n) ||
       !r.get_string(job.snapshot_path) || !r.get(count)) {
@@ -59,7 +58,6 @@ std::optional<PointJob> decode_job(std::string_view in, std::string* error) {
   }
   if (snapshot_kind > static_cast<std::uint8_t>(solver::SnapshotSchedule::Kind::kFrames)) return fail("snapshot kind");
   job.threads = threads;
-  job.balance_threads = balance != 0;
   job.sync_series = sync != 0;
   job.snapshots.kind = static_cast<solver::SnapshotSchedule::Kind>(snapshot_kind);
   // Each parameter takes at least a name length, a tag and 8 value bytes: a corrupt count

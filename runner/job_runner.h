@@ -23,9 +23,6 @@ struct RunOptions {
   double heartbeat_s = 10.0;    // how often running points' leases are renewed
   double idle_poll_s = 1.0;     // how often an idle runner looks for work (or for others' points)
   int threads_per_point = 1;
-  // The points' threads move their rows by measured speed (--balance-threads): faster on a
-  // host that slows one core, results then repeatable to round-off only (solver/row_balance.h).
-  bool balance_threads = false;
   // A point running longer than this (wall time) checkpoints itself beside the database, and
   // a point taken over resumes from its last checkpoint (scenarios that can checkpoint).
   double checkpoint_interval_s = 300.0;

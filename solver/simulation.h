@@ -148,8 +148,6 @@ class Simulation {
   [[nodiscard]] std::uint64_t factorizations() const noexcept { return factorizations_; }
   [[nodiscard]] std::size_t broken_rods() const noexcept { return rods_.broken_count; }
   [[nodiscard]] const PhaseTimes& phase_times() const noexcept { return phases_; }
-  // Each thread's share of the work units its rows hold: equal unless balance_threads moved them.
-  [[nodiscard]] std::vector<double> row_shares() const;
   // The energy book at the current state (O(particles + rods + pairs)).
   [[nodiscard]] EnergyBook energy() const;
   // Sum of the forces [N] the rest of the system exerts on the group in the last step: for a
@@ -192,9 +190,6 @@ class Simulation {
     // By the step's parity: the other threads read a step's sums while this thread is on
     // the next step already (verlet_steps says why two are enough).
     StepSums step[2];
-    // balance_threads: seconds spent on the thread's rows since the last balance, and those of
-    // them it waited for another thread inside a pass (not counted).
-    double row_seconds = 0, waited = 0;
     bool halo_dirty = false;       // the last contact pass wrote forces into the halo
     bool heat_halo_dirty = false;  // q holds heat that flush_heat_halos has not moved yet
   };
@@ -241,10 +236,6 @@ class Simulation {
   // the workspace's matrix when `assemble`. Returns the viscous power [W].
   double newmark_forces(bool commit, bool assemble);
   void partition_rows();
-  // balance_threads: new shares from the threads' row_seconds (solver/row_balance.h), the
-  // rows partitioned by them, the seconds cleared. Thread 0, between two barriers.
-  void balance_rows();
-  [[nodiscard]] bool balancing() const noexcept { return options_.balance_threads && threads_ > 1; }
   void start_book();
   void update_external_power();
   // The spheres against the bodies' meshes, on one thread (mesh_pass_thread). listed: test
@@ -284,7 +275,6 @@ class Simulation {
   std::vector<std::uint8_t> held_temperature_;
   ParticleGroup prescribed_;
   std::vector<std::uint32_t> rows_;      // thread t owns rows [rows_[t], rows_[t+1])
-  std::vector<double> row_share_;        // balance_threads: thread t's share of the work units; empty: equal
   std::vector<std::uint32_t> halo_end_;  // thread t scatters into [rows_[t+1], halo_end_[t])
   std::vector<ThreadScratch> scratch_;
   // Per thread t and body k, [t * bodies + k]: the thread's particles in the body's reach this

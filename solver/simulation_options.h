@@ -132,11 +132,6 @@ struct SimulationOptions {
   Integrator integrator = Integrator::kVelocityVerlet;
   NewmarkParameters newmark;
   int threads = 1;  // OpenMP threads of the force loops (results depend on it only at round-off)
-  // true: the threads' rows follow their measured speed (solver/row_balance.h), so that a core
-  // the host slows, or rows that cost more than their count says, do not hold the others back.
-  // The rows then depend on timing, and so the results, at round-off, from run to run: off by
-  // default, so that a point run again with the same threads gives the same bits.
-  bool balance_threads = false;
   // Divergence: the run stops when |energy balance error| exceeds this share of the energy
   // scale (E_0 + |W_external|), or on a non-finite value, checked every check_interval steps.
   double divergence_tolerance = 0.5;

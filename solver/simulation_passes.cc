@@ -86,7 +86,6 @@ RodPassSums Simulation::rod_pass(int t) {
   Particles& p = p_;
   const double beta_half = options_.heat.enabled ? 0.5 * options_.heat.taylor_quinney : 0.0;
   const auto clock0 = Clock::now();
-  double* const waited = balancing() ? &s.waited : nullptr;  // the waits are not the rows' time
   RodPassSums sums;
   {
     RodPass pass;
@@ -107,7 +106,7 @@ RodPassSums Simulation::rod_pass(int t) {
     const auto boundary_rods = [&] {
       if (boundary < b) {
         const std::uint64_t drifts = ready_[ts].reach_drifts.load(std::memory_order_relaxed);
-        for (int u = t + 1; u < threads_; ++u) wait_for_count(ready_[static_cast<std::size_t>(u)].reach_drifts, drifts, waited);
+        for (int u = t + 1; u < threads_; ++u) wait_for_count(ready_[static_cast<std::size_t>(u)].reach_drifts, drifts);
         rod_forces(pass, rods_.row_start[boundary], rods_.row_start[b], sums);
       }
       ready_[ts].boundary_passes.fetch_add(1, std::memory_order_release);
@@ -132,7 +131,7 @@ RodPassSums Simulation::rod_pass(int t) {
   // threads' boundary rods from reading rows that have moved on.
   if (late > a) {
     const std::uint64_t passes = ready_[ts].boundary_passes.load(std::memory_order_relaxed);
-    for (int u = 0; u < t; ++u) wait_for_count(ready_[static_cast<std::size_t>(u)].boundary_passes, passes, waited);
+    for (int u = 0; u < t; ++u) wait_for_count(ready_[static_cast<std::size_t>(u)].boundary_passes, passes);
     gather_rod_forces(a, late);
   }
   if (sums.halo_written) s.heat_halo_dirty = true;

@@ -6,7 +6,6 @@
 #include <cstdint>
 #include <memory>
 
-#include "solver/row_balance.h"
 #include "solver/simulation.h"
 #include "solver/thread_team.h"
 
@@ -35,10 +34,8 @@ void Simulation::partition_rows() {
   const double total = work(n);
   rows_.assign(static_cast<std::size_t>(threads_) + 1, 0);
   std::size_t i = 0;
-  double below = 0;  // the shares of the threads before t (balance_threads)
   for (int t = 1; t < threads_; ++t) {
-    below += row_share_.empty() ? 0.0 : row_share_[static_cast<std::size_t>(t) - 1];
-    const double target = row_share_.empty() ? total * t / threads_ : total * below;
+    const double target = total * t / threads_;
     while (i < n && work(i) < target) ++i;
     rows_[static_cast<std::size_t>(t)] = static_cast<std::uint32_t>(i);
   }
@@ -156,23 +153,8 @@ void Simulation::fold_external_power(int slot) {
   external_power_ = power;
 }
 
-void Simulation::balance_rows() {
-  std::vector<double> shares = row_shares(), seconds(scratch_.size());
-  for (std::size_t t = 0; t < scratch_.size(); ++t) seconds[t] = scratch_[t].row_seconds - scratch_[t].waited;
-  row_share_ = balanced_shares(shares, seconds);
-  flush_heat_halos();  // before the rows move
-  partition_rows();
-  for (ThreadScratch& s : scratch_) s.row_seconds = 0, s.waited = 0;
-}
-
-std::vector<double> Simulation::row_shares() const {
-  if (!row_share_.empty()) return row_share_;
-  return std::vector<double>(static_cast<std::size_t>(threads_), 1.0 / threads_);
-}
-
 void Simulation::adopt_thread_count(int threads) {
   threads_ = std::max(threads, 1);
-  row_share_.clear();  // measured for another team
   size_thread_scratch();
   partition_rows();
 }

@@ -12,7 +12,6 @@
 
 #include "solver/simulation.h"
 #include "solver/parameter_error.h"
-#include "solver/row_balance.h"
 #include "solver/thread_team.h"
 
 namespace demcal::solver {
@@ -209,9 +208,7 @@ void Simulation::verlet_steps(std::uint64_t n) {
   //    their two halves, each thread over its rows behind a barrier each (the bonds read
   //    both ends' drift, the gather every thread's bonds); meshes add a serial pass before
   //    the kick between two more;
-  //  - a heat step runs the conduction on thread 0 between two barriers;
-  //  - with balance_threads, every RowBalance::kInterval-th step takes the rebuild's two
-  //    barriers, between which thread 0 moves the rows by the threads' measured seconds.
+  //  - a heat step runs the conduction on thread 0 between two barriers.
   // Thread 0 folds a step's sums into the book at the next step's decision (or at a heat
   // step, or after the region), in thread order. Two slots of sums are enough: a thread
   // writes step k's sums (but its drift speed) only after its decision of step k, which
@@ -234,21 +231,11 @@ void Simulation::verlet_steps(std::uint64_t n) {
     fold_thread_sums(slot);
     if (prescribed) fold_external_power(slot);
   };
-  const bool balancing = this->balancing();
   on_each_thread([&](int t) {
     const bool parallel = threads_ > 1;
     const std::size_t ts = static_cast<std::size_t>(t);
     double bound = displacement_bound_;
     bool requested = rebuild_requested_;
-    // balance_threads: the seconds of the passes over the thread's own rows (not the serial
-    // passes, which the other threads wait through whoever runs them, nor the meetings).
-    Clock::time_point rows_since;
-    const auto rows_start = [&] {
-      if (balancing) rows_since = Clock::now();
-    };
-    const auto rows_stop = [&] {
-      if (balancing) scratch_[ts].row_seconds += seconds_since(rows_since);
-    };
     for (std::uint64_t k = 0; k < n; ++k) {
       const int slot = static_cast<int>((step0 + k) & 1), last = slot ^ 1;
       const auto t0 = Clock::now();
@@ -256,7 +243,6 @@ void Simulation::verlet_steps(std::uint64_t n) {
       if (t == 0) phases_.integration += seconds_since(t0);
       const RodPassSums rods = rod_pass(t);
       const auto t1 = Clock::now();
-      if (balancing) scratch_[ts].row_seconds += std::chrono::duration<double>(t1 - t0).count();
       if (meshes || crossing_pairs_ > 0) {
         thread_barrier(parallel);
       } else {
@@ -269,10 +255,8 @@ void Simulation::verlet_steps(std::uint64_t n) {
         for (const ThreadScratch& s : scratch_) requested = requested || s.step[last].broken_count > 0;
       }
       const double moved = std::sqrt(v2max) * dt_;
-      // A quiet step is one that cannot rebuild (update_neighbors' own test) nor balance the
-      // rows, evaluated alike.
-      const bool balance_due = balancing && (step0 + k + 1) % RowBalance::kInterval == 0;
-      const bool quiet = !requested && !(bound + moved > half_skin) && !balance_due;
+      // A quiet step is one that cannot rebuild: update_neighbors' own test, evaluated alike.
+      const bool quiet = !requested && !(bound + moved > half_skin);
       if (t == 0) {
         if (meshes) {  // the meshes only: the force passes do not read them
           move_bodies();
@@ -284,36 +268,25 @@ void Simulation::verlet_steps(std::uint64_t n) {
         bound += moved;
       } else {
         thread_barrier(parallel);
-        if (t == 0) {
-          if (balance_due) balance_rows();  // first: the seconds were measured on these rows
-          update_neighbors(moved);
-        }
+        if (t == 0) update_neighbors(moved);
         thread_barrier(parallel);
         bound = displacement_bound_, requested = rebuild_requested_;
       }
       if (t == 0) phases_.neighbor += seconds_since(t1);
-      rows_start();
       contact_pass(t, slot, rods);
-      rows_stop();
       const auto t2 = Clock::now();
       double serial = 0;  // thread 0's beam and mesh passes, booked as rods and meshes, not integration
       if (meshes || crossing_pairs_ > 0) {
         thread_barrier(parallel);  // the bodies moved (thread 0, before its contacts)
-        rows_start();
         reduce_halo(t);
         if (meshes) find_mesh_candidates(t);
-        rows_stop();
       }
       if (beams) {  // every thread's rows, between the barriers that the bonds' two ends need
         const auto t_beams = Clock::now();
         thread_barrier(parallel);
-        rows_start();
         beam_pass(t, slot, dt_);
-        rows_stop();
         thread_barrier(parallel);
-        rows_start();
         gather_beam_loads(t);
-        rows_stop();
         if (t == 0) serial += seconds_since(t_beams);
       }
       if (meshes) {  // the serial pass, between two barriers, on the thread that owns most of its particles
@@ -327,9 +300,7 @@ void Simulation::verlet_steps(std::uint64_t n) {
         thread_barrier(parallel);
         if (t == 0) serial += seconds_since(t3);
       }
-      rows_start();
       kick(t);
-      rows_stop();
       if (prescribed) scratch_[ts].step[slot].external_power = external_power_of(rows_[ts], rows_[ts + 1]);
       if (t == 0) {
         phases_.integration += seconds_since(t2) - serial;

@@ -4,7 +4,6 @@
 // know nothing of the Simulation: the rows each thread owns, its halo and the folds of its
 // sums are in simulation_threads.cc, the time loop that meets by these in simulation_verlet.cc.
 #include <atomic>
-#include <chrono>
 #include <cstdint>
 #include <thread>
 
@@ -24,12 +23,8 @@ inline void thread_barrier([[maybe_unused]] bool parallel) {
 }
 
 // Spins until another thread's counter reaches target (it is about to, as a rule); yields
-// when it does not, so that more threads than cores still make progress. waited, when set,
-// gets the seconds spent waiting added (the clock is read only when the count is not there yet).
-inline void wait_for_count(const std::atomic<std::uint64_t>& counter, std::uint64_t target,
-                           double* waited = nullptr) {
-  if (counter.load(std::memory_order_acquire) >= target) return;
-  const auto t0 = waited ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
+// when it does not, so that more threads than cores still make progress.
+inline void wait_for_count(const std::atomic<std::uint64_t>& counter, std::uint64_t target) {
   for (int spins = 0; counter.load(std::memory_order_acquire) < target; ++spins) {
     if (spins < 2000) {
 #if defined(__x86_64__) || defined(__i386__)
@@ -39,7 +34,6 @@ inline void wait_for_count(const std::atomic<std::uint64_t>& counter, std::uint6
       std::this_thread::yield();
     }
   }
-  if (waited) *waited += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 // Runs f(t) for every t < threads, each on a thread of its own, and returns true; or, when

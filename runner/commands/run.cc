@@ -24,7 +24,6 @@ struct RunCommandOptions {
   double timeout_s = 0;
   bool no_cache = false;
   int threads = 0;      // 0: chosen with --jobs (runner/parallelism.h)
-  bool balance_threads = false;
   bool mpi = false;     // rank 0 keeps the database, the other MPI ranks run the points
   double mpi_timeout_s = 60.0;
   double checkpoint_interval_s = 300.0;
@@ -60,7 +59,6 @@ int run_queue_command(const RunCommandOptions& o, bool keep_waiting,
   options.timeout_s = o.timeout_s;
   options.checkpoint_interval_s = o.checkpoint_interval_s;
   options.sync_series = o.sync_series;
-  options.balance_threads = o.balance_threads;
   options.progress_bar = ::isatty(STDERR_FILENO) != 0;
   if (o.study > 0) {
     if (auto s = store->study(o.study); !s) {
@@ -122,9 +120,6 @@ std::shared_ptr<RunCommandOptions> add_run_options(CLI::App& sub) {
   sub.add_option("--threads", o->threads,
                  "solver threads per point (default: 1 while points outnumber cores, else the cores shared "
                  "among the points; jobs x threads never exceeds the cores)");
-  sub.add_flag("--balance-threads", o->balance_threads,
-               "move each point's thread rows by their measured speed, so that a core the host slows does not hold "
-               "the others back (results then repeat only to round-off; docs/scaling.md)");
   sub.add_flag("--mpi", o->mpi, "run under mpirun/srun: rank 0 keeps the database, the other ranks run points");
   sub.add_option("--mpi-timeout", o->mpi_timeout_s,
                  "with --mpi: seconds of silence after which a worker rank is taken as lost (default 60)");

@@ -97,7 +97,6 @@ struct CheckpointSettings {
 // where to checkpoint.
 struct RunContext {
   int threads = 1;
-  bool balance_threads = false;  // the threads' rows by their measured speed (SimulationOptions)
   std::function<void(double simulated_time, double end_time)> progress;  // may be empty
   const std::atomic<bool>* cancel = nullptr;  // when set and true, the run stops with kCancelled
   SnapshotSchedule snapshots;                 // default off

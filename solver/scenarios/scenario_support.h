@@ -32,8 +32,7 @@ namespace demcal::solver {
 // scenario did not declare keep SimulationOptions' defaults. With max_strain_radius > 0 the
 // rods' rupture strain is max_strain scaled to particle_radius (rod_law.h); refused when the
 // scaled strain does not exceed yield_strain.
-[[nodiscard]] Result<SimulationOptions, ScenarioError> material_options(const ParamValues& v, int threads,
-                                                                       bool balance_threads = false);
+[[nodiscard]] Result<SimulationOptions, ScenarioError> material_options(const ParamValues& v, int threads);
 
 // An axis-aligned box of material [m] to fill with spheres.
 struct Box {

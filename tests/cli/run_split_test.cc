@@ -48,35 +48,4 @@ TEST(RunSplit, NegativeJobsAreAUsageError) {
 }
 
 }  // namespace
-TEST(RunSplit, BalancedThreadsGiveTheFixedRowsResultsToRoundOff) {
-  // --balance-threads reaches the point's solver (through the worker process's job message)
-  // and changes its results at round-off only: the same tensile point in two databases, two
-  // threads each, with and without it.
-  const fs::path dir = fs::temp_directory_path() / ("demcal_balance_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  const std::string study = (dir / "one.json").string();
-  std::ofstream(study) << R"({ "name": "one", "scenario": "tensile", "preset": "quick",
-    "parameters": { "workpiece_length": "6 mm" } })";
-  std::vector<double> values[2];
-  for (int balanced = 0; balanced < 2; ++balanced) {
-    const std::string db = (dir / ("run" + std::to_string(balanced) + ".db")).string();
-    ASSERT_EQ(run_demcal("submit " + study + " --db " + db).exit_status, 0);
-    auto r = run_demcal("run --jobs 1 --threads 2 --format json --db " + db + (balanced ? " --balance-threads" : ""));
-    ASSERT_EQ(r.exit_status, 0) << r.output;
-    EXPECT_NE(r.output.find("\"done\":1"), std::string::npos) << r.output;
-    auto q = run_demcal("query \"SELECT value FROM results ORDER BY name\" --format json --db " + db);
-    ASSERT_EQ(q.exit_status, 0) << q.output;
-    for (const auto& row : nlohmann::json::parse(q.output)) {
-      values[balanced].push_back(row["value"].is_number() ? row["value"].get<double>() : 0.0);
-    }
-  }
-  ASSERT_FALSE(values[0].empty());
-  ASSERT_EQ(values[0].size(), values[1].size());
-  for (std::size_t k = 0; k < values[0].size(); ++k) {
-    EXPECT_NEAR(values[1][k], values[0][k], 1e-9 * std::abs(values[0][k]) + 1e-15) << "result " << k;
-  }
-  fs::remove_all(dir);
-}
-
 }  // namespace demcal

@@ -17,7 +17,6 @@ PointJob sample() {
   job.scenario = "charpy";
   job.timeout_s = 3600.5;
   job.threads = 4;
-  job.balance_threads = true;  // not the default, so that a field left out shows
   job.series_path = "/results/study-1/point-7.h5";
   job.sync_series = true;
   job.checkpoint_path = "/results/study-1/point-7.ckpt";
@@ -42,7 +41,6 @@ TEST(JobCodec, RoundTripKeepsEveryBit) {
   EXPECT_EQ(back->scenario, job.scenario);
   EXPECT_EQ(back->timeout_s, job.timeout_s);
   EXPECT_EQ(back->threads, job.threads);
-  EXPECT_EQ(back->balance_threads, job.balance_threads);
   EXPECT_EQ(back->series_path, job.series_path);
   EXPECT_EQ(back->sync_series, job.sync_series);
   EXPECT_EQ(back->checkpoint_path, job.checkpoint_path);

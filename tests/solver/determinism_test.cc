@@ -6,24 +6,21 @@
 #include <cstdio>
 
 #include "impact_fixture.h"
-#include "solver/row_balance.h"
 #include "solver/simulation.h"
 
 namespace demcal::solver {
 namespace {
 
 // A block hit by a cluster: rods yielding and breaking, Hertz contacts with friction, heat;
-// sphere_rolling_friction mu_r between the spheres when given; the rows balanced by the
-// threads' measured speed when asked.
-std::unique_ptr<Simulation> impact(int threads, double mu_r = 0.0, bool balance = false, std::uint64_t steps = 1000) {
+// sphere_rolling_friction mu_r between the spheres when given.
+std::unique_ptr<Simulation> impact(int threads, double mu_r = 0.0) {
   SimulationOptions o = testing::impact_options();
   o.contact.sphere_rolling_friction = mu_r;
   o.threads = threads;
-  o.balance_threads = balance;
   auto sim = testing::impact_block(o);
   sim->fix(sim->select([](double, double, double z) { return z < 1e-4; }));
   RunControl c;
-  c.max_steps = steps;
+  c.max_steps = 1000;
   const RunReport rep = sim->run(c);
   EXPECT_TRUE(rep.ok()) << rep.message;
   return sim;
@@ -71,30 +68,6 @@ TEST(Determinism, RollingResistanceBetweenSpheresKeepsTheBookAndTheThreadsAgreei
     scale = std::max(scale, std::abs(a->particles().wx[i]));
   }
   EXPECT_LT(worst / scale, 1e-9);
-}
-
-TEST(Determinism, RowsBalancedByMeasuredSpeedAgreeWithFixedRowsToRoundOff) {
-  // balance_threads moves the rows every RowBalance::kInterval steps by the measured seconds:
-  // only the order of the sums at the rows' edges changes, so the run is the fixed rows' run
-  // to round-off, every joule still booked. Four balances in 2048 steps.
-  const std::uint64_t steps = 4 * RowBalance::kInterval;
-  auto fixed = impact(2, 0.0, false, steps), balanced = impact(2, 0.0, true, steps);
-  double worst = 0, scale = 0;
-  for (std::size_t i = 0; i < fixed->particles().size(); ++i) {
-    worst = std::max(worst, std::abs(fixed->particles().z[i] - balanced->particles().z[i]));
-    scale = std::max(scale, std::abs(fixed->particles().z[i]));
-  }
-  EXPECT_LT(worst / scale, 1e-9);
-  EXPECT_EQ(fixed->broken_rods(), balanced->broken_rods());
-  EXPECT_NEAR(balanced->energy().balance_error(), fixed->energy().balance_error(), 1e-9);
-  // The shares are measured ones (no two cores spend exactly the same seconds), sum to 1 and
-  // keep the floor; the fixed run's stay equal.
-  const std::vector<double> shares = balanced->row_shares();
-  ASSERT_EQ(shares.size(), 2u);
-  EXPECT_NE(shares[0], 0.5);
-  EXPECT_NEAR(shares[0] + shares[1], 1.0, 1e-15);
-  for (const double share : shares) EXPECT_GE(share, 0.9 * RowBalance::kFloor / 2);
-  EXPECT_EQ(fixed->row_shares(), (std::vector<double>{0.5, 0.5}));
 }
 
 }  // namespace
