@@ -18,7 +18,7 @@ namespace {
 // path of its rare rods (yielding, breaking, bonded Hertz in overlap).
 inline void rod_full(const RodPass& p, std::uint32_t r, RodPassSums& s) {
   if (p.broken[r]) {
-    p.g[r] = Quad{};
+    p.g[r & p.g_mask] = Quad{};
     return;
   }
   const RodLawCoefficients& law = p.law;
@@ -37,7 +37,7 @@ inline void rod_full(const RodPass& p, std::uint32_t r, RodPassSums& s) {
       p.broken[r] = 1;
       ++s.broken_count;
       s.broken += rod_elastic_energy_density(law, strain, ep) * area / inv_l0;
-      p.g[r] = Quad{};
+      p.g[r & p.g_mask] = Quad{};
       return;
     }
     const RodStressUpdate u = rod_stress(law, strain, ep);
@@ -68,7 +68,7 @@ inline void rod_full(const RodPass& p, std::uint32_t r, RodPassSums& s) {
     if (overlap > 0) push = bonded_hertz_force(p.hertz_modulus, p.radius[i], p.radius[j], overlap);
   }
   const double f = (stress * area + c * vn - push) * inv_d;
-  p.g[r] = Quad{{f * dx, f * dy, f * dz, 0.0}};
+  p.g[r & p.g_mask] = Quad{{f * dx, f * dy, f * dz, 0.0}};
 }
 
 #ifdef DEMCAL_ROD_PASS_X86
@@ -100,6 +100,8 @@ __attribute__((target("avx2"))) inline void store_four(Quad* q, __m256d x, __m25
   _mm256_store_pd(q[3].v, _mm256_permute2f128_pd(xy_hi, z0_hi, 0x31));
 }
 
+// kRing: g is a ring (RodPass::g_mask), so the groups of four start at a multiple of four.
+template <bool kRing>
 __attribute__((target("avx2"))) void avx2_kernel(const RodPass& p, std::uint32_t r0, std::uint32_t r1,
                                                  RodPassSums& s) {
   const RodLawCoefficients& law = p.law;
@@ -111,6 +113,9 @@ __attribute__((target("avx2"))) void avx2_kernel(const RodPass& p, std::uint32_t
   const __m256d period = _mm256_set1_pd(p.periodic.length);
   __m256d viscous = _mm256_setzero_pd();
   std::uint32_t r = r0;
+  if constexpr (kRing) {
+    for (; r < r1 && (r & 3u) != 0; ++r) rod_full(p, r, s);
+  }
   for (; r + 4 <= r1; r += 4) {
     const std::uint32_t i0 = p.first[r], i1 = p.first[r + 1], i2 = p.first[r + 2], i3 = p.first[r + 3];
     const std::uint32_t j0 = p.second[r], j1 = p.second[r + 1], j2 = p.second[r + 2], j3 = p.second[r + 3];
@@ -152,7 +157,7 @@ __attribute__((target("avx2"))) void avx2_kernel(const RodPass& p, std::uint32_t
     const __m256d cvn = _mm256_mul_pd(c, vn);
     viscous = _mm256_add_pd(viscous, _mm256_andnot_pd(skip, _mm256_mul_pd(cvn, vn)));
     const __m256d f = _mm256_mul_pd(_mm256_add_pd(_mm256_mul_pd(stress, _mm256_loadu_pd(p.area + r)), cvn), inv_d);
-    store_four(p.g + r, _mm256_andnot_pd(broken, _mm256_mul_pd(f, dx)), _mm256_andnot_pd(broken, _mm256_mul_pd(f, dy)),
+    store_four(p.g + (kRing ? r & p.g_mask : r), _mm256_andnot_pd(broken, _mm256_mul_pd(f, dx)), _mm256_andnot_pd(broken, _mm256_mul_pd(f, dy)),
                _mm256_andnot_pd(broken, _mm256_mul_pd(f, dz)));
     const int rare_lanes = _mm256_movemask_pd(_mm256_andnot_pd(broken, rare));
     if (rare_lanes != 0) [[unlikely]] {
@@ -167,11 +172,13 @@ __attribute__((target("avx2"))) void avx2_kernel(const RodPass& p, std::uint32_t
   for (; r < r1; ++r) rod_full(p, r, s);
 }
 
+// G: const Quad* (one slot per rod) or RodForceView.
+template <class G>
 __attribute__((target("avx2"))) void avx2_gather(const std::uint32_t* __restrict row,
                                                  const std::uint32_t* __restrict in_start,
-                                                 const std::uint32_t* __restrict in_rod, const Quad* __restrict g,
-                                                 std::uint32_t a, std::uint32_t b, double* __restrict fx,
-                                                 double* __restrict fy, double* __restrict fz) {
+                                                 const std::uint32_t* __restrict in_rod, const G& g, std::uint32_t a,
+                                                 std::uint32_t b, double* __restrict fx, double* __restrict fy,
+                                                 double* __restrict fz) {
   for (std::uint32_t i = a; i < b; ++i) {
     __m256d own = _mm256_setzero_pd(), in = _mm256_setzero_pd();
     for (std::uint32_t r = row[i]; r < row[i + 1]; ++r) own = _mm256_add_pd(own, _mm256_load_pd(g[r].v));
@@ -197,7 +204,11 @@ void rod_forces_scalar(const RodPass& pass, std::uint32_t r0, std::uint32_t r1, 
 bool rod_forces_avx2(const RodPass& pass, std::uint32_t r0, std::uint32_t r1, RodPassSums& sums) {
 #ifdef DEMCAL_ROD_PASS_X86
   if (!cpu_has_avx2()) return false;
-  avx2_kernel(pass, r0, r1, sums);
+  if (pass.g_mask == ~0u) {
+    avx2_kernel<false>(pass, r0, r1, sums);
+  } else {
+    avx2_kernel<true>(pass, r0, r1, sums);
+  }
   return true;
 #else
   (void)pass, (void)r0, (void)r1, (void)sums;
@@ -209,11 +220,11 @@ void rod_forces(const RodPass& pass, std::uint32_t r0, std::uint32_t r1, RodPass
   if (!rod_forces_avx2(pass, r0, r1, sums)) rod_forces_scalar(pass, r0, r1, sums);
 }
 
-void gather_rod_forces(const std::uint32_t* row, const std::uint32_t* in_start, const std::uint32_t* in_rod,
-                       const Quad* g, std::uint32_t a, std::uint32_t b, double* fx, double* fy, double* fz) {
-#ifdef DEMCAL_ROD_PASS_X86
-  if (cpu_has_avx2()) return avx2_gather(row, in_start, in_rod, g, a, b, fx, fy, fz);
-#endif
+namespace {
+
+template <class G>
+void scalar_gather(const std::uint32_t* row, const std::uint32_t* in_start, const std::uint32_t* in_rod, const G& g,
+                   std::uint32_t a, std::uint32_t b, double* fx, double* fy, double* fz) {
   for (std::uint32_t i = a; i < b; ++i) {
     double ox = 0, oy = 0, oz = 0, ix = 0, iy = 0, iz = 0;
     for (std::uint32_t r = row[i]; r < row[i + 1]; ++r) ox += g[r].v[0], oy += g[r].v[1], oz += g[r].v[2];
@@ -223,6 +234,25 @@ void gather_rod_forces(const std::uint32_t* row, const std::uint32_t* in_start, 
     }
     fx[i] += ox - ix, fy[i] += oy - iy, fz[i] += oz - iz;
   }
+}
+
+}  // namespace
+
+void gather_rod_forces(const std::uint32_t* row, const std::uint32_t* in_start, const std::uint32_t* in_rod,
+                       const Quad* g, std::uint32_t a, std::uint32_t b, double* fx, double* fy, double* fz) {
+#ifdef DEMCAL_ROD_PASS_X86
+  if (cpu_has_avx2()) return avx2_gather(row, in_start, in_rod, g, a, b, fx, fy, fz);
+#endif
+  scalar_gather(row, in_start, in_rod, g, a, b, fx, fy, fz);
+}
+
+void gather_rod_forces(const std::uint32_t* row, const std::uint32_t* in_start, const std::uint32_t* in_rod,
+                       const RodForceView& g, std::uint32_t a, std::uint32_t b, double* fx, double* fy,
+                       double* fz) {
+#ifdef DEMCAL_ROD_PASS_X86
+  if (cpu_has_avx2()) return avx2_gather(row, in_start, in_rod, g, a, b, fx, fy, fz);
+#endif
+  scalar_gather(row, in_start, in_rod, g, a, b, fx, fy, fz);
 }
 
 const char* rod_kernel_name() {

@@ -54,7 +54,10 @@ struct RodPass {
   double* plastic_strain = nullptr;
   double* plastic_work = nullptr;
   std::uint8_t* broken = nullptr;
-  Quad* g = nullptr;                   // force of each rod on its first end (x, y, z, 0) [N]
+  Quad* g = nullptr;                   // force of each rod on its first end (x, y, z, 0) [N], at g[r & g_mask]
+  // All ones: one slot per rod. Else a ring of g_mask + 1 slots (a power of two, at least 4)
+  // that the gather reads before the pass comes round again (RodForceView).
+  std::uint32_t g_mask = ~0u;
   double* pending_heat = nullptr;      // particles below own_end [J]
   double* halo_heat = nullptr;         // particles from own_end on (the thread's halo) [J]
   std::uint32_t own_end = 0;
@@ -67,6 +70,8 @@ struct RodPass {
 
 // Rods [r0, r1): the force of each on its first end into g, the plastic state and the
 // broken flags updated, the step's sums added into `sums`. The fastest kernel this CPU runs.
+// Into a ring, the AVX2 kernel takes rods four at a time from a multiple of four, so that no
+// four slots wrap (one slot per rod: four at a time from r0, as always).
 void rod_forces(const RodPass& pass, std::uint32_t r0, std::uint32_t r1, RodPassSums& sums);
 // The portable kernel, and the AVX2 one (false, doing nothing, where the CPU lacks AVX2).
 void rod_forces_scalar(const RodPass& pass, std::uint32_t r0, std::uint32_t r1, RodPassSums& sums);
@@ -76,6 +81,22 @@ bool rod_forces_avx2(const RodPass& pass, std::uint32_t r0, std::uint32_t r1, Ro
 // order, component by component (the AVX2 and scalar versions round alike).
 void gather_rod_forces(const std::uint32_t* row, const std::uint32_t* in_start, const std::uint32_t* in_rod,
                        const Quad* g, std::uint32_t a, std::uint32_t b, double* fx, double* fy, double* fz);
+// Where rod r's g is when some rods went into a ring: ring[r & ring_mask] for ring_lo <= r <
+// ring_lo + ring_span, else whole[r]. A ring of some thousands of slots stays in cache between
+// the pass writing a rod and the gather reading it, where one slot per rod goes to memory and
+// back every step once the rods outgrow the caches (docs/scaling.md, "Problem size").
+struct RodForceView {
+  const Quad* whole = nullptr;
+  const Quad* ring = nullptr;
+  std::uint32_t ring_lo = 0, ring_span = 0, ring_mask = 0;  // span 0: no ring
+  [[nodiscard]] const Quad& operator[](std::uint32_t r) const noexcept {
+    return r - ring_lo < ring_span ? ring[r & ring_mask] : whole[r];
+  }
+};
+// The same sums, each rod's g where the view says.
+void gather_rod_forces(const std::uint32_t* row, const std::uint32_t* in_start, const std::uint32_t* in_rod,
+                       const RodForceView& g, std::uint32_t a, std::uint32_t b, double* fx, double* fy,
+                       double* fz);
 // "avx2" or "scalar": what rod_forces runs here (the benchmark prints it).
 const char* rod_kernel_name();
 

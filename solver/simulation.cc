@@ -206,6 +206,23 @@ void Simulation::index_rods() {
   std::vector<std::uint32_t> next(incoming_start_.begin(), incoming_start_.end() - 1);
   for (std::uint32_t r = 0; r < m; ++r) incoming_rod_[next[rods_.second[r]]++] = r;
   rod_force_.assign(m, Quad{});
+  // The ring must hold, from the earliest rod a chunk's gather reads (its first particle's own
+  // row, or an incoming rod of any of its particles) to the chunk's last rod: for any chunk
+  // of kRodChunkRows rows starting anywhere, at most the bound below. The boundary rows'
+  // gather, last, reads back from the middle's end, which is within it too.
+  rod_ring_slots_ = 0;
+  if (m * sizeof(Quad) >= options_.rod_ring_min_bytes && n > 0) {
+    std::uint32_t reach = 4;
+    for (std::uint32_t i = 0; i < n; ++i) {
+      std::uint32_t earliest = rods_.row_start[i];
+      for (std::uint32_t k = incoming_start_[i]; k < incoming_start_[i + 1]; ++k) earliest = std::min(earliest, incoming_rod_[k]);
+      const std::uint32_t end = rods_.row_start[std::min<std::size_t>(n, std::size_t{i} + kRodChunkRows)];
+      reach = std::max(reach, end - earliest);
+    }
+    std::uint32_t slots = 4;
+    while (slots < reach) slots *= 2;
+    if (slots < m / 2) rod_ring_slots_ = slots;
+  }
   position_mirror_.assign(n, Quad{});
   velocity_mirror_.assign(n, Quad{});
 }

@@ -148,6 +148,8 @@ class Simulation {
   [[nodiscard]] std::uint64_t factorizations() const noexcept { return factorizations_; }
   [[nodiscard]] std::size_t broken_rods() const noexcept { return rods_.broken_count; }
   [[nodiscard]] const PhaseTimes& phase_times() const noexcept { return phases_; }
+  // Slots of the rods' force rings in use, over all threads (0: every rod has its own slot).
+  [[nodiscard]] std::size_t rod_ring_slots() const;
   // The energy book at the current state (O(particles + rods + pairs)).
   [[nodiscard]] EnergyBook energy() const;
   // Sum of the forces [N] the rest of the system exerts on the group in the last step: for a
@@ -190,6 +192,11 @@ class Simulation {
     // By the step's parity: the other threads read a step's sums while this thread is on
     // the next step already (verlet_steps says why two are enough).
     StepSums step[2];
+    // The rods' force ring of the thread's middle rows [late_gather_end_, boundary_start_),
+    // which no other thread reads and this one gathers soon after the pass (size_rod_rings);
+    // the other rows' rods go to rod_force_, one slot per rod.
+    std::vector<Quad> rod_ring;
+    RodForceView rod_view;
     bool halo_dirty = false;       // the last contact pass wrote forces into the halo
     bool heat_halo_dirty = false;  // q holds heat that flush_heat_halos has not moved yet
   };
@@ -219,7 +226,11 @@ class Simulation {
   void flush_heat_halos();
   // Particles [a, b) add their rods' forces from the per-rod buffer (the second half of the
   // rod pass, solver/rod_pass.h): their own rows' g, less their incoming rods' g.
-  void gather_rod_forces(std::uint32_t a, std::uint32_t b);
+  void gather_rod_forces(int t, std::uint32_t a, std::uint32_t b);
+  // Each thread's ring for the rows partition_rows has just set (or none), rod_ring_slots_ long.
+  void size_rod_rings();
+  // The rod pass takes a thread's rows in chunks of this many, each gathered right after.
+  static constexpr std::uint32_t kRodChunkRows = 128;
   void refresh_mirrors(std::uint32_t a, std::uint32_t b);
   void index_rods();
   void reduce_halo(int t);
@@ -287,6 +298,10 @@ class Simulation {
   std::vector<std::uint32_t> rod_first_;
   std::vector<std::uint32_t> incoming_start_, incoming_rod_;
   std::vector<Quad> rod_force_;
+  // Slots of each thread's ring (index_rods: the reach of any chunk's gather, rounded up to a
+  // power of two; it does not depend on the rows), 0 where the rods stay below
+  // rod_ring_min_bytes.
+  std::uint32_t rod_ring_slots_ = 0;
   std::vector<Quad> position_mirror_, velocity_mirror_;
   // Thread t's particles [rows_[t], late_gather_end_[t]) have incoming rods in a lower
   // thread's rows: they gather last, once every lower thread has published its boundary rods,

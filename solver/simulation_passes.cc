@@ -101,6 +101,9 @@ RodPassSums Simulation::rod_pass(int t) {
     pass.bonded_hertz = options_.contact.bonded_pairs;
     pass.hertz_modulus = 4.0 / 3.0 * hertz_.effective_modulus;
     pass.taylor_quinney_half = beta_half;
+    const bool ring = s.rod_view.ring_span > 0;
+    RodPass ring_pass = pass;  // the middle rows' rods into the thread's ring, when it has one
+    if (ring) ring_pass.g = s.rod_ring.data(), ring_pass.g_mask = s.rod_view.ring_mask;
     // The boundary rows (whose rods reach a higher thread's rows) once the higher threads have
     // drifted the rows they reach; announced, for the higher threads' late gather.
     const auto boundary_rods = [&] {
@@ -113,17 +116,21 @@ RodPassSums Simulation::rod_pass(int t) {
     };
     // The other rows chunk by chunk, each gathered while its buffer is in cache, with the
     // boundary's rods halfway (boundary_turn_); then the boundary's gather.
-    constexpr std::uint32_t kChunkRows = 128;
     bool boundary_done = false;
     for (std::uint32_t c0 = a; c0 < boundary;) {
       if (!boundary_done && c0 >= turn) boundary_rods(), boundary_done = true;
-      const std::uint32_t c1 = std::min(boundary, c0 + kChunkRows);
-      rod_forces(pass, rods_.row_start[c0], rods_.row_start[c1], sums);
-      gather_rod_forces(std::max(c0, late), c1);
+      const std::uint32_t c1 = std::min(boundary, c0 + kRodChunkRows);
+      if (!ring) {
+        rod_forces(pass, rods_.row_start[c0], rods_.row_start[c1], sums);
+      } else {  // the late rows' rods to rod_force_: their gather comes after the ring has moved on
+        if (c0 < late) rod_forces(pass, rods_.row_start[c0], rods_.row_start[std::min(c1, late)], sums);
+        if (c1 > late) rod_forces(ring_pass, rods_.row_start[std::max(c0, late)], rods_.row_start[c1], sums);
+      }
+      gather_rod_forces(t, std::max(c0, late), c1);
       c0 = c1;
     }
     if (!boundary_done) boundary_rods();
-    gather_rod_forces(std::max(boundary, late), b);
+    gather_rod_forces(t, std::max(boundary, late), b);
   }
   // The particles with incoming rods from lower threads, once those threads' boundary rods
   // are done. Until they are, the lower threads do not drift these rows again either: the
@@ -132,7 +139,7 @@ RodPassSums Simulation::rod_pass(int t) {
   if (late > a) {
     const std::uint64_t passes = ready_[ts].boundary_passes.load(std::memory_order_relaxed);
     for (int u = 0; u < t; ++u) wait_for_count(ready_[static_cast<std::size_t>(u)].boundary_passes, passes);
-    gather_rod_forces(a, late);
+    gather_rod_forces(t, a, late);
   }
   if (sums.halo_written) s.heat_halo_dirty = true;
   if (t == 0) phases_.rods += seconds_since(clock0);

@@ -88,6 +88,7 @@ void Simulation::partition_rows() {
     while (turn < boundary && rods_.row_start[turn] < half) ++turn;
     boundary_turn_[static_cast<std::size_t>(t)] = turn;
   }
+  size_rod_rings();
   // Listed pairs across the rows make the contact pass write into halos, which costs the time
   // loop two barriers per step (verlet_steps); a bonded solid, as a rule, has none.
   crossing_pairs_ = 0;
@@ -151,6 +152,30 @@ void Simulation::fold_external_power(int slot) {
   for (const ThreadScratch& s : scratch_) power += s.step[slot].external_power;
   external_ += 0.5 * dt_ * (external_power_ + power);
   external_power_ = power;
+}
+
+void Simulation::size_rod_rings() {
+  // A thread's middle rows [late, boundary): no other thread reads their rods, and each of
+  // their chunks is gathered right after it (rod_pass). The rows before them go to rod_force_
+  // because the late gather reads them last; the boundary rows because a higher thread does.
+  // No ring with beam bonds, whose pass reads rod_force_ after the gather.
+  for (int t = 0; t < threads_; ++t) {
+    ThreadScratch& s = scratch_[static_cast<std::size_t>(t)];
+    s.rod_view = RodForceView{rod_force_.data(), nullptr, 0, 0, 0};
+    const std::uint32_t late = late_gather_end_[static_cast<std::size_t>(t)];
+    const std::uint32_t boundary = boundary_start_[static_cast<std::size_t>(t)];
+    if (rod_ring_slots_ == 0 || beams_.enabled() || late >= boundary) continue;
+    const std::uint32_t lo = rods_.row_start[late], hi = rods_.row_start[boundary];
+    if (rod_ring_slots_ >= hi - lo) continue;
+    if (s.rod_ring.size() < rod_ring_slots_) s.rod_ring.resize(rod_ring_slots_);
+    s.rod_view = RodForceView{rod_force_.data(), s.rod_ring.data(), lo, hi - lo, rod_ring_slots_ - 1};
+  }
+}
+
+std::size_t Simulation::rod_ring_slots() const {
+  std::size_t slots = 0;
+  for (const ThreadScratch& s : scratch_) slots += s.rod_view.ring_span > 0 ? s.rod_view.ring_mask + std::size_t{1} : 0;
+  return slots;
 }
 
 void Simulation::adopt_thread_count(int threads) {

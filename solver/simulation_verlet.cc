@@ -137,9 +137,15 @@ void Simulation::refresh_mirrors(std::uint32_t a, std::uint32_t b) {
   }
 }
 
-void Simulation::gather_rod_forces(std::uint32_t a, std::uint32_t b) {
-  solver::gather_rod_forces(rods_.row_start.data(), incoming_start_.data(), incoming_rod_.data(), rod_force_.data(), a,
-                            b, p_.fx.data(), p_.fy.data(), p_.fz.data());
+void Simulation::gather_rod_forces(int t, std::uint32_t a, std::uint32_t b) {
+  const RodForceView& view = scratch_[static_cast<std::size_t>(t)].rod_view;
+  if (view.ring_span == 0) {
+    solver::gather_rod_forces(rods_.row_start.data(), incoming_start_.data(), incoming_rod_.data(), rod_force_.data(),
+                              a, b, p_.fx.data(), p_.fy.data(), p_.fz.data());
+  } else {
+    solver::gather_rod_forces(rods_.row_start.data(), incoming_start_.data(), incoming_rod_.data(), view, a, b,
+                              p_.fx.data(), p_.fy.data(), p_.fz.data());
+  }
 }
 
 void Simulation::update_neighbors(double moved) {
