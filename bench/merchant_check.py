@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-"""Merchant's shear-angle check of cutting runs (docs/validation.md, "The chip against
-Merchant's shear angle").
+"""Merchant's shear-angle check of cutting runs (docs/validation.md, "Replicates, and the chip
+against Merchant's shear angle").
 
 Reads the scalars that `scenario_presets --only cutting ...` prints (one file per run) and, for
 each run, derives from them what orthogonal-cutting theory relates:

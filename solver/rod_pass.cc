@@ -157,8 +157,8 @@ __attribute__((target("avx2"))) void avx2_kernel(const RodPass& p, std::uint32_t
     const __m256d cvn = _mm256_mul_pd(c, vn);
     viscous = _mm256_add_pd(viscous, _mm256_andnot_pd(skip, _mm256_mul_pd(cvn, vn)));
     const __m256d f = _mm256_mul_pd(_mm256_add_pd(_mm256_mul_pd(stress, _mm256_loadu_pd(p.area + r)), cvn), inv_d);
-    store_four(p.g + (kRing ? r & p.g_mask : r), _mm256_andnot_pd(broken, _mm256_mul_pd(f, dx)), _mm256_andnot_pd(broken, _mm256_mul_pd(f, dy)),
-               _mm256_andnot_pd(broken, _mm256_mul_pd(f, dz)));
+    store_four(p.g + (kRing ? r & p.g_mask : r), _mm256_andnot_pd(broken, _mm256_mul_pd(f, dx)),
+               _mm256_andnot_pd(broken, _mm256_mul_pd(f, dy)), _mm256_andnot_pd(broken, _mm256_mul_pd(f, dz)));
     const int rare_lanes = _mm256_movemask_pd(_mm256_andnot_pd(broken, rare));
     if (rare_lanes != 0) [[unlikely]] {
       for (int lane = 0; lane < 4; ++lane) {

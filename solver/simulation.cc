@@ -215,7 +215,9 @@ void Simulation::index_rods() {
     std::uint32_t reach = 4;
     for (std::uint32_t i = 0; i < n; ++i) {
       std::uint32_t earliest = rods_.row_start[i];
-      for (std::uint32_t k = incoming_start_[i]; k < incoming_start_[i + 1]; ++k) earliest = std::min(earliest, incoming_rod_[k]);
+      for (std::uint32_t k = incoming_start_[i]; k < incoming_start_[i + 1]; ++k) {
+        earliest = std::min(earliest, incoming_rod_[k]);
+      }
       const std::uint32_t end = rods_.row_start[std::min<std::size_t>(n, std::size_t{i} + kRodChunkRows)];
       reach = std::max(reach, end - earliest);
     }

@@ -133,7 +133,7 @@ struct SimulationOptions {
   NewmarkParameters newmark;
   int threads = 1;  // OpenMP threads of the force loops (results depend on it only at round-off)
   // The rods' forces go through a small ring per thread (solver/rod_pass.h, RodForceView)
-  // once one slot per rod would take more than this many bytes, about where that buffer leaves
+  // once one slot per rod would take at least this many bytes, about where that buffer leaves
   // the L3 (measured: faster from 10^5 particles, slower below; docs/scaling.md). The same
   // bits either way: 0 always takes the ring, SIZE_MAX never (the tests compare the two).
   std::size_t rod_ring_min_bytes = std::size_t{16} << 20;
