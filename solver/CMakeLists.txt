@@ -18,7 +18,10 @@ set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/rod_pass.cc PROPERTIES C
 # where the source selects it away, as floating-point exceptions are not trapped anyway).
 # The batch loop's quiet-bond test combines its conditions with & on purpose (no branches, so
 # it vectorises); clang would warn about each, so that one warning is off for this file.
-set(demcal_beam_options "-ffp-contract=off;-fno-math-errno;-fno-trapping-math")
+# Its four-bond vectors (Lanes) live in inline functions of the file's own: the compilers'
+# warning that passing one by value is another ABI without AVX concerns calls between
+# translation units, which these never are, so -Wpsabi is off for this file.
+set(demcal_beam_options "-ffp-contract=off;-fno-math-errno;-fno-trapping-math;-Wno-psabi")
 if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   list(APPEND demcal_beam_options "-Wno-bitwise-instead-of-logical")
 endif()

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <istream>
 #include <limits>
 #include <numbers>
@@ -13,22 +14,76 @@
 namespace demcal::solver {
 namespace {
 
-struct V3 {
-  double x = 0, y = 0, z = 0;
+// Three components of T: double for one bond, Lanes for four bonds side by side (the batch
+// loop of compute()). One template for both, so a bond's loads are the same operations in the
+// same order whichever path computes them, and so the same bits.
+template <class T>
+struct Vec3 {
+  T x{}, y{}, z{};
 };
-inline V3 operator+(V3 a, V3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-inline V3 operator-(V3 a, V3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-inline V3 operator*(double s, V3 a) { return {s * a.x, s * a.y, s * a.z}; }
-inline double dot(V3 a, V3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-inline V3 cross(V3 a, V3 b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
+using V3 = Vec3<double>;
+template <class T>
+inline Vec3<T> operator+(Vec3<T> a, Vec3<T> b) {
+  return {a.x + b.x, a.y + b.y, a.z + b.z};
+}
+template <class T>
+inline Vec3<T> operator-(Vec3<T> a, Vec3<T> b) {
+  return {a.x - b.x, a.y - b.y, a.z - b.z};
+}
+template <class S, class T>
+inline Vec3<T> operator*(S s, Vec3<T> a) {
+  return {s * a.x, s * a.y, s * a.z};
+}
+template <class T>
+inline T dot(Vec3<T> a, Vec3<T> b) {
+  return a.x * b.x + a.y * b.y + a.z * b.z;
+}
+template <class T>
+inline Vec3<T> cross(Vec3<T> a, Vec3<T> b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
 inline double norm(V3 a) { return std::sqrt(dot(a, a)); }
 
 // v rotated by the unit quaternion (w, q): v + 2 w (q x v) + 2 q x (q x v); conj: by its inverse.
-inline V3 rotate(double w, V3 q, V3 v, bool conj = false) {
+template <class T>
+inline Vec3<T> rotate(T w, Vec3<T> q, Vec3<T> v, bool conj = false) {
   if (conj) q = -1.0 * q;
-  const V3 c = cross(q, v);
+  const Vec3<T> c = cross(q, v);
   return v + 2.0 * w * c + 2.0 * cross(q, c);
 }
+
+// Four bonds' values side by side (GCC's and clang's vector extension: the compiler emits
+// each clone's own instructions, two SSE2 halves in the baseline one), and their lane masks
+// (all bits set where a comparison holds). The lane-wise operations below mirror the scalar
+// ones they stand for (std::sqrt, std::abs, std::max, std::nearbyint, !), so a lane rounds as
+// the scalar path does.
+using Lanes = double __attribute__((vector_size(32)));
+using LaneMask = long long __attribute__((vector_size(32)));
+constexpr int kLanes = 4;
+inline Lanes lane_sqrt(Lanes v) {
+  Lanes r;
+  for (int l = 0; l < kLanes; ++l) r[l] = std::sqrt(v[l]);
+  return r;
+}
+inline double lane_sqrt(double v) { return std::sqrt(v); }
+inline Lanes lane_nearbyint(Lanes v) {
+  Lanes r;
+  for (int l = 0; l < kLanes; ++l) r[l] = std::nearbyint(v[l]);
+  return r;
+}
+inline double lane_nearbyint(double v) { return std::nearbyint(v); }
+inline Lanes lane_select(LaneMask m, Lanes a, Lanes b) {  // m ? a : b, lane by lane
+  return (Lanes)(((LaneMask)a & m) | ((LaneMask)b & ~m));
+}
+inline Lanes lane_abs(Lanes v) {
+  constexpr long long kMagnitude = 0x7fffffffffffffffLL;  // every bit but the sign
+  return (Lanes)((LaneMask)v & LaneMask{kMagnitude, kMagnitude, kMagnitude, kMagnitude});
+}
+inline double lane_abs(double v) { return std::abs(v); }
+inline Lanes lane_max(Lanes a, Lanes b) { return lane_select(a < b, b, a); }  // std::max's (a < b) ? b : a
+inline double lane_max(double a, double b) { return std::max(a, b); }
+inline LaneMask lane_not(LaneMask m) { return ~m; }
+inline bool lane_not(bool m) { return !m; }
 
 inline V3 get3(const std::vector<double>* a, std::size_t r) { return {a[0][r], a[1][r], a[2][r]}; }
 // |g| > limit, without the square root where |g|^2 is clearly below limit^2 (2 % margin,
@@ -74,7 +129,9 @@ void BeamBonds::set_up(const Particles& p, const Rods& rods, const RodLawCoeffic
   }
   alive_.assign(m, 1);
   pristine_.assign(m, 1);
-  loads_.assign(m, BondLoad{});
+  for (auto* v : {&load_f_[0], &load_f_[1], &load_f_[2], &load_ti_[0], &load_ti_[1], &load_ti_[2], &load_tj_[0],
+                  &load_tj_[1], &load_tj_[2], &load_heat_})
+    v->assign(m, 0.0);
   load_kind_.assign(m, 0);
   const double e = law.modulus, g = e / (2.0 * (1.0 + kBeamPoissonRatio));
   const double sigma_y = law.yield_stress, tau_y = sigma_y / std::sqrt(3.0);
@@ -169,16 +226,51 @@ inline double beam_energy(double bend, double twist, V3 theta_i, V3 theta_j, dou
 // bending gradients g = dU/dtheta, the twist moment k_t s and the length: the force on i (-f
 // on j) and the torques on both ends. One definition for the batch loop and the full path,
 // so both give the same bits.
+template <class T>
 struct BeamLoads {
-  V3 f, torque_i, torque_j;
+  Vec3<T> f, torque_i, torque_j;
 };
-[[gnu::always_inline]] inline BeamLoads beam_loads(V3 nn, V3 ei, V3 ej, V3 ti, V3 tj, V3 gi, V3 gj, double ts, double length) {
-  BeamLoads l;
+template <class T>
+[[gnu::always_inline]] inline BeamLoads<T> beam_loads(Vec3<T> nn, Vec3<T> ei, Vec3<T> ej, Vec3<T> ti, Vec3<T> tj,
+                                                      Vec3<T> gi, Vec3<T> gj, T ts, T length) {
+  BeamLoads<T> l;
   l.torque_i = -1.0 * (dot(nn, ei) * gi - dot(gi, ei) * nn) - ts * (dot(nn, ti) * tj - dot(ti, tj) * nn);
   l.torque_j = -1.0 * (dot(gj, ej) * nn - dot(ej, nn) * gj) - ts * (dot(ti, tj) * nn - dot(nn, tj) * ti);
-  const V3 du_dn = cross(ei, gi) + cross(gj, ej) + ts * cross(ti, tj);
+  const Vec3<T> du_dn = cross(ei, gi) + cross(gj, ej) + ts * cross(ti, tj);
   l.f = (1.0 / length) * (du_dn - dot(du_dn, nn) * nn);
   return l;
+}
+
+// A pristine bond (its vectors in the spheres still n0, -n0, t0, t0) from its spheres'
+// centres' difference d (i to j, periodic image taken) and orientations: its loads, and
+// whether it is quiet by its state (below its yield loads and clear of max_strain; that it is
+// intact and pristine is the caller's test). The same operations, in the same order, as the
+// full path (compute()'s bond()) on such a bond, so the same bits. T: double or Lanes; M:
+// bool or LaneMask.
+template <class T, class M>
+[[gnu::always_inline]] inline M pristine_bond(Vec3<T> d, Vec3<T> n0, Vec3<T> t0, T wi, Vec3<T> qi, T wj,
+                                              Vec3<T> qj, T c, T kt, T my, T twist_yield, T inv_l0, T radius,
+                                              double clear_strain, BeamLoads<T>& loads) {
+  // ends()
+  const T length = lane_sqrt(dot(d, d));
+  const Vec3<T> nn = (1.0 / length) * d;
+  const Vec3<T> ei = rotate(wi, qi, n0), ej = rotate(wj, qj, -1.0 * n0);
+  const Vec3<T> ti = rotate(wi, qi, t0), tj = rotate(wj, qj, t0);
+  // bond(): no return, the failure check from the same vectors (they are n0, -n0, t0, t0)
+  const Vec3<T> theta_i = cross(nn, ei), theta_j = cross(ej, nn);
+  const T s = dot(nn, cross(ti, tj));
+  const Vec3<T> gi = c * (2.0 * theta_i + theta_j), gj = c * (2.0 * theta_j + theta_i);
+  const Vec3<T> ki = 2.0 * theta_i + theta_j, kj = 2.0 * theta_j + theta_i;
+  const T curvature = 2.0 * inv_l0 * lane_sqrt(lane_max(dot(ki, ki), dot(kj, kj)));
+  const T strain = length * inv_l0 - 1.0;
+  const T fibre = strain + radius * curvature;
+  const T shear = lane_abs(s) * radius * inv_l0;
+  const M quiet = lane_not(dot(gi, gi) > 0.98 * my * my) & lane_not(dot(gj, gj) > 0.98 * my * my) &
+                  lane_not(kt * lane_abs(s) > twist_yield) &
+                  (0.5 * fibre + 0.5 * lane_abs(fibre) + 0.5 * shear < clear_strain);
+  const T ts = kt * s;
+  loads = beam_loads(nn, ei, ej, ti, tj, gi, gj, ts, length);
+  return quiet;
 }
 
 }  // namespace
@@ -209,7 +301,6 @@ DEMCAL_BEAM_PASS_CLONES BeamPassSums BeamBonds::compute(const Particles& p, Rods
   // One bond, whatever its state: plastic returns, breaks, then its loads into loads_[r].
   const auto bond = [&](std::uint32_t i, std::uint32_t j, std::uint32_t r) {
     {
-      BondLoad& out = loads_[r];
       std::uint8_t kind = 0;
       Ends e = ends(p, periodic, i, j, r);
       const V3 nn = e.n;
@@ -273,7 +364,7 @@ DEMCAL_BEAM_PASS_CLONES BeamPassSums BeamBonds::compute(const Particles& p, Rods
           rods.plastic_work[r] += work;  // the bond's record holds both parts' plastic work
           const double q = taylor_quinney_half * work;
           sums.heat += 2.0 * q;
-          out.heat = q;  // to each end
+          load_heat_[r] = q;  // to each end
           kind |= kLoadHeat;
         }
       }
@@ -313,7 +404,7 @@ DEMCAL_BEAM_PASS_CLONES BeamPassSums BeamBonds::compute(const Particles& p, Rods
         } else {
           axial = V3{g[r].v[0], g[r].v[1], g[r].v[2]};
           if (overlap > 0) axial = axial + bonded_hertz_force(bonded_hertz_modulus, p.radius[i], p.radius[j], overlap) * nn;
-          out.f[0] = -axial.x, out.f[1] = -axial.y, out.f[2] = -axial.z;  // taken back from i, given back to j
+          put3(load_f_, r, -1.0 * axial);  // taken back from i, given back to j
           kind |= kLoadForce;
         }
         // The bond's energy at the break, less the work its loads would have done in the
@@ -333,24 +424,22 @@ DEMCAL_BEAM_PASS_CLONES BeamPassSums BeamBonds::compute(const Particles& p, Rods
         load_kind_[r] = kind;
         return;
       }
-      out.f[0] = f.x, out.f[1] = f.y, out.f[2] = f.z;
-      out.torque_i[0] = torque_i.x, out.torque_i[1] = torque_i.y, out.torque_i[2] = torque_i.z;
-      out.torque_j[0] = torque_j.x, out.torque_j[1] = torque_j.y, out.torque_j[2] = torque_j.z;
+      put3(load_f_, r, f), put3(load_ti_, r, torque_i), put3(load_tj_, r, torque_j);
       load_kind_[r] = kind | kLoadForce | kLoadTorques;
     }
   };
   // Most bonds in a step neither yield nor come near max_strain, and have never turned
-  // plastically (their vectors in the spheres are still n0, -n0, t0, t0). Their loads come
-  // from a loop over a batch of bonds that has no branch, no store into the particles and no
-  // dependence between bonds, so the compiler vectorises it and the core overlaps its
-  // bonds' latencies (square root, division); the same operations in the same order as in
-  // bond(), so the same bits. A bond that fails any of these tests goes through bond(),
-  // which decides as before. A pristine bond's vectors in its spheres are n0, -n0, t0, t0,
-  // so the loop reads those and not the four per-bond vectors.
+  // plastically (their vectors in the spheres are still n0, -n0, t0, t0, so these are read in
+  // place of the four per-bond vectors). Their loads come from pristine_bond() on four bonds
+  // at once (Lanes): no branch, no store into the particles, no dependence between bonds, so
+  // the core overlaps their latencies (square root, division), and the loop body stays small
+  // enough for the core's decoded-instruction cache (the auto-vectorised loop it replaces took
+  // 43 KB of code and ran a paper Charpy's bonds at 26 ns each; docs/scaling.md). The same
+  // operations in the same order as in bond(), so the same bits. A bond that fails any of the
+  // tests goes through bond(), which decides as before; bonds go through bond() in bond order
+  // either way, so the sums add in the same order.
   constexpr std::uint32_t kBatch = 64;
-  std::uint64_t owner[kBatch], other[kBatch];  // i and j (64-bit: the vectoriser's gather indices)
-  unsigned char quiet[kBatch];
-  double load[9][kBatch];  // f on i, the torque on i, the torque on j
+  std::uint32_t owner[kBatch], other[kBatch];  // i and j of the batch's bonds
   const std::uint32_t* const row_start = rods.row_start.data();
   const std::uint32_t* const second = rods.second.data();
   const std::uint8_t* const rod_broken = rods.broken.data();
@@ -360,10 +449,66 @@ DEMCAL_BEAM_PASS_CLONES BeamPassSums BeamBonds::compute(const Particles& p, Rods
   const double *const bend = bend_.data(), *const twist = twist_.data(), *const radius = radius_.data();
   const double *const moment_yield = moment_yield_.data(), *const twist_yield = twist_yield_.data();
   const std::uint8_t* const pristine = pristine_.data();
+  const std::uint8_t* const alive = alive_.data();
+  std::uint8_t* const kinds = load_kind_.data();
   const double *const n0x = n0_[0].data(), *const n0y = n0_[1].data(), *const n0z = n0_[2].data();
   const double *const t0x = t0_[0].data(), *const t0y = t0_[1].data(), *const t0z = t0_[2].data();
+  double* const load[9] = {load_f_[0].data(),  load_f_[1].data(),  load_f_[2].data(),
+                           load_ti_[0].data(), load_ti_[1].data(), load_ti_[2].data(),
+                           load_tj_[0].data(), load_tj_[1].data(), load_tj_[2].data()};
   const bool periodic_on = periodic.on();
-  const double period = periodic_on ? periodic.length : 1.0;
+  const double period = periodic.length;
+  // The bonds [r, r + width) of the batch, from its k-th: T = Lanes (four) or double (one).
+  const auto pristine_group = [&](auto lanes, std::uint32_t k, std::uint32_t r) __attribute__((always_inline)) {
+    using T = decltype(lanes);
+    using M = decltype(T{} < T{});
+    constexpr int width = sizeof(T) / sizeof(double);
+    const std::uint32_t *const ii = owner + k, *const jj = other + k;
+    const auto at = [ii, jj](const double* a, bool second_end) __attribute__((always_inline)) {
+      const std::uint32_t* const idx = second_end ? jj : ii;
+      T v;
+      if constexpr (width == 1) {
+        v = a[idx[0]];
+      } else {
+        for (int l = 0; l < width; ++l) v[l] = a[idx[l]];
+      }
+      return v;
+    };
+    const auto run = [r](const double* a) __attribute__((always_inline)) {
+      T v;
+      std::memcpy(&v, a + r, sizeof v);
+      return v;
+    };
+    T dy = at(y, true) - at(y, false);  // PeriodicY::image
+    if (periodic_on) dy = dy - period * lane_nearbyint(dy / period);
+    const Vec3<T> d{at(x, true) - at(x, false), dy, at(z, true) - at(z, false)};
+    BeamLoads<T> l;
+    const M state_quiet = pristine_bond<T, M>(
+        d, {run(n0x), run(n0y), run(n0z)}, {run(t0x), run(t0y), run(t0z)}, at(qw, false),
+        {at(qx, false), at(qy, false), at(qz, false)}, at(qw, true), {at(qx, true), at(qy, true), at(qz, true)},
+        run(bend), run(twist), run(moment_yield), run(twist_yield), run(inv_rest_length), run(radius), clear_strain, l);
+    const T out[9] = {l.f.x, l.f.y, l.f.z, l.torque_i.x, l.torque_i.y, l.torque_i.z,
+                      l.torque_j.x, l.torque_j.y, l.torque_j.z};
+    // Stored for every lane: those of a bond that bond() then takes are written again as far
+    // as its kind says, and the rest are not read (gather() reads what the kind says).
+    for (int c = 0; c < 9; ++c) std::memcpy(load[c] + r, &out[c], sizeof(T));
+    for (int lane = 0; lane < width; ++lane) {
+      const std::uint32_t q = r + static_cast<std::uint32_t>(lane);
+      bool quiet;
+      if constexpr (width == 1) {
+        quiet = state_quiet;
+      } else {
+        quiet = state_quiet[lane] != 0;
+      }
+      if (!alive[q]) {
+        kinds[q] = 0;
+      } else if (quiet && rod_broken[q] == 0 && pristine[q] != 0) {
+        kinds[q] = kLoadForce | kLoadTorques;
+      } else {
+        bond(ii[lane], jj[lane], q);
+      }
+    }
+  };
   std::uint32_t row = row_a;
   for (std::uint32_t r0 = row_start[row_a]; r0 < row_start[row_b]; r0 += kBatch) {
     const std::uint32_t count = std::min(kBatch, row_start[row_b] - r0);
@@ -371,55 +516,9 @@ DEMCAL_BEAM_PASS_CLONES BeamPassSums BeamBonds::compute(const Particles& p, Rods
       while (r0 + k >= row_start[row + 1]) ++row;
       owner[k] = row, other[k] = second[r0 + k];
     }
-    for (std::uint32_t k = 0; k < count; ++k) {
-      const std::uint64_t r = std::uint64_t{r0} + k, i = owner[k], j = other[k];
-      const V3 n0{n0x[r], n0y[r], n0z[r]}, t0{t0x[r], t0y[r], t0z[r]};
-      // ends()
-      const double dy = y[j] - y[i];  // PeriodicY::image, its test a select rather than a branch
-      const double dy_image = dy - period * std::nearbyint(dy / period);
-      const V3 d{x[j] - x[i], periodic_on ? dy_image : dy, z[j] - z[i]};
-      const double length = norm(d);
-      const V3 nn = (1.0 / length) * d;
-      const double wi = qw[i], wj = qw[j];
-      const V3 qi{qx[i], qy[i], qz[i]}, qj{qx[j], qy[j], qz[j]};
-      const V3 ei = rotate(wi, qi, n0), ej = rotate(wj, qj, -1.0 * n0);
-      const V3 ti = rotate(wi, qi, t0), tj = rotate(wj, qj, t0);
-      // bond(): no return, the failure check from the same vectors (they are n0, -n0, t0, t0)
-      const double c = bend[r], kt = twist[r], my = moment_yield[r];
-      const V3 theta_i = cross(nn, ei), theta_j = cross(ej, nn);
-      const double s = dot(nn, cross(ti, tj));
-      const V3 gi = c * (2.0 * theta_i + theta_j), gj = c * (2.0 * theta_j + theta_i);
-      const V3 ki = 2.0 * theta_i + theta_j, kj = 2.0 * theta_j + theta_i;
-      const double inv_l0 = inv_rest_length[r];
-      const double curvature = 2.0 * inv_l0 * std::sqrt(std::max(dot(ki, ki), dot(kj, kj)));
-      const double strain = length * inv_l0 - 1.0;
-      const double fibre = strain + radius[r] * curvature;
-      const double shear = std::abs(s) * radius[r] * inv_l0;
-      quiet[k] = static_cast<unsigned char>(
-          (rod_broken[r] == 0) & (pristine[r] != 0) & !(dot(gi, gi) > 0.98 * my * my) & !(dot(gj, gj) > 0.98 * my * my) &
-          !(kt * std::abs(s) > twist_yield[r]) & (0.5 * fibre + 0.5 * std::abs(fibre) + 0.5 * shear < clear_strain));
-      const double ts = kt * s;
-      const auto [f, torque_i, torque_j] = beam_loads(nn, ei, ej, ti, tj, gi, gj, ts, length);
-      load[0][k] = f.x, load[1][k] = f.y, load[2][k] = f.z;
-      load[3][k] = torque_i.x, load[4][k] = torque_i.y, load[5][k] = torque_i.z;
-      load[6][k] = torque_j.x, load[7][k] = torque_j.y, load[8][k] = torque_j.z;
-    }
-    for (std::uint32_t k = 0; k < count; ++k) {
-      const std::uint32_t r = r0 + k;
-      if (!alive_[r]) {
-        load_kind_[r] = 0;
-        continue;
-      }
-      if (!quiet[k]) {
-        bond(static_cast<std::uint32_t>(owner[k]), static_cast<std::uint32_t>(other[k]), r);
-        continue;
-      }
-      BondLoad& out = loads_[r];
-      out.f[0] = load[0][k], out.f[1] = load[1][k], out.f[2] = load[2][k];
-      out.torque_i[0] = load[3][k], out.torque_i[1] = load[4][k], out.torque_i[2] = load[5][k];
-      out.torque_j[0] = load[6][k], out.torque_j[1] = load[7][k], out.torque_j[2] = load[8][k];
-      load_kind_[r] = kLoadForce | kLoadTorques;
-    }
+    std::uint32_t k = 0;
+    for (; k + kLanes <= count; k += kLanes) pristine_group(Lanes{}, k, r0 + k);
+    for (; k < count; ++k) pristine_group(0.0, k, r0 + k);
   }
   return sums;
 }
@@ -430,7 +529,10 @@ void BeamBonds::gather(Particles& p, const Rods& rods, const std::uint32_t* inco
   // A serial pass over the bonds in bond order would reach particle i first through the
   // bonds whose second end it is (their first ends are lower, so their rows come first),
   // then through its own row: the same additions in the same order here.
-  const BondLoad* const loads = loads_.data();
+  const double *const f0 = load_f_[0].data(), *const f1 = load_f_[1].data(), *const f2 = load_f_[2].data();
+  const double *const ti0 = load_ti_[0].data(), *const ti1 = load_ti_[1].data(), *const ti2 = load_ti_[2].data();
+  const double *const tj0 = load_tj_[0].data(), *const tj1 = load_tj_[1].data(), *const tj2 = load_tj_[2].data();
+  const double* const heat = load_heat_.data();
   const std::uint8_t* const kinds = load_kind_.data();
   for (std::uint32_t i = a; i < b; ++i) {
     double fx = p.fx[i], fy = p.fy[i], fz = p.fz[i];
@@ -440,18 +542,16 @@ void BeamBonds::gather(Particles& p, const Rods& rods, const std::uint32_t* inco
       const std::uint32_t r = incoming_rod[k];
       const std::uint8_t kind = kinds[r];
       if (kind == 0) continue;
-      const BondLoad& l = loads[r];
-      if (kind & kLoadForce) fx -= l.f[0], fy -= l.f[1], fz -= l.f[2];
-      if (kind & kLoadTorques) tx += l.torque_j[0], ty += l.torque_j[1], tz += l.torque_j[2];
-      if (kind & kLoadHeat) q += l.heat;
+      if (kind & kLoadForce) fx -= f0[r], fy -= f1[r], fz -= f2[r];
+      if (kind & kLoadTorques) tx += tj0[r], ty += tj1[r], tz += tj2[r];
+      if (kind & kLoadHeat) q += heat[r];
     }
     for (std::uint32_t r = rods.row_start[i]; r < rods.row_start[i + 1]; ++r) {
       const std::uint8_t kind = kinds[r];
       if (kind == 0) continue;
-      const BondLoad& l = loads[r];
-      if (kind & kLoadForce) fx += l.f[0], fy += l.f[1], fz += l.f[2];
-      if (kind & kLoadTorques) tx += l.torque_i[0], ty += l.torque_i[1], tz += l.torque_i[2];
-      if (kind & kLoadHeat) q += l.heat;
+      if (kind & kLoadForce) fx += f0[r], fy += f1[r], fz += f2[r];
+      if (kind & kLoadTorques) tx += ti0[r], ty += ti1[r], tz += ti2[r];
+      if (kind & kLoadHeat) q += heat[r];
     }
     p.fx[i] = fx, p.fy[i] = fy, p.fz[i] = fz;
     p.tx[i] = tx, p.ty[i] = ty, p.tz[i] = tz;
@@ -504,7 +604,9 @@ bool BeamBonds::load(std::istream& in, std::size_t particles, std::size_t rods) 
     pristine_[r] = same(get3(ei_, r), n0) & same(get3(ej_, r), -1.0 * n0) & same(get3(ti_, r), t0) &
                    same(get3(tj_, r), t0);
   }
-  loads_.assign(rods, BondLoad{});
+  for (auto* v : {&load_f_[0], &load_f_[1], &load_f_[2], &load_ti_[0], &load_ti_[1], &load_ti_[2], &load_tj_[0],
+                  &load_tj_[1], &load_tj_[2], &load_heat_})
+    v->assign(rods, 0.0);
   load_kind_.assign(rods, 0);
   return true;
 }
