@@ -15,7 +15,7 @@ namespace demcal::solver {
 namespace {
 
 // One rod through the whole law: the scalar kernel's body, the AVX2 kernel's tail and the
-// path of its rare rods (yielding, breaking, bonded Hertz in overlap).
+// path of its rare rods (yielding, breaking).
 inline void rod_full(const RodPass& p, std::uint32_t r, RodPassSums& s) {
   if (p.broken[r]) {
     p.g[r & p.g_mask] = Quad{};
@@ -107,7 +107,7 @@ __attribute__((target("avx2"))) void avx2_kernel(const RodPass& p, std::uint32_t
   const RodLawCoefficients& law = p.law;
   const __m256d modulus = _mm256_set1_pd(law.modulus), hardening = _mm256_set1_pd(law.plastic_modulus);
   const __m256d yield = _mm256_set1_pd(law.yield_stress), max_strain = _mm256_set1_pd(law.max_strain);
-  const __m256d one = _mm256_set1_pd(1.0);
+  const __m256d one = _mm256_set1_pd(1.0), hertz = _mm256_set1_pd(p.hertz_modulus);
   const __m256d abs_mask = _mm256_castsi256_pd(_mm256_set1_epi64x(0x7fffffffffffffffLL));
   const bool periodic = p.periodic.on();
   const __m256d period = _mm256_set1_pd(p.periodic.length);
@@ -135,10 +135,23 @@ __attribute__((target("avx2"))) void avx2_kernel(const RodPass& p, std::uint32_t
     const __m256d stress = _mm256_mul_pd(modulus, _mm256_sub_pd(strain, ep));
     const __m256d excess = _mm256_and_pd(_mm256_sub_pd(stress, _mm256_mul_pd(hardening, ep)), abs_mask);
     __m256d rare = _mm256_or_pd(_mm256_cmp_pd(excess, yield, _CMP_GT_OQ), _mm256_cmp_pd(strain, max_strain, _CMP_GE_OQ));
-    if (p.bonded_hertz) {  // overlap = r_i + r_j - d > 0 exactly when r_i + r_j > d
-      const __m256d contact = _mm256_set_pd(p.radius[i3] + p.radius[j3], p.radius[i2] + p.radius[j2],
-                                            p.radius[i1] + p.radius[j1], p.radius[i0] + p.radius[j0]);
-      rare = _mm256_or_pd(rare, _mm256_cmp_pd(contact, d, _CMP_GT_OQ));
+    // Hertz between bonded spheres in overlap, lane by lane as rod_full's bonded_hertz_force
+    // (the same operations, so the same bits; 0 where they do not overlap, and x - 0 is x):
+    // a Charpy bar's compressed half is in overlap, and these rods took the rare path, 13 %
+    // of a paper Charpy step (docs/scaling.md).
+    __m256d push = _mm256_setzero_pd();
+    if (p.bonded_hertz) {
+      const __m256d ri = _mm256_set_pd(p.radius[i3], p.radius[i2], p.radius[i1], p.radius[i0]);
+      const __m256d rj = _mm256_set_pd(p.radius[j3], p.radius[j2], p.radius[j1], p.radius[j0]);
+      const __m256d contact = _mm256_add_pd(ri, rj);
+      const __m256d overlap = _mm256_sub_pd(contact, d);
+      const __m256d touching = _mm256_cmp_pd(overlap, _mm256_setzero_pd(), _CMP_GT_OQ);
+      if (_mm256_movemask_pd(touching) != 0) {
+        const __m256d reduced = _mm256_div_pd(_mm256_mul_pd(ri, rj), contact);
+        const __m256d force = _mm256_mul_pd(
+            _mm256_mul_pd(hertz, _mm256_sqrt_pd(_mm256_mul_pd(reduced, overlap))), overlap);
+        push = _mm256_and_pd(touching, force);
+      }
     }
     std::uint32_t flags;  // the four broken bytes, each 0 or 1
     std::memcpy(&flags, p.broken + r, sizeof flags);
@@ -156,7 +169,8 @@ __attribute__((target("avx2"))) void avx2_kernel(const RodPass& p, std::uint32_t
     const __m256d vn = _mm256_mul_pd(dot, inv_d);
     const __m256d cvn = _mm256_mul_pd(c, vn);
     viscous = _mm256_add_pd(viscous, _mm256_andnot_pd(skip, _mm256_mul_pd(cvn, vn)));
-    const __m256d f = _mm256_mul_pd(_mm256_add_pd(_mm256_mul_pd(stress, _mm256_loadu_pd(p.area + r)), cvn), inv_d);
+    const __m256d f = _mm256_mul_pd(
+        _mm256_sub_pd(_mm256_add_pd(_mm256_mul_pd(stress, _mm256_loadu_pd(p.area + r)), cvn), push), inv_d);
     store_four(p.g + (kRing ? r & p.g_mask : r), _mm256_andnot_pd(broken, _mm256_mul_pd(f, dx)),
                _mm256_andnot_pd(broken, _mm256_mul_pd(f, dy)), _mm256_andnot_pd(broken, _mm256_mul_pd(f, dz)));
     const int rare_lanes = _mm256_movemask_pd(_mm256_andnot_pd(broken, rare));

@@ -12,9 +12,9 @@
 // the machines measured) and four of them are transposed in registers (bench/bonded_block,
 // docs/scaling.md for the figures).
 //
-// The AVX2 kernel does the elastic line of every rod; a rod that yields, breaks, or (with
-// bonded Hertz) overlaps its partner goes through the scalar full law, which is the same
-// code as the scalar kernel. Both evaluate the same operations in the same order with no
+// The AVX2 kernel does the elastic line of every rod, with the bonded Hertz push of a rod
+// whose spheres overlap; a rod that yields or breaks goes through the scalar full law, which
+// is the same code as the scalar kernel. Both evaluate the same operations in the same order with no
 // contraction into FMA (this file is compiled with -ffp-contract=off), so the kernels agree
 // bit for bit on forces and plastic state (tests/solver/rod_pass_test.cc); only the viscous
 // power is summed in four lanes.

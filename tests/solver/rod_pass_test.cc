@@ -96,14 +96,20 @@ TEST_P(RodPassKernels, Avx2KernelMatchesTheScalarKernelBitForBit) {
   rod_forces_scalar(scalar.pass(periodic, bonded_hertz), 3, m, scalar_sums);
   if (!rod_forces_avx2(avx.pass(periodic, bonded_hertz), 3, m, avx_sums)) GTEST_SKIP() << "this CPU has no AVX2";
 
-  std::size_t yielded = 0, elastic = 0;
+  std::size_t yielded = 0, elastic = 0, elastic_in_overlap = 0;
   for (std::uint32_t r = 3; r < m; ++r) {
+    const Quad& a = scalar.pos[scalar.first[r]];
+    const Quad& b = scalar.pos[scalar.rods.second[r]];
+    const double dy = periodic ? PeriodicY{kPeriod, 0.0}.image(b.v[1] - a.v[1]) : b.v[1] - a.v[1];
+    const double d = std::hypot(b.v[0] - a.v[0], dy, b.v[2] - a.v[2]);
+    const bool overlap = d < scalar.p.radius[scalar.first[r]] + scalar.p.radius[scalar.rods.second[r]];
     for (int c = 0; c < 4; ++c) ASSERT_TRUE(same_bits(scalar.g[r].v[c], avx.g[r].v[c])) << "rod " << r << " component " << c;
     ASSERT_TRUE(same_bits(scalar.rods.plastic_strain[r], avx.rods.plastic_strain[r])) << "rod " << r;
     ASSERT_TRUE(same_bits(scalar.rods.plastic_work[r], avx.rods.plastic_work[r])) << "rod " << r;
     ASSERT_EQ(scalar.rods.broken[r], avx.rods.broken[r]) << "rod " << r;
     yielded += scalar.rods.plastic_work[r] > 0;
     elastic += scalar.rods.plastic_work[r] == 0 && !scalar.rods.broken[r];
+    elastic_in_overlap += scalar.rods.plastic_work[r] == 0 && !scalar.rods.broken[r] && overlap;
   }
   for (std::size_t i = 0; i < scalar.pending.size(); ++i) {
     ASSERT_TRUE(same_bits(scalar.pending[i], avx.pending[i])) << "particle " << i;
@@ -112,6 +118,8 @@ TEST_P(RodPassKernels, Avx2KernelMatchesTheScalarKernelBitForBit) {
   // The shake must reach every branch, or the comparison proves little.
   EXPECT_GT(yielded, m / 20) << "of " << m << " rods";
   EXPECT_GT(elastic, m / 4) << "of " << m << " rods";
+  // Elastic rods in overlap: with bonded Hertz the vector lanes add its push themselves.
+  EXPECT_GT(elastic_in_overlap, m / 10) << "of " << m << " rods";
   std::cout << m << " rods: " << elastic << " elastic, " << yielded << " yielded, " << scalar_sums.broken_count
             << " broke\n";
   EXPECT_GT(scalar_sums.broken_count, 10u);
