@@ -91,6 +91,7 @@ inline V3 get3(const std::vector<double>* a, std::size_t r) { return {a[0][r], a
 inline bool exceeds(V3 g, double limit) { return dot(g, g) > 0.98 * limit * limit && norm(g) > limit; }
 inline bool same(V3 a, V3 b) { return (a.x == b.x) & (a.y == b.y) & (a.z == b.z); }  // no branch
 inline void put3(std::vector<double>* a, std::size_t r, V3 v) { a[0][r] = v.x, a[1][r] = v.y, a[2][r] = v.z; }
+inline void put_load(double* to, V3 v) { to[0] = v.x, to[1] = v.y, to[2] = v.z; }
 
 }  // namespace
 
@@ -129,9 +130,7 @@ void BeamBonds::set_up(const Particles& p, const Rods& rods, const RodLawCoeffic
   }
   alive_.assign(m, 1);
   pristine_.assign(m, 1);
-  for (auto* v : {&load_f_[0], &load_f_[1], &load_f_[2], &load_ti_[0], &load_ti_[1], &load_ti_[2], &load_tj_[0],
-                  &load_tj_[1], &load_tj_[2], &load_heat_})
-    v->assign(m, 0.0);
+  loads_.assign(m, BondLoad{});
   load_kind_.assign(m, 0);
   const double e = law.modulus, g = e / (2.0 * (1.0 + kBeamPoissonRatio));
   const double sigma_y = law.yield_stress, tau_y = sigma_y / std::sqrt(3.0);
@@ -364,7 +363,7 @@ DEMCAL_BEAM_PASS_CLONES BeamPassSums BeamBonds::compute(const Particles& p, Rods
           rods.plastic_work[r] += work;  // the bond's record holds both parts' plastic work
           const double q = taylor_quinney_half * work;
           sums.heat += 2.0 * q;
-          load_heat_[r] = q;  // to each end
+          loads_[r].heat = q;  // to each end
           kind |= kLoadHeat;
         }
       }
@@ -404,7 +403,7 @@ DEMCAL_BEAM_PASS_CLONES BeamPassSums BeamBonds::compute(const Particles& p, Rods
         } else {
           axial = V3{g[r].v[0], g[r].v[1], g[r].v[2]};
           if (overlap > 0) axial = axial + bonded_hertz_force(bonded_hertz_modulus, p.radius[i], p.radius[j], overlap) * nn;
-          put3(load_f_, r, -1.0 * axial);  // taken back from i, given back to j
+          put_load(loads_[r].f, -1.0 * axial);  // taken back from i, given back to j
           kind |= kLoadForce;
         }
         // The bond's energy at the break, less the work its loads would have done in the
@@ -424,7 +423,7 @@ DEMCAL_BEAM_PASS_CLONES BeamPassSums BeamBonds::compute(const Particles& p, Rods
         load_kind_[r] = kind;
         return;
       }
-      put3(load_f_, r, f), put3(load_ti_, r, torque_i), put3(load_tj_, r, torque_j);
+      put_load(loads_[r].f, f), put_load(loads_[r].torque_i, torque_i), put_load(loads_[r].torque_j, torque_j);
       load_kind_[r] = kind | kLoadForce | kLoadTorques;
     }
   };
@@ -453,9 +452,7 @@ DEMCAL_BEAM_PASS_CLONES BeamPassSums BeamBonds::compute(const Particles& p, Rods
   std::uint8_t* const kinds = load_kind_.data();
   const double *const n0x = n0_[0].data(), *const n0y = n0_[1].data(), *const n0z = n0_[2].data();
   const double *const t0x = t0_[0].data(), *const t0y = t0_[1].data(), *const t0z = t0_[2].data();
-  double* const load[9] = {load_f_[0].data(),  load_f_[1].data(),  load_f_[2].data(),
-                           load_ti_[0].data(), load_ti_[1].data(), load_ti_[2].data(),
-                           load_tj_[0].data(), load_tj_[1].data(), load_tj_[2].data()};
+  BondLoad* const loads = loads_.data();
   const bool periodic_on = periodic.on();
   const double period = periodic.length;
   // The bonds [r, r + width) of the batch, from its k-th: T = Lanes (four) or double (one).
@@ -487,11 +484,21 @@ DEMCAL_BEAM_PASS_CLONES BeamPassSums BeamBonds::compute(const Particles& p, Rods
         d, {run(n0x), run(n0y), run(n0z)}, {run(t0x), run(t0y), run(t0z)}, at(qw, false),
         {at(qx, false), at(qy, false), at(qz, false)}, at(qw, true), {at(qx, true), at(qy, true), at(qz, true)},
         run(bend), run(twist), run(moment_yield), run(twist_yield), run(inv_rest_length), run(radius), clear_strain, l);
-    const T out[9] = {l.f.x, l.f.y, l.f.z, l.torque_i.x, l.torque_i.y, l.torque_i.z,
-                      l.torque_j.x, l.torque_j.y, l.torque_j.z};
+    // BondLoad's order: the force, the second end's torque, the first end's.
+    const T out[9] = {l.f.x, l.f.y, l.f.z, l.torque_j.x, l.torque_j.y, l.torque_j.z,
+                      l.torque_i.x, l.torque_i.y, l.torque_i.z};
     // Stored for every lane: those of a bond that bond() then takes are written again as far
     // as its kind says, and the rest are not read (gather() reads what the kind says).
-    for (int c = 0; c < 9; ++c) std::memcpy(load[c] + r, &out[c], sizeof(T));
+    for (int lane = 0; lane < width; ++lane) {
+      double* const to = loads[r + static_cast<std::uint32_t>(lane)].f;
+      for (int c = 0; c < 9; ++c) {
+        if constexpr (width == 1) {
+          to[c] = out[c];
+        } else {
+          to[c] = out[c][lane];
+        }
+      }
+    }
     for (int lane = 0; lane < width; ++lane) {
       const std::uint32_t q = r + static_cast<std::uint32_t>(lane);
       bool quiet;
@@ -529,10 +536,7 @@ void BeamBonds::gather(Particles& p, const Rods& rods, const std::uint32_t* inco
   // A serial pass over the bonds in bond order would reach particle i first through the
   // bonds whose second end it is (their first ends are lower, so their rows come first),
   // then through its own row: the same additions in the same order here.
-  const double *const f0 = load_f_[0].data(), *const f1 = load_f_[1].data(), *const f2 = load_f_[2].data();
-  const double *const ti0 = load_ti_[0].data(), *const ti1 = load_ti_[1].data(), *const ti2 = load_ti_[2].data();
-  const double *const tj0 = load_tj_[0].data(), *const tj1 = load_tj_[1].data(), *const tj2 = load_tj_[2].data();
-  const double* const heat = load_heat_.data();
+  const BondLoad* const loads = loads_.data();
   const std::uint8_t* const kinds = load_kind_.data();
   for (std::uint32_t i = a; i < b; ++i) {
     double fx = p.fx[i], fy = p.fy[i], fz = p.fz[i];
@@ -542,16 +546,18 @@ void BeamBonds::gather(Particles& p, const Rods& rods, const std::uint32_t* inco
       const std::uint32_t r = incoming_rod[k];
       const std::uint8_t kind = kinds[r];
       if (kind == 0) continue;
-      if (kind & kLoadForce) fx -= f0[r], fy -= f1[r], fz -= f2[r];
-      if (kind & kLoadTorques) tx += tj0[r], ty += tj1[r], tz += tj2[r];
-      if (kind & kLoadHeat) q += heat[r];
+      const BondLoad& l = loads[r];
+      if (kind & kLoadForce) fx -= l.f[0], fy -= l.f[1], fz -= l.f[2];
+      if (kind & kLoadTorques) tx += l.torque_j[0], ty += l.torque_j[1], tz += l.torque_j[2];
+      if (kind & kLoadHeat) q += l.heat;
     }
     for (std::uint32_t r = rods.row_start[i]; r < rods.row_start[i + 1]; ++r) {
       const std::uint8_t kind = kinds[r];
       if (kind == 0) continue;
-      if (kind & kLoadForce) fx += f0[r], fy += f1[r], fz += f2[r];
-      if (kind & kLoadTorques) tx += ti0[r], ty += ti1[r], tz += ti2[r];
-      if (kind & kLoadHeat) q += heat[r];
+      const BondLoad& l = loads[r];
+      if (kind & kLoadForce) fx += l.f[0], fy += l.f[1], fz += l.f[2];
+      if (kind & kLoadTorques) tx += l.torque_i[0], ty += l.torque_i[1], tz += l.torque_i[2];
+      if (kind & kLoadHeat) q += l.heat;
     }
     p.fx[i] = fx, p.fy[i] = fy, p.fz[i] = fz;
     p.tx[i] = tx, p.ty[i] = ty, p.tz[i] = tz;
@@ -604,9 +610,7 @@ bool BeamBonds::load(std::istream& in, std::size_t particles, std::size_t rods) 
     pristine_[r] = same(get3(ei_, r), n0) & same(get3(ej_, r), -1.0 * n0) & same(get3(ti_, r), t0) &
                    same(get3(tj_, r), t0);
   }
-  for (auto* v : {&load_f_[0], &load_f_[1], &load_f_[2], &load_ti_[0], &load_ti_[1], &load_ti_[2], &load_tj_[0],
-                  &load_tj_[1], &load_tj_[2], &load_heat_})
-    v->assign(rods, 0.0);
+  loads_.assign(rods, BondLoad{});
   load_kind_.assign(rods, 0);
   return true;
 }

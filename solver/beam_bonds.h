@@ -122,7 +122,7 @@ class BeamBonds {
   // Reads what save wrote; false on a mismatch (another bond_model, other sizes, truncation).
   [[nodiscard]] bool load(std::istream& in, std::size_t particles, std::size_t rods);
   [[nodiscard]] double bytes_per_rod() const noexcept {
-    return on_ ? 33.0 * sizeof(double) + 3.0 : 0.0;
+    return on_ ? 23.0 * sizeof(double) + sizeof(BondLoad) + 3.0 : 0.0;
   }
   [[nodiscard]] double bytes_per_particle() const noexcept { return on_ ? 4.0 * sizeof(double) : 0.0; }
 
@@ -131,10 +131,14 @@ class BeamBonds {
   [[nodiscard]] Ends ends(const Particles& p, const PeriodicY& periodic, std::uint32_t i,
                           std::uint32_t j, std::size_t r) const;
 
-  // What compute() left for each bond, a component per array (the batch loop stores four
-  // bonds' at once): the force on its first end (minus it on the second), the torques on both
-  // ends, and the plastic heat each end gets [N, N m, J]; which of them apply is in
-  // load_kind_ (kLoad* bits), so that a bond that gives nothing adds nothing.
+  // What compute() left for one bond: the force on its first end (minus it on the second),
+  // the torques on the second end and on the first, and the plastic heat each end gets [N,
+  // N m, J]; which of them apply is in load_kind_ (kLoad* bits), so that a bond that gives
+  // nothing adds nothing. One record per bond, in the order gather() reads them: a
+  // particle's incoming bonds are scattered, and each gives it the record's first six.
+  struct BondLoad {
+    double f[3], torque_j[3], torque_i[3], heat;
+  };
   static constexpr std::uint8_t kLoadForce = 1, kLoadTorques = 2, kLoadHeat = 4;
   bool on_ = false;
   // Per particle: orientation quaternion (w, x, y, z), body to world.
@@ -149,7 +153,7 @@ class BeamBonds {
   // 1 while the bond has never turned plastically: its vectors in the spheres are still n0,
   // -n0, t0, t0 (the batch loop's quiet test, without reading them).
   std::vector<std::uint8_t> pristine_;
-  std::vector<double> load_f_[3], load_ti_[3], load_tj_[3], load_heat_;
+  std::vector<BondLoad> loads_;
   std::vector<std::uint8_t> load_kind_;
 };
 
