@@ -233,8 +233,9 @@ template <class T>
 [[gnu::always_inline]] inline BeamLoads<T> beam_loads(Vec3<T> nn, Vec3<T> ei, Vec3<T> ej, Vec3<T> ti, Vec3<T> tj,
                                                       Vec3<T> gi, Vec3<T> gj, T ts, T length) {
   BeamLoads<T> l;
-  l.torque_i = -1.0 * (dot(nn, ei) * gi - dot(gi, ei) * nn) - ts * (dot(nn, ti) * tj - dot(ti, tj) * nn);
-  l.torque_j = -1.0 * (dot(gj, ej) * nn - dot(ej, nn) * gj) - ts * (dot(ti, tj) * nn - dot(nn, tj) * ti);
+  // (b - a) for -(a - b): the same bits (rounding to nearest is symmetric), a multiply fewer.
+  l.torque_i = (dot(gi, ei) * nn - dot(nn, ei) * gi) - ts * (dot(nn, ti) * tj - dot(ti, tj) * nn);
+  l.torque_j = (dot(ej, nn) * gj - dot(gj, ej) * nn) - ts * (dot(ti, tj) * nn - dot(nn, tj) * ti);
   const Vec3<T> du_dn = cross(ei, gi) + cross(gj, ej) + ts * cross(ti, tj);
   l.f = (1.0 / length) * (du_dn - dot(du_dn, nn) * nn);
   return l;
@@ -497,6 +498,16 @@ DEMCAL_BEAM_PASS_CLONES BeamPassSums BeamBonds::compute(const Particles& p, Rods
         } else {
           to[c] = out[c][lane];
         }
+      }
+    }
+    if constexpr (width == kLanes) {  // the common case in one test: all four intact, pristine, quiet
+      std::uint32_t a4, b4, p4;
+      std::memcpy(&a4, alive + r, 4), std::memcpy(&b4, rod_broken + r, 4), std::memcpy(&p4, pristine + r, 4);
+      constexpr std::uint32_t kOnes = 0x01010101u;
+      if (a4 == kOnes && b4 == 0 && p4 == kOnes && (state_quiet[0] & state_quiet[1] & state_quiet[2] & state_quiet[3]) != 0) {
+        constexpr std::uint32_t kKinds = kOnes * (kLoadForce | kLoadTorques);
+        std::memcpy(kinds + r, &kKinds, 4);
+        return;
       }
     }
     for (int lane = 0; lane < width; ++lane) {
