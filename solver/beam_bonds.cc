@@ -275,18 +275,18 @@ template <class T, class M>
 
 }  // namespace
 
-// AVX-512 and AVX2 clones beside the baseline one, picked at load time: the batch loop below
-// vectorises eight bonds wide in the first (with 32 vector registers: the loop's many live
-// vectors spill far less), four in the second, two at most in the baseline, and the rest is
-// spared register copies by VEX's three-operand forms. No FMA contraction in any clone
-// (-ffp-contract=off), so all round alike: the four quick presets give the same 17 digits with
-// each. The AVX-512 clone made the paper Charpy 6 % faster than the AVX2 one (3.90-3.99 against
-// 3.67-3.76 M particle-steps/s, its first 0.1 ms, one thread, alternating; docs/scaling.md).
+// AVX-512 (x86-64-v4) and AVX2 clones beside the baseline one, picked at load time. The four
+// bonds' Lanes are one AVX2 register each in the first two and two SSE2 halves in the
+// baseline; the x86-64-v4 clone has AVX512VL, so those registers are 32 rather than 16, and the
+// loop's many live vectors spill less (compute's time against the rod kernel's 3.7 against 4.2
+// on the beam block, perf, stop 29; "avx512f" alone gives no 256-bit instruction the upper
+// sixteen). No FMA contraction in any clone (-ffp-contract=off), so all round alike: the four
+// quick presets give the same 17 digits with each.
 // GCC only: clang 14 emits a multiversioned function's dispatcher only in the translation
 // units that call it, so the call in simulation_passes.cc would not link (the TSan and fuzz
 // builds use clang); there the baseline pass is built alone.
 #if defined(__GNUC__) && !defined(__clang__)
-#define DEMCAL_BEAM_PASS_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
+#define DEMCAL_BEAM_PASS_CLONES __attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
 #else
 #define DEMCAL_BEAM_PASS_CLONES
 #endif
