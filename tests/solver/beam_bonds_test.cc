@@ -10,6 +10,7 @@
 //  - the energy book closes in a run that yields and breaks beam bonds, on 1 and 2 threads alike.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <unistd.h>
@@ -431,6 +432,73 @@ TEST(BeamBonds, NewmarkRefusesBeamBondsByName) {
   const auto e = validate(o);
   ASSERT_TRUE(e.has_value());
   EXPECT_NE(e->message().find("bond_model"), std::string::npos) << e->message();
+}
+
+// The bonds take the minimum image across the periodic boundary in y (PeriodicY): a turned
+// and shaken block with every third sphere moved one period up gives the loads it gives
+// unmoved, through the four-bond lanes and the one-bond tail. (A lane that folded wrongly
+// would see its bond stretched by a period, past max_strain, and hand it to the full path,
+// which folds it again: so this pins the loads, not which path gave them.)
+TEST(BeamBonds, BondsAcrossThePeriodicBoundaryCarryTheLoadsTheyCarryInside) {
+  const double r = 0.5e-3, period = 40e-3;  // far longer than the block: no false images
+  Particles p0;
+  add_fcc_block(p0, {.radius = r, .size_x = 3e-3, .size_y = 3e-3, .size_z = 3e-3});
+  const Rods rods0 = connect_touching_particles(p0, 1e-3);
+  const std::uint32_t n = static_cast<std::uint32_t>(p0.size());
+  // The rows in two pieces cut where a piece's bonds are not a multiple of four, so both the
+  // four-bond lanes and the one-bond tail run.
+  std::uint32_t cut = n / 2;
+  while (cut < n && rods0.row_start[cut] % 4 == 0) ++cut;
+  ASSERT_LT(cut, n);
+  const RodLawCoefficients law = RodLawCoefficients::from(kE, 0.003, 0.01, 0.03);
+  const PeriodicY periodic{period, -period / 2};
+  BeamBonds beams0;
+  beams0.set_up(p0, rods0, law, periodic);
+  std::mt19937 rng(11);
+  std::normal_distribution<double> jitter(0.0, 1.0);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    p0.x[i] += 1e-3 * r * jitter(rng), p0.y[i] += 1e-3 * r * jitter(rng), p0.z[i] += 1e-3 * r * jitter(rng);
+    p0.wx[i] = 3 * jitter(rng), p0.wy[i] = 3 * jitter(rng), p0.wz[i] = 3 * jitter(rng);
+  }
+  beams0.turn_orientations(p0, 1e-4, 0, n);
+  std::vector<std::uint32_t> in_start(n + 1, 0), in_rod(rods0.size());
+  for (std::uint32_t q = 0; q < rods0.size(); ++q) ++in_start[rods0.second[q] + 1];
+  for (std::uint32_t i = 0; i < n; ++i) in_start[i + 1] += in_start[i];
+  std::vector<std::uint32_t> next(in_start.begin(), in_start.end() - 1);
+  for (std::uint32_t q = 0; q < rods0.size(); ++q) in_rod[next[rods0.second[q]]++] = q;
+  const std::vector<Quad> g(rods0.size(), Quad{});
+
+  Particles inside = p0, moved = p0;
+  for (std::uint32_t i = 0; i < n; i += 3) moved.y[i] += period;
+  Rods rods_inside = rods0, rods_moved = rods0;
+  BeamBonds beams_inside = beams0, beams_moved = beams0;
+  std::vector<double> heat_inside(n, 0.0), heat_moved(n, 0.0);
+  for (std::uint32_t from : {0u, cut}) {
+    const std::uint32_t to = from == 0 ? cut : n;
+    const BeamPassSums a = beams_inside.compute(inside, rods_inside, g.data(), law, periodic, 1e-9, 0.45, 0.0, from, to);
+    const BeamPassSums b = beams_moved.compute(moved, rods_moved, g.data(), law, periodic, 1e-9, 0.45, 0.0, from, to);
+    EXPECT_EQ(a.broken_count, 0u);
+    EXPECT_EQ(b.broken_count, 0u);
+  }
+  beams_inside.gather(inside, rods_inside, in_start.data(), in_rod.data(), heat_inside.data(), 0, n);
+  beams_moved.gather(moved, rods_moved, in_start.data(), in_rod.data(), heat_moved.data(), 0, n);
+  double force_scale = 0, torque_scale = 0;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    force_scale = std::max({force_scale, std::abs(inside.fx[i]), std::abs(inside.fy[i]), std::abs(inside.fz[i])});
+    torque_scale = std::max({torque_scale, std::abs(inside.tx[i]), std::abs(inside.ty[i]), std::abs(inside.tz[i])});
+  }
+  ASSERT_GT(force_scale, 0.0) << "the shake must load the bonds";
+  ASSERT_GT(torque_scale, 0.0);
+  // The moved spheres' differences are rounded once more (y + L - y' - L): round-off, far
+  // below a bond's load; a bond that took the wrong image would be off by its whole load.
+  for (std::uint32_t i = 0; i < n; ++i) {
+    EXPECT_NEAR(moved.fx[i], inside.fx[i], 1e-6 * force_scale) << "sphere " << i;
+    EXPECT_NEAR(moved.fy[i], inside.fy[i], 1e-6 * force_scale) << "sphere " << i;
+    EXPECT_NEAR(moved.fz[i], inside.fz[i], 1e-6 * force_scale) << "sphere " << i;
+    EXPECT_NEAR(moved.tx[i], inside.tx[i], 1e-6 * torque_scale) << "sphere " << i;
+    EXPECT_NEAR(moved.ty[i], inside.ty[i], 1e-6 * torque_scale) << "sphere " << i;
+    EXPECT_NEAR(moved.tz[i], inside.tz[i], 1e-6 * torque_scale) << "sphere " << i;
+  }
 }
 
 }  // namespace
