@@ -101,7 +101,9 @@ __attribute__((target("avx2"))) inline void store_four(Quad* q, __m256d x, __m25
 }
 
 // kRing: g is a ring (RodPass::g_mask), so the groups of four start at a multiple of four.
-template <bool kRing>
+// kBondedHertz: RodPass::bonded_hertz, a parameter so that the runs without it (the block, the
+// cutting presets) run the kernel they ran before it had the push.
+template <bool kRing, bool kBondedHertz>
 __attribute__((target("avx2"))) void avx2_kernel(const RodPass& p, std::uint32_t r0, std::uint32_t r1,
                                                  RodPassSums& s) {
   const RodLawCoefficients& law = p.law;
@@ -140,7 +142,7 @@ __attribute__((target("avx2"))) void avx2_kernel(const RodPass& p, std::uint32_t
     // a Charpy bar's compressed half is in overlap, and these rods took the rare path, 13 %
     // of a paper Charpy step (docs/scaling.md).
     __m256d push = _mm256_setzero_pd();
-    if (p.bonded_hertz) {
+    if constexpr (kBondedHertz) {
       const __m256d ri = _mm256_set_pd(p.radius[i3], p.radius[i2], p.radius[i1], p.radius[i0]);
       const __m256d rj = _mm256_set_pd(p.radius[j3], p.radius[j2], p.radius[j1], p.radius[j0]);
       const __m256d contact = _mm256_add_pd(ri, rj);
@@ -169,8 +171,9 @@ __attribute__((target("avx2"))) void avx2_kernel(const RodPass& p, std::uint32_t
     const __m256d vn = _mm256_mul_pd(dot, inv_d);
     const __m256d cvn = _mm256_mul_pd(c, vn);
     viscous = _mm256_add_pd(viscous, _mm256_andnot_pd(skip, _mm256_mul_pd(cvn, vn)));
-    const __m256d f = _mm256_mul_pd(
-        _mm256_sub_pd(_mm256_add_pd(_mm256_mul_pd(stress, _mm256_loadu_pd(p.area + r)), cvn), push), inv_d);
+    __m256d axial = _mm256_add_pd(_mm256_mul_pd(stress, _mm256_loadu_pd(p.area + r)), cvn);
+    if constexpr (kBondedHertz) axial = _mm256_sub_pd(axial, push);
+    const __m256d f = _mm256_mul_pd(axial, inv_d);
     store_four(p.g + (kRing ? r & p.g_mask : r), _mm256_andnot_pd(broken, _mm256_mul_pd(f, dx)),
                _mm256_andnot_pd(broken, _mm256_mul_pd(f, dy)), _mm256_andnot_pd(broken, _mm256_mul_pd(f, dz)));
     const int rare_lanes = _mm256_movemask_pd(_mm256_andnot_pd(broken, rare));
@@ -218,10 +221,11 @@ void rod_forces_scalar(const RodPass& pass, std::uint32_t r0, std::uint32_t r1, 
 bool rod_forces_avx2(const RodPass& pass, std::uint32_t r0, std::uint32_t r1, RodPassSums& sums) {
 #ifdef DEMCAL_ROD_PASS_X86
   if (!cpu_has_avx2()) return false;
-  if (pass.g_mask == ~0u) {
-    avx2_kernel<false>(pass, r0, r1, sums);
+  const bool ring = pass.g_mask != ~0u;
+  if (pass.bonded_hertz) {
+    ring ? avx2_kernel<true, true>(pass, r0, r1, sums) : avx2_kernel<false, true>(pass, r0, r1, sums);
   } else {
-    avx2_kernel<true>(pass, r0, r1, sums);
+    ring ? avx2_kernel<true, false>(pass, r0, r1, sums) : avx2_kernel<false, false>(pass, r0, r1, sums);
   }
   return true;
 #else
