@@ -58,7 +58,7 @@ inline Vec3<T> rotate(T w, Vec3<T> q, Vec3<T> v, bool conj = false) {
 // ones they stand for (std::sqrt, std::abs, std::max, std::nearbyint, !), so a lane rounds as
 // the scalar path does.
 using Lanes = double __attribute__((vector_size(32)));
-using LaneMask = long long __attribute__((vector_size(32)));
+using LaneMask = decltype(Lanes{} < Lanes{});  // what a comparison of Lanes gives
 constexpr int kLanes = 4;
 inline Lanes lane_sqrt(Lanes v) {
   Lanes r;
@@ -84,6 +84,13 @@ inline Lanes lane_max(Lanes a, Lanes b) { return lane_select(a < b, b, a); }  //
 inline double lane_max(double a, double b) { return std::max(a, b); }
 inline LaneMask lane_not(LaneMask m) { return ~m; }
 inline bool lane_not(bool m) { return !m; }
+// Lane l of a value (a double is its own only lane), and of a mask as a bool.
+inline double lane_of(Lanes v, int l) { return v[l]; }
+inline double lane_of(double v, int) { return v; }
+inline bool lane_of(LaneMask m, int l) { return m[l] != 0; }
+inline bool lane_of(bool m, int) { return m; }
+inline void set_lane(Lanes& v, int l, double x) { v[l] = x; }
+inline void set_lane(double& v, int, double x) { v = x; }
 
 inline V3 get3(const std::vector<double>* a, std::size_t r) { return {a[0][r], a[1][r], a[2][r]}; }
 // |g| > limit, without the square root where |g|^2 is clearly below limit^2 (2 % margin,
@@ -459,17 +466,13 @@ DEMCAL_BEAM_PASS_CLONES BeamPassSums BeamBonds::compute(const Particles& p, Rods
   // The bonds [r, r + width) of the batch, from its k-th: T = Lanes (four) or double (one).
   const auto pristine_group = [&](auto lanes, std::uint32_t k, std::uint32_t r) __attribute__((always_inline)) {
     using T = decltype(lanes);
-    using M = decltype(T{} < T{});
+    using M = decltype(T{} < T{});  // bool or LaneMask
     constexpr int width = sizeof(T) / sizeof(double);
     const std::uint32_t *const ii = owner + k, *const jj = other + k;
     const auto at = [ii, jj](const double* a, bool second_end) __attribute__((always_inline)) {
       const std::uint32_t* const idx = second_end ? jj : ii;
       T v;
-      if constexpr (width == 1) {
-        v = a[idx[0]];
-      } else {
-        for (int l = 0; l < width; ++l) v[l] = a[idx[l]];
-      }
+      for (int l = 0; l < width; ++l) set_lane(v, l, a[idx[l]]);
       return v;
     };
     const auto run = [r](const double* a) __attribute__((always_inline)) {
@@ -492,19 +495,17 @@ DEMCAL_BEAM_PASS_CLONES BeamPassSums BeamBonds::compute(const Particles& p, Rods
     // as its kind says, and the rest are not read (gather() reads what the kind says).
     for (int lane = 0; lane < width; ++lane) {
       double* const to = loads[r + static_cast<std::uint32_t>(lane)].f;
-      for (int c = 0; c < 9; ++c) {
-        if constexpr (width == 1) {
-          to[c] = out[c];
-        } else {
-          to[c] = out[c][lane];
-        }
-      }
+      for (int c = 0; c < 9; ++c) to[c] = lane_of(out[c], lane);
     }
-    if constexpr (width == kLanes) {  // the common case in one test: all four intact, pristine, quiet
+    // Most groups: all four bonds intact, pristine and quiet, their kinds in one store (2 % of
+    // the beam block's step against the lane-by-lane test below, six alternating rounds).
+    if constexpr (width == kLanes) {
       std::uint32_t a4, b4, p4;
       std::memcpy(&a4, alive + r, 4), std::memcpy(&b4, rod_broken + r, 4), std::memcpy(&p4, pristine + r, 4);
       constexpr std::uint32_t kOnes = 0x01010101u;
-      if (a4 == kOnes && b4 == 0 && p4 == kOnes && (state_quiet[0] & state_quiet[1] & state_quiet[2] & state_quiet[3]) != 0) {
+      const bool all_quiet = lane_of(state_quiet, 0) && lane_of(state_quiet, 1) && lane_of(state_quiet, 2) &&
+                             lane_of(state_quiet, 3);
+      if (a4 == kOnes && b4 == 0 && p4 == kOnes && all_quiet) {
         constexpr std::uint32_t kKinds = kOnes * (kLoadForce | kLoadTorques);
         std::memcpy(kinds + r, &kKinds, 4);
         return;
@@ -512,15 +513,9 @@ DEMCAL_BEAM_PASS_CLONES BeamPassSums BeamBonds::compute(const Particles& p, Rods
     }
     for (int lane = 0; lane < width; ++lane) {
       const std::uint32_t q = r + static_cast<std::uint32_t>(lane);
-      bool quiet;
-      if constexpr (width == 1) {
-        quiet = state_quiet;
-      } else {
-        quiet = state_quiet[lane] != 0;
-      }
       if (!alive[q]) {
         kinds[q] = 0;
-      } else if (quiet && rod_broken[q] == 0 && pristine[q] != 0) {
+      } else if (lane_of(state_quiet, lane) && rod_broken[q] == 0 && pristine[q] != 0) {
         kinds[q] = kLoadForce | kLoadTorques;
       } else {
         bond(ii[lane], jj[lane], q);
