@@ -352,6 +352,18 @@ TEST(BeamBonds, BondTurnedAtOneEndBreaksWhereItsExtremeFibreReachesMaxStrain) {
 // every state (quiet, yielding in bending and twist, breaking, turned plastically before)
 // computed and gathered in one piece, and again cut at an odd row into two pieces taken in
 // the other order, gives the same forces, torques, heat and sums to the last bit.
+// Each particle's incoming bonds (those whose second end it is), in bond order: the CSR lists
+// that gather() takes, as the simulation builds them.
+struct IncomingBonds {
+  std::vector<std::uint32_t> start, rod;
+  IncomingBonds(const Rods& rods, std::uint32_t n) : start(n + 1, 0), rod(rods.size()) {
+    for (std::uint32_t q = 0; q < rods.size(); ++q) ++start[rods.second[q] + 1];
+    for (std::uint32_t i = 0; i < n; ++i) start[i + 1] += start[i];
+    std::vector<std::uint32_t> next(start.begin(), start.end() - 1);
+    for (std::uint32_t q = 0; q < rods.size(); ++q) rod[next[rods.second[q]]++] = q;
+  }
+};
+
 TEST(BeamBonds, BondsComputedAndGatheredInPiecesGiveTheSameBitsAsInOnePiece) {
   const double r = 0.5e-3;
   Particles p0;
@@ -380,11 +392,8 @@ TEST(BeamBonds, BondsComputedAndGatheredInPiecesGiveTheSameBitsAsInOnePiece) {
   // Then every fifth sphere turned ten times as far, so that some of its bonds break.
   for (std::uint32_t i = 0; i < n; i += 5) p0.wx[i] *= 10, p0.wy[i] *= 10, p0.wz[i] *= 10;
   beams0.turn_orientations(p0, dt, 0, n);
-  std::vector<std::uint32_t> in_start(n + 1, 0), in_rod(rods0.size());
-  for (std::uint32_t q = 0; q < rods0.size(); ++q) ++in_start[rods0.second[q] + 1];
-  for (std::uint32_t i = 0; i < n; ++i) in_start[i + 1] += in_start[i];
-  std::vector<std::uint32_t> next(in_start.begin(), in_start.end() - 1);
-  for (std::uint32_t q = 0; q < rods0.size(); ++q) in_rod[next[rods0.second[q]]++] = q;
+  const IncomingBonds incoming(rods0, n);
+  const std::vector<std::uint32_t>&in_start = incoming.start, &in_rod = incoming.rod;
 
   Particles whole = p0, pieces = p0;
   Rods rods_whole = rods0, rods_pieces = rods0;
@@ -461,11 +470,8 @@ TEST(BeamBonds, BondsAcrossThePeriodicBoundaryCarryTheLoadsTheyCarryInside) {
     p0.wx[i] = 3 * jitter(rng), p0.wy[i] = 3 * jitter(rng), p0.wz[i] = 3 * jitter(rng);
   }
   beams0.turn_orientations(p0, 1e-4, 0, n);
-  std::vector<std::uint32_t> in_start(n + 1, 0), in_rod(rods0.size());
-  for (std::uint32_t q = 0; q < rods0.size(); ++q) ++in_start[rods0.second[q] + 1];
-  for (std::uint32_t i = 0; i < n; ++i) in_start[i + 1] += in_start[i];
-  std::vector<std::uint32_t> next(in_start.begin(), in_start.end() - 1);
-  for (std::uint32_t q = 0; q < rods0.size(); ++q) in_rod[next[rods0.second[q]]++] = q;
+  const IncomingBonds incoming(rods0, n);
+  const std::vector<std::uint32_t>&in_start = incoming.start, &in_rod = incoming.rod;
   const std::vector<Quad> g(rods0.size(), Quad{});
 
   Particles inside = p0, moved = p0;
