@@ -255,6 +255,7 @@ class Simulation {
   void mesh_pass(bool listed = false);
   void find_mesh_candidates(int t);
   [[nodiscard]] int mesh_pass_thread() const;
+  [[nodiscard]] bool has_mesh_candidates(int t) const;  // thread t's rows, this step
   // The beam bonds' shear, bending and twist (bond_model = beam) in two parts, each on every
   // thread over its rows with a barrier between (beam_bonds.h): the bonds of thread t's rows
   // into the per-bond buffer and thread t's sums of the step (dt = 0 at the first evaluation:
@@ -318,8 +319,22 @@ class Simulation {
     std::atomic<std::uint64_t> boundary_passes{0};  // force passes whose boundary rods are done
     std::atomic<std::uint64_t> reach_drifts{0};     // drifts of the rows that lower threads' rods read
     std::atomic<std::uint64_t> drifts{0};           // drifts of all the thread's rows
+    // With meshes or listed pairs across the rows: contact passes done (the higher threads
+    // then add this thread's halo), and rows ready for the mesh pass (halo added, beam loads
+    // gathered, candidate lists found).
+    std::atomic<std::uint64_t> contacts{0};
+    std::atomic<std::uint64_t> mesh_ready{0};
+    std::atomic<std::uint64_t> bodies_moved{0};  // thread 0's only: the bodies moved, reaches found
   };
   std::unique_ptr<ReadyFlag[]> ready_;
+  // The mesh passes done, by whichever thread ran them, and the thread that runs the next one
+  // (chosen by the last pass from its lists; read by every thread after the step's
+  // wait_for_drifts, which orders it after that pass).
+  struct alignas(64) MeshPassFlag {
+    std::atomic<std::uint64_t> passes{0};
+    std::atomic<int> next_thread{0};
+  };
+  MeshPassFlag mesh_flag_;
 
   // accumulated energy terms [J]
   double plastic_ = 0, viscous_ = 0, friction_ = 0, broken_energy_ = 0, external_ = 0;

@@ -39,8 +39,9 @@ void Simulation::find_mesh_candidates(int t) {
 int Simulation::mesh_pass_thread() const {
   // The pass reads and writes the particles near the bodies; run on the thread whose rows
   // hold most of them, those lines stay in its core (on thread 0 the cutting slice's contact
-  // zone, in the last thread's rows, crossed between the cores twice a step). Every thread
-  // computes the same answer from the lists, which are complete after the barrier before.
+  // zone, in the last thread's rows, crossed between the cores twice a step). The pass
+  // chooses the next step's thread from its own lists (verlet_steps): neighbouring steps
+  // touch nearly the same particles.
   const std::size_t bodies = bodies_.size();
   int best = 0;
   std::size_t most = 0;
@@ -50,6 +51,14 @@ int Simulation::mesh_pass_thread() const {
     if (count > most) best = t, most = count;
   }
   return best;
+}
+
+bool Simulation::has_mesh_candidates(int t) const {
+  const std::size_t ts = static_cast<std::size_t>(t), bodies = bodies_.size();
+  for (std::size_t k = 0; k < bodies; ++k) {
+    if (!mesh_candidates_[ts * bodies + k].empty()) return true;
+  }
+  return false;
 }
 
 void Simulation::mesh_pass(bool listed) {

@@ -208,12 +208,14 @@ void Simulation::verlet_steps(std::uint64_t n) {
   //  - the neighbour decision, from every thread's largest drift speed: each waits until
   //    every other has drifted (the rods do not read the list, so this comes late and rarely
   //    waits). A rebuild takes two barriers and moves the rows, all rods being done;
-  //  - contacts, then the kick. Only listed pairs across the rows (crossing_pairs_) or meshes
-  //    make the threads meet at a barrier before the decision and another after the
-  //    contacts, where each adds the lower threads' halos into its rows; beam bonds add
-  //    their two halves, each thread over its rows behind a barrier each (the bonds read
-  //    both ends' drift, the gather every thread's bonds); meshes add a serial pass before
-  //    the kick between two more;
+  //  - contacts, then the kick. With listed pairs across the rows (crossing_pairs_) or meshes,
+  //    a thread waits after its contacts for the lower threads' (their halos into its rows,
+  //    and their reading of its velocities, before its kick overwrites them); no thread
+  //    waits for a higher one there. Beam bonds add their two halves, each thread over its
+  //    rows behind a barrier each (the bonds read both ends' drift, the gather every thread's
+  //    bonds). Meshes add a serial pass on one thread once every thread has announced its
+  //    rows ready for it (flags, not a barrier); only the threads whose rows it touches wait
+  //    for it before their kick;
   //  - a heat step runs the conduction on thread 0 between two barriers.
   // Thread 0 folds a step's sums into the book at the next step's decision (or at a heat
   // step, or after the region), in thread order. Two slots of sums are enough: a thread
@@ -231,7 +233,9 @@ void Simulation::verlet_steps(std::uint64_t n) {
   if (meshes) {  // sized here, outside the steps: threads and bodies are fixed within a region
     mesh_candidates_.resize(static_cast<std::size_t>(threads_) * bodies_.size());
     mesh_reach_.resize(bodies_.size());
+    mesh_flag_.next_thread.store(mesh_pass_thread(), std::memory_order_relaxed);
   }
+  const std::uint64_t mesh_passes0 = mesh_flag_.passes.load(std::memory_order_relaxed);
   bool fold_due = false;  // thread 0's: the last step's sums are not in the book yet
   const auto fold_step = [&](int slot) {
     fold_thread_sums(slot);
@@ -249,11 +253,7 @@ void Simulation::verlet_steps(std::uint64_t n) {
       if (t == 0) phases_.integration += seconds_since(t0);
       const RodPassSums rods = rod_pass(t);
       const auto t1 = Clock::now();
-      if (meshes || crossing_pairs_ > 0) {
-        thread_barrier(parallel);
-      } else {
-        wait_for_drifts(t);
-      }
+      wait_for_drifts(t);
       if (t == 0 && fold_due) fold_step(last), fold_due = false;
       double v2max = 0;
       for (const ThreadScratch& s : scratch_) v2max = std::max(v2max, s.step[slot].v2max);
@@ -267,9 +267,14 @@ void Simulation::verlet_steps(std::uint64_t n) {
         if (meshes) {  // the meshes only: the force passes do not read them
           move_bodies();
           for (std::size_t b = 0; b < bodies_.size(); ++b) mesh_reach_[b] = mesh_contacts_.reach(p_, bodies_[b]);
+          ready_[0].bodies_moved.fetch_add(1, std::memory_order_release);
         }
         if (quiet) displacement_bound_ = bound + moved;
       }
+      // The thread that runs this step's mesh pass: published by the last pass, which every
+      // thread finished before its drift (read before this thread announces its rows ready,
+      // which the pass that writes the next one waits for).
+      const int mesh_thread = meshes ? mesh_flag_.next_thread.load(std::memory_order_relaxed) : 0;
       if (quiet) {
         bound += moved;
       } else {
@@ -283,9 +288,16 @@ void Simulation::verlet_steps(std::uint64_t n) {
       const auto t2 = Clock::now();
       double serial = 0;  // thread 0's beam and mesh passes, booked as rods and meshes, not integration
       if (meshes || crossing_pairs_ > 0) {
-        thread_barrier(parallel);  // the bodies moved (thread 0, before its contacts)
+        // The lower threads' contacts are done: their halos are complete, and they have read
+        // this thread's velocities, which its kick overwrites. No thread waits for a higher one.
+        ReadyFlag& ready = ready_[ts];
+        const std::uint64_t done = ready.contacts.fetch_add(1, std::memory_order_release) + 1;
+        for (int u = 0; u < t; ++u) wait_for_count(ready_[static_cast<std::size_t>(u)].contacts, done);
         reduce_halo(t);
-        if (meshes) find_mesh_candidates(t);
+        if (meshes) {  // the bodies moved (thread 0, before its contacts)
+          if (t > 0) wait_for_count(ready_[0].bodies_moved, ready_[ts].mesh_ready.load(std::memory_order_relaxed) + 1);
+          find_mesh_candidates(t);
+        }
       }
       if (beams) {  // every thread's rows, between the barriers that the bonds' two ends need
         const auto t_beams = Clock::now();
@@ -295,15 +307,25 @@ void Simulation::verlet_steps(std::uint64_t n) {
         gather_beam_loads(t);
         if (t == 0) serial += seconds_since(t_beams);
       }
-      if (meshes) {  // the serial pass, between two barriers, on the thread that owns most of its particles
+      if (meshes) {
+        // The serial pass, on one thread (the one whose rows held most of the last step's
+        // candidates), once every thread's rows are ready for it; a thread whose rows it
+        // touches waits for it before the kick, the others go on.
         const auto t3 = Clock::now();
-        thread_barrier(parallel);
-        if (t == mesh_pass_thread()) {
+        const std::uint64_t ready = ready_[ts].mesh_ready.fetch_add(1, std::memory_order_release) + 1;
+        const std::uint64_t pass = mesh_passes0 + k + 1;
+        if (t == mesh_thread) {
+          for (int u = 0; u < threads_; ++u) {
+            if (u != t) wait_for_count(ready_[static_cast<std::size_t>(u)].mesh_ready, ready);
+          }
           const auto t4 = Clock::now();
           mesh_pass(true);
+          mesh_flag_.next_thread.store(mesh_pass_thread(), std::memory_order_relaxed);
           phases_.meshes += seconds_since(t4);
+          mesh_flag_.passes.fetch_add(1, std::memory_order_release);
+        } else if (has_mesh_candidates(t)) {
+          wait_for_count(mesh_flag_.passes, pass);
         }
-        thread_barrier(parallel);
         if (t == 0) serial += seconds_since(t3);
       }
       kick(t);
