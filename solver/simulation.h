@@ -109,6 +109,17 @@ class Simulation {
   // n steps as one call: the same result as n calls of step(), bit for bit, with the threads
   // kept in one parallel region (run() advances from one check to the next this way).
   void advance(std::uint64_t n);
+  // The same, calling observe(step, time) once each step is done as far as the rigid bodies
+  // go (their positions, velocities and the loads of the step's evaluation are final), with
+  // the step count and time after it, inside the region, on whichever thread ran the step's
+  // mesh pass (thread 0 without meshes), one step after the other. It may read the bodies
+  // and its own captures only: the particles are still moving on other threads. It returns
+  // true when the caller needs the whole state after this step: advance then stops there
+  // and returns the steps done (n when it never asks).
+  using StepObserver = std::function<bool(std::uint64_t step, double time)>;
+  std::uint64_t advance(std::uint64_t n, const StepObserver& observe);
+  // Why the last implicit step failed (empty: none did); advance() stops there.
+  [[nodiscard]] const std::string& solver_failure() const noexcept { return solver_failure_; }
   RunReport run(const RunControl& control);
 
   // --- checkpoints ------------------------------------------------------------------------
@@ -209,12 +220,19 @@ class Simulation {
   void adopt_thread_count(int threads);
   void size_thread_scratch();
   void evaluate_forces();
-  void verlet_steps(std::uint64_t n);
+  std::uint64_t advance_steps(std::uint64_t n, const StepObserver* observe);
+  std::uint64_t verlet_steps(std::uint64_t n, const StepObserver* observe);
+  void notify_observer(const StepObserver& observe, std::uint64_t step, double time);
   void fold_thread_sums(int slot);
-  [[nodiscard]] double external_power_of(std::uint32_t a, std::uint32_t b) const;
+  // kick_pending: the rows' last half kick is not done yet (it goes with the next drift), so
+  // the velocities are taken as that kick would leave them.
+  [[nodiscard]] double external_power_of(std::uint32_t a, std::uint32_t b, bool kick_pending = false) const;
   void fold_external_power(int slot);
   void heat_passes();
-  void drift(int t, int slot);
+  // kick_first: the last step's second half kick was left to this drift (verlet_steps), which
+  // does both in one pass over the rows, with the same operations as kick() then drift.
+  void drift(int t, int slot, bool kick_first);
+  template <bool kKickFirst>
   [[nodiscard]] double drift_rows(std::uint32_t a, std::uint32_t b);
   void update_neighbors(double moved);
   void move_bodies();
@@ -335,6 +353,13 @@ class Simulation {
     std::atomic<int> next_thread{0};
   };
   MeshPassFlag mesh_flag_;
+  // A StepObserver's calls in advance(), by the thread that made them, and whether the last
+  // one asked to stop (written before the count is raised).
+  struct alignas(64) ObserverFlag {
+    std::atomic<std::uint64_t> calls{0};
+    std::atomic<bool> stop{false};
+  };
+  ObserverFlag observer_flag_;
 
   // accumulated energy terms [J]
   double plastic_ = 0, viscous_ = 0, friction_ = 0, broken_energy_ = 0, external_ = 0;

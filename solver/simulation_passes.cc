@@ -308,13 +308,21 @@ void Simulation::contact_pass(int t, int slot, const RodPassSums& rods) {
   out.heat = heat;
 }
 
-double Simulation::external_power_of(std::uint32_t a, std::uint32_t b) const {
+double Simulation::external_power_of(std::uint32_t a, std::uint32_t b, bool kick_pending) const {
   // -sum F . v over the prescribed particles in [a, b), in list order (prescribed_ is sorted).
+  // A prescribed particle has zero inverse mass and inertia, so the pending kick adds zeros;
+  // it is applied all the same, so that the power has kick()'s bits to the sign of a zero.
+  const double h = kick_pending ? 0.5 * dt_ : 0.0;
   double power = 0;
   for (auto it = std::lower_bound(prescribed_.begin(), prescribed_.end(), a); it != prescribed_.end() && *it < b; ++it) {
     const std::uint32_t i = *it;
-    power -= p_.fx[i] * p_.vx[i] + p_.fy[i] * p_.vy[i] + p_.fz[i] * p_.vz[i] + p_.tx[i] * p_.wx[i] +
-             p_.ty[i] * p_.wy[i] + p_.tz[i] * p_.wz[i];
+    double vx = p_.vx[i], vy = p_.vy[i], vz = p_.vz[i], wx = p_.wx[i], wy = p_.wy[i], wz = p_.wz[i];
+    if (kick_pending) {
+      const double s = h * p_.inv_mass[i], u = h * inv_inertia_[i];
+      vx += s * p_.fx[i], vy += s * p_.fy[i], vz += s * p_.fz[i];
+      if (torques_possible()) wx += u * p_.tx[i], wy += u * p_.ty[i], wz += u * p_.tz[i];
+    }
+    power -= p_.fx[i] * vx + p_.fy[i] * vy + p_.fz[i] * vz + p_.tx[i] * wx + p_.ty[i] * wy + p_.tz[i] * wz;
   }
   return power;
 }

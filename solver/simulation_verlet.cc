@@ -62,9 +62,12 @@ void Simulation::kick(int t) {
   }
 }
 
+template <bool kKickFirst>
 double Simulation::drift_rows(std::uint32_t a, std::uint32_t b) {
   // First half kick and drift of rows [a, b); the forces are zeroed on the way for the next
-  // evaluation and the rod pass's mirrors refreshed. Returns the largest squared speed.
+  // evaluation and the rod pass's mirrors refreshed. Returns the largest squared speed. With
+  // kKickFirst, the last step's second half kick first, from the same forces (kick()'s
+  // operations, so the same bits as the two passes), in the same pass over the rows.
   const double h = 0.5 * dt_, dt = dt_;
   Particles& p = p_;
   double* __restrict x = p.x.data();
@@ -82,7 +85,9 @@ double Simulation::drift_rows(std::uint32_t a, std::uint32_t b) {
   double v2max = 0;
   for (std::size_t i = a; i < b; ++i) {
     const double s = h * im[i];
-    const double ux = vx[i] + s * fx[i], uy = vy[i] + s * fy[i], uz = vz[i] + s * fz[i];
+    double wx = vx[i], wy = vy[i], wz = vz[i];
+    if constexpr (kKickFirst) wx += s * fx[i], wy += s * fy[i], wz += s * fz[i];
+    const double ux = wx + s * fx[i], uy = wy + s * fy[i], uz = wz + s * fz[i];
     const double px = x[i] + dt * ux, py = y[i] + dt * uy, pz = z[i] + dt * uz;
     vx[i] = ux, vy[i] = uy, vz[i] = uz;
     x[i] = px, y[i] = py, z[i] = pz;
@@ -95,16 +100,19 @@ double Simulation::drift_rows(std::uint32_t a, std::uint32_t b) {
   return v2max;
 }
 
-void Simulation::drift(int t, int slot) {
+void Simulation::drift(int t, int slot, bool kick_first) {
   // The thread's rows drift, those that lower threads' rods read first (they are the rows
   // that gather late), so that those threads wait as little as possible for them; the
   // fastest speed bounds how far anything moved.
   const std::size_t ts = static_cast<std::size_t>(t);
   const std::uint32_t a = rows_[ts], late = late_gather_end_[ts], b = rows_[ts + 1];
   ReadyFlag& ready = ready_[ts];
-  double v2max = drift_rows(a, late);
+  const auto rows = [&](std::uint32_t lo, std::uint32_t hi) {
+    return kick_first ? drift_rows<true>(lo, hi) : drift_rows<false>(lo, hi);
+  };
+  double v2max = rows(a, late);
   ready.reach_drifts.fetch_add(1, std::memory_order_release);
-  v2max = std::max(v2max, drift_rows(late, b));
+  v2max = std::max(v2max, rows(late, b));
   scratch_[ts].step[slot].v2max = v2max;
   if (torques_possible()) {  // else the torques are zero already
     const double h = 0.5 * dt_;
@@ -118,6 +126,7 @@ void Simulation::drift(int t, int slot) {
     const double* __restrict ii = inv_inertia_.data();
     for (std::size_t i = a; i < b; ++i) {
       const double u = h * ii[i];
+      if (kick_first) wx[i] += u * tx[i], wy[i] += u * ty[i], wz[i] += u * tz[i];
       wx[i] += u * tx[i], wy[i] += u * ty[i], wz[i] += u * tz[i];
       tx[i] = 0, ty[i] = 0, tz[i] = 0;
     }
@@ -197,7 +206,7 @@ void Simulation::evaluate_forces() {
   if (!bodies_.empty()) mesh_pass();
 }
 
-void Simulation::verlet_steps(std::uint64_t n) {
+std::uint64_t Simulation::verlet_steps(std::uint64_t n, const StepObserver* observe) {
   // n velocity-Verlet steps in one parallel region. The threads meet only where the data
   // demands it: a region costs about two barriers (bench/openmp_sync), and each barrier costs
   // a thread every delay that the other threads met since the last one. Per step:
@@ -216,6 +225,8 @@ void Simulation::verlet_steps(std::uint64_t n) {
   //    bonds). Meshes add a serial pass on one thread once every thread has announced its
   //    rows ready for it (flags, not a barrier); only the threads whose rows it touches wait
   //    for it before their kick;
+  //  - the kick is left to the next step's drift, which does both in one pass over the rows
+  //    (the same operations), except before a heat step and at the region's end;
   //  - a heat step runs the conduction on thread 0 between two barriers.
   // Thread 0 folds a step's sums into the book at the next step's decision (or at a heat
   // step, or after the region), in thread order. Two slots of sums are enough: a thread
@@ -236,6 +247,9 @@ void Simulation::verlet_steps(std::uint64_t n) {
     mesh_flag_.next_thread.store(mesh_pass_thread(), std::memory_order_relaxed);
   }
   const std::uint64_t mesh_passes0 = mesh_flag_.passes.load(std::memory_order_relaxed);
+  const std::uint64_t observed0 = observer_flag_.calls.load(std::memory_order_relaxed);
+  const double time0 = time_;
+  std::uint64_t done = n;  // the steps done: fewer when the observer stops the region
   bool fold_due = false;  // thread 0's: the last step's sums are not in the book yet
   const auto fold_step = [&](int slot) {
     fold_thread_sums(slot);
@@ -246,10 +260,13 @@ void Simulation::verlet_steps(std::uint64_t n) {
     const std::size_t ts = static_cast<std::size_t>(t);
     double bound = displacement_bound_;
     bool requested = rebuild_requested_;
+    bool kick_pending = false;  // the last step's second half kick, left to this step's drift
+    double time_after = time0;  // time_ after step k, summed alike (thread 0 writes time_ late)
     for (std::uint64_t k = 0; k < n; ++k) {
       const int slot = static_cast<int>((step0 + k) & 1), last = slot ^ 1;
+      time_after += dt_;
       const auto t0 = Clock::now();
-      drift(t, slot);
+      drift(t, slot, kick_pending);
       if (t == 0) phases_.integration += seconds_since(t0);
       const RodPassSums rods = rod_pass(t);
       const auto t1 = Clock::now();
@@ -322,21 +339,37 @@ void Simulation::verlet_steps(std::uint64_t n) {
           mesh_pass(true);
           mesh_flag_.next_thread.store(mesh_pass_thread(), std::memory_order_relaxed);
           phases_.meshes += seconds_since(t4);
+          if (observe != nullptr) notify_observer(*observe, step0 + k + 1, time_after);
           mesh_flag_.passes.fetch_add(1, std::memory_order_release);
-        } else if (has_mesh_candidates(t)) {
+        } else if (observe == nullptr && has_mesh_candidates(t)) {
           wait_for_count(mesh_flag_.passes, pass);
         }
         if (t == 0) serial += seconds_since(t3);
+      } else if (observe != nullptr && t == 0) {
+        notify_observer(*observe, step0 + k + 1, time_after);
       }
-      kick(t);
-      if (prescribed) scratch_[ts].step[slot].external_power = external_power_of(rows_[ts], rows_[ts + 1]);
+      // With an observer every thread learns, before its kick, whether the region ends here.
+      bool stop = false;
+      if (observe != nullptr) {
+        wait_for_count(observer_flag_.calls, observed0 + k + 1);
+        stop = observer_flag_.stop.load(std::memory_order_relaxed);
+      }
+      // The second half kick goes with the next step's drift (one pass over the rows instead
+      // of two), unless the region ends here or the heat step comes first: then the
+      // velocities must be whole-step ones now.
+      const bool heat_step = heat && (step0 + k + 1) % static_cast<std::uint64_t>(heat_interval_) == 0;
+      kick_pending = k + 1 < n && !heat_step && !stop;
+      if (!kick_pending) kick(t);
+      if (prescribed) {
+        scratch_[ts].step[slot].external_power = external_power_of(rows_[ts], rows_[ts + 1], kick_pending);
+      }
       if (t == 0) {
         phases_.integration += seconds_since(t2) - serial;
         time_ += dt_;
         ++step_;
         fold_due = true;
       }
-      if (heat && (step0 + k + 1) % static_cast<std::uint64_t>(heat_interval_) == 0) {
+      if (heat_step) {
         thread_barrier(parallel);
         if (t == 0) {
           fold_step(slot), fold_due = false;
@@ -345,10 +378,21 @@ void Simulation::verlet_steps(std::uint64_t n) {
         }
         thread_barrier(parallel);
       }
+      if (stop) {
+        if (t == 0) done = k + 1;
+        break;
+      }
     }
   });
   if (fold_due) fold_step(static_cast<int>((step_ - 1) & 1));  // the last step's, once every thread has left
   flush_heat_halos();
+  return done;
+}
+
+void Simulation::notify_observer(const StepObserver& observe, std::uint64_t step, double time) {
+  // The answer first, then the count that the other threads wait for (release).
+  observer_flag_.stop.store(observe(step, time), std::memory_order_relaxed);
+  observer_flag_.calls.fetch_add(1, std::memory_order_release);
 }
 
 void Simulation::move_bodies() {
@@ -368,17 +412,19 @@ void Simulation::move_bodies() {
 
 void Simulation::step() { advance(1); }
 
-void Simulation::advance(std::uint64_t n) {
-  if (n == 0) return;
+void Simulation::advance(std::uint64_t n) { (void)advance_steps(n, nullptr); }
+
+std::uint64_t Simulation::advance(std::uint64_t n, const StepObserver& observe) { return advance_steps(n, &observe); }
+
+std::uint64_t Simulation::advance_steps(std::uint64_t n, const StepObserver* observe) {
+  if (n == 0) return 0;
   if (!started_) start_book();
-  if (options_.mechanics && options_.integrator == Integrator::kVelocityVerlet) {
-    verlet_steps(n);
-    return;
-  }
-  for (std::uint64_t k = 0; k < n && solver_failure_.empty(); ++k) {
+  if (options_.mechanics && options_.integrator == Integrator::kVelocityVerlet) return verlet_steps(n, observe);
+  std::uint64_t k = 0;
+  while (k < n && solver_failure_.empty()) {
     if (options_.mechanics) {  // the implicit step
       const double power_before = external_power_;
-      if (!newmark_step()) return;  // state left at the start of the step; run() stops
+      if (!newmark_step()) return k;  // state left at the start of the step; run() stops
       const auto t0 = Clock::now();
       update_external_power();
       external_ += 0.5 * dt_ * (power_before + external_power_);
@@ -387,7 +433,10 @@ void Simulation::advance(std::uint64_t n) {
     time_ += dt_;
     ++step_;
     if (options_.heat.enabled && step_ % static_cast<std::uint64_t>(heat_interval_) == 0) heat_passes();
+    ++k;
+    if (observe != nullptr && (*observe)(step_, time_)) break;
   }
+  return k;
 }
 
 RunReport Simulation::run(const RunControl& control) {

@@ -91,6 +91,53 @@ TEST_P(TimeLoopBatching, ManyStepsInOneCallAreBitIdenticalToOneStepAtATime) {
   expect_same_state(*checked, *single);
 }
 
+TEST_P(TimeLoopBatching, AnObserverSeesEachStepsBodiesStepCountAndTimeAsSteppingOneAtATimeLeavesThem) {
+  // The observer runs inside the region, on the thread of the step's mesh pass, while other
+  // threads move on: what it reads of the plate must be that step's, and the particles must
+  // end as without it.
+  const auto [threads, plate] = GetParam();
+  constexpr int kSteps = 700;  // the plate reaches the block after about 500
+  auto observed = busy_block(threads, plate), single = busy_block(threads, plate);
+  std::vector<std::uint64_t> steps;
+  std::vector<double> times, loads;
+  const Simulation& o = *observed;
+  const std::uint64_t ran = observed->advance(kSteps, [&](std::uint64_t step, double time) {
+    steps.push_back(step), times.push_back(time);
+    if (plate) loads.push_back(o.bodies()[0].force.z());
+    return false;
+  });
+  EXPECT_EQ(ran, static_cast<std::uint64_t>(kSteps));
+  ASSERT_EQ(steps.size(), static_cast<std::size_t>(kSteps));
+  double touched = 0;
+  for (int s = 0; s < kSteps; ++s) {
+    single->step();
+    EXPECT_EQ(steps[static_cast<std::size_t>(s)], single->steps());
+    EXPECT_EQ(times[static_cast<std::size_t>(s)], single->time());
+    if (plate) {
+      EXPECT_EQ(loads[static_cast<std::size_t>(s)], single->bodies()[0].force.z()) << "step " << s;
+      touched = std::max(touched, std::abs(single->bodies()[0].force.z()));
+    }
+  }
+  if (plate) {
+    EXPECT_GT(touched, 0.0);  // the plate is loaded in this run, so the loads compared are not all zero
+  }
+  expect_same_state(*observed, *single);
+}
+
+TEST_P(TimeLoopBatching, AnObserverThatAsksForTheStateEndsTheCallAfterThatStep) {
+  const auto [threads, plate] = GetParam();
+  constexpr std::uint64_t kStop = 137, kSteps = 300;
+  auto observed = busy_block(threads, plate), single = busy_block(threads, plate);
+  const std::uint64_t ran = observed->advance(kSteps, [&](std::uint64_t step, double) { return step == kStop; });
+  EXPECT_EQ(ran, kStop);
+  for (std::uint64_t s = 0; s < kStop; ++s) single->step();
+  expect_same_state(*observed, *single);  // whole-step velocities: the kick left to the next drift was done
+  // And it goes on from there as if never stopped.
+  EXPECT_EQ(observed->advance(kSteps - kStop, [](std::uint64_t, double) { return false; }), kSteps - kStop);
+  for (std::uint64_t s = kStop; s < kSteps; ++s) single->step();
+  expect_same_state(*observed, *single);
+}
+
 INSTANTIATE_TEST_SUITE_P(ThreadsAndPlate, TimeLoopBatching,
                          ::testing::Combine(::testing::Values(1, 2, 3), ::testing::Bool()));
 
