@@ -199,12 +199,18 @@ ScenarioResult CharpyScenario::run(const ParameterSet& given, const RunContext& 
 
   StepLoop loop(*sim, context, end_time);
   loop.checkpoint = &checkpoint;
-  loop.after_step = [&] {
-    // The specimen's push on the striker at this step's positions (loads not yet applied).
+  // Every step, from the striker alone (inside the solver's region: StepLoop): the specimen's
+  // push on it at this step's positions (loads not yet applied), its peak and last contact.
+  loop.observe_step = [&](std::uint64_t, double time) {
     const double f = hammer.force.z();
-    if (f != 0) last_contact = sim->time();
+    if (f != 0) last_contact = time;
     peak = std::max(peak, std::abs(f));
+    return false;
+  };
+  loop.full_state_at = [&](std::uint64_t step) { return step % sample_every == 0; };
+  loop.after_step = [&] {
     if (sim->steps() % sample_every != 0) return;
+    const double f = hammer.force.z();
     ts.push_back(sim->time());
     travel.push_back(striker_z0 - hammer.position().z());
     force.push_back(f);

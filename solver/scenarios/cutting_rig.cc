@@ -341,9 +341,14 @@ ScenarioResult run_cutting_rig(const ParamValues& v, const RunContext& context, 
   if (checkpoint.resume(sim)) tool = &sim->bodies().front();
   StepLoop loop(*sim, context, end_time);
   loop.checkpoint = &checkpoint;
-  loop.after_step = [&] {
-    const double t = sim->time();
-    const Particles& p = sim->particles();
+  // The next chip sample is due once the tip has passed its place in the window.
+  const auto chip_sample_due = [&](double tip_x) {
+    return chip_samples_taken < kChipSamples &&
+           tip_x >= window_lo + (window_hi - window_lo) * chip_samples_taken / (kChipSamples - 1);
+  };
+  // Every step, from the tool alone (inside the solver's region: StepLoop): the window's force
+  // sums and the supported tool's drop; after_step is asked for when a chip sample is due.
+  loop.observe_step = [&](std::uint64_t, double) {
     // The workpiece's push on the tool at this step's positions: F_c = -F_x, F_p = +F_z.
     const double fc = -tool->force.x() / slice_width, fp = tool->force.z() / slice_width;  // per metre of width
     double tip_x = 0, tip_z = 0;
@@ -371,8 +376,17 @@ ScenarioResult run_cutting_rig(const ParamValues& v, const RunContext& context, 
       rake_fp_sum += (normal_load + friction_load).z() / slice_width;
       other_fp_sum += other_fz / slice_width;
     }
-    if (chip_samples_taken < kChipSamples &&
-        tip_x >= window_lo + (window_hi - window_lo) * chip_samples_taken / (kChipSamples - 1)) {
+    return chip_sample_due(tip_x);
+  };
+  loop.full_state_at = [&](std::uint64_t step) { return step % sample_every == 0; };
+  // The steps that read the particles: a chip sample when due, the series every sample_every.
+  loop.after_step = [&] {
+    const double t = sim->time();
+    const Particles& p = sim->particles();
+    const double fc = -tool->force.x() / slice_width, fp = tool->force.z() / slice_width;
+    double tip_x = 0, tip_z = 0;
+    tip_position(&tip_x, &tip_z);
+    if (chip_sample_due(tip_x)) {
       ++chip_samples_taken;
       std::vector<double> d;
       for (std::uint32_t i = 0; i < workpiece; ++i) {

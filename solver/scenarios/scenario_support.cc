@@ -267,9 +267,47 @@ LoopOutcome StepLoop::run() {
                           num(sim_.time()) + " s without reaching its stop condition (docs/reliability.md)";
       break;
     }
-    sim_.step();
-    if (after_step) after_step();
-    ++n;
+    if (!observe_step) {
+      sim_.step();
+      if (after_step) after_step();
+      ++n;
+    } else {
+      // The steps up to the next check, frame, end or full-state step in one call; the
+      // observer may end it sooner. The end as the loop's own test finds it, step by step.
+      std::uint64_t batch = interval - n % interval;
+      if (next_frame != UINT64_MAX) batch = std::min(batch, next_frame - n);
+      batch = std::min(batch, kMaxSteps - n);
+      if (end_time_ > 0) {
+        double t = sim_.time();
+        std::uint64_t k = 0;
+        while (k < batch && !(t >= end_time_ * (1.0 - 1e-12))) t += dt, ++k;
+        batch = std::max<std::uint64_t>(k, 1);
+      }
+      const std::uint64_t s0 = sim_.steps();
+      if (full_state_at) {
+        for (std::uint64_t k = 1; k < batch; ++k) {
+          if (full_state_at(s0 + k)) {
+            batch = k;
+            break;
+          }
+        }
+      }
+      bool asked = false;  // by the observer, at the last step it saw
+      const Simulation::StepObserver observe = [&](std::uint64_t step, double time) {
+        asked = observe_step(step, time);
+        return asked;
+      };
+      const std::uint64_t ran = sim_.advance(batch, observe);
+      n += ran;
+      if (ran < batch && !asked) {  // the implicit step did not converge: the state is that before it
+        out.ok = false;
+        out.error.kind = ScenarioError::Kind::kDiverged;
+        out.error.message = "diverged_solver at step " + std::to_string(sim_.steps()) + ", t = " + num(sim_.time()) +
+                            " s: " + sim_.solver_failure();
+        break;
+      }
+      if (after_step && (asked || (full_state_at && full_state_at(sim_.steps())))) after_step();
+    }
     if (n == next_frame) {
       next_frame += frame_interval;
       if (!capture()) break;

@@ -78,9 +78,16 @@ inline constexpr std::uint64_t kMaxSteps = 1000000000;
 // the box's lower corner (packing_fcc.h). Refuses what box_refusal() refuses.
 [[nodiscard]] Result<PackedBlock, ScenarioError> pack_box(const ParamValues& v, const Box& box);
 
-// Drives Simulation::step() for a scenario: after every step the scenario's own per-step
-// work (a striker's dynamics, sampling), and every `check_interval` steps the cancel flag,
-// the progress callback, the divergence checks (as Simulation::run does) and the stop test.
+// Drives the solver for a scenario: after every step the scenario's own per-step work
+// (sampling the striker's or the tool's loads, the particles now and then), and every
+// `check_interval` steps the cancel flag, the progress callback, the divergence checks (as
+// Simulation::run does) and the stop test.
+//
+// A scenario whose per-step work reads only the rigid bodies gives it as observe_step, and
+// says through full_state_at at which steps after_step must see the whole state: the steps
+// between go to the solver in one call (Simulation::advance with an observer), one parallel
+// region instead of one per step, with the same results. Without observe_step, after_step
+// runs after every step, each step its own call.
 struct LoopOutcome {
   bool ok = true;                  // false: diverged or cancelled (see error)
   ScenarioError error;             // when !ok
@@ -92,8 +99,15 @@ class StepLoop {
  public:
   StepLoop(Simulation& sim, const RunContext& context, double end_time) : sim_(sim), context_(context), end_time_(end_time) {}
   std::uint64_t check_interval = 200;
-  // Called after each step (e.g. to move a clamp or record a sample); stopping is stop_when's job.
+  // Called after each step (e.g. to move a clamp or record a sample); stopping is stop_when's
+  // job. With observe_step: only after the steps that full_state_at names or observe_step
+  // asked for.
   std::function<void()> after_step;
+  // Simulation::StepObserver: reads the bodies only; true when after_step must see this step.
+  std::function<bool(std::uint64_t step, double time)> observe_step;
+  // With observe_step: whether after_step must see the state after step `step` (a step count,
+  // as Simulation::steps() reads after it). Unset: no step but those observe_step asks for.
+  std::function<bool(std::uint64_t step)> full_state_at;
   // Tested every check_interval steps; a non-empty string stops the run with that reason.
   std::function<std::string()> stop_when;
   // When set (and enabled), checkpoints are taken at check steps once its interval has passed,
