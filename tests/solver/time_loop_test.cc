@@ -101,9 +101,10 @@ TEST_P(TimeLoopBatching, AnObserverSeesEachStepsBodiesStepCountAndTimeAsStepping
   std::vector<std::uint64_t> steps;
   std::vector<double> times, loads;
   const Simulation& o = *observed;
+  const bool with_plate = plate;  // a structured binding cannot be captured in C++20 (clang)
   const std::uint64_t ran = observed->advance(kSteps, [&](std::uint64_t step, double time) {
     steps.push_back(step), times.push_back(time);
-    if (plate) loads.push_back(o.bodies()[0].force.z());
+    if (with_plate) loads.push_back(o.bodies()[0].force.z());
     return false;
   });
   EXPECT_EQ(ran, static_cast<std::uint64_t>(kSteps));
