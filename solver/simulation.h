@@ -118,6 +118,16 @@ class Simulation {
   // and returns the steps done (n when it never asks).
   using StepObserver = std::function<bool(std::uint64_t step, double time)>;
   std::uint64_t advance(std::uint64_t n, const StepObserver& observe);
+  // The same with the observer in two parts, so that the other threads wait for a step's
+  // answer only, not for its records (with observe, every thread waits for the call, which
+  // comes after the serial mesh pass). stop_after(step, time) runs on thread 0 as soon as
+  // the bodies have moved, before the step's forces: it may read the bodies' positions and
+  // velocities of the step, not its loads, and true ends the call after this step.
+  // record(step, time) runs where observe does, with the step's loads final, and no thread
+  // waits for it.
+  using StepRecorder = std::function<void(std::uint64_t step, double time)>;
+  using StepStopTest = std::function<bool(std::uint64_t step, double time)>;
+  std::uint64_t advance(std::uint64_t n, const StepRecorder& record, const StepStopTest& stop_after);
   // Why the last implicit step failed (empty: none did); advance() stops there.
   [[nodiscard]] const std::string& solver_failure() const noexcept { return solver_failure_; }
   RunReport run(const RunControl& control);
@@ -220,9 +230,15 @@ class Simulation {
   void adopt_thread_count(int threads);
   void size_thread_scratch();
   void evaluate_forces();
-  std::uint64_t advance_steps(std::uint64_t n, const StepObserver* observe);
-  std::uint64_t verlet_steps(std::uint64_t n, const StepObserver* observe);
-  void notify_observer(const StepObserver& observe, std::uint64_t step, double time);
+  // What advance() calls each step: any of the three, or none.
+  struct StepWatch {
+    const StepObserver* observe = nullptr;
+    const StepRecorder* record = nullptr;
+    const StepStopTest* stop_after = nullptr;
+  };
+  std::uint64_t advance_steps(std::uint64_t n, const StepWatch& watch);
+  std::uint64_t verlet_steps(std::uint64_t n, const StepWatch& watch);
+  void announce_stop(bool stop);
   void fold_thread_sums(int slot);
   // kick_pending: the rows' last half kick is not done yet (it goes with the next drift), so
   // the velocities are taken as that kick would leave them.

@@ -206,7 +206,7 @@ void Simulation::evaluate_forces() {
   if (!bodies_.empty()) mesh_pass();
 }
 
-std::uint64_t Simulation::verlet_steps(std::uint64_t n, const StepObserver* observe) {
+std::uint64_t Simulation::verlet_steps(std::uint64_t n, const StepWatch& watch) {
   // n velocity-Verlet steps in one parallel region. The threads meet only where the data
   // demands it: a region costs about two barriers (bench/openmp_sync), and each barrier costs
   // a thread every delay that the other threads met since the last one. Per step:
@@ -287,6 +287,9 @@ std::uint64_t Simulation::verlet_steps(std::uint64_t n, const StepObserver* obse
           ready_[0].bodies_moved.fetch_add(1, std::memory_order_release);
         }
         if (quiet) displacement_bound_ = bound + moved;
+        // The stop test reads the bodies' new positions only, so the answer the other
+        // threads wait for before their kicks is ready long before the mesh pass.
+        if (watch.stop_after != nullptr) announce_stop((*watch.stop_after)(step0 + k + 1, time_after));
       }
       // The thread that runs this step's mesh pass: published by the last pass, which every
       // thread finished before its drift (read before this thread announces its rows ready,
@@ -339,18 +342,23 @@ std::uint64_t Simulation::verlet_steps(std::uint64_t n, const StepObserver* obse
           mesh_pass(true);
           mesh_flag_.next_thread.store(mesh_pass_thread(), std::memory_order_relaxed);
           phases_.meshes += seconds_since(t4);
-          if (observe != nullptr) notify_observer(*observe, step0 + k + 1, time_after);
+          if (watch.observe != nullptr) announce_stop((*watch.observe)(step0 + k + 1, time_after));
           mesh_flag_.passes.fetch_add(1, std::memory_order_release);
-        } else if (observe == nullptr && has_mesh_candidates(t)) {
+          // Before this thread's next drift, which thread 0 waits for before it moves the
+          // bodies again (wait_for_drifts): so the bodies hold still while it reads them.
+          if (watch.record != nullptr) (*watch.record)(step0 + k + 1, time_after);
+        } else if (watch.observe == nullptr && has_mesh_candidates(t)) {
           wait_for_count(mesh_flag_.passes, pass);
         }
         if (t == 0) serial += seconds_since(t3);
-      } else if (observe != nullptr && t == 0) {
-        notify_observer(*observe, step0 + k + 1, time_after);
+      } else if (t == 0) {
+        if (watch.observe != nullptr) announce_stop((*watch.observe)(step0 + k + 1, time_after));
+        if (watch.record != nullptr) (*watch.record)(step0 + k + 1, time_after);
       }
-      // With an observer every thread learns, before its kick, whether the region ends here.
+      // With an observer or a stop test every thread learns, before its kick, whether the
+      // region ends here.
       bool stop = false;
-      if (observe != nullptr) {
+      if (watch.observe != nullptr || watch.stop_after != nullptr) {
         wait_for_count(observer_flag_.calls, observed0 + k + 1);
         stop = observer_flag_.stop.load(std::memory_order_relaxed);
       }
@@ -389,9 +397,9 @@ std::uint64_t Simulation::verlet_steps(std::uint64_t n, const StepObserver* obse
   return done;
 }
 
-void Simulation::notify_observer(const StepObserver& observe, std::uint64_t step, double time) {
+void Simulation::announce_stop(bool stop) {
   // The answer first, then the count that the other threads wait for (release).
-  observer_flag_.stop.store(observe(step, time), std::memory_order_relaxed);
+  observer_flag_.stop.store(stop, std::memory_order_relaxed);
   observer_flag_.calls.fetch_add(1, std::memory_order_release);
 }
 
@@ -412,14 +420,20 @@ void Simulation::move_bodies() {
 
 void Simulation::step() { advance(1); }
 
-void Simulation::advance(std::uint64_t n) { (void)advance_steps(n, nullptr); }
+void Simulation::advance(std::uint64_t n) { (void)advance_steps(n, StepWatch{}); }
 
-std::uint64_t Simulation::advance(std::uint64_t n, const StepObserver& observe) { return advance_steps(n, &observe); }
+std::uint64_t Simulation::advance(std::uint64_t n, const StepObserver& observe) {
+  return advance_steps(n, StepWatch{&observe, nullptr, nullptr});
+}
 
-std::uint64_t Simulation::advance_steps(std::uint64_t n, const StepObserver* observe) {
+std::uint64_t Simulation::advance(std::uint64_t n, const StepRecorder& record, const StepStopTest& stop_after) {
+  return advance_steps(n, StepWatch{nullptr, &record, &stop_after});
+}
+
+std::uint64_t Simulation::advance_steps(std::uint64_t n, const StepWatch& watch) {
   if (n == 0) return 0;
   if (!started_) start_book();
-  if (options_.mechanics && options_.integrator == Integrator::kVelocityVerlet) return verlet_steps(n, observe);
+  if (options_.mechanics && options_.integrator == Integrator::kVelocityVerlet) return verlet_steps(n, watch);
   std::uint64_t k = 0;
   while (k < n && solver_failure_.empty()) {
     if (options_.mechanics) {  // the implicit step
@@ -434,7 +448,9 @@ std::uint64_t Simulation::advance_steps(std::uint64_t n, const StepObserver* obs
     ++step_;
     if (options_.heat.enabled && step_ % static_cast<std::uint64_t>(heat_interval_) == 0) heat_passes();
     ++k;
-    if (observe != nullptr && (*observe)(step_, time_)) break;
+    if (watch.observe != nullptr && (*watch.observe)(step_, time_)) break;
+    if (watch.record != nullptr) (*watch.record)(step_, time_);
+    if (watch.stop_after != nullptr && (*watch.stop_after)(step_, time_)) break;
   }
   return k;
 }

@@ -205,7 +205,6 @@ ScenarioResult CharpyScenario::run(const ParameterSet& given, const RunContext& 
     const double f = hammer.force.z();
     if (f != 0) last_contact = time;
     peak = std::max(peak, std::abs(f));
-    return false;
   };
   loop.full_state_at = [&](std::uint64_t step) { return step % sample_every == 0; };
   loop.after_step = [&] {

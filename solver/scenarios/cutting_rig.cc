@@ -347,7 +347,13 @@ ScenarioResult run_cutting_rig(const ParamValues& v, const RunContext& context, 
            tip_x >= window_lo + (window_hi - window_lo) * chip_samples_taken / (kChipSamples - 1);
   };
   // Every step, from the tool alone (inside the solver's region: StepLoop): the window's force
-  // sums and the supported tool's drop; after_step is asked for when a chip sample is due.
+  // sums and the supported tool's drop; after_step is asked for when a chip sample is due,
+  // which the tool's position says before the step's loads are known.
+  loop.state_wanted = [&](std::uint64_t, double) {
+    double tip_x = 0, tip_z = 0;
+    tip_position(&tip_x, &tip_z);
+    return chip_sample_due(tip_x);
+  };
   loop.observe_step = [&](std::uint64_t, double) {
     // The workpiece's push on the tool at this step's positions: F_c = -F_x, F_p = +F_z.
     const double fc = -tool->force.x() / slice_width, fp = tool->force.z() / slice_width;  // per metre of width
@@ -376,7 +382,6 @@ ScenarioResult run_cutting_rig(const ParamValues& v, const RunContext& context, 
       rake_fp_sum += (normal_load + friction_load).z() / slice_width;
       other_fp_sum += other_fz / slice_width;
     }
-    return chip_sample_due(tip_x);
   };
   loop.full_state_at = [&](std::uint64_t step) { return step % sample_every == 0; };
   // The steps that read the particles: a chip sample when due, the series every sample_every.

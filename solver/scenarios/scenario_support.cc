@@ -273,7 +273,7 @@ LoopOutcome StepLoop::run() {
       ++n;
     } else {
       // The steps up to the next check, frame, end or full-state step in one call; the
-      // observer may end it sooner. The end as the loop's own test finds it, step by step.
+      // stop test may end it sooner. The end as the loop's own test finds it, step by step.
       std::uint64_t batch = interval - n % interval;
       if (next_frame != UINT64_MAX) batch = std::min(batch, next_frame - n);
       batch = std::min(batch, kMaxSteps - n);
@@ -292,12 +292,12 @@ LoopOutcome StepLoop::run() {
           }
         }
       }
-      bool asked = false;  // by the observer, at the last step it saw
-      const Simulation::StepObserver observe = [&](std::uint64_t step, double time) {
-        asked = observe_step(step, time);
+      bool asked = false;  // by the stop test, at the last step it saw
+      const Simulation::StepStopTest stop_after = [&](std::uint64_t step, double time) {
+        asked = state_wanted && state_wanted(step, time);
         return asked;
       };
-      const std::uint64_t ran = sim_.advance(batch, observe);
+      const std::uint64_t ran = sim_.advance(batch, observe_step, stop_after);
       n += ran;
       if (ran < batch && !asked) {  // the implicit step did not converge: the state is that before it
         out.ok = false;

@@ -84,8 +84,9 @@ inline constexpr std::uint64_t kMaxSteps = 1000000000;
 // Simulation::run does) and the stop test.
 //
 // A scenario whose per-step work reads only the rigid bodies gives it as observe_step, and
-// says through full_state_at at which steps after_step must see the whole state: the steps
-// between go to the solver in one call (Simulation::advance with an observer), one parallel
+// says through full_state_at (steps known in advance) and state_wanted (from the bodies'
+// positions) at which steps after_step must see the whole state: the steps between go to the
+// solver in one call (Simulation::advance with a recorder and a stop test), one parallel
 // region instead of one per step, with the same results. Without observe_step, after_step
 // runs after every step, each step its own call.
 struct LoopOutcome {
@@ -100,11 +101,16 @@ class StepLoop {
   StepLoop(Simulation& sim, const RunContext& context, double end_time) : sim_(sim), context_(context), end_time_(end_time) {}
   std::uint64_t check_interval = 200;
   // Called after each step (e.g. to move a clamp or record a sample); stopping is stop_when's
-  // job. With observe_step: only after the steps that full_state_at names or observe_step
-  // asked for.
+  // job. With observe_step: only after the steps that full_state_at names or state_wanted
+  // asks for.
   std::function<void()> after_step;
-  // Simulation::StepObserver: reads the bodies only; true when after_step must see this step.
-  std::function<bool(std::uint64_t step, double time)> observe_step;
+  // Simulation::StepRecorder: reads the bodies only (their loads of the step final); no
+  // thread waits for it.
+  std::function<void(std::uint64_t step, double time)> observe_step;
+  // With observe_step, Simulation::StepStopTest: from the bodies' positions of the step only
+  // (not their loads, which come later), whether after_step must see this step; the threads
+  // wait for its answer before their kicks. Unset: never.
+  std::function<bool(std::uint64_t step, double time)> state_wanted;
   // With observe_step: whether after_step must see the state after step `step` (a step count,
   // as Simulation::steps() reads after it). Unset: no step but those observe_step asks for.
   std::function<bool(std::uint64_t step)> full_state_at;

@@ -1,7 +1,7 @@
 // The scenarios' time loop (solver/scenarios/scenario_support.h, StepLoop): a scenario that
-// reads only the rigid bodies every step (observe_step) and the particles now and then
-// (full_state_at, after_step) gets its steps in batches, one parallel region each, and must
-// see what stepping one at a time with after_step every step shows it.
+// reads only the rigid bodies every step (observe_step, state_wanted) and the particles now
+// and then (full_state_at, after_step) gets its steps in batches, one parallel region each,
+// and must see what stepping one at a time with after_step every step shows it.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -37,7 +37,7 @@ std::unique_ptr<Simulation> block_on_plate(int threads) {
 
 struct Record {
   std::vector<std::uint64_t> steps;
-  std::vector<double> times, plate_force;
+  std::vector<double> times, plate_force, plate_z;
   std::vector<std::uint64_t> full_steps;
   std::vector<double> height_sum;  // the particles' z summed, at the full-state steps
 };
@@ -64,6 +64,7 @@ TEST_P(StepLoopBatches, ObservedStepsAndFullStateStepsSeeWhatAfterStepEveryStepS
   loop_a.after_step = [&] {
     a.steps.push_back(one_by_one->steps()), a.times.push_back(one_by_one->time());
     a.plate_force.push_back(one_by_one->bodies()[0].force.z());
+    a.plate_z.push_back(one_by_one->bodies()[0].position().z());
     if (full_state(one_by_one->steps()) || one_by_one->steps() == kAsked) {
       a.full_steps.push_back(one_by_one->steps()), a.height_sum.push_back(height_sum(*one_by_one));
     }
@@ -78,6 +79,10 @@ TEST_P(StepLoopBatches, ObservedStepsAndFullStateStepsSeeWhatAfterStepEveryStepS
   const Simulation& observed = *batched;
   loop_b.observe_step = [&](std::uint64_t step, double time) {
     b.steps.push_back(step), b.times.push_back(time), b.plate_force.push_back(observed.bodies()[0].force.z());
+  };
+  // Called before the step's loads are known: it must see the plate where the step put it.
+  loop_b.state_wanted = [&](std::uint64_t step, double) {
+    b.plate_z.push_back(observed.bodies()[0].position().z());
     return step == kAsked;
   };
   loop_b.full_state_at = full_state;
@@ -94,6 +99,7 @@ TEST_P(StepLoopBatches, ObservedStepsAndFullStateStepsSeeWhatAfterStepEveryStepS
   EXPECT_EQ(b.steps, a.steps);
   EXPECT_EQ(b.times, a.times);
   EXPECT_EQ(b.plate_force, a.plate_force);
+  EXPECT_EQ(b.plate_z, a.plate_z);
   double pushed = 0;
   for (const double f : a.plate_force) pushed = std::max(pushed, std::abs(f));
   EXPECT_GT(pushed, 0.0);  // the block pushed on the plate, so the loads compared are not all zero

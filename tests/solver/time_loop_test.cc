@@ -139,6 +139,48 @@ TEST_P(TimeLoopBatching, AnObserverThatAsksForTheStateEndsTheCallAfterThatStep) 
   expect_same_state(*observed, *single);
 }
 
+TEST_P(TimeLoopBatching, ARecorderSeesEachStepsLoadsAndAStopTestTheStepsPositionsAndEndsTheCallAfterIt) {
+  // The observer in two parts: the stop test on thread 0 before the step's forces (the
+  // plate moved, its loads not yet computed), the record after the mesh pass, waited for by
+  // nobody. Each must read that step's bodies, and a stop must leave the state step() does.
+  const auto [threads, plate] = GetParam();
+  constexpr std::uint64_t kStop = 611, kSteps = 700;  // the plate reaches the block after about 500
+  auto observed = busy_block(threads, plate), single = busy_block(threads, plate);
+  std::vector<std::uint64_t> recorded, tested;
+  std::vector<double> loads, heights;
+  const Simulation& o = *observed;
+  const bool with_plate = plate;
+  const std::uint64_t ran = observed->advance(
+      kSteps,
+      [&](std::uint64_t step, double) {
+        recorded.push_back(step);
+        if (with_plate) loads.push_back(o.bodies()[0].force.z());
+      },
+      [&](std::uint64_t step, double) {
+        tested.push_back(step);
+        if (with_plate) heights.push_back(o.bodies()[0].position().z());
+        return step == kStop;
+      });
+  EXPECT_EQ(ran, kStop);
+  ASSERT_EQ(recorded.size(), kStop);
+  ASSERT_EQ(tested.size(), kStop);
+  double touched = 0;
+  for (std::uint64_t s = 0; s < kStop; ++s) {
+    single->step();
+    EXPECT_EQ(recorded[s], single->steps());
+    EXPECT_EQ(tested[s], single->steps());
+    if (plate) {
+      EXPECT_EQ(loads[s], single->bodies()[0].force.z()) << "step " << s;
+      EXPECT_EQ(heights[s], single->bodies()[0].position().z()) << "step " << s;
+      touched = std::max(touched, std::abs(single->bodies()[0].force.z()));
+    }
+  }
+  if (plate) {
+    EXPECT_GT(touched, 0.0);  // the plate is loaded before the stop, so the loads compared are not all zero
+  }
+  expect_same_state(*observed, *single);
+}
+
 INSTANTIATE_TEST_SUITE_P(ThreadsAndPlate, TimeLoopBatching,
                          ::testing::Combine(::testing::Values(1, 2, 3), ::testing::Bool()));
 
