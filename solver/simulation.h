@@ -124,7 +124,7 @@ class Simulation {
   // the bodies have moved, before the step's forces: it may read the bodies' positions and
   // velocities of the step, not its loads, and true ends the call after this step.
   // record(step, time) runs where observe does, with the step's loads final, and no thread
-  // waits for it.
+  // waits for it. Either may be empty.
   using StepRecorder = std::function<void(std::uint64_t step, double time)>;
   using StepStopTest = std::function<bool(std::uint64_t step, double time)>;
   std::uint64_t advance(std::uint64_t n, const StepRecorder& record, const StepStopTest& stop_after);
@@ -369,8 +369,8 @@ class Simulation {
     std::atomic<int> next_thread{0};
   };
   MeshPassFlag mesh_flag_;
-  // A StepObserver's calls in advance(), by the thread that made them, and whether the last
-  // one asked to stop (written before the count is raised).
+  // The stop answers in advance() (a StepObserver's or a StepStopTest's), by the thread that
+  // gave them, and whether the last one asked to stop (written before the count is raised).
   struct alignas(64) ObserverFlag {
     std::atomic<std::uint64_t> calls{0};
     std::atomic<bool> stop{false};

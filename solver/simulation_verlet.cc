@@ -311,8 +311,8 @@ std::uint64_t Simulation::verlet_steps(std::uint64_t n, const StepWatch& watch) 
         // The lower threads' contacts are done: their halos are complete, and they have read
         // this thread's velocities, which its kick overwrites. No thread waits for a higher one.
         ReadyFlag& ready = ready_[ts];
-        const std::uint64_t done = ready.contacts.fetch_add(1, std::memory_order_release) + 1;
-        for (int u = 0; u < t; ++u) wait_for_count(ready_[static_cast<std::size_t>(u)].contacts, done);
+        const std::uint64_t contacts_done = ready.contacts.fetch_add(1, std::memory_order_release) + 1;
+        for (int u = 0; u < t; ++u) wait_for_count(ready_[static_cast<std::size_t>(u)].contacts, contacts_done);
         reduce_halo(t);
         if (meshes) {  // the bodies moved (thread 0, before its contacts)
           if (t > 0) wait_for_count(ready_[0].bodies_moved, ready_[ts].mesh_ready.load(std::memory_order_relaxed) + 1);
@@ -347,7 +347,7 @@ std::uint64_t Simulation::verlet_steps(std::uint64_t n, const StepWatch& watch) 
           // Before this thread's next drift, which thread 0 waits for before it moves the
           // bodies again (wait_for_drifts): so the bodies hold still while it reads them.
           if (watch.record != nullptr) (*watch.record)(step0 + k + 1, time_after);
-        } else if (watch.observe == nullptr && has_mesh_candidates(t)) {
+        } else if (watch.observe == nullptr && has_mesh_candidates(t)) {  // with observe, its call's wait below covers the pass
           wait_for_count(mesh_flag_.passes, pass);
         }
         if (t == 0) serial += seconds_since(t3);
@@ -427,7 +427,8 @@ std::uint64_t Simulation::advance(std::uint64_t n, const StepObserver& observe) 
 }
 
 std::uint64_t Simulation::advance(std::uint64_t n, const StepRecorder& record, const StepStopTest& stop_after) {
-  return advance_steps(n, StepWatch{nullptr, &record, &stop_after});
+  // An empty one is none: no call, and no thread waits for a stop test that is not there.
+  return advance_steps(n, StepWatch{nullptr, record ? &record : nullptr, stop_after ? &stop_after : nullptr});
 }
 
 std::uint64_t Simulation::advance_steps(std::uint64_t n, const StepWatch& watch) {

@@ -267,7 +267,7 @@ LoopOutcome StepLoop::run() {
                           num(sim_.time()) + " s without reaching its stop condition (docs/reliability.md)";
       break;
     }
-    if (!observe_step) {
+    if (!observe_step && !state_wanted && !full_state_at) {
       sim_.step();
       if (after_step) after_step();
       ++n;
@@ -293,10 +293,8 @@ LoopOutcome StepLoop::run() {
         }
       }
       bool asked = false;  // by the stop test, at the last step it saw
-      const Simulation::StepStopTest stop_after = [&](std::uint64_t step, double time) {
-        asked = state_wanted && state_wanted(step, time);
-        return asked;
-      };
+      Simulation::StepStopTest stop_after;
+      if (state_wanted) stop_after = [&](std::uint64_t step, double time) { return asked = state_wanted(step, time); };
       const std::uint64_t ran = sim_.advance(batch, observe_step, stop_after);
       n += ran;
       if (ran < batch && !asked) {  // the implicit step did not converge: the state is that before it

@@ -87,7 +87,7 @@ inline constexpr std::uint64_t kMaxSteps = 1000000000;
 // says through full_state_at (steps known in advance) and state_wanted (from the bodies'
 // positions) at which steps after_step must see the whole state: the steps between go to the
 // solver in one call (Simulation::advance with a recorder and a stop test), one parallel
-// region instead of one per step, with the same results. Without observe_step, after_step
+// region instead of one per step, with the same results. With none of the three, after_step
 // runs after every step, each step its own call.
 struct LoopOutcome {
   bool ok = true;                  // false: diverged or cancelled (see error)
@@ -105,14 +105,14 @@ class StepLoop {
   // asks for.
   std::function<void()> after_step;
   // Simulation::StepRecorder: reads the bodies only (their loads of the step final); no
-  // thread waits for it.
+  // thread waits for it. Unset: nothing read every step.
   std::function<void(std::uint64_t step, double time)> observe_step;
-  // With observe_step, Simulation::StepStopTest: from the bodies' positions of the step only
-  // (not their loads, which come later), whether after_step must see this step; the threads
-  // wait for its answer before their kicks. Unset: never.
+  // Simulation::StepStopTest: from the bodies' positions of the step only (not their loads,
+  // which come later), whether after_step must see this step; the threads wait for its
+  // answer before their kicks. Unset: never (and nothing to wait for).
   std::function<bool(std::uint64_t step, double time)> state_wanted;
-  // With observe_step: whether after_step must see the state after step `step` (a step count,
-  // as Simulation::steps() reads after it). Unset: no step but those observe_step asks for.
+  // Whether after_step must see the state after step `step` (a step count, as
+  // Simulation::steps() reads after it). Unset: no step but those state_wanted asks for.
   std::function<bool(std::uint64_t step)> full_state_at;
   // Tested every check_interval steps; a non-empty string stops the run with that reason.
   std::function<std::string()> stop_when;

@@ -152,7 +152,6 @@ ScenarioResult TensileScenario::run(const ParameterSet& given, const RunContext&
   loop.checkpoint = &checkpoint;
   // Nothing to read every step: the clamp's ramp every tenth and the samples need the whole
   // state, the steps between go to the solver in one call (StepLoop).
-  loop.observe_step = [](std::uint64_t, double) {};
   loop.full_state_at = [&](std::uint64_t step) { return (!ramp_done && step % 10 == 1) || step % sample_every == 0; };
   loop.after_step = [&, clamp0] {
     const double t = sim->time();
