@@ -17,6 +17,9 @@
 // thread; a thread writes its own block directly and the few forces it scatters beyond its
 // block into a small per-thread halo, summed in thread order afterwards. No atomics, so a run
 // is bit-identical for a given thread count, and differs across thread counts at round-off.
+// The blocks split a work model (rods, listed pairs, particles) evenly, or, with
+// RowBalance::kMeasured, by each thread's measured busy time (row_balance.h): then the
+// blocks, and so the results at round-off, depend on the timing.
 //
 // Rigid bodies (rigid_body.h) with triangle meshes (mesh_contact.h): each step moves the
 // bodies over dt under the loads of the last evaluation (their own integrators), clears the
@@ -169,6 +172,12 @@ class Simulation {
   [[nodiscard]] std::uint64_t factorizations() const noexcept { return factorizations_; }
   [[nodiscard]] std::size_t broken_rods() const noexcept { return rods_.broken_count; }
   [[nodiscard]] const PhaseTimes& phase_times() const noexcept { return phases_; }
+  // The measured row balance (SimulationOptions::row_balance): each thread's share of the
+  // work model now (empty with RowBalance::kWork: equal shares), the first row of each
+  // thread (threads + 1 entries), and how often the shares were dealt from measurements.
+  [[nodiscard]] const std::vector<double>& row_shares() const noexcept { return row_shares_; }
+  [[nodiscard]] const std::vector<std::uint32_t>& thread_rows() const noexcept { return rows_; }
+  [[nodiscard]] std::uint64_t row_balance_deals() const noexcept { return balance_deals_; }
   // Slots of the rods' force rings in use, over all threads (0: every rod has its own slot).
   [[nodiscard]] std::size_t rod_ring_slots() const;
   // The energy book at the current state (O(particles + rods + pairs)).
@@ -220,6 +229,10 @@ class Simulation {
     RodForceView rod_view;
     bool halo_dirty = false;       // the last contact pass wrote forces into the halo
     bool heat_halo_dirty = false;  // q holds heat that flush_heat_halos has not moved yet
+    // The measured balance's window (row_balance.h): the seconds this thread waited in the
+    // present region, and its busy seconds (wall less waits) in the window's earlier regions.
+    double waited = 0;
+    double busy = 0;
   };
 
   std::optional<ParameterError> set_up();
@@ -256,7 +269,7 @@ class Simulation {
   // they run before the neighbour decision), then the listed contacts and the step's sums.
   [[nodiscard]] RodPassSums rod_pass(int t);
   void contact_pass(int t, int slot, const RodPassSums& rods);
-  void wait_for_drifts(int t) const;
+  void wait_for_drifts(int t);
   void flush_heat_halos();
   // Particles [a, b) add their rods' forces from the per-rod buffer (the second half of the
   // rod pass, solver/rod_pass.h): their own rows' g, less their incoming rods' g.
@@ -281,6 +294,9 @@ class Simulation {
   // the workspace's matrix when `assemble`. Returns the viscous power [W].
   double newmark_forces(bool commit, bool assemble);
   void partition_rows();
+  // Thread 0, between two barriers: new shares from every thread's busy time in the window
+  // (scratch_[t].busy), and the rows dealt again by them.
+  void deal_rows_by_measurement();
   void start_book();
   void update_external_power();
   // The spheres against the bodies' meshes, on one thread (mesh_pass_thread). listed: test
@@ -321,6 +337,11 @@ class Simulation {
   std::vector<std::uint8_t> held_temperature_;
   ParticleGroup prescribed_;
   std::vector<std::uint32_t> rows_;      // thread t owns rows [rows_[t], rows_[t+1])
+  // Each thread's share of the work model (row_balance.h): empty with RowBalance::kWork
+  // (equal shares, split exactly as before the measured balance), else dealt by measurement.
+  std::vector<double> row_shares_;
+  std::uint64_t balance_window_steps_ = 0;  // steps since the last deal (or the shares' start)
+  std::uint64_t balance_deals_ = 0;
   std::vector<std::uint32_t> halo_end_;  // thread t scatters into [rows_[t+1], halo_end_[t])
   std::vector<ThreadScratch> scratch_;
   // Per thread t and body k, [t * bodies + k]: the thread's particles in the body's reach this

@@ -92,6 +92,10 @@ std::optional<ParameterError> validate(const SimulationOptions& o) {
   if (o.threads < 1) {
     return ParameterError{{"threads"}, "threads = " + std::to_string(o.threads) + ": must be at least 1"};
   }
+  if (o.balance_interval < 1) {
+    return ParameterError{{"balance_interval"},
+                          "balance_interval = " + std::to_string(o.balance_interval) + ": must be at least 1 step"};
+  }
   if (o.time_step_safety >= 1) {
     return ParameterError{{"time_step_safety"},
                           "time_step_safety = " + num(o.time_step_safety) + ": must be below 1 (1 is the stability limit)"};

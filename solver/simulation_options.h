@@ -92,6 +92,14 @@ struct HeatParameters {           // eq. (6)-(7)
 // are refused with it, and conduction is sub-stepped to its own explicit limit.
 enum class Integrator { kVelocityVerlet, kNewmark };
 
+// How the threads' rows are dealt out (solver/row_balance.h). kWork: equal shares of the work
+// model, so a run is bit-identical for a given thread count. kMeasured: every
+// balance_interval steps the shares move towards equal busy times as each thread measured
+// them (wall time less waits), so that neither the work the model does not count nor a core
+// the host slows holds the other threads back; results then vary from run to run at
+// round-off, and a resumed run is not bit-identical to an uninterrupted one.
+enum class RowBalance { kWork, kMeasured };
+
 struct NewmarkParameters {
   // time_step = 0 chooses step_factor times the explicit stable limit [1], > 0.
   double step_factor = 10.0;
@@ -132,6 +140,11 @@ struct SimulationOptions {
   Integrator integrator = Integrator::kVelocityVerlet;
   NewmarkParameters newmark;
   int threads = 1;  // OpenMP threads of the force loops (results depend on it only at round-off)
+  RowBalance row_balance = RowBalance::kWork;
+  // Steps between two deals of the measured balance: each costs two barriers and a pass over
+  // the rows' rods, and a window this long (about 30 ms on the paper cutting slice) times
+  // the threads well above the clock's resolution and the host's short stalls.
+  int balance_interval = 500;
   // The rods' forces go through a small ring per thread (solver/rod_pass.h, RodForceView)
   // once one slot per rod would take at least this many bytes, about where that buffer leaves
   // the L3 (measured: faster from 10^5 particles, slower below; docs/scaling.md). The same

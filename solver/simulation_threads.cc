@@ -1,11 +1,13 @@
 // The threads' share of a run: the contiguous block of rows each thread owns, the halo beyond it
 // that its contacts and rods scatter into, the rows whose rods reach a higher thread's and those
 // that gather late, and the folds of the threads' sums in thread order (which is what keeps a
-// run bit-identical for a given thread count). The meeting primitives are in thread_team.h.
+// run bit-identical for a given thread count, as long as the rows are dealt by the work model
+// and not by measurement: row_balance.h). The meeting primitives are in thread_team.h.
 #include <algorithm>
 #include <cstdint>
 #include <memory>
 
+#include "solver/row_balance.h"
 #include "solver/simulation.h"
 #include "solver/thread_team.h"
 
@@ -14,14 +16,20 @@ namespace demcal::solver {
 void Simulation::size_thread_scratch() {
   scratch_.assign(static_cast<std::size_t>(threads_), ThreadScratch{});
   ready_ = std::make_unique<ReadyFlag[]>(static_cast<std::size_t>(threads_));
+  // The measured balance starts from equal shares, and its first window from here.
+  row_shares_.clear();
+  if (options_.row_balance == RowBalance::kMeasured && threads_ > 1) {
+    row_shares_.assign(static_cast<std::size_t>(threads_), 1.0 / threads_);
+  }
+  balance_window_steps_ = 0;
   for (auto& s : scratch_) {
     for (auto* v : {&s.fx, &s.fy, &s.fz, &s.tx, &s.ty, &s.tz, &s.q}) v->assign(p_.size(), 0.0);
   }
 }
 
 void Simulation::partition_rows() {
-  // Equal shares of work per thread, as contiguous row blocks: a rod or a listed pair is one
-  // unit, and a particle's drift and kick (positions, velocities, spins, the rods' mirrors)
+  // Each thread's share of the work (equal ones, or the measured balance's: row_balance.h),
+  // as contiguous row blocks: a rod or a listed pair is one unit, and a particle's drift and kick (positions, velocities, spins, the rods' mirrors)
   // 1.5 more. Measured on the paper cutting slice (perf, one thread): 0.85 samples per
   // particle in drift and kick against 0.59 per rod in the rod kernel and its gather. Without
   // the particle term, the thread whose rows hold the chip and the cut surface (fewer rods per
@@ -31,15 +39,7 @@ void Simulation::partition_rows() {
   const auto work = [&](std::size_t i) {
     return static_cast<double>(rods_.row_start[i] + nl_.row_start[i]) + kParticleWork * static_cast<double>(i);
   };
-  const double total = work(n);
-  rows_.assign(static_cast<std::size_t>(threads_) + 1, 0);
-  std::size_t i = 0;
-  for (int t = 1; t < threads_; ++t) {
-    const double target = total * t / threads_;
-    while (i < n && work(i) < target) ++i;
-    rows_[static_cast<std::size_t>(t)] = static_cast<std::uint32_t>(i);
-  }
-  rows_[static_cast<std::size_t>(threads_)] = static_cast<std::uint32_t>(n);
+  split_rows(n, threads_, row_shares_, work, rows_);
   // The halos start clear: contact_pass clears only the range it scattered into.
   for (ThreadScratch& s : scratch_) {
     for (auto* v : {&s.fx, &s.fy, &s.fz, &s.tx, &s.ty, &s.tz, &s.q}) std::fill(v->begin(), v->end(), 0.0);
@@ -98,6 +98,15 @@ void Simulation::partition_rows() {
   }
 }
 
+void Simulation::deal_rows_by_measurement() {
+  std::vector<double> busy(scratch_.size());
+  for (std::size_t t = 0; t < scratch_.size(); ++t) busy[t] = scratch_[t].busy;
+  row_shares_ = balanced_shares(row_shares_, busy);
+  flush_heat_halos();  // before the rows move
+  partition_rows();
+  ++balance_deals_;
+}
+
 void Simulation::reduce_halo(int t) {
   // Thread t adds, in thread order, what the lower threads scattered into its rows.
   const std::uint32_t a = rows_[static_cast<std::size_t>(t)], b = rows_[static_cast<std::size_t>(t) + 1];
@@ -126,10 +135,10 @@ void Simulation::flush_heat_halos() {
   }
 }
 
-void Simulation::wait_for_drifts(int t) const {
+void Simulation::wait_for_drifts(int t) {
   const std::uint64_t drifts = ready_[static_cast<std::size_t>(t)].drifts.load(std::memory_order_relaxed);
   for (int u = 0; u < threads_; ++u) {
-    if (u != t) wait_for_count(ready_[static_cast<std::size_t>(u)].drifts, drifts);
+    if (u != t) wait_for_count(ready_[static_cast<std::size_t>(u)].drifts, drifts, &scratch_[static_cast<std::size_t>(t)].waited);
   }
 }
 

@@ -255,9 +255,20 @@ std::uint64_t Simulation::verlet_steps(std::uint64_t n, const StepWatch& watch) 
     fold_thread_sums(slot);
     if (prescribed) fold_external_power(slot);
   };
+  // The measured balance (row_balance.h): every thread counts the window's steps alike and
+  // times its own busy share of it (wall less waits, less the serial passes that every thread
+  // waits for at a barrier: the rebuilds and heat steps on thread 0, which fewer rows would not
+  // shorten).
+  const bool balancing = !row_shares_.empty();
+  const std::uint64_t deal_every = static_cast<std::uint64_t>(options_.balance_interval);
+  std::uint64_t window_after = balance_window_steps_;
   on_each_thread([&](int t) {
     const bool parallel = threads_ > 1;
     const std::size_t ts = static_cast<std::size_t>(t);
+    double& waited = scratch_[ts].waited;
+    waited = 0;
+    auto window_start = Clock::now();
+    std::uint64_t window = balance_window_steps_;
     double bound = displacement_bound_;
     bool requested = rebuild_requested_;
     bool kick_pending = false;  // the last step's second half kick, left to this step's drift
@@ -279,7 +290,9 @@ std::uint64_t Simulation::verlet_steps(std::uint64_t n, const StepWatch& watch) 
       }
       const double moved = std::sqrt(v2max) * dt_;
       // A quiet step is one that cannot rebuild: update_neighbors' own test, evaluated alike.
-      const bool quiet = !requested && !(bound + moved > half_skin);
+      // A deal of the measured balance takes the same path as a rebuild: the rows move there.
+      const bool deal = balancing && ++window >= deal_every;
+      const bool quiet = !requested && !(bound + moved > half_skin) && !deal;
       if (t == 0) {
         if (meshes) {  // the meshes only: the force passes do not read them
           move_bodies();
@@ -298,10 +311,17 @@ std::uint64_t Simulation::verlet_steps(std::uint64_t n, const StepWatch& watch) 
       if (quiet) {
         bound += moved;
       } else {
-        thread_barrier(parallel);
-        if (t == 0) update_neighbors(moved);
-        thread_barrier(parallel);
+        if (deal) scratch_[ts].busy += seconds_since(window_start) - waited;  // read by thread 0 next
+        thread_barrier(parallel, &waited);
+        if (t == 0) {
+          const auto serial0 = Clock::now();
+          update_neighbors(moved);
+          if (deal) deal_rows_by_measurement();
+          waited += seconds_since(serial0);
+        }
+        thread_barrier(parallel, &waited);
         bound = displacement_bound_, requested = rebuild_requested_;
+        if (deal) window = 0, window_start = Clock::now(), waited = 0, scratch_[ts].busy = 0;
       }
       if (t == 0) phases_.neighbor += seconds_since(t1);
       contact_pass(t, slot, rods);
@@ -312,18 +332,20 @@ std::uint64_t Simulation::verlet_steps(std::uint64_t n, const StepWatch& watch) 
         // this thread's velocities, which its kick overwrites. No thread waits for a higher one.
         ReadyFlag& ready = ready_[ts];
         const std::uint64_t contacts_done = ready.contacts.fetch_add(1, std::memory_order_release) + 1;
-        for (int u = 0; u < t; ++u) wait_for_count(ready_[static_cast<std::size_t>(u)].contacts, contacts_done);
+        for (int u = 0; u < t; ++u) wait_for_count(ready_[static_cast<std::size_t>(u)].contacts, contacts_done, &waited);
         reduce_halo(t);
         if (meshes) {  // the bodies moved (thread 0, before its contacts)
-          if (t > 0) wait_for_count(ready_[0].bodies_moved, ready_[ts].mesh_ready.load(std::memory_order_relaxed) + 1);
+          if (t > 0) {
+            wait_for_count(ready_[0].bodies_moved, ready_[ts].mesh_ready.load(std::memory_order_relaxed) + 1, &waited);
+          }
           find_mesh_candidates(t);
         }
       }
       if (beams) {  // every thread's rows, between the barriers that the bonds' two ends need
         const auto t_beams = Clock::now();
-        thread_barrier(parallel);
+        thread_barrier(parallel, &waited);
         beam_pass(t, slot, dt_);
-        thread_barrier(parallel);
+        thread_barrier(parallel, &waited);
         gather_beam_loads(t);
         if (t == 0) serial += seconds_since(t_beams);
       }
@@ -336,7 +358,7 @@ std::uint64_t Simulation::verlet_steps(std::uint64_t n, const StepWatch& watch) 
         const std::uint64_t pass = mesh_passes0 + k + 1;
         if (t == mesh_thread) {
           for (int u = 0; u < threads_; ++u) {
-            if (u != t) wait_for_count(ready_[static_cast<std::size_t>(u)].mesh_ready, ready);
+            if (u != t) wait_for_count(ready_[static_cast<std::size_t>(u)].mesh_ready, ready, &waited);
           }
           const auto t4 = Clock::now();
           mesh_pass(true);
@@ -348,7 +370,7 @@ std::uint64_t Simulation::verlet_steps(std::uint64_t n, const StepWatch& watch) 
           // bodies again (wait_for_drifts): so the bodies hold still while it reads them.
           if (watch.record != nullptr) (*watch.record)(step0 + k + 1, time_after);
         } else if (watch.observe == nullptr && has_mesh_candidates(t)) {  // with observe, its call's wait below covers the pass
-          wait_for_count(mesh_flag_.passes, pass);
+          wait_for_count(mesh_flag_.passes, pass, &waited);
         }
         if (t == 0) serial += seconds_since(t3);
       } else if (t == 0) {
@@ -359,7 +381,7 @@ std::uint64_t Simulation::verlet_steps(std::uint64_t n, const StepWatch& watch) 
       // region ends here.
       bool stop = false;
       if (watch.observe != nullptr || watch.stop_after != nullptr) {
-        wait_for_count(observer_flag_.calls, observed0 + k + 1);
+        wait_for_count(observer_flag_.calls, observed0 + k + 1, &waited);
         stop = observer_flag_.stop.load(std::memory_order_relaxed);
       }
       // The second half kick goes with the next step's drift (one pass over the rows instead
@@ -378,20 +400,26 @@ std::uint64_t Simulation::verlet_steps(std::uint64_t n, const StepWatch& watch) 
         fold_due = true;
       }
       if (heat_step) {
-        thread_barrier(parallel);
+        thread_barrier(parallel, &waited);
         if (t == 0) {
+          const auto serial0 = Clock::now();
           fold_step(slot), fold_due = false;
           flush_heat_halos();
           heat_passes();
+          waited += seconds_since(serial0);
         }
-        thread_barrier(parallel);
+        thread_barrier(parallel, &waited);
       }
       if (stop) {
         if (t == 0) done = k + 1;
         break;
       }
     }
+    // The window goes on into the next region; the time between regions is the caller's.
+    if (balancing) scratch_[ts].busy += seconds_since(window_start) - waited;
+    if (t == 0) window_after = window;
   });
+  balance_window_steps_ = window_after;
   if (fold_due) fold_step(static_cast<int>((step_ - 1) & 1));  // the last step's, once every thread has left
   flush_heat_halos();
   return done;

@@ -4,6 +4,7 @@
 // know nothing of the Simulation: the rows each thread owns, its halo and the folds of its
 // sums are in simulation_threads.cc, the time loop that meets by these in simulation_verlet.cc.
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <thread>
 
@@ -34,6 +35,23 @@ inline void wait_for_count(const std::atomic<std::uint64_t>& counter, std::uint6
       std::this_thread::yield();
     }
   }
+}
+
+// The same two, adding the seconds spent waiting to *waited: the part of a thread's wall time
+// that was not its own rows' work, which the measured row balance reads (row_balance.h). A
+// wait that finds its counter reached at once is not timed.
+inline void wait_for_count(const std::atomic<std::uint64_t>& counter, std::uint64_t target, double* waited) {
+  if (counter.load(std::memory_order_acquire) >= target) return;
+  const auto t0 = std::chrono::steady_clock::now();
+  wait_for_count(counter, target);
+  *waited += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+inline void thread_barrier(bool parallel, double* waited) {
+  if (!parallel) return;
+  const auto t0 = std::chrono::steady_clock::now();
+  thread_barrier(parallel);
+  *waited += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 // Runs f(t) for every t < threads, each on a thread of its own, and returns true; or, when

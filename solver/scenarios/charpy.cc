@@ -123,7 +123,7 @@ ScenarioResult CharpyScenario::run(const ParameterSet& given, const RunContext& 
   }
   const auto specimen_count = static_cast<std::uint32_t>(particles.size());
 
-  auto material = material_options(v, context.threads);
+  auto material = material_options(v, context.threads, context.row_balance);
   if (!material) return material.error();
   SimulationOptions options = material.value();
   options.packing_fraction = block.packing_fraction;

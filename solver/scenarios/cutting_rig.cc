@@ -153,7 +153,7 @@ ScenarioResult run_cutting_rig(const ParamValues& v, const RunContext& context, 
   const std::vector<double> x_start(particles.x.begin(), particles.x.end());
   const std::vector<double> z_start(particles.z.begin(), particles.z.end());
 
-  auto material = material_options(v, context.threads);
+  auto material = material_options(v, context.threads, context.row_balance);
   if (!material) return material.error();
   SimulationOptions options = material.value();
   options.packing_fraction = block.packing_fraction;

@@ -14,6 +14,7 @@
 #include "solver/parameter_error.h"
 #include "solver/result.h"
 #include "solver/scenarios/param_spec.h"
+#include "solver/simulation_options.h"
 
 namespace demcal::solver {
 
@@ -97,6 +98,9 @@ struct CheckpointSettings {
 // where to checkpoint.
 struct RunContext {
   int threads = 1;
+  // How the threads' rows are dealt out (SimulationOptions::row_balance): kMeasured follows
+  // the threads' measured busy times, at the price of bit-for-bit reproducibility.
+  RowBalance row_balance = RowBalance::kWork;
   std::function<void(double simulated_time, double end_time)> progress;  // may be empty
   const std::atomic<bool>* cancel = nullptr;  // when set and true, the run stops with kCancelled
   SnapshotSchedule snapshots;                 // default off

@@ -34,7 +34,7 @@ Result<ParameterSet, ScenarioError> complete(const Scenario& scenario, const Par
   return resolve_parameters(scenario, "", given);
 }
 
-Result<SimulationOptions, ScenarioError> material_options(const ParamValues& v, int threads) {
+Result<SimulationOptions, ScenarioError> material_options(const ParamValues& v, int threads, RowBalance balance) {
   SimulationOptions o;
   const auto set = [&](const char* name, double& field) {
     const double x = v.real(name);
@@ -62,6 +62,7 @@ Result<SimulationOptions, ScenarioError> material_options(const ParamValues& v, 
     set("newmark_step_factor", o.newmark.step_factor);
   }
   o.threads = std::max(threads, 1);
+  o.row_balance = balance;
   const double r_ref = v.real("max_strain_radius"), r = v.real("particle_radius");
   if (r_ref > 0 && r > 0) {  // absent (NaN) or 0: eq. (5) as it stands
     const double eps = scaled_rupture_strain(o.rods.rod_modulus, o.rods.yield_strain, o.rods.hardening_ratio,

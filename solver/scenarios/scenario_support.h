@@ -31,8 +31,10 @@ namespace demcal::solver {
 // Material, rods, contact, heat and time-step safety from the shared names; names the
 // scenario did not declare keep SimulationOptions' defaults. With max_strain_radius > 0 the
 // rods' rupture strain is max_strain scaled to particle_radius (rod_law.h); refused when the
-// scaled strain does not exceed yield_strain.
-[[nodiscard]] Result<SimulationOptions, ScenarioError> material_options(const ParamValues& v, int threads);
+// scaled strain does not exceed yield_strain. The threads and how their rows are dealt out
+// are the caller's (RunContext), not the study's: they change results at round-off only.
+[[nodiscard]] Result<SimulationOptions, ScenarioError> material_options(const ParamValues& v, int threads,
+                                                                        RowBalance balance = RowBalance::kWork);
 
 // An axis-aligned box of material [m] to fill with spheres.
 struct Box {

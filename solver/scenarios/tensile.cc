@@ -74,7 +74,7 @@ ScenarioResult TensileScenario::run(const ParameterSet& given, const RunContext&
   auto packed = pack_box(v, specimen_box(v));
   if (!packed) return packed.error();
   PackedBlock& block = packed.value();
-  auto material = material_options(v, context.threads);
+  auto material = material_options(v, context.threads, context.row_balance);
   if (!material) return material.error();
   SimulationOptions options = material.value();
   options.packing_fraction = block.packing_fraction;

@@ -1,0 +1,36 @@
+#include "solver/row_balance.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace demcal::solver {
+
+std::vector<double> balanced_shares(std::span<const double> shares, std::span<const double> busy) {
+  std::vector<double> next(shares.begin(), shares.end());
+  const std::size_t threads = shares.size();
+  if (threads < 2 || busy.size() != threads) return next;
+  double speeds = 0;
+  for (std::size_t t = 0; t < threads; ++t) {
+    if (!(busy[t] > 0) || !std::isfinite(busy[t]) || !(shares[t] > 0)) return next;
+    speeds += shares[t] / busy[t];
+  }
+  // Halfway to equal times.
+  for (std::size_t t = 0; t < threads; ++t) {
+    const double even = (shares[t] / busy[t]) / speeds;
+    next[t] = shares[t] + 0.5 * (even - shares[t]);
+  }
+  // The floor, taken from the others in proportion to what they hold above it (they hold at
+  // least what it takes: the floors sum to a quarter).
+  const double floor = 0.25 / static_cast<double>(threads);
+  double deficit = 0, above = 0;
+  for (const double s : next) (s < floor ? deficit : above) += s < floor ? floor - s : s - floor;
+  if (deficit > 0) {
+    for (double& s : next) s = s < floor ? floor : s - deficit * (s - floor) / above;
+  }
+  double sum = 0;  // one, but for what many deals' rounding would add up to
+  for (const double s : next) sum += s;
+  for (double& s : next) s /= sum;
+  return next;
+}
+
+}  // namespace demcal::solver
