@@ -17,6 +17,8 @@ struct PointJob {
   solver::ParameterSet parameters;  // complete: resolve_parameters has run
   double timeout_s = 0.0;           // wall-clock limit of the run; 0: none
   int threads = 1;                  // OpenMP threads the solver may use
+  // How those threads' rows are dealt out (solver::SimulationOptions::row_balance).
+  solver::RowBalance row_balance = solver::RowBalance::kWork;
   // Snapshots (issue 8): when on and snapshot_path is set, the run writes its frames to that
   // HDF5 file (snapshot_capture.h); the runner later adds the series to it.
   solver::SnapshotSchedule snapshots;

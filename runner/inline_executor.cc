@@ -11,6 +11,7 @@ void InlineExecutor::start(PointJob job) {
   const auto t0 = std::chrono::steady_clock::now();
   solver::RunContext context;
   context.threads = job.threads;
+  context.row_balance = job.row_balance;
   solver::CheckpointSettings checkpoint;
   if (!job.checkpoint_path.empty()) {
     checkpoint.path = job.checkpoint_path;

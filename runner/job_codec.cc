@@ -18,6 +18,7 @@ std::string encode_job(const PointJob& job) {
   w.put_string(job.scenario);
   w.put(job.timeout_s);
   w.put<std::int32_t>(job.threads);
+  w.put<std::uint8_t>(static_cast<std::uint8_t>(job.row_balance));
   // Where the worker puts its files (empty when rank 0 writes them) and its snapshot schedule.
   w.put_string(job.series_path);
   w.put<std::uint8_t>(job.sync_series ? 1 : 0);
@@ -49,15 +50,17 @@ std::optional<PointJob> decode_job(std::string_view in, std::string* error) {
   PointJob job;
   std::int32_t threads = 0;
   std::uint64_t count = 0;
-  std::uint8_t sync = 0, snapshot_kind = 0;
-  if (!r.get(job.point_id) || !r.get_string(job.scenario) || !r.get(job.timeout_s) || !r.get(threads) ||
+  std::uint8_t sync = 0, snapshot_kind = 0, balance = 0;
+  if (!r.get(job.point_id) || !r.get_string(job.scenario) || !r.get(job.timeout_s) || !r.get(threads) || !r.get(balance) ||
       !r.get_string(job.series_path) || !r.get(sync) || !r.get_string(job.checkpoint_path) ||
       !r.get(job.checkpoint_interval_s) || !r.get(snapshot_kind) || !r.get(job.snapshots.n) ||
       !r.get_string(job.snapshot_path) || !r.get(count)) {
     return fail("header");
   }
   if (snapshot_kind > static_cast<std::uint8_t>(solver::SnapshotSchedule::Kind::kFrames)) return fail("snapshot kind");
+  if (balance > static_cast<std::uint8_t>(solver::RowBalance::kMeasured)) return fail("row balance");
   job.threads = threads;
+  job.row_balance = static_cast<solver::RowBalance>(balance);
   job.sync_series = sync != 0;
   job.snapshots.kind = static_cast<solver::SnapshotSchedule::Kind>(snapshot_kind);
   // Each parameter takes at least a name length, a tag and 8 value bytes: a corrupt count

@@ -162,6 +162,7 @@ void QueueRun::start(const db::PointRow& row, const solver::ScenarioEntry& entry
   job.scenario = row.scenario;
   job.timeout_s = options_.timeout_s;
   job.threads = options_.threads_per_point;
+  job.row_balance = options_.row_balance;
   job.sync_series = options_.sync_series;
   job.checkpoint_interval_s = options_.checkpoint_interval_s;
   auto series_place = store_.series_path_for(row.study_id, row.id);

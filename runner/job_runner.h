@@ -23,6 +23,9 @@ struct RunOptions {
   double heartbeat_s = 10.0;    // how often running points' leases are renewed
   double idle_poll_s = 1.0;     // how often an idle runner looks for work (or for others' points)
   int threads_per_point = 1;
+  // kMeasured (--balance measured): a point's threads deal their rows by measured busy time;
+  // faster on several threads per point, reproducible to round-off rather than to the bit.
+  solver::RowBalance row_balance = solver::RowBalance::kWork;
   // A point running longer than this (wall time) checkpoints itself beside the database, and
   // a point taken over resumes from its last checkpoint (scenarios that can checkpoint).
   double checkpoint_interval_s = 300.0;

@@ -90,6 +90,7 @@ std::optional<DecodedFrame> read_frame(int fd, std::string& buffer) {
     const PointJob& job = *frame->job;
     solver::RunContext context;
     context.threads = job.threads;
+    context.row_balance = job.row_balance;
     auto last = SteadyClock::now() - std::chrono::seconds(1);
     context.progress = [&](double t, double end) {
       if (seconds_since(last) < 0.25) return;  // a few reports a second are enough for a terminal

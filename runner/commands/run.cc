@@ -28,6 +28,7 @@ struct RunCommandOptions {
   double mpi_timeout_s = 60.0;
   double checkpoint_interval_s = 300.0;
   bool sync_series = false;
+  std::string balance = "work";  // how a point's threads deal their rows: work | measured
 };
 
 void print_summary(const RunCommandOptions& o, const RunSummary& summary) {
@@ -59,6 +60,7 @@ int run_queue_command(const RunCommandOptions& o, bool keep_waiting,
   options.timeout_s = o.timeout_s;
   options.checkpoint_interval_s = o.checkpoint_interval_s;
   options.sync_series = o.sync_series;
+  options.row_balance = o.balance == "measured" ? solver::RowBalance::kMeasured : solver::RowBalance::kWork;
   options.progress_bar = ::isatty(STDERR_FILENO) != 0;
   if (o.study > 0) {
     if (auto s = store->study(o.study); !s) {
@@ -120,6 +122,11 @@ std::shared_ptr<RunCommandOptions> add_run_options(CLI::App& sub) {
   sub.add_option("--threads", o->threads,
                  "solver threads per point (default: 1 while points outnumber cores, else the cores shared "
                  "among the points; jobs x threads never exceeds the cores)");
+  sub.add_option("--balance", o->balance,
+                 "how a point's threads share its particles: 'work' (default: by the work model, results "
+                 "bit-identical run to run) or 'measured' (by each thread's measured busy time: faster with "
+                 "several threads per point, results reproducible to round-off only)")
+      ->check(CLI::IsMember({"work", "measured"}));
   sub.add_flag("--mpi", o->mpi, "run under mpirun/srun: rank 0 keeps the database, the other ranks run points");
   sub.add_option("--mpi-timeout", o->mpi_timeout_s,
                  "with --mpi: seconds of silence after which a worker rank is taken as lost (default 60)");

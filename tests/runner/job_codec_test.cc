@@ -17,6 +17,7 @@ PointJob sample() {
   job.scenario = "charpy";
   job.timeout_s = 3600.5;
   job.threads = 4;
+  job.row_balance = solver::RowBalance::kMeasured;
   job.series_path = "/results/study-1/point-7.h5";
   job.sync_series = true;
   job.checkpoint_path = "/results/study-1/point-7.ckpt";
@@ -41,6 +42,7 @@ TEST(JobCodec, RoundTripKeepsEveryBit) {
   EXPECT_EQ(back->scenario, job.scenario);
   EXPECT_EQ(back->timeout_s, job.timeout_s);
   EXPECT_EQ(back->threads, job.threads);
+  EXPECT_EQ(back->row_balance, job.row_balance);
   EXPECT_EQ(back->series_path, job.series_path);
   EXPECT_EQ(back->sync_series, job.sync_series);
   EXPECT_EQ(back->checkpoint_path, job.checkpoint_path);
@@ -72,6 +74,21 @@ TEST(JobCodec, TruncatedOrPaddedMessagesAreRefused) {
   std::string error;
   EXPECT_FALSE(decode_job(bytes + "x", &error));
   EXPECT_NE(error.find("trailing bytes"), std::string::npos) << error;
+}
+
+TEST(JobCodec, AnUnknownRowBalanceIsRefused) {
+  PointJob work = sample();
+  work.row_balance = solver::RowBalance::kWork;
+  const std::string measured = encode_job(sample());
+  std::string bytes = encode_job(work);
+  ASSERT_EQ(bytes.size(), measured.size());
+  std::size_t at = 0;  // the one byte in which the two differ: the balance's
+  while (at < bytes.size() && bytes[at] == measured[at]) ++at;
+  ASSERT_LT(at, bytes.size());
+  bytes[at] = 7;
+  std::string error;
+  EXPECT_FALSE(decode_job(bytes, &error));
+  EXPECT_NE(error.find("row balance"), std::string::npos) << error;
 }
 
 TEST(JobCodec, AHugeParameterCountCannotAskForMemory) {
