@@ -5,6 +5,7 @@
 // broken, energy within 1 % of its start).
 //
 //   bonded_block [--threads 1,2] [--steps 12000] [--lean] [--beam] [--sizes N,N,...]
+//                [--balance work|measured]
 //   --lean also times the run with plasticity, heat and the energy checks switched off.
 //   --sizes runs the same problem scaled to about N particles each (the box's three sides by
 //   (N / 15,876)^(1/3), spheres, impactor and time step unchanged), for the cost per
@@ -12,6 +13,8 @@
 //   steps per size are 2e8 / N (at least 200, at most --steps), so that each run takes seconds.
 //   --beam joins the spheres by beam bonds (bond_model = beam, solver/beam_bonds.h) instead of
 //   rods: the same problem with the beam pass (its two halves on every thread) in every step.
+//   --balance deals the threads' rows by the work model (default) or by their measured busy
+//   times (SimulationOptions::row_balance); the run then prints the threads' final shares.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -36,7 +39,7 @@ struct Timing {  // one run_once: its step rate, and whether the run passed the 
 };
 
 // scale: the box's sides over the benchmark's (1: the benchmark problem itself).
-Timing run_once(int threads, std::uint64_t steps, bool lean, bool beam, double scale = 1.0) {
+Timing run_once(int threads, std::uint64_t steps, bool lean, bool beam, RowBalance balance, double scale = 1.0) {
   Particles p;
   FccBlock block;
   block.size_x *= scale, block.size_y *= scale, block.size_z *= scale;
@@ -55,6 +58,7 @@ Timing run_once(int threads, std::uint64_t steps, bool lean, bool beam, double s
   o.contact.poisson_ratio = 0.3;
   o.heat.enabled = !lean;
   o.threads = threads;
+  o.row_balance = balance;
   const double r = 0.4e-3;
   const double m = 2700 * 4.0 / 3.0 * std::numbers::pi * r * r * r;
   const double k = 5.31e10 * std::numbers::pi * r * r / (2 * r);
@@ -106,6 +110,11 @@ Timing run_once(int threads, std::uint64_t steps, bool lean, bool beam, double s
               static_cast<unsigned long long>(rep.neighbor_builds), std::string(to_string(rep.reason)).c_str());
   std::printf("memory: %.1f bytes per particle, %.1f bytes per rod; rod kernel %s\n", sim->bytes_per_particle(),
               sim->bytes_per_rod(), rod_kernel_name());
+  if (!sim->row_shares().empty()) {
+    std::printf("measured balance: %llu deals, shares", static_cast<unsigned long long>(sim->row_balance_deals()));
+    for (const double share : sim->row_shares()) std::printf(" %.3f", share);
+    std::printf("\n");
+  }
   if (scale != 1.0) {
     std::printf("size %zu particles, %zu rods: %.2f ns per particle-step, %.1f bytes per particle with its rods\n", n,
                 sim->rods().size(), 1e9 / rate,
@@ -125,6 +134,7 @@ int main(int argc, char** argv) {
   std::vector<int> threads{1, 2};
   std::uint64_t steps = 12000;
   bool lean = false, beam = false;
+  RowBalance balance = RowBalance::kWork;
   std::vector<double> sizes;
   for (int a = 1; a < argc; ++a) {
     if (std::strcmp(argv[a], "--threads") == 0 && a + 1 < argc) {
@@ -141,6 +151,9 @@ int main(int argc, char** argv) {
       lean = true;
     } else if (std::strcmp(argv[a], "--beam") == 0) {
       beam = true;
+    } else if (std::strcmp(argv[a], "--balance") == 0 && a + 1 < argc &&
+               (std::strcmp(argv[a + 1], "work") == 0 || std::strcmp(argv[a + 1], "measured") == 0)) {
+      balance = std::strcmp(argv[++a], "measured") == 0 ? RowBalance::kMeasured : RowBalance::kWork;
     } else if (std::strcmp(argv[a], "--sizes") == 0 && a + 1 < argc) {
       std::string list = argv[++a];
       for (std::size_t pos = 0; pos <= list.size();) {
@@ -149,7 +162,9 @@ int main(int argc, char** argv) {
         pos = comma + 1;
       }
     } else {
-      std::fprintf(stderr, "usage: bonded_block [--threads 1,2] [--steps 12000] [--lean] [--beam] [--sizes N,N,...]\n");
+      std::fprintf(stderr,
+                   "usage: bonded_block [--threads 1,2] [--steps 12000] [--lean] [--beam] [--sizes N,N,...] "
+                   "[--balance work|measured]\n");
       return 2;
     }
   }
@@ -161,17 +176,17 @@ int main(int argc, char** argv) {
         return 2;
       }
       const auto size_steps = static_cast<std::uint64_t>(std::clamp(2e8 / size, 200.0, static_cast<double>(steps)));
-      for (int t : threads) ok = run_once(t, size_steps, false, beam, std::cbrt(size / 15876.0)).same_problem && ok;
+      for (int t : threads) ok = run_once(t, size_steps, false, beam, balance, std::cbrt(size / 15876.0)).same_problem && ok;
     }
     return ok ? 0 : 1;
   }
   bool ok = true;
   std::vector<double> rates;
   for (int t : threads) {
-    const Timing r = run_once(t, steps, false, beam);
+    const Timing r = run_once(t, steps, false, beam, balance);
     ok = ok && r.same_problem;
     rates.push_back(r.rate);
-    if (lean) run_once(t, steps, true, beam);
+    if (lean) run_once(t, steps, true, beam, balance);
   }
   if (rates.size() > 1) std::printf("speed-up %d vs %d threads: %.2f\n", threads.back(), threads.front(), rates.back() / rates.front());
   return ok ? 0 : 1;

@@ -1,6 +1,8 @@
 // Wall time and particle count of each scenario preset (issue 4, "Speed"). Prints one line per
-// run; asserts nothing. Usage: scenario_presets [--only NAME] [--threads N] [--series DIR]
-// [--digits D] [name=value ...] [preset ...] (default preset: quick); name=value overrides a
+// run; asserts nothing. Usage: scenario_presets [--only NAME] [--threads N] [--balance work|measured]
+// [--series DIR] [--digits D] [name=value ...] [preset ...] (default preset: quick); --balance
+// deals the threads' rows by the work model (the default) or by their measured busy times
+// (SimulationOptions::row_balance); name=value overrides a
 // parameter of the preset (a number, or a choice such as packing=inflated); --digits prints the
 // scalar results with D significant digits (default 6; 17 compares two builds bit for bit). The
 // paper presets run for minutes each (docs/validation.md, "Scenarios", has the measured figures).
@@ -17,6 +19,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> presets;
   std::string only, series_dir;
   int threads = 1, digits = 6;
+  RowBalance balance = RowBalance::kWork;
   ParameterSet given;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
@@ -26,6 +29,13 @@ int main(int argc, char** argv) {
       series_dir = argv[++i];
     } else if (arg == "--threads" && i + 1 < argc) {
       threads = std::atoi(argv[++i]);
+    } else if (arg == "--balance" && i + 1 < argc) {
+      const std::string how = argv[++i];
+      if (how != "work" && how != "measured") {
+        std::fprintf(stderr, "scenario_presets: --balance %s: must be work or measured\n", how.c_str());
+        return 2;
+      }
+      balance = how == "measured" ? RowBalance::kMeasured : RowBalance::kWork;
     } else if (arg == "--digits" && i + 1 < argc) {
       digits = std::atoi(argv[++i]);
     } else if (const auto eq = arg.find('='); eq != std::string::npos) {
@@ -58,6 +68,7 @@ int main(int argc, char** argv) {
       const ScenarioResult result = scenario->run(resolved.value(), [&] {
         RunContext context;
         context.threads = threads;
+        context.row_balance = balance;
         return context;
       }());
       if (!result.ok()) {

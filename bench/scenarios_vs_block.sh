@@ -12,7 +12,9 @@
 #
 # BUILDS: label=dir pairs, each dir holding scenario_presets and bonded_block (default
 #   "main=build/release/bench"); give two to compare a change with its baseline side by side,
-#   e.g. BUILDS="before=/tmp/base after=build/release/bench".
+#   e.g. BUILDS="before=/tmp/base after=build/release/bench". A dir may end in :measured, so
+#   that its runs deal the threads' rows by measured busy time (--balance measured), e.g.
+#   BUILDS="work=build/release/bench measured=build/release/bench:measured".
 # CHARPY_END (0.0006 s: the whole impact, to fracture at about 0.31 ms) and CUTTING_END
 #   (0.0003 s: the tool's first 0.5 mm at 100 m/min) are the scenarios' end_time.
 # BLOCK_STEPS (12000) the block's steps.
@@ -23,21 +25,26 @@ builds=${BUILDS:-main=$root/build/release/bench}
 charpy_end=${CHARPY_END:-0.0006}
 cutting_end=${CUTTING_END:-0.0003}
 block_steps=${BLOCK_STEPS:-12000}
+dir_of() { local d=${1#*=}; echo "${d%:measured}"; }
+balance_of() { case $1 in *:measured) echo measured ;; *) echo work ;; esac; }
 for b in $builds; do
-  d=${b#*=}
+  d=$(dir_of "$b")
   for exe in scenario_presets bonded_block; do
     [ -x "$d/$exe" ] || { echo "no $d/$exe: build the project first (scripts/build.sh)" >&2; exit 1; }
   done
 done
 out=$(mktemp -d "${TMPDIR:-/tmp}/scenarios-vs-block.XXXXXX")
 
-block() {  # block DIR THREADS [cpu]: the block's particle-steps per second
+block() {  # block DIR THREADS BALANCE [cpu]: the block's particle-steps per second
   local cmd=("$1/bonded_block" --threads "$2" --steps "$block_steps")
-  [ $# -gt 2 ] && cmd=(taskset -c "$3" "${cmd[@]}")
+  [ "$3" = measured ] && cmd+=(--balance measured)  # so that builds before the option still run
+  [ $# -gt 3 ] && cmd=(taskset -c "$4" "${cmd[@]}")
   "${cmd[@]}" | sed -n 's/^particle-steps\/s: //p' | head -n 1
 }
-scenario() {  # scenario DIR THREADS NAME END LOG: spheres x steps / wall of the paper preset
-  "$1/scenario_presets" --only "$3" --threads "$2" "end_time=$4" paper > "$5" 2>&1 || {
+scenario() {  # scenario DIR THREADS NAME END LOG BALANCE: spheres x steps / wall of the paper preset
+  local balance=()
+  [ "$6" = measured ] && balance=(--balance measured)
+  "$1/scenario_presets" --only "$3" --threads "$2" "${balance[@]}" "end_time=$4" paper > "$5" 2>&1 || {
     echo "scenario_presets --only $3 failed: $5" >&2
     echo nan
     return
@@ -51,18 +58,18 @@ printf "%-5s %-8s %-11s %-11s %-11s %-11s %-11s %-11s %-11s %-9s %-9s %-9s %-9s 
 for k in $(seq 1 "$rounds"); do
   first=1
   for b in $builds; do
-    label=${b%%=*} d=${b#*=}
-    b1=$(block "$d" 1)
+    label=${b%%=*} d=$(dir_of "$b") bal=$(balance_of "$b")
+    b1=$(block "$d" 1 "$bal")
     log="$out/round$k-$label"  # each run's output (results, energy error) is kept
-    c1=$(scenario "$d" 1 charpy "$charpy_end" "$log-charpy-1.txt")
-    u1=$(scenario "$d" 1 cutting "$cutting_end" "$log-cutting-1.txt")
-    b2=$(block "$d" 2)
-    c2=$(scenario "$d" 2 charpy "$charpy_end" "$log-charpy-2.txt")
-    u2=$(scenario "$d" 2 cutting "$cutting_end" "$log-cutting-2.txt")
+    c1=$(scenario "$d" 1 charpy "$charpy_end" "$log-charpy-1.txt" "$bal")
+    u1=$(scenario "$d" 1 cutting "$cutting_end" "$log-cutting-1.txt" "$bal")
+    b2=$(block "$d" 2 "$bal")
+    c2=$(scenario "$d" 2 charpy "$charpy_end" "$log-charpy-2.txt" "$bal")
+    u2=$(scenario "$d" 2 cutting "$cutting_end" "$log-cutting-2.txt" "$bal")
     copies=nan
     if [ "$first" = 1 ]; then  # once a round: the two cores' capacity in this window
-      block "$d" 1 0 > "$out/copy0" &
-      block "$d" 1 1 > "$out/copy1"
+      block "$d" 1 "$bal" 0 > "$out/copy0" &
+      block "$d" 1 "$bal" 1 > "$out/copy1"
       wait
       copies=$(awk '{s += $1} END {printf "%.4e", s}' "$out/copy0" "$out/copy1")
       first=0
