@@ -5,6 +5,12 @@
 
 namespace demcal::solver {
 
+double busy_seconds(double wall, double cpu, double waited) {
+  if (!(wall > 0)) return 0;
+  const double on_core = std::clamp(cpu, 0.0, wall);  // two clocks: the CPU one may read a little over
+  return on_core * (1 - std::clamp(waited, 0.0, wall) / wall);
+}
+
 std::vector<double> balanced_shares(std::span<const double> shares, std::span<const double> busy) {
   std::vector<double> next(shares.begin(), shares.end());
   const std::size_t threads = shares.size();

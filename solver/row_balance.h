@@ -15,6 +15,17 @@
 
 namespace demcal::solver {
 
+// A thread's busy seconds in a window of `wall` seconds in which it ran `cpu` seconds on a
+// core (its thread CPU clock) and spent `waited` seconds (wall) at barriers and flags: its CPU
+// time less the waits' share of it, cpu (1 - waited / wall), taking the time it was off its
+// core as spread evenly over work and waits. Without it a thread that the host or another
+// process takes off its core for milliseconds at a time (far longer than a step) reads as a
+// slow one, and fewer rows do not help such a thread: the threads meet every step, so both
+// progress only while it runs, and the other then has more rows to do (measured at stop 28,
+// docs/scaling.md: 0.62 of fixed rows on the block). A thread that is on its core throughout
+// gets wall - waited. 0 for an empty window.
+[[nodiscard]] double busy_seconds(double wall, double cpu, double waited);
+
 // The shares after a window in which thread t, holding shares[t] of the work, was busy busy[t]
 // seconds: halfway from the present shares to those that would have made every thread's busy
 // time equal (share / busy is a thread's speed in shares per second; equal times need shares

@@ -230,8 +230,10 @@ class Simulation {
     bool halo_dirty = false;       // the last contact pass wrote forces into the halo
     bool heat_halo_dirty = false;  // q holds heat that flush_heat_halos has not moved yet
     // The measured balance's window (row_balance.h): the seconds this thread waited in the
-    // present region, and its busy seconds (wall less waits) in the window's earlier regions.
+    // present region, its wall, CPU and waiting seconds in the window's earlier regions, and
+    // its busy seconds at the window's end (busy_seconds), for thread 0 to deal by.
     double waited = 0;
+    double window_wall = 0, window_cpu = 0, window_waited = 0;
     double busy = 0;
   };
 

@@ -12,6 +12,7 @@
 
 #include "solver/simulation.h"
 #include "solver/parameter_error.h"
+#include "solver/row_balance.h"
 #include "solver/thread_team.h"
 
 namespace demcal::solver {
@@ -256,18 +257,24 @@ std::uint64_t Simulation::verlet_steps(std::uint64_t n, const StepWatch& watch) 
     if (prescribed) fold_external_power(slot);
   };
   // The measured balance (row_balance.h): every thread counts the window's steps alike and
-  // times its own busy share of it (wall less waits, less the serial passes that every thread
-  // waits for at a barrier: the rebuilds and heat steps on thread 0, which fewer rows would not
-  // shorten).
+  // times its own busy share of it (its CPU time less its waits' share, busy_seconds; the
+  // serial passes that every thread waits for at a barrier, the rebuilds and heat steps on
+  // thread 0, count as waits, as fewer rows would not shorten them).
   const bool balancing = !row_shares_.empty();
   const std::uint64_t deal_every = static_cast<std::uint64_t>(options_.balance_interval);
   std::uint64_t window_after = balance_window_steps_;
   on_each_thread([&](int t) {
     const bool parallel = threads_ > 1;
     const std::size_t ts = static_cast<std::size_t>(t);
-    double& waited = scratch_[ts].waited;
+    ThreadScratch& own = scratch_[ts];
+    double& waited = own.waited;
     waited = 0;
-    auto window_start = Clock::now();
+    auto wall0 = Clock::now();  // where this region's part of the window began
+    double cpu0 = balancing ? thread_cpu_seconds() : 0.0;
+    const auto close_segment = [&] {  // this region's part of the window, into its sums
+      own.window_wall += seconds_since(wall0), own.window_cpu += thread_cpu_seconds() - cpu0;
+      own.window_waited += waited;
+    };
     std::uint64_t window = balance_window_steps_;
     double bound = displacement_bound_;
     bool requested = rebuild_requested_;
@@ -311,7 +318,10 @@ std::uint64_t Simulation::verlet_steps(std::uint64_t n, const StepWatch& watch) 
       if (quiet) {
         bound += moved;
       } else {
-        if (deal) scratch_[ts].busy += seconds_since(window_start) - waited;  // read by thread 0 next
+        if (deal) {  // read by thread 0 next
+          close_segment();
+          own.busy = busy_seconds(own.window_wall, own.window_cpu, own.window_waited);
+        }
         thread_barrier(parallel, &waited);
         if (t == 0) {
           const auto serial0 = Clock::now();
@@ -321,7 +331,10 @@ std::uint64_t Simulation::verlet_steps(std::uint64_t n, const StepWatch& watch) 
         }
         thread_barrier(parallel, &waited);
         bound = displacement_bound_, requested = rebuild_requested_;
-        if (deal) window = 0, window_start = Clock::now(), waited = 0, scratch_[ts].busy = 0;
+        if (deal) {
+          window = 0, waited = 0, wall0 = Clock::now(), cpu0 = thread_cpu_seconds();
+          own.window_wall = own.window_cpu = own.window_waited = 0;
+        }
       }
       if (t == 0) phases_.neighbor += seconds_since(t1);
       contact_pass(t, slot, rods);
@@ -416,7 +429,7 @@ std::uint64_t Simulation::verlet_steps(std::uint64_t n, const StepWatch& watch) 
       }
     }
     // The window goes on into the next region; the time between regions is the caller's.
-    if (balancing) scratch_[ts].busy += seconds_since(window_start) - waited;
+    if (balancing) close_segment();
     if (t == 0) window_after = window;
   });
   balance_window_steps_ = window_after;

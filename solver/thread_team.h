@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cstdint>
 #include <thread>
+#include <ctime>
 
 #ifdef DEMCAL_HAVE_OPENMP
 #include <omp.h>
@@ -52,6 +53,14 @@ inline void thread_barrier(bool parallel, double* waited) {
   const auto t0 = std::chrono::steady_clock::now();
   thread_barrier(parallel);
   *waited += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// The calling thread's CPU time [s]: the time it ran on a core, not the time it was
+// descheduled (a system call: read once per parallel region and per balance window).
+inline double thread_cpu_seconds() {
+  timespec ts{};
+  if (clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts) != 0) return 0;
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
 // Runs f(t) for every t < threads, each on a thread of its own, and returns true; or, when

@@ -69,6 +69,25 @@ TEST(RowShares, AStalledThreadKeepsAQuarterOfAnEqualShare) {
   EXPECT_NEAR(shares[0], 0.875, 1e-12);
 }
 
+TEST(BusyTime, AThreadOnItsCoreThroughoutIsBusyItsWallTimeLessItsWaits) {
+  EXPECT_DOUBLE_EQ(busy_seconds(2.0, 2.0, 0.5), 1.5);
+  EXPECT_DOUBLE_EQ(busy_seconds(2.0, 2.0 + 1e-7, 0.5), 1.5);  // the CPU clock a little ahead
+  EXPECT_EQ(busy_seconds(0.0, 0.0, 0.0), 0.0);
+}
+
+TEST(BusyTime, AThreadOffItsCoreHalfTheWindowIsNotTakenForASlowOne) {
+  // Two threads in lockstep; thread 1 is taken off its core for long stretches, half of the
+  // window. Thread 0 runs throughout, working while thread 1 runs and waiting (spinning) while
+  // it is away; thread 1 works whenever it runs. Their work is the same, and so must be their
+  // busy times and shares, else the deal would give the present thread more rows to do in the
+  // stretches where both run (stop 28, docs/scaling.md).
+  const double wall = 1.0;
+  const double busy0 = busy_seconds(wall, 1.0, 0.5), busy1 = busy_seconds(wall, 0.5, 0.0);
+  EXPECT_DOUBLE_EQ(busy0, busy1);
+  const std::vector<double> next = balanced_shares(std::vector<double>{0.5, 0.5}, std::vector<double>{busy0, busy1});
+  EXPECT_NEAR(next[0], 0.5, 1e-15);
+}
+
 TEST(RowSplit, SharesSplitTheWorkAndNoSharesSplitItEvenly) {
   const auto work = [](std::size_t i) { return 3.0 * static_cast<double>(i); };  // 3 units a row
   std::vector<std::uint32_t> rows;
