@@ -144,7 +144,10 @@ TEST(MeasuredRowBalance, DealsEveryIntervalAcrossRegionsAndAgreesWithOneThreadTo
 
 TEST(MeasuredRowBalance, AThreadCarryingWorkTheModelDoesNotCountGetsFewerRows) {
   // A block at rest on two threads; the recorder, which runs on thread 0 (no meshes) and which
-  // no thread waits for, spins 40 us a step: several times a thread's share of a step here.
+  // no thread waits for, spins four two-thread steps' time a step: more than a whole
+  // one-thread step, so equal busy times would need thread 0 to hold less than nothing, and it
+  // must end at the floor. The spin is scaled to the measured step so that it holds under a
+  // sanitizer or a loaded machine as well.
   const double r = 0.4e-3, a = fcc_lattice_constant(r);
   Particles p;
   add_fcc_block(p, {.radius = r, .size_x = 6 * a, .size_y = 6 * a, .size_z = 6 * a});
@@ -156,17 +159,21 @@ TEST(MeasuredRowBalance, AThreadCarryingWorkTheModelDoesNotCountGetsFewerRows) {
   ASSERT_TRUE(created.ok()) << created.error().message();
   auto sim = std::move(created).value();
   const std::uint32_t even_split = sim->thread_rows()[1];
-  const auto spin = [](std::uint64_t, double) {
-    const auto t0 = std::chrono::steady_clock::now();
-    while (std::chrono::steady_clock::now() - t0 < std::chrono::microseconds(40)) {
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  sim->advance(200);
+  const auto spin_time = 4 * (Clock::now() - t0) / 200;
+  const auto spin = [&](std::uint64_t, double) {
+    const auto s0 = Clock::now();
+    while (Clock::now() - s0 < spin_time) {
     }
   };
   EXPECT_EQ(sim->advance(2000, spin, Simulation::StepStopTest{}), 2000u);
-  EXPECT_EQ(sim->row_balance_deals(), 20u);
+  EXPECT_EQ(sim->row_balance_deals(), 22u);
   std::printf("[ figure ] thread 0's share %.3f, first row of thread 1 %u (equal shares: %u)\n",
               sim->row_shares()[0], sim->thread_rows()[1], even_split);
-  EXPECT_LT(sim->row_shares()[0], 0.35);
-  EXPECT_LT(sim->thread_rows()[1], even_split);
+  EXPECT_NEAR(sim->row_shares()[0], 0.125, 0.02);
+  EXPECT_LT(sim->thread_rows()[1], even_split / 2);
 }
 
 }  // namespace
