@@ -2,9 +2,12 @@
 // Runs the built demcal binary (DEMCAL_BINARY, set by tests/CMakeLists.txt) and captures
 // its exit status and its stdout+stderr, for tests that pin what a user sees.
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -35,5 +38,32 @@ inline nlohmann::json last_json_line(const std::string& text) {
   while (!t.empty() && t.back() == '\n') t.pop_back();
   return nlohmann::json::parse(t.substr(t.rfind('\n') + 1));
 }
+
+// A fresh folder under the temp directory, named for the test and the process, removed again
+// when the test is done; one_point_study() writes a study of one quick tensile point into it.
+class ScratchFolder {
+ public:
+  explicit ScratchFolder(const std::string& name)
+      : path_(std::filesystem::temp_directory_path() / (name + "_" + std::to_string(::getpid()))) {
+    std::filesystem::remove_all(path_);
+    std::filesystem::create_directories(path_);
+  }
+  ScratchFolder(const ScratchFolder&) = delete;
+  ScratchFolder& operator=(const ScratchFolder&) = delete;
+  ~ScratchFolder() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  [[nodiscard]] std::string file(const std::string& name) const { return (path_ / name).string(); }
+  [[nodiscard]] std::string one_point_study() const {
+    const std::string study = file("one.json");
+    std::ofstream(study) << R"({ "name": "one", "scenario": "tensile", "preset": "quick",
+    "parameters": { "workpiece_length": "6 mm" } })";
+    return study;
+  }
+
+ private:
+  std::filesystem::path path_;
+};
 
 }  // namespace demcal::testing

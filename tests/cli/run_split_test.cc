@@ -1,10 +1,7 @@
 // `demcal run` never oversubscribes (issue 7): --jobs x --threads above the cores it may use is
 // lowered, and says so. taskset gives the run one core whatever the machine has.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
-#include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "cli/cli_test_support.h"
@@ -12,18 +9,13 @@
 namespace demcal {
 namespace {
 
-namespace fs = std::filesystem;
 using testing::run_demcal;
 
 TEST(RunSplit, AnOversubscribingRequestIsLoweredToTheCoresAvailable) {
   if (std::system("command -v taskset > /dev/null 2>&1") != 0) GTEST_SKIP() << "no taskset";
-  const fs::path dir = fs::temp_directory_path() / ("demcal_split_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  const std::string db = (dir / "split.db").string(), study = (dir / "one.json").string();
-  std::ofstream(study) << R"({ "name": "one", "scenario": "tensile", "preset": "quick",
-    "parameters": { "workpiece_length": "6 mm" } })";
-  ASSERT_EQ(run_demcal("submit " + study + " --db " + db).exit_status, 0);
+  const testing::ScratchFolder dir("demcal_split");
+  const std::string db = dir.file("split.db");
+  ASSERT_EQ(run_demcal("submit " + dir.one_point_study() + " --db " + db).exit_status, 0);
   // run_demcal prefixes the binary; taskset needs to come first, so build the line by hand.
   const std::string line = "taskset -c 0 " + std::string(DEMCAL_BINARY) + " run --jobs 2 --threads 2 --format json --db " +
                            db + " 2>&1";
@@ -38,7 +30,6 @@ TEST(RunSplit, AnOversubscribingRequestIsLoweredToTheCoresAvailable) {
             std::string::npos)
       << output;
   EXPECT_NE(output.find("\"done\":1"), std::string::npos) << output;
-  fs::remove_all(dir);
 }
 
 TEST(RunSplit, NegativeJobsAreAUsageError) {
