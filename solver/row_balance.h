@@ -3,8 +3,8 @@
 // (simulation_threads.cc); the blocks split the run's work model (a rod or listed pair one
 // unit, a particle's drift and kick 1.5) by each thread's share of it. With equal shares a run
 // is bit-identical for a given thread count. The measured balance moves the shares towards
-// equal busy times, from what each thread measured over a window of steps (its wall time less
-// its waits), so that the thread whose rows hold what the model does not count (a chip's
+// equal busy times, from what each thread measured over a window of steps (busy_seconds), so
+// that the thread whose rows hold what the model does not count (a chip's
 // contacts, the mesh pass, lines shared with the other core) or whose core the host slows gets
 // fewer rows. Results then depend on the timing, at round-off: the partition decides the order
 // of a few sums (halos, the threads' energy terms).
@@ -26,15 +26,15 @@ namespace demcal::solver {
 // gets wall - waited. 0 for an empty window.
 [[nodiscard]] double busy_seconds(double wall, double cpu, double waited);
 
-// The shares after a window in which thread t, holding shares[t] of the work, was busy busy[t]
-// seconds: halfway from the present shares to those that would have made every thread's busy
+// The shares, in place, after a window in which thread t, holding shares[t] of the work, was
+// busy busy[t] seconds: halfway from the present shares to those that would have made every thread's busy
 // time equal (share / busy is a thread's speed in shares per second; equal times need shares
 // proportional to the speeds). Halfway, because a share is measured on the rows a thread held
 // and the rows it gets next may cost more or less per unit: a full step can swing, half a step
 // converges geometrically where the cost per unit is smooth. No thread falls below a quarter of
 // an equal share (a thread stalled by the host in one window must not lose its rows for
 // good). Unchanged when any busy time is not positive and finite (a window too short to time).
-[[nodiscard]] std::vector<double> balanced_shares(std::span<const double> shares, std::span<const double> busy);
+void balance_shares(std::span<double> shares, std::span<const double> busy);
 
 // The first row of each thread: rows[t] for t in [0, threads], rows[0] = 0, rows[threads] = n,
 // with thread t's rows [rows[t], rows[t+1]) holding about shares[t] of work(n), where work(i)

@@ -299,6 +299,11 @@ class Simulation {
   // Thread 0, between two barriers: new shares from every thread's busy time in the window
   // (scratch_[t].busy), and the rows dealt again by them.
   void deal_rows_by_measurement();
+  // Where thread t tallies its waits: its scratch with the measured balance, else nowhere (the
+  // waits are not timed).
+  [[nodiscard]] double* wait_tally(int t) {
+    return row_shares_.empty() ? nullptr : &scratch_[static_cast<std::size_t>(t)].waited;
+  }
   void start_book();
   void update_external_power();
   // The spheres against the bodies' meshes, on one thread (mesh_pass_thread). listed: test
@@ -339,13 +344,16 @@ class Simulation {
   std::vector<std::uint8_t> held_temperature_;
   ParticleGroup prescribed_;
   std::vector<std::uint32_t> rows_;      // thread t owns rows [rows_[t], rows_[t+1])
-  // Each thread's share of the work model (row_balance.h): empty with RowBalance::kWork
-  // (equal shares, split exactly as before the measured balance), else dealt by measurement.
-  std::vector<double> row_shares_;
-  std::uint64_t balance_window_steps_ = 0;  // steps since the last deal (or the shares' start)
-  std::uint64_t balance_deals_ = 0;
   std::vector<std::uint32_t> halo_end_;  // thread t scatters into [rows_[t+1], halo_end_[t])
   std::vector<ThreadScratch> scratch_;
+  // Each thread's share of the work model (row_balance.h): empty with RowBalance::kWork
+  // (equal shares, split exactly as before the measured balance), else dealt by measurement
+  // from the threads' busy times, gathered into balance_busy_ (sized with the threads, so a
+  // deal allocates nothing).
+  std::vector<double> row_shares_;
+  std::vector<double> balance_busy_;
+  std::uint64_t balance_window_steps_ = 0;  // steps since the last deal (or the shares' start)
+  std::uint64_t balance_deals_ = 0;
   // Per thread t and body k, [t * bodies + k]: the thread's particles in the body's reach this
   // step, and the reaches themselves (thread 0 computes them once the bodies moved).
   std::vector<std::vector<std::uint32_t>> mesh_candidates_;

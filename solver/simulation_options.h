@@ -95,7 +95,7 @@ enum class Integrator { kVelocityVerlet, kNewmark };
 // How the threads' rows are dealt out (solver/row_balance.h). kWork: equal shares of the work
 // model, so a run is bit-identical for a given thread count. kMeasured: every
 // balance_interval steps the shares move towards equal busy times as each thread measured
-// them (wall time less waits), so that neither the work the model does not count nor a core
+// them (its CPU time less its waits' share), so that neither the work the model does not count nor a core
 // the host slows holds the other threads back; results then vary from run to run at
 // round-off, and a resumed run is not bit-identical to an uninterrupted one.
 enum class RowBalance { kWork, kMeasured };

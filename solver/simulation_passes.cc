@@ -118,7 +118,7 @@ RodPassSums Simulation::rod_pass(int t) {
     const auto boundary_rods = [&] {
       if (boundary < b) {
         const std::uint64_t drifts = ready_[ts].reach_drifts.load(std::memory_order_relaxed);
-        for (int u = t + 1; u < threads_; ++u) wait_for_count(ready_[static_cast<std::size_t>(u)].reach_drifts, drifts, &s.waited);
+        for (int u = t + 1; u < threads_; ++u) wait_for_count(ready_[static_cast<std::size_t>(u)].reach_drifts, drifts, wait_tally(t));
         rod_forces(pass, rods_.row_start[boundary], rods_.row_start[b], sums);
       }
       ready_[ts].boundary_passes.fetch_add(1, std::memory_order_release);
@@ -147,7 +147,7 @@ RodPassSums Simulation::rod_pass(int t) {
   // threads' boundary rods from reading rows that have moved on.
   if (late > a) {
     const std::uint64_t passes = ready_[ts].boundary_passes.load(std::memory_order_relaxed);
-    for (int u = 0; u < t; ++u) wait_for_count(ready_[static_cast<std::size_t>(u)].boundary_passes, passes, &s.waited);
+    for (int u = 0; u < t; ++u) wait_for_count(ready_[static_cast<std::size_t>(u)].boundary_passes, passes, wait_tally(t));
     gather_rod_forces(t, a, late);
   }
   if (sums.halo_written) s.heat_halo_dirty = true;

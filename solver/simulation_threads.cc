@@ -21,6 +21,7 @@ void Simulation::size_thread_scratch() {
   if (options_.row_balance == RowBalance::kMeasured && threads_ > 1) {
     row_shares_.assign(static_cast<std::size_t>(threads_), 1.0 / threads_);
   }
+  balance_busy_.assign(row_shares_.size(), 0.0);
   balance_window_steps_ = 0;
   for (auto& s : scratch_) {
     for (auto* v : {&s.fx, &s.fy, &s.fz, &s.tx, &s.ty, &s.tz, &s.q}) v->assign(p_.size(), 0.0);
@@ -29,8 +30,8 @@ void Simulation::size_thread_scratch() {
 
 void Simulation::partition_rows() {
   // Each thread's share of the work (equal ones, or the measured balance's: row_balance.h),
-  // as contiguous row blocks: a rod or a listed pair is one unit, and a particle's drift and kick (positions, velocities, spins, the rods' mirrors)
-  // 1.5 more. Measured on the paper cutting slice (perf, one thread): 0.85 samples per
+  // as contiguous row blocks: a rod or a listed pair is one unit, and a particle's drift and
+  // kick (positions, velocities, spins, the rods' mirrors) 1.5 more. Measured on the paper cutting slice (perf, one thread): 0.85 samples per
   // particle in drift and kick against 0.59 per rod in the rod kernel and its gather. Without
   // the particle term, the thread whose rows hold the chip and the cut surface (fewer rods per
   // particle) drifted twice the other's particles and the other waited for it at every step.
@@ -99,9 +100,8 @@ void Simulation::partition_rows() {
 }
 
 void Simulation::deal_rows_by_measurement() {
-  std::vector<double> busy(scratch_.size());
-  for (std::size_t t = 0; t < scratch_.size(); ++t) busy[t] = scratch_[t].busy;
-  row_shares_ = balanced_shares(row_shares_, busy);
+  for (std::size_t t = 0; t < scratch_.size(); ++t) balance_busy_[t] = scratch_[t].busy;
+  balance_shares(row_shares_, balance_busy_);
   flush_heat_halos();  // before the rows move
   partition_rows();
   ++balance_deals_;
@@ -138,7 +138,7 @@ void Simulation::flush_heat_halos() {
 void Simulation::wait_for_drifts(int t) {
   const std::uint64_t drifts = ready_[static_cast<std::size_t>(t)].drifts.load(std::memory_order_relaxed);
   for (int u = 0; u < threads_; ++u) {
-    if (u != t) wait_for_count(ready_[static_cast<std::size_t>(u)].drifts, drifts, &scratch_[static_cast<std::size_t>(t)].waited);
+    if (u != t) wait_for_count(ready_[static_cast<std::size_t>(u)].drifts, drifts, wait_tally(t));
   }
 }
 

@@ -269,6 +269,7 @@ std::uint64_t Simulation::verlet_steps(std::uint64_t n, const StepWatch& watch) 
     ThreadScratch& own = scratch_[ts];
     double& waited = own.waited;
     waited = 0;
+    double* const tally = wait_tally(t);  // null without the measured balance: waits not timed
     auto wall0 = Clock::now();  // where this region's part of the window began
     double cpu0 = balancing ? thread_cpu_seconds() : 0.0;
     const auto close_segment = [&] {  // this region's part of the window, into its sums
@@ -322,14 +323,14 @@ std::uint64_t Simulation::verlet_steps(std::uint64_t n, const StepWatch& watch) 
           close_segment();
           own.busy = busy_seconds(own.window_wall, own.window_cpu, own.window_waited);
         }
-        thread_barrier(parallel, &waited);
+        thread_barrier(parallel, tally);
         if (t == 0) {
           const auto serial0 = Clock::now();
           update_neighbors(moved);
           if (deal) deal_rows_by_measurement();
           waited += seconds_since(serial0);
         }
-        thread_barrier(parallel, &waited);
+        thread_barrier(parallel, tally);
         bound = displacement_bound_, requested = rebuild_requested_;
         if (deal) {
           window = 0, waited = 0, wall0 = Clock::now(), cpu0 = thread_cpu_seconds();
@@ -345,20 +346,20 @@ std::uint64_t Simulation::verlet_steps(std::uint64_t n, const StepWatch& watch) 
         // this thread's velocities, which its kick overwrites. No thread waits for a higher one.
         ReadyFlag& ready = ready_[ts];
         const std::uint64_t contacts_done = ready.contacts.fetch_add(1, std::memory_order_release) + 1;
-        for (int u = 0; u < t; ++u) wait_for_count(ready_[static_cast<std::size_t>(u)].contacts, contacts_done, &waited);
+        for (int u = 0; u < t; ++u) wait_for_count(ready_[static_cast<std::size_t>(u)].contacts, contacts_done, tally);
         reduce_halo(t);
         if (meshes) {  // the bodies moved (thread 0, before its contacts)
           if (t > 0) {
-            wait_for_count(ready_[0].bodies_moved, ready_[ts].mesh_ready.load(std::memory_order_relaxed) + 1, &waited);
+            wait_for_count(ready_[0].bodies_moved, ready_[ts].mesh_ready.load(std::memory_order_relaxed) + 1, tally);
           }
           find_mesh_candidates(t);
         }
       }
       if (beams) {  // every thread's rows, between the barriers that the bonds' two ends need
         const auto t_beams = Clock::now();
-        thread_barrier(parallel, &waited);
+        thread_barrier(parallel, tally);
         beam_pass(t, slot, dt_);
-        thread_barrier(parallel, &waited);
+        thread_barrier(parallel, tally);
         gather_beam_loads(t);
         if (t == 0) serial += seconds_since(t_beams);
       }
@@ -371,7 +372,7 @@ std::uint64_t Simulation::verlet_steps(std::uint64_t n, const StepWatch& watch) 
         const std::uint64_t pass = mesh_passes0 + k + 1;
         if (t == mesh_thread) {
           for (int u = 0; u < threads_; ++u) {
-            if (u != t) wait_for_count(ready_[static_cast<std::size_t>(u)].mesh_ready, ready, &waited);
+            if (u != t) wait_for_count(ready_[static_cast<std::size_t>(u)].mesh_ready, ready, tally);
           }
           const auto t4 = Clock::now();
           mesh_pass(true);
@@ -383,7 +384,7 @@ std::uint64_t Simulation::verlet_steps(std::uint64_t n, const StepWatch& watch) 
           // bodies again (wait_for_drifts): so the bodies hold still while it reads them.
           if (watch.record != nullptr) (*watch.record)(step0 + k + 1, time_after);
         } else if (watch.observe == nullptr && has_mesh_candidates(t)) {  // with observe, its call's wait below covers the pass
-          wait_for_count(mesh_flag_.passes, pass, &waited);
+          wait_for_count(mesh_flag_.passes, pass, tally);
         }
         if (t == 0) serial += seconds_since(t3);
       } else if (t == 0) {
@@ -394,7 +395,7 @@ std::uint64_t Simulation::verlet_steps(std::uint64_t n, const StepWatch& watch) 
       // region ends here.
       bool stop = false;
       if (watch.observe != nullptr || watch.stop_after != nullptr) {
-        wait_for_count(observer_flag_.calls, observed0 + k + 1, &waited);
+        wait_for_count(observer_flag_.calls, observed0 + k + 1, tally);
         stop = observer_flag_.stop.load(std::memory_order_relaxed);
       }
       // The second half kick goes with the next step's drift (one pass over the rows instead
@@ -413,7 +414,7 @@ std::uint64_t Simulation::verlet_steps(std::uint64_t n, const StepWatch& watch) 
         fold_due = true;
       }
       if (heat_step) {
-        thread_barrier(parallel, &waited);
+        thread_barrier(parallel, tally);
         if (t == 0) {
           const auto serial0 = Clock::now();
           fold_step(slot), fold_due = false;
@@ -421,7 +422,7 @@ std::uint64_t Simulation::verlet_steps(std::uint64_t n, const StepWatch& watch) 
           heat_passes();
           waited += seconds_since(serial0);
         }
-        thread_barrier(parallel, &waited);
+        thread_barrier(parallel, tally);
       }
       if (stop) {
         if (t == 0) done = k + 1;

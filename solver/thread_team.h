@@ -40,8 +40,10 @@ inline void wait_for_count(const std::atomic<std::uint64_t>& counter, std::uint6
 
 // The same two, adding the seconds spent waiting to *waited: the part of a thread's wall time
 // that was not its own rows' work, which the measured row balance reads (row_balance.h). A
-// wait that finds its counter reached at once is not timed.
+// wait that finds its counter reached at once is not timed, nor any with waited null (no
+// balance to measure for: then these are the two above).
 inline void wait_for_count(const std::atomic<std::uint64_t>& counter, std::uint64_t target, double* waited) {
+  if (waited == nullptr) return wait_for_count(counter, target);
   if (counter.load(std::memory_order_acquire) >= target) return;
   const auto t0 = std::chrono::steady_clock::now();
   wait_for_count(counter, target);
@@ -49,6 +51,7 @@ inline void wait_for_count(const std::atomic<std::uint64_t>& counter, std::uint6
 }
 
 inline void thread_barrier(bool parallel, double* waited) {
+  if (waited == nullptr) return thread_barrier(parallel);
   if (!parallel) return;
   const auto t0 = std::chrono::steady_clock::now();
   thread_barrier(parallel);

@@ -22,16 +22,22 @@ namespace {
 
 double sum(const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0); }
 
+// balance_shares on a copy: the shares after one deal.
+std::vector<double> balanced(std::vector<double> shares, const std::vector<double>& busy) {
+  balance_shares(shares, busy);
+  return shares;
+}
+
 TEST(RowShares, EqualBusyTimesKeepTheShares) {
   const std::vector<double> shares{0.3, 0.7};
-  const std::vector<double> next = balanced_shares(shares, std::vector<double>{0.01, 0.01});
+  const std::vector<double> next = balanced(shares, std::vector<double>{0.01, 0.01});
   EXPECT_NEAR(next[0], 0.3, 1e-15);
   EXPECT_NEAR(next[1], 0.7, 1e-15);
 }
 
 TEST(RowShares, AThreadTwiceAsSlowPerShareMovesHalfWayToEqualTimes) {
   // Equal shares, thread 1 busy twice as long: equal times need 2/3 and 1/3; half way there.
-  const std::vector<double> next = balanced_shares(std::vector<double>{0.5, 0.5}, std::vector<double>{1.0, 2.0});
+  const std::vector<double> next = balanced(std::vector<double>{0.5, 0.5}, std::vector<double>{1.0, 2.0});
   EXPECT_NEAR(next[0], 0.5 + 0.5 * (2.0 / 3 - 0.5), 1e-15);
   EXPECT_NEAR(next[1], 0.5 + 0.5 * (1.0 / 3 - 0.5), 1e-15);
   EXPECT_NEAR(sum(next), 1.0, 1e-15);
@@ -45,7 +51,7 @@ TEST(RowShares, RepeatedDealsConvergeToSharesInverseToEachThreadsCost) {
   for (int deal = 0; deal < 40; ++deal) {
     std::vector<double> busy(3);
     for (std::size_t t = 0; t < 3; ++t) busy[t] = shares[t] * cost[t];
-    shares = balanced_shares(shares, busy);
+    shares = balanced(shares, busy);
   }
   EXPECT_NEAR(shares[0], 0.5, 1e-9);
   EXPECT_NEAR(shares[1], 1.0 / 3, 1e-9);
@@ -55,16 +61,16 @@ TEST(RowShares, RepeatedDealsConvergeToSharesInverseToEachThreadsCost) {
 TEST(RowShares, AWindowTooShortToTimeChangesNothing) {
   const std::vector<double> shares{0.4, 0.6};
   for (const double bad : {0.0, -1.0, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
-    EXPECT_EQ(balanced_shares(shares, std::vector<double>{0.01, bad}), shares) << bad;
+    EXPECT_EQ(balanced(shares, std::vector<double>{0.01, bad}), shares) << bad;
   }
-  EXPECT_EQ(balanced_shares(shares, std::vector<double>{0.01}), shares);  // not one time per thread
+  EXPECT_EQ(balanced(shares, std::vector<double>{0.01}), shares);  // not one time per thread
 }
 
 TEST(RowShares, AStalledThreadKeepsAQuarterOfAnEqualShare) {
   // Thread 1 a thousand times slower, deal after deal: it keeps 1/8 of the work (a quarter of
   // 1/2), so it is not starved of rows by one bad stretch of the host.
   std::vector<double> shares{0.5, 0.5};
-  for (int deal = 0; deal < 30; ++deal) shares = balanced_shares(shares, std::vector<double>{shares[0], 1000 * shares[1]});
+  for (int deal = 0; deal < 30; ++deal) shares = balanced(shares, std::vector<double>{shares[0], 1000 * shares[1]});
   EXPECT_NEAR(shares[1], 0.125, 1e-12);
   EXPECT_NEAR(shares[0], 0.875, 1e-12);
 }
@@ -84,7 +90,7 @@ TEST(BusyTime, AThreadOffItsCoreHalfTheWindowIsNotTakenForASlowOne) {
   const double wall = 1.0;
   const double busy0 = busy_seconds(wall, 1.0, 0.5), busy1 = busy_seconds(wall, 0.5, 0.0);
   EXPECT_DOUBLE_EQ(busy0, busy1);
-  const std::vector<double> next = balanced_shares(std::vector<double>{0.5, 0.5}, std::vector<double>{busy0, busy1});
+  const std::vector<double> next = balanced(std::vector<double>{0.5, 0.5}, std::vector<double>{busy0, busy1});
   EXPECT_NEAR(next[0], 0.5, 1e-15);
 }
 

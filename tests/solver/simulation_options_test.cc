@@ -85,6 +85,7 @@ TEST(SimulationOptions, EachRuleNamesItsParameter) {
       {"packing_fraction", [](SimulationOptions& o) { o.packing_fraction = 1.2; }},
       {"conductivity", [](SimulationOptions& o) { o.material.conductivity = std::nan(""); }},
       {"threads", [](SimulationOptions& o) { o.threads = 0; }},
+      {"balance_interval", [](SimulationOptions& o) { o.balance_interval = 0; }},
   };
   for (const Case& c : cases) {
     SimulationOptions o;
