@@ -9,6 +9,8 @@
 #include <vector>
 #include <tuple>
 
+#include <Eigen/Geometry>
+
 #include "impact_fixture.h"
 #include "solver/mesh.h"
 #include "solver/packing_fcc.h"
@@ -310,6 +312,70 @@ TEST(TimeLoopHeat, PlasticHeatOfRodsAcrossTwoThreadsRowsIsBookedOnBothEnds) {
     double worst = 0;
     for (std::size_t i = 0; i < t.size(); ++i) worst = std::max(worst, std::abs(t[i] - t1[i]));
     EXPECT_LT(worst / rise, 1e-9) << threads << " threads";
+  }
+}
+
+// A bonded block pressed from above by a plate: only the top rows, the last thread's, touch
+// it, and no listed pair joins two threads' rows (the cutting slice's case: the tool in the
+// last thread's rows). The mesh pass then runs on the last thread while thread 0, whose rows
+// it does not touch, goes on to its kick without waiting for it (verlet_steps). The rods are
+// gathered per particle in rod order and the pass reads the threads' candidate lists in row
+// order, so on any number of threads the particles must move as on one, bit for bit.
+std::unique_ptr<Simulation> pressed_block(int threads, std::uint64_t steps) {
+  const double r = 0.4e-3, a = fcc_lattice_constant(r);
+  Particles p;
+  add_fcc_block(p, {.radius = r, .size_x = 3 * a, .size_y = 3 * a, .size_z = 6 * a});
+  double top = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) top = std::max(top, p.z[i] + p.radius[i]);
+  SimulationOptions o;
+  o.rods.rod_damping = 0.05;
+  o.heat.enabled = false;
+  o.threads = threads;
+  auto created = Simulation::create(std::move(p), o);
+  EXPECT_TRUE(created.ok()) << created.error().message();
+  auto sim = created ? std::move(created).value() : nullptr;
+  if (sim == nullptr) return sim;
+  sim->fix(sim->select([&](double, double, double z) { return z < 0.1 * a; }));
+  constexpr double kSpeed = 4.0;  // [m/s], downwards
+  const double gap = 100 * kSpeed * sim->time_step();  // it touches after about 100 steps
+  // Upside down (normal along -z), so that the spheres below are pushed down.
+  const Eigen::Matrix3d down = Eigen::AngleAxisd(std::acos(-1.0), Eigen::Vector3d::UnitX()).toRotationMatrix();
+  const auto added = sim->add_body(RigidBody::kinematic(make_rectangle(4 * a, 4 * a),
+                                                        Eigen::Vector3d(1.5 * a, 1.5 * a, top + gap), down,
+                                                        KinematicMotion{Eigen::Vector3d(0, 0, -kSpeed), Eigen::Vector3d::Zero()}));
+  EXPECT_TRUE(added.ok()) << added.error().message();
+  // In regions of 97 steps (advance, not run: the book is zero until the plate touches, so
+  // run()'s relative balance check would read round-off as divergence).
+  for (std::uint64_t done = 0; done < steps; done += 97) sim->advance(std::min<std::uint64_t>(97, steps - done));
+  return sim;
+}
+
+TEST(TimeLoopMesh, APlateOnTheLastThreadsRowsMovesTheParticlesAsOnOneThread) {
+  constexpr std::uint64_t kSteps = 600;
+  auto one = pressed_block(1, kSteps);
+  ASSERT_NE(one, nullptr);
+  const Particles& q = one->particles();
+  ASSERT_GT(one->bodies()[0].force.z(), 0.0) << "the block pushes back on the plate at the end";
+  EXPECT_EQ(one->neighbors().second.size(), 0u) << "no listed pairs: every neighbour is bonded";
+  double top = 0;
+  for (std::size_t i = 0; i < q.size(); ++i) top = std::max(top, q.z[i]);
+  for (int threads : {2, 3}) {
+    auto many = pressed_block(threads, kSteps);
+    ASSERT_NE(many, nullptr);
+    const std::vector<std::uint32_t>& rows = many->thread_rows();
+    ASSERT_EQ(rows.size(), static_cast<std::size_t>(threads) + 1);
+    // The case this test is about: every sphere of the top layer is in the last thread's rows.
+    for (std::uint32_t i = 0; i < rows[static_cast<std::size_t>(threads) - 1]; ++i) {
+      ASSERT_LT(q.z[i], top - 0.5 * q.radius[i]) << "sphere " << i << " of thread 0's rows is in the top layer";
+    }
+    const Particles& p = many->particles();
+    EXPECT_EQ(p.x, q.x) << threads << " threads";
+    EXPECT_EQ(p.z, q.z) << threads << " threads";
+    EXPECT_EQ(p.vx, q.vx) << threads << " threads";
+    EXPECT_EQ(p.vz, q.vz) << threads << " threads";
+    EXPECT_EQ(p.wy, q.wy) << threads << " threads";
+    EXPECT_EQ(many->bodies()[0].force.z(), one->bodies()[0].force.z()) << threads << " threads";
+    EXPECT_EQ(many->bodies()[0].load_work(), one->bodies()[0].load_work()) << threads << " threads";
   }
 }
 
