@@ -119,6 +119,15 @@ __attribute__((target("avx2"))) void avx2_kernel(const RodPass& p, std::uint32_t
     for (; r < r1 && (r & 3u) != 0; ++r) rod_full(p, r, s);
   }
   for (; r + 4 <= r1; r += 4) {
+    // One line of each double array every eight rods, of the index arrays every sixteen, of
+    // the broken flags every sixty-four.
+    if ((r & 7u) == 0 && r + kRodPrefetchAhead < p.prefetch_end) {
+      const std::uint32_t ahead = r + kRodPrefetchAhead;
+      __builtin_prefetch(p.inv_rest_length + ahead), __builtin_prefetch(p.area + ahead);
+      __builtin_prefetch(p.damping + ahead), __builtin_prefetch(p.plastic_strain + ahead);
+      if ((r & 15u) == 0) __builtin_prefetch(p.first + ahead), __builtin_prefetch(p.second + ahead);
+      if ((r & 63u) == 0) __builtin_prefetch(p.broken + ahead);
+    }
     const std::uint32_t i0 = p.first[r], i1 = p.first[r + 1], i2 = p.first[r + 2], i3 = p.first[r + 3];
     const std::uint32_t j0 = p.second[r], j1 = p.second[r + 1], j2 = p.second[r + 2], j3 = p.second[r + 3];
     __m256d xi, yi, zi, xj, yj, zj;

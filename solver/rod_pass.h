@@ -66,7 +66,20 @@ struct RodPass {
   bool bonded_hertz = false;           // ContactParameters::bonded_pairs
   double hertz_modulus = 0;            // 4/3 E* of the bonded Hertz term [Pa]
   double taylor_quinney_half = 0;      // half the heated fraction of the plastic work (0: heat off)
+  // Nonzero: the AVX2 kernel asks for the per-rod arrays kRodPrefetchAhead rods ahead of the
+  // rod it computes, up to rod prefetch_end (the arrays' length). Worth it only for rods that
+  // do not fit the caches (kRodPrefetchMinRods); changes no result.
+  std::uint32_t prefetch_end = 0;
 };
+
+// Software prefetch of the per-rod arrays (RodPass::prefetch_end). Measured (bench/bonded_block
+// --sizes, one thread, docs/scaling.md): the largest blocks' rod pass streams eight arrays
+// from memory, more than the core's own prefetchers keep ahead of; 128 rods ahead (1 kB of
+// each double array) took 975,434 particles from 39.5-39.7 to 37.2 ns per particle-step and
+// 98,010 from 31.6-31.9 to 29.5-29.9, and cost 1-2 % at 1,248 and 10,752 particles, whose rods
+// are in cache anyway: hence the threshold, between the two (562,368 and 58,740 rods).
+inline constexpr std::uint32_t kRodPrefetchAhead = 128;
+inline constexpr std::size_t kRodPrefetchMinRods = 250000;
 
 // Rods [r0, r1): the force of each on its first end into g, the plastic state and the
 // broken flags updated, the step's sums added into `sums`. The fastest kernel this CPU runs.

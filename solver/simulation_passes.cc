@@ -110,6 +110,7 @@ RodPassSums Simulation::rod_pass(int t) {
     pass.bonded_hertz = options_.contact.bonded_pairs;
     pass.hertz_modulus = 4.0 / 3.0 * hertz_.effective_modulus;
     pass.taylor_quinney_half = beta_half;
+    if (rods_.size() >= kRodPrefetchMinRods) pass.prefetch_end = static_cast<std::uint32_t>(rods_.size());
     const bool ring = s.rod_view.ring_span > 0;
     RodPass ring_pass = pass;  // the middle rows' rods into the thread's ring, when it has one
     if (ring) ring_pass.g = s.rod_ring.data(), ring_pass.g_mask = s.rod_view.ring_mask;

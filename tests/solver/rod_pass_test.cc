@@ -133,6 +133,34 @@ TEST_P(RodPassKernels, Avx2KernelMatchesTheScalarKernelBitForBit) {
   EXPECT_GT(scalar_sums.viscous_power, 0.0);
 }
 
+TEST_P(RodPassKernels, PrefetchingTheRodArraysAheadChangesNoBit) {
+  // The prefetch reads ahead, never writes: the same forces, plastic state and sums, the
+  // viscous power included, for ranges that end before, near and at the arrays' end.
+  const auto [periodic, bonded_hertz] = GetParam();
+  const double period = periodic ? kPeriod : 0.0;
+  ShakenBlock plain(2e-6, period), ahead(2e-6, period);
+  const std::uint32_t m = static_cast<std::uint32_t>(plain.rods.size());
+  ASSERT_GT(m, 4 * kRodPrefetchAhead);
+  RodPass with_prefetch = ahead.pass(periodic, bonded_hertz);
+  with_prefetch.prefetch_end = m;
+  for (const std::uint32_t end : {m / 2 + 1, m - kRodPrefetchAhead / 2, m}) {
+    RodPassSums plain_sums, ahead_sums;
+    const std::uint32_t begin = end - m / 3;
+    if (!rod_forces_avx2(plain.pass(periodic, bonded_hertz), begin, end, plain_sums)) GTEST_SKIP() << "this CPU has no AVX2";
+    ASSERT_TRUE(rod_forces_avx2(with_prefetch, begin, end, ahead_sums));
+    for (std::uint32_t r = begin; r < end; ++r) {
+      for (int c = 0; c < 4; ++c) ASSERT_TRUE(same_bits(plain.g[r].v[c], ahead.g[r].v[c])) << "rod " << r;
+      ASSERT_TRUE(same_bits(plain.rods.plastic_strain[r], ahead.rods.plastic_strain[r])) << "rod " << r;
+      ASSERT_EQ(plain.rods.broken[r], ahead.rods.broken[r]) << "rod " << r;
+    }
+    EXPECT_GT(plain_sums.plastic, 0.0);
+    EXPECT_TRUE(same_bits(plain_sums.plastic, ahead_sums.plastic));
+    EXPECT_TRUE(same_bits(plain_sums.viscous_power, ahead_sums.viscous_power));
+    EXPECT_TRUE(same_bits(plain_sums.heat, ahead_sums.heat));
+    EXPECT_EQ(plain_sums.broken_count, ahead_sums.broken_count);
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(PeriodicAndBondedHertz, RodPassKernels,
                          ::testing::Combine(::testing::Bool(), ::testing::Bool()));
 
