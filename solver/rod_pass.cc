@@ -211,7 +211,7 @@ __attribute__((target("avx2"))) void avx2_gather(const std::uint32_t* __restrict
     for (std::uint32_t k = in_start[i]; k < in_start[i + 1]; ++k) in = _mm256_add_pd(in, _mm256_load_pd(g[in_rod[k]].v));
     alignas(32) double sum[4];
     _mm256_store_pd(sum, _mm256_sub_pd(own, in));
-    fx[i] += sum[0], fy[i] += sum[1], fz[i] += sum[2];
+    fx[i] = sum[0], fy[i] = sum[1], fz[i] = sum[2];
   }
 }
 
@@ -259,7 +259,7 @@ void scalar_gather(const std::uint32_t* row, const std::uint32_t* in_start, cons
       const Quad& q = g[in_rod[k]];
       ix += q.v[0], iy += q.v[1], iz += q.v[2];
     }
-    fx[i] += ox - ix, fy[i] += oy - iy, fz[i] += oz - iz;
+    fx[i] = ox - ix, fy[i] = oy - iy, fz[i] = oz - iz;
   }
 }
 

@@ -89,9 +89,11 @@ void rod_forces(const RodPass& pass, std::uint32_t r0, std::uint32_t r1, RodPass
 // The portable kernel, and the AVX2 one (false, doing nothing, where the CPU lacks AVX2).
 void rod_forces_scalar(const RodPass& pass, std::uint32_t r0, std::uint32_t r1, RodPassSums& sums);
 bool rod_forces_avx2(const RodPass& pass, std::uint32_t r0, std::uint32_t r1, RodPassSums& sums);
-// The second half: for particles [a, b), f += (sum of g over the own rows [row[i], row[i+1]))
+// The second half: for particles [a, b), f = (sum of g over the own rows [row[i], row[i+1]))
 // - (sum of g over the incoming rods in_rod[in_start[i] .. in_start[i+1])), each sum in rod
-// order, component by component (the AVX2 and scalar versions round alike).
+// order, component by component (the AVX2 and scalar versions round alike). It sets f, so it
+// must be a step's first force on its particles: the drift then need not zero f (one store
+// stream fewer: the benchmark block 4-8 % faster, docs/scaling.md), and x = 0 + x exactly.
 void gather_rod_forces(const std::uint32_t* row, const std::uint32_t* in_start, const std::uint32_t* in_rod,
                        const Quad* g, std::uint32_t a, std::uint32_t b, double* fx, double* fy, double* fz);
 // Where rod r's g is when some rods went into a ring: ring[r & ring_mask] for ring_lo <= r <

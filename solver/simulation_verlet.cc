@@ -65,8 +65,9 @@ void Simulation::kick(int t) {
 
 template <bool kKickFirst>
 double Simulation::drift_rows(std::uint32_t a, std::uint32_t b) {
-  // First half kick and drift of rows [a, b); the forces are zeroed on the way for the next
-  // evaluation and the rod pass's mirrors refreshed. Returns the largest squared speed. With
+  // First half kick and drift of rows [a, b), the rod pass's mirrors refreshed on the way
+  // (the forces are not zeroed: the rod gather sets them, the step's first force on every
+  // row, rod_pass.h). Returns the largest squared speed. With
   // kKickFirst, the last step's second half kick first, from the same forces (kick()'s
   // operations, so the same bits as the two passes), in the same pass over the rows.
   const double h = 0.5 * dt_, dt = dt_;
@@ -94,7 +95,6 @@ double Simulation::drift_rows(std::uint32_t a, std::uint32_t b) {
     x[i] = px, y[i] = py, z[i] = pz;
     pos[i] = Quad{{px, py, pz, 0.0}};
     vel[i] = Quad{{ux, uy, uz, 0.0}};
-    fx[i] = 0, fy[i] = 0, fz[i] = 0;
     const double v2 = ux * ux + uy * uy + uz * uz;
     v2max = v2 > v2max ? v2 : v2max;
   }

@@ -164,12 +164,13 @@ TEST_P(RodPassKernels, PrefetchingTheRodArraysAheadChangesNoBit) {
 INSTANTIATE_TEST_SUITE_P(PeriodicAndBondedHertz, RodPassKernels,
                          ::testing::Combine(::testing::Bool(), ::testing::Bool()));
 
-TEST(RodPassGather, EachParticleGetsItsRowsPullLessItsIncomingRodsPull) {
+TEST(RodPassGather, EachParticleGetsItsRowsPullLessItsIncomingRodsPullInPlaceOfItsLastForce) {
   ShakenBlock b(2e-6);
   RodPassSums sums;
   const std::uint32_t n = static_cast<std::uint32_t>(b.p.size()), m = static_cast<std::uint32_t>(b.rods.size());
   rod_forces(b.pass(false, false), 0, m, sums);
-  std::vector<double> fx(n, 0.0), fy(n, 0.0), fz(n, 0.0);
+  // The last step's forces are still there (the drift does not zero them): the gather sets f.
+  std::vector<double> fx(n, 1.0), fy(n, -2.0), fz(n, std::nan(""));
   gather_rod_forces(b.rods.row_start.data(), b.in_start.data(), b.in_rod.data(), b.g.data(), 0, n, fx.data(), fy.data(),
                     fz.data());
   // The plain scatter: +g on the first end, -g on the second, summed in long double.
