@@ -102,8 +102,9 @@ __attribute__((target("avx2"))) inline void store_four(Quad* q, __m256d x, __m25
 
 // kRing: g is a ring (RodPass::g_mask), so the groups of four start at a multiple of four.
 // kBondedHertz: RodPass::bonded_hertz, a parameter so that the runs without it (the block, the
-// cutting presets) run the kernel they ran before it had the push.
-template <bool kRing, bool kBondedHertz>
+// cutting presets) run the kernel they ran before it had the push. kPrefetch:
+// RodPass::prefetch_end > 0.
+template <bool kRing, bool kBondedHertz, bool kPrefetch>
 __attribute__((target("avx2"))) void avx2_kernel(const RodPass& p, std::uint32_t r0, std::uint32_t r1,
                                                  RodPassSums& s) {
   const RodLawCoefficients& law = p.law;
@@ -121,7 +122,7 @@ __attribute__((target("avx2"))) void avx2_kernel(const RodPass& p, std::uint32_t
   for (; r + 4 <= r1; r += 4) {
     // One line of each double array every eight rods, of the index arrays every sixteen, of
     // the broken flags every sixty-four.
-    if ((r & 7u) == 0 && r + kRodPrefetchAhead < p.prefetch_end) {
+    if (kPrefetch && (r & 7u) == 0 && r + kRodPrefetchAhead < p.prefetch_end) {
       const std::uint32_t ahead = r + kRodPrefetchAhead;
       __builtin_prefetch(p.inv_rest_length + ahead), __builtin_prefetch(p.area + ahead);
       __builtin_prefetch(p.damping + ahead), __builtin_prefetch(p.plastic_strain + ahead);
@@ -231,10 +232,18 @@ bool rod_forces_avx2(const RodPass& pass, std::uint32_t r0, std::uint32_t r1, Ro
 #ifdef DEMCAL_ROD_PASS_X86
   if (!cpu_has_avx2()) return false;
   const bool ring = pass.g_mask != ~0u;
-  if (pass.bonded_hertz) {
-    ring ? avx2_kernel<true, true>(pass, r0, r1, sums) : avx2_kernel<false, true>(pass, r0, r1, sums);
+  // The prefetch a parameter too, so that the runs without it (all but the largest) keep the
+  // loop they had: its test, one branch per four rods, cost the paper cutting slice 1-2 %.
+  if (pass.prefetch_end > 0) {
+    if (pass.bonded_hertz) {
+      ring ? avx2_kernel<true, true, true>(pass, r0, r1, sums) : avx2_kernel<false, true, true>(pass, r0, r1, sums);
+    } else {
+      ring ? avx2_kernel<true, false, true>(pass, r0, r1, sums) : avx2_kernel<false, false, true>(pass, r0, r1, sums);
+    }
+  } else if (pass.bonded_hertz) {
+    ring ? avx2_kernel<true, true, false>(pass, r0, r1, sums) : avx2_kernel<false, true, false>(pass, r0, r1, sums);
   } else {
-    ring ? avx2_kernel<true, false>(pass, r0, r1, sums) : avx2_kernel<false, false>(pass, r0, r1, sums);
+    ring ? avx2_kernel<true, false, false>(pass, r0, r1, sums) : avx2_kernel<false, false, false>(pass, r0, r1, sums);
   }
   return true;
 #else
