@@ -12,6 +12,8 @@ endif()
 # The rod pass's AVX2 and scalar kernels must round alike (solver/rod_pass.h): no FMA
 # contraction in either, whatever -march a build adds.
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/rod_pass.cc PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+# The same for the drift's two kernels (solver/drift_kernel.h).
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/drift_kernel.cc PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 # Likewise the beam pass's AVX2 and baseline clones (solver/beam_bonds.cc). Its batch loop
 # vectorises with -fno-math-errno (sqrt's result is the same; errno is not set) and
 # -fno-trapping-math (the same values; the compiler may compute the periodic image's division

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "solver/simulation.h"
+#include "solver/drift_kernel.h"
 #include "solver/parameter_error.h"
 #include "solver/row_balance.h"
 #include "solver/thread_team.h"
@@ -67,38 +68,17 @@ template <bool kKickFirst>
 double Simulation::drift_rows(std::uint32_t a, std::uint32_t b) {
   // First half kick and drift of rows [a, b), the rod pass's mirrors refreshed on the way
   // (the forces are not zeroed: the rod gather sets them, the step's first force on every
-  // row, rod_pass.h). Returns the largest squared speed. With
-  // kKickFirst, the last step's second half kick first, from the same forces (kick()'s
-  // operations, so the same bits as the two passes), in the same pass over the rows.
-  const double h = 0.5 * dt_, dt = dt_;
+  // row, rod_pass.h). Returns the largest squared speed. With kKickFirst, the last step's
+  // second half kick first, from the same forces (kick()'s operations, so the same bits as
+  // the two passes), in the same pass over the rows (solver/drift_kernel.h).
   Particles& p = p_;
-  double* __restrict x = p.x.data();
-  double* __restrict y = p.y.data();
-  double* __restrict z = p.z.data();
-  double* __restrict vx = p.vx.data();
-  double* __restrict vy = p.vy.data();
-  double* __restrict vz = p.vz.data();
-  double* __restrict fx = p.fx.data();
-  double* __restrict fy = p.fy.data();
-  double* __restrict fz = p.fz.data();
-  const double* __restrict im = p.inv_mass.data();
-  Quad* __restrict pos = position_mirror_.data();
-  Quad* __restrict vel = velocity_mirror_.data();
-  double v2max = 0;
-  for (std::size_t i = a; i < b; ++i) {
-    const double s = h * im[i];
-    double wx = vx[i], wy = vy[i], wz = vz[i];
-    if constexpr (kKickFirst) wx += s * fx[i], wy += s * fy[i], wz += s * fz[i];
-    const double ux = wx + s * fx[i], uy = wy + s * fy[i], uz = wz + s * fz[i];
-    const double px = x[i] + dt * ux, py = y[i] + dt * uy, pz = z[i] + dt * uz;
-    vx[i] = ux, vy[i] = uy, vz[i] = uz;
-    x[i] = px, y[i] = py, z[i] = pz;
-    pos[i] = Quad{{px, py, pz, 0.0}};
-    vel[i] = Quad{{ux, uy, uz, 0.0}};
-    const double v2 = ux * ux + uy * uy + uz * uz;
-    v2max = v2 > v2max ? v2 : v2max;
-  }
-  return v2max;
+  DriftRows d;
+  d.x = p.x.data(), d.y = p.y.data(), d.z = p.z.data();
+  d.vx = p.vx.data(), d.vy = p.vy.data(), d.vz = p.vz.data();
+  d.fx = p.fx.data(), d.fy = p.fy.data(), d.fz = p.fz.data(), d.inv_mass = p.inv_mass.data();
+  d.pos = position_mirror_.data(), d.vel = velocity_mirror_.data();
+  d.half_dt = 0.5 * dt_, d.dt = dt_;
+  return solver::drift_rows(d, a, b, kKickFirst);
 }
 
 void Simulation::drift(int t, int slot, bool kick_first) {
@@ -116,21 +96,12 @@ void Simulation::drift(int t, int slot, bool kick_first) {
   v2max = std::max(v2max, rows(late, b));
   scratch_[ts].step[slot].v2max = v2max;
   if (torques_possible()) {  // else the torques are zero already
-    const double h = 0.5 * dt_;
     Particles& p = p_;
-    double* __restrict wx = p.wx.data();
-    double* __restrict wy = p.wy.data();
-    double* __restrict wz = p.wz.data();
-    double* __restrict tx = p.tx.data();
-    double* __restrict ty = p.ty.data();
-    double* __restrict tz = p.tz.data();
-    const double* __restrict ii = inv_inertia_.data();
-    for (std::size_t i = a; i < b; ++i) {
-      const double u = h * ii[i];
-      if (kick_first) wx[i] += u * tx[i], wy[i] += u * ty[i], wz[i] += u * tz[i];
-      wx[i] += u * tx[i], wy[i] += u * ty[i], wz[i] += u * tz[i];
-      tx[i] = 0, ty[i] = 0, tz[i] = 0;
-    }
+    SpinRows spins;
+    spins.wx = p.wx.data(), spins.wy = p.wy.data(), spins.wz = p.wz.data();
+    spins.tx = p.tx.data(), spins.ty = p.ty.data(), spins.tz = p.tz.data();
+    spins.inv_inertia = inv_inertia_.data(), spins.half_dt = 0.5 * dt_;
+    spin_rows(spins, a, b, kick_first);
     // The rotational drift: the beam bonds read the orientations once every thread has drifted.
     if (beams_.enabled()) beams_.turn_orientations(p, dt_, a, b);
   }
