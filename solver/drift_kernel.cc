@@ -2,6 +2,8 @@
 
 #if defined(__x86_64__) || defined(__i386__)
 #include <immintrin.h>
+
+#include "solver/quad_lanes.h"
 #define DEMCAL_DRIFT_X86 1
 #endif
 
@@ -30,18 +32,9 @@ inline void spin_one(const SpinRows& s, std::uint32_t i, bool kick_first) {
 }
 
 #ifdef DEMCAL_DRIFT_X86
-// Four Quads (x, y, z, 0) from three vectors of four rows (rod_pass.cc's store_four, for
-// 32-byte aligned Quads).
-__attribute__((target("avx2"))) inline void store_quads(Quad* q, __m256d x, __m256d y, __m256d z) {
-  const __m256d zero = _mm256_setzero_pd();
-  const __m256d xy_lo = _mm256_unpacklo_pd(x, y);     // x0 y0 x2 y2
-  const __m256d xy_hi = _mm256_unpackhi_pd(x, y);     // x1 y1 x3 y3
-  const __m256d z0_lo = _mm256_unpacklo_pd(z, zero);  // z0 0 z2 0
-  const __m256d z0_hi = _mm256_unpackhi_pd(z, zero);  // z1 0 z3 0
-  _mm256_store_pd(q[0].v, _mm256_permute2f128_pd(xy_lo, z0_lo, 0x20));
-  _mm256_store_pd(q[1].v, _mm256_permute2f128_pd(xy_hi, z0_hi, 0x20));
-  _mm256_store_pd(q[2].v, _mm256_permute2f128_pd(xy_lo, z0_lo, 0x31));
-  _mm256_store_pd(q[3].v, _mm256_permute2f128_pd(xy_hi, z0_hi, 0x31));
+// w + s f, lane by lane: each half kick's operation (no FMA, as drift_one).
+__attribute__((target("avx2"))) inline __m256d add_product(__m256d w, __m256d s, __m256d f) {
+  return _mm256_add_pd(w, _mm256_mul_pd(s, f));
 }
 
 template <bool kKickFirst>
@@ -56,21 +49,15 @@ __attribute__((target("avx2"))) double drift_avx2(const DriftRows& d, std::uint3
     const __m256d s = _mm256_mul_pd(h, _mm256_loadu_pd(d.inv_mass + i));
     const __m256d fx = _mm256_loadu_pd(d.fx + i), fy = _mm256_loadu_pd(d.fy + i), fz = _mm256_loadu_pd(d.fz + i);
     __m256d wx = _mm256_loadu_pd(d.vx + i), wy = _mm256_loadu_pd(d.vy + i), wz = _mm256_loadu_pd(d.vz + i);
-    if constexpr (kKickFirst) {
-      wx = _mm256_add_pd(wx, _mm256_mul_pd(s, fx));
-      wy = _mm256_add_pd(wy, _mm256_mul_pd(s, fy));
-      wz = _mm256_add_pd(wz, _mm256_mul_pd(s, fz));
-    }
-    const __m256d ux = _mm256_add_pd(wx, _mm256_mul_pd(s, fx));
-    const __m256d uy = _mm256_add_pd(wy, _mm256_mul_pd(s, fy));
-    const __m256d uz = _mm256_add_pd(wz, _mm256_mul_pd(s, fz));
-    const __m256d px = _mm256_add_pd(_mm256_loadu_pd(d.x + i), _mm256_mul_pd(dt, ux));
-    const __m256d py = _mm256_add_pd(_mm256_loadu_pd(d.y + i), _mm256_mul_pd(dt, uy));
-    const __m256d pz = _mm256_add_pd(_mm256_loadu_pd(d.z + i), _mm256_mul_pd(dt, uz));
+    if constexpr (kKickFirst) wx = add_product(wx, s, fx), wy = add_product(wy, s, fy), wz = add_product(wz, s, fz);
+    const __m256d ux = add_product(wx, s, fx), uy = add_product(wy, s, fy), uz = add_product(wz, s, fz);
+    const __m256d px = add_product(_mm256_loadu_pd(d.x + i), dt, ux);
+    const __m256d py = add_product(_mm256_loadu_pd(d.y + i), dt, uy);
+    const __m256d pz = add_product(_mm256_loadu_pd(d.z + i), dt, uz);
     _mm256_storeu_pd(d.vx + i, ux), _mm256_storeu_pd(d.vy + i, uy), _mm256_storeu_pd(d.vz + i, uz);
     _mm256_storeu_pd(d.x + i, px), _mm256_storeu_pd(d.y + i, py), _mm256_storeu_pd(d.z + i, pz);
-    store_quads(d.pos + i, px, py, pz);
-    store_quads(d.vel + i, ux, uy, uz);
+    store_four(d.pos + i, px, py, pz);
+    store_four(d.vel + i, ux, uy, uz);
     // (ux ux + uy uy) + uz uz, as drift_one; max keeps the first operand where it is larger,
     // else the second: the scalar v2 > v2max ? v2 : v2max, lane by lane.
     const __m256d v2 = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(ux, ux), _mm256_mul_pd(uy, uy)), _mm256_mul_pd(uz, uz));
@@ -92,14 +79,10 @@ __attribute__((target("avx2"))) void spin_avx2(const SpinRows& s, std::uint32_t 
     const __m256d u = _mm256_mul_pd(h, _mm256_loadu_pd(s.inv_inertia + i));
     const __m256d tx = _mm256_loadu_pd(s.tx + i), ty = _mm256_loadu_pd(s.ty + i), tz = _mm256_loadu_pd(s.tz + i);
     __m256d wx = _mm256_loadu_pd(s.wx + i), wy = _mm256_loadu_pd(s.wy + i), wz = _mm256_loadu_pd(s.wz + i);
-    if constexpr (kKickFirst) {
-      wx = _mm256_add_pd(wx, _mm256_mul_pd(u, tx));
-      wy = _mm256_add_pd(wy, _mm256_mul_pd(u, ty));
-      wz = _mm256_add_pd(wz, _mm256_mul_pd(u, tz));
-    }
-    _mm256_storeu_pd(s.wx + i, _mm256_add_pd(wx, _mm256_mul_pd(u, tx)));
-    _mm256_storeu_pd(s.wy + i, _mm256_add_pd(wy, _mm256_mul_pd(u, ty)));
-    _mm256_storeu_pd(s.wz + i, _mm256_add_pd(wz, _mm256_mul_pd(u, tz)));
+    if constexpr (kKickFirst) wx = add_product(wx, u, tx), wy = add_product(wy, u, ty), wz = add_product(wz, u, tz);
+    _mm256_storeu_pd(s.wx + i, add_product(wx, u, tx));
+    _mm256_storeu_pd(s.wy + i, add_product(wy, u, ty));
+    _mm256_storeu_pd(s.wz + i, add_product(wz, u, tz));
     _mm256_storeu_pd(s.tx + i, zero), _mm256_storeu_pd(s.ty + i, zero), _mm256_storeu_pd(s.tz + i, zero);
   }
   for (; i < b; ++i) spin_one(s, i, kKickFirst);
