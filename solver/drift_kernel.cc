@@ -10,7 +10,7 @@
 namespace demcal::solver {
 namespace {
 
-// One row: the portable kernel's body and the AVX2 kernel's head and tail.
+// One row: the portable kernel's body and the AVX2 kernel's tail.
 inline double drift_one(const DriftRows& d, std::uint32_t i, bool kick_first) {
   const double s = d.half_dt * d.inv_mass[i];
   double wx = d.vx[i], wy = d.vy[i], wz = d.vz[i];
@@ -42,7 +42,6 @@ __attribute__((target("avx2"))) double drift_avx2(const DriftRows& d, std::uint3
   double v2max = 0;
   std::uint32_t i = a;
   const auto keep = [&v2max](double v2) { v2max = v2 > v2max ? v2 : v2max; };
-  for (; i < b && (i & 3u) != 0; ++i) keep(drift_one(d, i, kKickFirst));
   const __m256d h = _mm256_set1_pd(d.half_dt), dt = _mm256_set1_pd(d.dt);
   __m256d lanes = _mm256_setzero_pd();
   for (; i + 4 <= b; i += 4) {
@@ -73,7 +72,6 @@ __attribute__((target("avx2"))) double drift_avx2(const DriftRows& d, std::uint3
 template <bool kKickFirst>
 __attribute__((target("avx2"))) void spin_avx2(const SpinRows& s, std::uint32_t a, std::uint32_t b) {
   std::uint32_t i = a;
-  for (; i < b && (i & 3u) != 0; ++i) spin_one(s, i, kKickFirst);
   const __m256d h = _mm256_set1_pd(s.half_dt), zero = _mm256_setzero_pd();
   for (; i + 4 <= b; i += 4) {
     const __m256d u = _mm256_mul_pd(h, _mm256_loadu_pd(s.inv_inertia + i));

@@ -1,7 +1,8 @@
 // The drift's AVX2 kernel against the portable one (solver/drift_kernel.h), bit for bit: the
 // positions, velocities, mirrors and largest speed of a drift, with and without the last
 // step's half kick first, and the spins' half kicks with their torques zeroed; over ranges
-// that start and end off a multiple of four, so that the scalar head and tail run too.
+// that start off a multiple of four (the vector body on rows that are not groups of the
+// array's) and leave a scalar tail.
 #include <gtest/gtest.h>
 
 #include <cstring>
