@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstring>
 #include <istream>
 #include <limits>
@@ -91,6 +92,28 @@ inline bool lane_of(LaneMask m, int l) { return m[l] != 0; }
 inline bool lane_of(bool m, int) { return m; }
 inline void set_lane(Lanes& v, int l, double x) { v[l] = x; }
 inline void set_lane(double& v, int, double x) { v = x; }
+// Four Quads as four Lanes, a 4x4 transpose: lane l of c[k] is q_l's component k. One 32-byte
+// load a Quad and eight shuffles, where building the four Lanes a lane at a time takes sixteen
+// loads and as many inserts (the batch loop's positions and orientations, two ends a bond).
+inline void quads_to_lanes(const Quad& q0, const Quad& q1, const Quad& q2, const Quad& q3, Lanes c[4]) {
+  Lanes a0, a1, a2, a3;
+  std::memcpy(&a0, q0.v, sizeof a0), std::memcpy(&a1, q1.v, sizeof a1);
+  std::memcpy(&a2, q2.v, sizeof a2), std::memcpy(&a3, q3.v, sizeof a3);
+  const Lanes even01 = __builtin_shufflevector(a0, a1, 0, 4, 2, 6), odd01 = __builtin_shufflevector(a0, a1, 1, 5, 3, 7);
+  const Lanes even23 = __builtin_shufflevector(a2, a3, 0, 4, 2, 6), odd23 = __builtin_shufflevector(a2, a3, 1, 5, 3, 7);
+  c[0] = __builtin_shufflevector(even01, even23, 0, 1, 4, 5), c[1] = __builtin_shufflevector(odd01, odd23, 0, 1, 4, 5);
+  c[2] = __builtin_shufflevector(even01, even23, 2, 3, 6, 7), c[3] = __builtin_shufflevector(odd01, odd23, 2, 3, 6, 7);
+}
+// The inverse, into four runs of four doubles anywhere (the per-bond load records): run l gets
+// lane l of c[0..3]. Four 32-byte stores where storing lane by lane takes sixteen.
+inline void lanes_to_runs(const Lanes c[4], void* to0, void* to1, void* to2, void* to3) {
+  const Lanes even01 = __builtin_shufflevector(c[0], c[1], 0, 4, 2, 6), odd01 = __builtin_shufflevector(c[0], c[1], 1, 5, 3, 7);
+  const Lanes even23 = __builtin_shufflevector(c[2], c[3], 0, 4, 2, 6), odd23 = __builtin_shufflevector(c[2], c[3], 1, 5, 3, 7);
+  const Lanes r0 = __builtin_shufflevector(even01, even23, 0, 1, 4, 5), r1 = __builtin_shufflevector(odd01, odd23, 0, 1, 4, 5);
+  const Lanes r2 = __builtin_shufflevector(even01, even23, 2, 3, 6, 7), r3 = __builtin_shufflevector(odd01, odd23, 2, 3, 6, 7);
+  std::memcpy(to0, &r0, sizeof r0), std::memcpy(to1, &r1, sizeof r1);
+  std::memcpy(to2, &r2, sizeof r2), std::memcpy(to3, &r3, sizeof r3);
+}
 
 inline V3 get3(const std::vector<double>* a, std::size_t r) { return {a[0][r], a[1][r], a[2][r]}; }
 // |g| > limit, without the square root where |g|^2 is clearly below limit^2 (2 % margin,
@@ -118,8 +141,9 @@ struct BeamBonds::Ends {
   const V3 d{p.x[j] - p.x[i], periodic.image(p.y[j] - p.y[i]), p.z[j] - p.z[i]};
   e.length = norm(d);
   e.n = (1.0 / e.length) * d;
-  e.wi = qw_[i], e.qi = {qx_[i], qy_[i], qz_[i]};
-  e.wj = qw_[j], e.qj = {qx_[j], qy_[j], qz_[j]};
+  const double *const oi = orientation_[i].v, *const oj = orientation_[j].v;
+  e.wi = oi[0], e.qi = {oi[1], oi[2], oi[3]};
+  e.wj = oj[0], e.qj = {oj[1], oj[2], oj[3]};
   e.ei = rotate(e.wi, e.qi, get3(ei_, r));
   e.ej = rotate(e.wj, e.qj, get3(ej_, r));
   e.ti = rotate(e.wi, e.qi, get3(ti_, r));
@@ -130,7 +154,7 @@ struct BeamBonds::Ends {
 void BeamBonds::set_up(const Particles& p, const Rods& rods, const RodLawCoefficients& law, const PeriodicY& periodic) {
   on_ = true;
   const std::size_t n = p.size(), m = rods.size();
-  qw_.assign(n, 1.0), qx_.assign(n, 0.0), qy_.assign(n, 0.0), qz_.assign(n, 0.0);
+  orientation_.assign(n, Quad{{1.0, 0.0, 0.0, 0.0}});
   for (auto* v : {&bend_, &twist_, &moment_yield_, &twist_yield_, &radius_}) v->assign(m, 0.0);
   for (int a = 0; a < 3; ++a) {
     for (auto* v : {&n0_[a], &t0_[a], &ei_[a], &ej_[a], &ti_[a], &tj_[a]}) v->assign(m, 0.0);
@@ -211,13 +235,14 @@ void BeamBonds::turn_orientations(const Particles& p, double dt, std::uint32_t a
     const double c = std::cos(0.5 * angle), s = std::sin(0.5 * angle) / angle;
     const V3 dq = s * phi;
     // q <- dq (x) q
-    const double w = qw_[i];
-    const V3 q{qx_[i], qy_[i], qz_[i]};
+    double* const o = orientation_[i].v;
+    const double w = o[0];
+    const V3 q{o[1], o[2], o[3]};
     double nw = c * w - dot(dq, q);
     V3 nq = w * dq + c * q + cross(dq, q);
     const double inv = 1.0 / std::sqrt(nw * nw + dot(nq, nq));
     nw *= inv, nq = inv * nq;
-    qw_[i] = nw, qx_[i] = nq.x, qy_[i] = nq.y, qz_[i] = nq.z;
+    o[0] = nw, o[1] = nq.x, o[2] = nq.y, o[3] = nq.z;
   }
 }
 
@@ -297,11 +322,15 @@ template <class T, class M>
 #else
 #define DEMCAL_BEAM_PASS_CLONES
 #endif
-DEMCAL_BEAM_PASS_CLONES BeamPassSums BeamBonds::compute(const Particles& p, Rods& rods, const Quad* g,
+DEMCAL_BEAM_PASS_CLONES BeamPassSums BeamBonds::compute(const Particles& p, const Quad* positions, Rods& rods,
+                                                         const Quad* g,
                                                          const RodLawCoefficients& law, const PeriodicY& periodic,
                                                          double dt, double taylor_quinney_half,
                                                          double bonded_hertz_modulus, std::uint32_t row_a,
                                                          std::uint32_t row_b) {
+  // The batch loop stores a record's force and torques as nine consecutive doubles.
+  static_assert(offsetof(BondLoad, f) == 0 && offsetof(BondLoad, torque_j) == 3 * sizeof(double) &&
+                offsetof(BondLoad, torque_i) == 6 * sizeof(double));
   BeamPassSums sums;
   // Below this bound on eps_1 a bond cannot break (0.1 % margin for the bound's rounding).
   const double clear_strain = law.max_strain > 0 ? 0.999 * law.max_strain : -std::numeric_limits<double>::infinity();
@@ -452,7 +481,7 @@ DEMCAL_BEAM_PASS_CLONES BeamPassSums BeamBonds::compute(const Particles& p, Rods
   const std::uint8_t* const rod_broken = rods.broken.data();
   const double* const inv_rest_length = rods.inv_rest_length.data();
   const double *const x = p.x.data(), *const y = p.y.data(), *const z = p.z.data();
-  const double *const qw = qw_.data(), *const qx = qx_.data(), *const qy = qy_.data(), *const qz = qz_.data();
+  const Quad* const orientation = orientation_.data();
   const double *const bend = bend_.data(), *const twist = twist_.data(), *const radius = radius_.data();
   const double *const moment_yield = moment_yield_.data(), *const twist_yield = twist_yield_.data();
   const std::uint8_t* const pristine = pristine_.data();
@@ -480,22 +509,51 @@ DEMCAL_BEAM_PASS_CLONES BeamPassSums BeamBonds::compute(const Particles& p, Rods
       std::memcpy(&v, a + r, sizeof v);
       return v;
     };
-    T dy = at(y, true) - at(y, false);  // PeriodicY::image
+    // Both ends' positions (x, y, z) and orientations (w, x, y, z): from the Quad mirrors,
+    // four bonds' ends a transpose each, else one at a time (the same values either way).
+    T xi, yi, zi, xj, yj, zj, wi, qix, qiy, qiz, wj, qjx, qjy, qjz;
+    if constexpr (width == kLanes) {
+      Lanes c[4];
+      quads_to_lanes(positions[ii[0]], positions[ii[1]], positions[ii[2]], positions[ii[3]], c);
+      xi = c[0], yi = c[1], zi = c[2];
+      quads_to_lanes(positions[jj[0]], positions[jj[1]], positions[jj[2]], positions[jj[3]], c);
+      xj = c[0], yj = c[1], zj = c[2];
+      quads_to_lanes(orientation[ii[0]], orientation[ii[1]], orientation[ii[2]], orientation[ii[3]], c);
+      wi = c[0], qix = c[1], qiy = c[2], qiz = c[3];
+      quads_to_lanes(orientation[jj[0]], orientation[jj[1]], orientation[jj[2]], orientation[jj[3]], c);
+      wj = c[0], qjx = c[1], qjy = c[2], qjz = c[3];
+    } else {
+      xi = at(x, false), yi = at(y, false), zi = at(z, false);
+      xj = at(x, true), yj = at(y, true), zj = at(z, true);
+      const double *const oi = orientation[ii[0]].v, *const oj = orientation[jj[0]].v;
+      wi = oi[0], qix = oi[1], qiy = oi[2], qiz = oi[3];
+      wj = oj[0], qjx = oj[1], qjy = oj[2], qjz = oj[3];
+    }
+    T dy = yj - yi;  // PeriodicY::image
     if (periodic_on) dy = dy - period * lane_nearbyint(dy / period);
-    const Vec3<T> d{at(x, true) - at(x, false), dy, at(z, true) - at(z, false)};
+    const Vec3<T> d{xj - xi, dy, zj - zi};
     BeamLoads<T> l;
-    const M state_quiet = pristine_bond<T, M>(
-        d, {run(n0x), run(n0y), run(n0z)}, {run(t0x), run(t0y), run(t0z)}, at(qw, false),
-        {at(qx, false), at(qy, false), at(qz, false)}, at(qw, true), {at(qx, true), at(qy, true), at(qz, true)},
-        run(bend), run(twist), run(moment_yield), run(twist_yield), run(inv_rest_length), run(radius), clear_strain, l);
-    // BondLoad's order: the force, the second end's torque, the first end's.
-    const T out[9] = {l.f.x, l.f.y, l.f.z, l.torque_j.x, l.torque_j.y, l.torque_j.z,
-                      l.torque_i.x, l.torque_i.y, l.torque_i.z};
-    // Stored for every lane: those of a bond that bond() then takes are written again as far
-    // as its kind says, and the rest are not read (gather() reads what the kind says).
-    for (int lane = 0; lane < width; ++lane) {
-      double* const to = loads[r + static_cast<std::uint32_t>(lane)].f;
-      for (int c = 0; c < 9; ++c) to[c] = lane_of(out[c], lane);
+    const M state_quiet = pristine_bond<T, M>(d, {run(n0x), run(n0y), run(n0z)}, {run(t0x), run(t0y), run(t0z)}, wi,
+                                              {qix, qiy, qiz}, wj, {qjx, qjy, qjz}, run(bend), run(twist),
+                                              run(moment_yield), run(twist_yield), run(inv_rest_length), run(radius),
+                                              clear_strain, l);
+    // BondLoad's order: the force, the second end's torque, the first end's. Stored for every
+    // lane: those of a bond that bond() then takes are written again as far as its kind says,
+    // and the rest are not read (gather() reads what the kind says).
+    if constexpr (width == kLanes) {
+      // A record's first eight doubles in two runs of four, its ninth alone.
+      char* const to[kLanes] = {reinterpret_cast<char*>(loads + r), reinterpret_cast<char*>(loads + r + 1),
+                                reinterpret_cast<char*>(loads + r + 2), reinterpret_cast<char*>(loads + r + 3)};
+      const Lanes head[4] = {l.f.x, l.f.y, l.f.z, l.torque_j.x};
+      const Lanes middle[4] = {l.torque_j.y, l.torque_j.z, l.torque_i.x, l.torque_i.y};
+      constexpr std::size_t kMiddle = 4 * sizeof(double);
+      lanes_to_runs(head, to[0], to[1], to[2], to[3]);
+      lanes_to_runs(middle, to[0] + kMiddle, to[1] + kMiddle, to[2] + kMiddle, to[3] + kMiddle);
+      for (int lane = 0; lane < kLanes; ++lane) loads[r + static_cast<std::uint32_t>(lane)].torque_i[2] = l.torque_i.z[lane];
+    } else {
+      const double out[9] = {l.f.x, l.f.y, l.f.z, l.torque_j.x, l.torque_j.y, l.torque_j.z,
+                             l.torque_i.x, l.torque_i.y, l.torque_i.z};
+      std::memcpy(loads + r, out, sizeof out);
     }
     // Most groups: all four bonds intact, pristine and quiet, their kinds in one store (2 % of
     // the beam block's step against the lane-by-lane test below, six alternating rounds).
@@ -588,7 +646,13 @@ void BeamBonds::save(std::ostream& out) const {
   using checkpoint::put;
   put(out, static_cast<std::uint8_t>(on_));
   if (!on_) return;
-  for (const auto* v : {&qw_, &qx_, &qy_, &qz_, &bend_, &twist_, &moment_yield_, &twist_yield_, &radius_}) put(out, *v);
+  // The orientations as four arrays (w, x, y, z), as checkpoints have always held them.
+  std::vector<double> component(orientation_.size());
+  for (int c = 0; c < 4; ++c) {
+    for (std::size_t i = 0; i < orientation_.size(); ++i) component[i] = orientation_[i].v[c];
+    put(out, component);
+  }
+  for (const auto* v : {&bend_, &twist_, &moment_yield_, &twist_yield_, &radius_}) put(out, *v);
   for (int a = 0; a < 3; ++a) {
     for (const auto* v : {&n0_[a], &t0_[a], &ei_[a], &ej_[a], &ti_[a], &tj_[a]}) put(out, *v);
   }
@@ -602,7 +666,12 @@ bool BeamBonds::load(std::istream& in, std::size_t particles, std::size_t rods) 
   on_ = was_on != 0;
   if (!on_) return true;
   bool ok = true;
-  for (auto* v : {&qw_, &qx_, &qy_, &qz_}) ok = ok && get(in, *v) && v->size() == particles;
+  orientation_.assign(particles, Quad{});
+  std::vector<double> component;
+  for (int c = 0; ok && c < 4; ++c) {
+    ok = get(in, component) && component.size() == particles;
+    for (std::size_t i = 0; ok && i < particles; ++i) orientation_[i].v[c] = component[i];
+  }
   for (auto* v : {&bend_, &twist_, &moment_yield_, &twist_yield_, &radius_}) ok = ok && get(in, *v) && v->size() == rods;
   for (int a = 0; ok && a < 3; ++a) {
     for (auto* v : {&n0_[a], &t0_[a], &ei_[a], &ej_[a], &ti_[a], &tj_[a]}) ok = ok && get(in, *v) && v->size() == rods;

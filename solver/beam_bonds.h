@@ -106,7 +106,8 @@ class BeamBonds {
   // booking of a break at the half step (0 at a run's first evaluation).
   // bonded_hertz_modulus: 4/3 E* of the bonded Hertz term (ContactParameters::bonded_pairs),
   // 0 when it is off.
-  BeamPassSums compute(const Particles& p, Rods& rods, const Quad* g, const RodLawCoefficients& law,
+  // positions: the rod pass's mirror of p's x, y, z (RodPass::pos), as fresh as p.
+  BeamPassSums compute(const Particles& p, const Quad* positions, Rods& rods, const Quad* g, const RodLawCoefficients& law,
                        const PeriodicY& periodic, double dt, double taylor_quinney_half, double bonded_hertz_modulus,
                        std::uint32_t a, std::uint32_t b);
   // Particles [a, b) add the loads compute() left for their bonds into p.f and p.t, and the
@@ -141,8 +142,9 @@ class BeamBonds {
   };
   static constexpr std::uint8_t kLoadForce = 1, kLoadTorques = 2, kLoadHeat = 4;
   bool on_ = false;
-  // Per particle: orientation quaternion (w, x, y, z), body to world.
-  std::vector<double> qw_, qx_, qy_, qz_;
+  // Per particle: orientation quaternion (w, x, y, z), body to world, one Quad each (the
+  // batch loop reads four bonds' ends with one load each).
+  std::vector<Quad> orientation_;
   // Per bond, constant: 2 E I / L0 [N m], G J / L0 [N m], M_y, T_y [N m], r_b [m], and the
   // original axis n0 and twist reference t0 (body frames = world frame at the start).
   std::vector<double> bend_, twist_, moment_yield_, twist_yield_, radius_;

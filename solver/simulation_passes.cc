@@ -413,7 +413,7 @@ void Simulation::beam_pass(int t, int slot, double dt) {
   const std::size_t ts = static_cast<std::size_t>(t);
   const double beta_half = options_.heat.enabled ? 0.5 * options_.heat.taylor_quinney : 0.0;
   const BeamPassSums sums =
-      beams_.compute(p_, rods_, rod_force_.data(), rod_law_, periodic_y(), dt, beta_half,
+      beams_.compute(p_, position_mirror_.data(), rods_, rod_force_.data(), rod_law_, periodic_y(), dt, beta_half,
                      options_.contact.bonded_pairs ? 4.0 / 3.0 * hertz_.effective_modulus : 0.0, rows_[ts], rows_[ts + 1]);
   StepSums& out = scratch_[ts].step[slot];
   out.plastic += sums.plastic, out.broken += sums.broken, out.heat += sums.heat;

@@ -354,6 +354,14 @@ TEST(BeamBonds, BondTurnedAtOneEndBreaksWhereItsExtremeFibreReachesMaxStrain) {
 // the other order, gives the same forces, torques, heat and sums to the last bit.
 // Each particle's incoming bonds (those whose second end it is), in bond order: the CSR lists
 // that gather() takes, as the simulation builds them.
+// The rod pass's mirror of the positions (RodPass::pos), which compute() reads as the
+// simulation's drift leaves it.
+std::vector<Quad> position_mirror(const Particles& p) {
+  std::vector<Quad> m(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) m[i] = Quad{{p.x[i], p.y[i], p.z[i], 0.0}};
+  return m;
+}
+
 struct IncomingBonds {
   std::vector<std::uint32_t> start, rod;
   IncomingBonds(const Rods& rods, std::uint32_t n) : start(n + 1, 0), rod(rods.size()) {
@@ -386,7 +394,7 @@ TEST(BeamBonds, BondsComputedAndGatheredInPiecesGiveTheSameBitsAsInOnePiece) {
   // Two turns: the first plastic returns leave bonds no longer pristine for the second.
   for (int k = 0; k < 2; ++k) {
     beams0.turn_orientations(p0, dt, 0, n);
-    const BeamPassSums warm = beams0.compute(p0, rods0, g.data(), law, PeriodicY{}, dt, 0.45, 0.0, 0, n);
+    const BeamPassSums warm = beams0.compute(p0, position_mirror(p0).data(), rods0, g.data(), law, PeriodicY{}, dt, 0.45, 0.0, 0, n);
     EXPECT_GT(warm.plastic, 0.0);
   }
   // Then every fifth sphere turned ten times as far, so that some of its bonds break.
@@ -402,11 +410,12 @@ TEST(BeamBonds, BondsComputedAndGatheredInPiecesGiveTheSameBitsAsInOnePiece) {
   for (Particles* q : {&whole, &pieces}) {
     for (std::uint32_t i = 0; i < n; ++i) q->fx[i] = 1e-3 * i, q->tz[i] = -1e-6 * i;
   }
-  const BeamPassSums one = beams_whole.compute(whole, rods_whole, g.data(), law, PeriodicY{}, dt, 0.45, 0.0, 0, n);
+  const std::vector<Quad> mirror = position_mirror(whole);  // whole and pieces are at the same place
+  const BeamPassSums one = beams_whole.compute(whole, mirror.data(), rods_whole, g.data(), law, PeriodicY{}, dt, 0.45, 0.0, 0, n);
   beams_whole.gather(whole, rods_whole, in_start.data(), in_rod.data(), heat_whole.data(), 0, n);
   const std::uint32_t cut = n / 2 + 1;
-  const BeamPassSums high = beams_pieces.compute(pieces, rods_pieces, g.data(), law, PeriodicY{}, dt, 0.45, 0.0, cut, n);
-  const BeamPassSums low = beams_pieces.compute(pieces, rods_pieces, g.data(), law, PeriodicY{}, dt, 0.45, 0.0, 0, cut);
+  const BeamPassSums high = beams_pieces.compute(pieces, mirror.data(), rods_pieces, g.data(), law, PeriodicY{}, dt, 0.45, 0.0, cut, n);
+  const BeamPassSums low = beams_pieces.compute(pieces, mirror.data(), rods_pieces, g.data(), law, PeriodicY{}, dt, 0.45, 0.0, 0, cut);
   beams_pieces.gather(pieces, rods_pieces, in_start.data(), in_rod.data(), heat_pieces.data(), cut, n);
   beams_pieces.gather(pieces, rods_pieces, in_start.data(), in_rod.data(), heat_pieces.data(), 0, cut);
 
@@ -479,10 +488,11 @@ TEST(BeamBonds, BondsAcrossThePeriodicBoundaryCarryTheLoadsTheyCarryInside) {
   Rods rods_inside = rods0, rods_moved = rods0;
   BeamBonds beams_inside = beams0, beams_moved = beams0;
   std::vector<double> heat_inside(n, 0.0), heat_moved(n, 0.0);
+  const std::vector<Quad> mirror_inside = position_mirror(inside), mirror_moved = position_mirror(moved);
   for (std::uint32_t from : {0u, cut}) {
     const std::uint32_t to = from == 0 ? cut : n;
-    const BeamPassSums a = beams_inside.compute(inside, rods_inside, g.data(), law, periodic, 1e-9, 0.45, 0.0, from, to);
-    const BeamPassSums b = beams_moved.compute(moved, rods_moved, g.data(), law, periodic, 1e-9, 0.45, 0.0, from, to);
+    const BeamPassSums a = beams_inside.compute(inside, mirror_inside.data(), rods_inside, g.data(), law, periodic, 1e-9, 0.45, 0.0, from, to);
+    const BeamPassSums b = beams_moved.compute(moved, mirror_moved.data(), rods_moved, g.data(), law, periodic, 1e-9, 0.45, 0.0, from, to);
     EXPECT_EQ(a.broken_count, 0u);
     EXPECT_EQ(b.broken_count, 0u);
   }
