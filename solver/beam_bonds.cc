@@ -227,22 +227,76 @@ void BeamBonds::add_stiffness_bounds(const Particles& p, const Rods& rods, const
   }
 }
 
-void BeamBonds::turn_orientations(const Particles& p, double dt, std::uint32_t a, std::uint32_t b) {
-  for (std::uint32_t i = a; i < b; ++i) {
+// AVX-512 (x86-64-v4) and AVX2 clones beside the baseline one, picked at load time. The four
+// bonds' Lanes are one AVX2 register each in the first two and two SSE2 halves in the
+// baseline; the x86-64-v4 clone has AVX512VL, so those registers are 32 rather than 16, and the
+// loop's many live vectors spill less (compute's time against the rod kernel's 3.7 against 4.2
+// on the beam block, perf, stop 29; "avx512f" alone gives no 256-bit instruction the upper
+// sixteen). No FMA contraction in any clone (-ffp-contract=off), so all round alike: the four
+// quick presets give the same 17 digits with each.
+// GCC only: clang 14 emits a multiversioned function's dispatcher only in the translation
+// units that call it, so the call in simulation_passes.cc would not link (the TSan and fuzz
+// builds use clang); there the baseline pass is built alone.
+#if defined(__GNUC__) && !defined(__clang__)
+#define DEMCAL_BEAM_PASS_CLONES __attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
+#else
+#define DEMCAL_BEAM_PASS_CLONES
+#endif
+
+namespace {
+
+// One sphere's turn, q <- dq (x) q, dq = (cos(a / 2), sin(a / 2) phi / a), a = |phi|, phi its
+// angular velocity times dt, then renormalised. T: double for one sphere, Lanes for four side
+// by side (the same operations in the same order, so the same bits). The four spheres' square
+// roots and divisions overlap in the lanes, and their sines and cosines are four independent
+// calls instead of one chain a sphere (the pass was 14 % of a paper Charpy step with sincos,
+// perf). Where a = 0 the sphere keeps its orientation (the caller's select).
+template <class T>
+[[gnu::always_inline]] inline void turn(Vec3<T> phi, T angle, T cosine, T sine, T& w, Vec3<T>& q) {
+  const T c = cosine, s = sine / angle;
+  const Vec3<T> dq = s * phi;
+  T nw = c * w - dot(dq, q);
+  Vec3<T> nq = w * dq + c * q + cross(dq, q);
+  const T inv = 1.0 / lane_sqrt(nw * nw + dot(nq, nq));
+  w = nw * inv, q = inv * nq;
+}
+
+}  // namespace
+
+DEMCAL_BEAM_PASS_CLONES void BeamBonds::turn_orientations(const Particles& p, double dt, std::uint32_t a,
+                                                          std::uint32_t b) {
+  std::uint32_t i = a;
+  for (; i + kLanes <= b; i += kLanes) {
+    Lanes wx, wy, wz;
+    std::memcpy(&wx, p.wx.data() + i, sizeof wx), std::memcpy(&wy, p.wy.data() + i, sizeof wy);
+    std::memcpy(&wz, p.wz.data() + i, sizeof wz);
+    const Vec3<Lanes> phi{wx * dt, wy * dt, wz * dt};
+    const Lanes angle = lane_sqrt(dot(phi, phi));
+    const LaneMask turns = angle != 0.0;
+    Lanes cosine{}, sine{};
+    for (int l = 0; l < kLanes; ++l) {
+      const double half = 0.5 * angle[l];
+      cosine[l] = std::cos(half), sine[l] = std::sin(half);
+    }
+    Quad* const o = orientation_.data() + i;
+    Lanes c[4];
+    quads_to_lanes(o[0], o[1], o[2], o[3], c);
+    Lanes w = c[0];
+    Vec3<Lanes> q{c[1], c[2], c[3]};
+    turn(phi, angle, cosine, sine, w, q);
+    const Lanes out[4] = {lane_select(turns, w, c[0]), lane_select(turns, q.x, c[1]), lane_select(turns, q.y, c[2]),
+                          lane_select(turns, q.z, c[3])};
+    lanes_to_runs(out, o[0].v, o[1].v, o[2].v, o[3].v);
+  }
+  for (; i < b; ++i) {
     const V3 phi{p.wx[i] * dt, p.wy[i] * dt, p.wz[i] * dt};
     const double angle = norm(phi);
     if (angle == 0) continue;
-    const double c = std::cos(0.5 * angle), s = std::sin(0.5 * angle) / angle;
-    const V3 dq = s * phi;
-    // q <- dq (x) q
     double* const o = orientation_[i].v;
-    const double w = o[0];
-    const V3 q{o[1], o[2], o[3]};
-    double nw = c * w - dot(dq, q);
-    V3 nq = w * dq + c * q + cross(dq, q);
-    const double inv = 1.0 / std::sqrt(nw * nw + dot(nq, nq));
-    nw *= inv, nq = inv * nq;
-    o[0] = nw, o[1] = nq.x, o[2] = nq.y, o[3] = nq.z;
+    double w = o[0];
+    V3 q{o[1], o[2], o[3]};
+    turn(phi, angle, std::cos(0.5 * angle), std::sin(0.5 * angle), w, q);
+    o[0] = w, o[1] = q.x, o[2] = q.y, o[3] = q.z;
   }
 }
 
@@ -319,21 +373,6 @@ template <class T, class M>
 
 }  // namespace
 
-// AVX-512 (x86-64-v4) and AVX2 clones beside the baseline one, picked at load time. The four
-// bonds' Lanes are one AVX2 register each in the first two and two SSE2 halves in the
-// baseline; the x86-64-v4 clone has AVX512VL, so those registers are 32 rather than 16, and the
-// loop's many live vectors spill less (compute's time against the rod kernel's 3.7 against 4.2
-// on the beam block, perf, stop 29; "avx512f" alone gives no 256-bit instruction the upper
-// sixteen). No FMA contraction in any clone (-ffp-contract=off), so all round alike: the four
-// quick presets give the same 17 digits with each.
-// GCC only: clang 14 emits a multiversioned function's dispatcher only in the translation
-// units that call it, so the call in simulation_passes.cc would not link (the TSan and fuzz
-// builds use clang); there the baseline pass is built alone.
-#if defined(__GNUC__) && !defined(__clang__)
-#define DEMCAL_BEAM_PASS_CLONES __attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
-#else
-#define DEMCAL_BEAM_PASS_CLONES
-#endif
 DEMCAL_BEAM_PASS_CLONES BeamPassSums BeamBonds::compute(const Particles& p, const Quad* positions, Rods& rods,
                                                          const Quad* g,
                                                          const RodLawCoefficients& law, const PeriodicY& periodic,
