@@ -85,9 +85,7 @@ inline Lanes lane_max(Lanes a, Lanes b) { return lane_select(a < b, b, a); }  //
 inline double lane_max(double a, double b) { return std::max(a, b); }
 inline LaneMask lane_not(LaneMask m) { return ~m; }
 inline bool lane_not(bool m) { return !m; }
-// Lane l of a value (a double is its own only lane), and of a mask as a bool.
-inline double lane_of(Lanes v, int l) { return v[l]; }
-inline double lane_of(double v, int) { return v; }
+// Lane l of a mask as a bool (a bool is its own only lane).
 inline bool lane_of(LaneMask m, int l) { return m[l] != 0; }
 inline bool lane_of(bool m, int) { return m; }
 inline void set_lane(Lanes& v, int l, double x) { v[l] = x; }
