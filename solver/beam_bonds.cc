@@ -344,26 +344,27 @@ template <class T, class M>
   const Vec3<T> theta_i = cross(nn, ei), theta_j = cross(ej, nn);
   const T s = dot(nn, cross(ti, tj));
   const Vec3<T> gi = c * (2.0 * theta_i + theta_j), gj = c * (2.0 * theta_j + theta_i);
-  // Clear of max_strain: the full path's test max(eps_f, 0) + gamma < 2 clear_strain (the
-  // bound on eps_1 there), with eps_f = eps_axial + a sqrt(K), a = 2 r_b / L0, K the larger
-  // |2 theta_end + theta_other|^2, decided here without the square root and with a margin:
-  // room = 2 clear_strain - gamma - eps_axial above a hundredth of the limit, a^2 K below
-  // 0.98 room^2 (so eps_f + gamma stays a ten-thousandth of the limit below it, far above
-  // rounding), gamma below 0.99 of the limit. Stricter than the full path's test, so a bond
-  // quiet here is quiet there too; the few within a percent of the limit take the full path,
-  // which gives the same loads (the same operations) and decides the break. The square root
-  // it saves was the batch loop's longest wait (perf, paper Charpy: 11 % of the pass's samples
-  // on the instruction after it).
+  // Clear of max_strain: the full path's test (eps_f + |eps_f| + gamma) / 2 < clear_strain,
+  // that is max(eps_f, 0) + gamma / 2 < clear_strain (the bound on eps_1 there), with eps_f =
+  // eps_axial + a sqrt(K), a = 2 r_b / L0, K the larger |2 theta_end + theta_other|^2, decided
+  // here without the square root and with margins: room = clear_strain - gamma / 2 -
+  // eps_axial above a hundredth of clear_strain, a^2 K below 0.98 room^2 (so the bound stays
+  // a ten-thousandth of clear_strain below it, far above rounding), gamma / 2 below 0.99
+  // clear_strain. Stricter than the full path's test, so a bond quiet here is quiet there too
+  // (BeamBonds.BondsTurnedSideBySideEachBreakWhereTheirExtremeFibreReachesMaxStrain); the few
+  // within a percent of the limit take the full path, which gives the same loads (the same
+  // operations) and decides the break. The square root it saves was the batch loop's longest
+  // wait (perf, paper Charpy: 11 % of the pass's samples on the instruction after it).
   const Vec3<T> ki = 2.0 * theta_i + theta_j, kj = 2.0 * theta_j + theta_i;
   const T bend_squared = lane_max(dot(ki, ki), dot(kj, kj));
   const T strain = length * inv_l0 - 1.0;
-  const T shear = lane_abs(s) * radius * inv_l0;
-  const double limit = 2.0 * clear_strain;  // -inf without max_strain: nothing is clear of it
-  const T room = limit - shear - strain;
+  const T half_shear = 0.5 * (lane_abs(s) * radius * inv_l0);
+  // clear_strain is -inf without max_strain: then room is too, and nothing is clear of it.
+  const T room = clear_strain - half_shear - strain;
   const T reach = 2.0 * radius * inv_l0;
   const M quiet = lane_not(dot(gi, gi) > 0.98 * my * my) & lane_not(dot(gj, gj) > 0.98 * my * my) &
-                  lane_not(kt * lane_abs(s) > twist_yield) & (room > 0.01 * limit) &
-                  (reach * reach * bend_squared < 0.98 * (room * room)) & (shear < 0.99 * limit);
+                  lane_not(kt * lane_abs(s) > twist_yield) & (room > 0.01 * clear_strain) &
+                  (reach * reach * bend_squared < 0.98 * (room * room)) & (half_shear < 0.99 * clear_strain);
   const T ts = kt * s;
   loads = beam_loads(nn, ei, ej, ti, tj, gi, gj, ts, length);
   return quiet;

@@ -347,13 +347,6 @@ TEST(BeamBonds, BondTurnedAtOneEndBreaksWhereItsExtremeFibreReachesMaxStrain) {
   EXPECT_NEAR(sim->time() / expected, 1.0, 0.01) << "broke at " << sim->time() << " s";
 }
 
-// The pass runs on every thread over its own rows (beam_bonds.h): a particle's loads come from
-// bonds that other threads computed, so the split must not change a bit. A block of bonds in
-// every state (quiet, yielding in bending and twist, breaking, turned plastically before)
-// computed and gathered in one piece, and again cut at an odd row into two pieces taken in
-// the other order, gives the same forces, torques, heat and sums to the last bit.
-// Each particle's incoming bonds (those whose second end it is), in bond order: the CSR lists
-// that gather() takes, as the simulation builds them.
 // The rod pass's mirror of the positions (RodPass::pos), which compute() reads as the
 // simulation's drift leaves it.
 std::vector<Quad> position_mirror(const Particles& p) {
@@ -362,6 +355,57 @@ std::vector<Quad> position_mirror(const Particles& p) {
   return m;
 }
 
+// The same through the four-bond lanes: five separate pairs (their bonds one group of four and
+// a tail of one), each turned at its own rate, each break where its own extreme fibre reaches
+// max_strain. Elastic to the end (yield far above the break), so the bonds stay pristine and
+// the lanes' quiet test, a cheaper bound than the full path's, decides when the full path
+// looks at them: a bond it let through as quiet at the limit would break late or never.
+TEST(BeamBonds, BondsTurnedSideBySideEachBreakWhereTheirExtremeFibreReachesMaxStrain) {
+  SimulationOptions o = elastic_options(BondModel::kBeam);
+  // The end moment reaches M_y at sin(turn) = 8 eps_y / (3 pi) = 0.0127, after the break at
+  // sin(turn) = max_strain / 2 = 0.01.
+  o.rods.yield_strain = 0.015, o.rods.max_strain = 0.02;
+  constexpr int kPairs = 5;
+  Particles p;
+  for (int k = 0; k < kPairs; ++k) {  // 10 radii apart: no pair touches another
+    p.add(0, 10 * kR * k, 0, kR, 1, 0, 0);
+    p.add(2 * kR, 10 * kR * k, 0, kR, 1, 0, 0);
+  }
+  auto created = Simulation::create(std::move(p), o);
+  ASSERT_TRUE(created.ok()) << created.error().message();
+  auto sim = std::move(created).value();
+  ASSERT_EQ(sim->rods().size(), static_cast<std::size_t>(kPairs));
+  ParticleGroup roots, tips;
+  double spin[kPairs];
+  for (int k = 0; k < kPairs; ++k) {
+    roots.push_back(static_cast<std::uint32_t>(2 * k)), tips.push_back(static_cast<std::uint32_t>(2 * k + 1));
+    spin[k] = 100.0 * (1.0 + 0.1 * k);  // rad/s, held
+    sim->mutable_particles().wy[2 * k + 1] = spin[k];
+  }
+  sim->fix(roots);
+  sim->prescribe_velocity(tips, {0, 0, 0});
+  double broke_at[kPairs] = {};
+  while (sim->broken_rods() < static_cast<std::size_t>(kPairs) && sim->time() < 1e-3) {
+    sim->step();
+    for (int k = 0; k < kPairs; ++k) {
+      if (broke_at[k] == 0 && sim->rods().broken[static_cast<std::size_t>(k)] != 0) broke_at[k] = sim->time();
+    }
+  }
+  ASSERT_EQ(sim->broken_rods(), static_cast<std::size_t>(kPairs));
+  EXPECT_EQ(sim->energy().plastic, 0.0) << "the bonds must break elastic, pristine";
+  for (int k = 0; k < kPairs; ++k) {
+    const double expected = std::asin(0.5 * o.rods.max_strain) / spin[k];
+    EXPECT_NEAR(broke_at[k] / expected, 1.0, 0.01) << "pair " << k << " broke at " << broke_at[k] << " s";
+  }
+}
+
+// The pass runs on every thread over its own rows (beam_bonds.h): a particle's loads come from
+// bonds that other threads computed, so the split must not change a bit. A block of bonds in
+// every state (quiet, yielding in bending and twist, breaking, turned plastically before)
+// computed and gathered in one piece, and again cut at an odd row into two pieces taken in
+// the other order, gives the same forces, torques, heat and sums to the last bit.
+// Each particle's incoming bonds (those whose second end it is), in bond order: the CSR lists
+// that gather() takes, as the simulation builds them.
 struct IncomingBonds {
   std::vector<std::uint32_t> start, rod;
   IncomingBonds(const Rods& rods, std::uint32_t n) : start(n + 1, 0), rod(rods.size()) {
