@@ -47,6 +47,7 @@ for k in $(seq 1 "$rounds"); do
       -var nsteps "$steps" -var tablefile "$out/hertz.table" > "$log.out" 2>&1)
     lammps=$(sed -n 's/^Loop time of \([0-9.e+-]*\) on [0-9]* procs for \([0-9]*\) steps with \([0-9]*\) atoms.*/\1 \2 \3/p' "$log" |
       head -n 1 | awk '$2 > 0 {printf "%d %d %.2f", $3, $2, 1e9 * $1 / ($2 * $3)}')
+    [ -n "$line" ] || line="nan nan"  # a failed run keeps the columns in place
     [ -n "$lammps" ] || lammps="nan nan nan"
     set -- $line $lammps
     awk -v k="$k" -v n="$n" -v dn="${1:-nan}" -v st="$steps" -v dns="${2:-nan}" -v ln="$3" -v ls="$4" -v lns="$5" \

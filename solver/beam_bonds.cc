@@ -90,27 +90,31 @@ inline bool lane_of(LaneMask m, int l) { return m[l] != 0; }
 inline bool lane_of(bool m, int) { return m; }
 inline void set_lane(Lanes& v, int l, double x) { v[l] = x; }
 inline void set_lane(double& v, int, double x) { v = x; }
-// Four Quads as four Lanes, a 4x4 transpose: lane l of c[k] is q_l's component k. One 32-byte
-// load a Quad and eight shuffles, where building the four Lanes a lane at a time takes sixteen
-// loads and as many inserts (the batch loop's positions and orientations, two ends a bond).
+// A 4x4 transpose: lane l of out[k] is lane k of in[l] (eight shuffles).
+inline void transpose(const Lanes in[4], Lanes out[4]) {
+  const Lanes even01 = __builtin_shufflevector(in[0], in[1], 0, 4, 2, 6);
+  const Lanes odd01 = __builtin_shufflevector(in[0], in[1], 1, 5, 3, 7);
+  const Lanes even23 = __builtin_shufflevector(in[2], in[3], 0, 4, 2, 6);
+  const Lanes odd23 = __builtin_shufflevector(in[2], in[3], 1, 5, 3, 7);
+  out[0] = __builtin_shufflevector(even01, even23, 0, 1, 4, 5), out[1] = __builtin_shufflevector(odd01, odd23, 0, 1, 4, 5);
+  out[2] = __builtin_shufflevector(even01, even23, 2, 3, 6, 7), out[3] = __builtin_shufflevector(odd01, odd23, 2, 3, 6, 7);
+}
+// Four Quads as four Lanes: lane l of c[k] is q_l's component k. One 32-byte load a Quad and a
+// transpose, where building the four Lanes a lane at a time takes sixteen loads and as many
+// inserts (the batch loop's positions and orientations, two ends a bond).
 inline void quads_to_lanes(const Quad& q0, const Quad& q1, const Quad& q2, const Quad& q3, Lanes c[4]) {
-  Lanes a0, a1, a2, a3;
-  std::memcpy(&a0, q0.v, sizeof a0), std::memcpy(&a1, q1.v, sizeof a1);
-  std::memcpy(&a2, q2.v, sizeof a2), std::memcpy(&a3, q3.v, sizeof a3);
-  const Lanes even01 = __builtin_shufflevector(a0, a1, 0, 4, 2, 6), odd01 = __builtin_shufflevector(a0, a1, 1, 5, 3, 7);
-  const Lanes even23 = __builtin_shufflevector(a2, a3, 0, 4, 2, 6), odd23 = __builtin_shufflevector(a2, a3, 1, 5, 3, 7);
-  c[0] = __builtin_shufflevector(even01, even23, 0, 1, 4, 5), c[1] = __builtin_shufflevector(odd01, odd23, 0, 1, 4, 5);
-  c[2] = __builtin_shufflevector(even01, even23, 2, 3, 6, 7), c[3] = __builtin_shufflevector(odd01, odd23, 2, 3, 6, 7);
+  Lanes rows[4];
+  std::memcpy(&rows[0], q0.v, sizeof rows[0]), std::memcpy(&rows[1], q1.v, sizeof rows[1]);
+  std::memcpy(&rows[2], q2.v, sizeof rows[2]), std::memcpy(&rows[3], q3.v, sizeof rows[3]);
+  transpose(rows, c);
 }
 // The inverse, into four runs of four doubles anywhere (the per-bond load records): run l gets
 // lane l of c[0..3]. Four 32-byte stores where storing lane by lane takes sixteen.
 inline void lanes_to_runs(const Lanes c[4], void* to0, void* to1, void* to2, void* to3) {
-  const Lanes even01 = __builtin_shufflevector(c[0], c[1], 0, 4, 2, 6), odd01 = __builtin_shufflevector(c[0], c[1], 1, 5, 3, 7);
-  const Lanes even23 = __builtin_shufflevector(c[2], c[3], 0, 4, 2, 6), odd23 = __builtin_shufflevector(c[2], c[3], 1, 5, 3, 7);
-  const Lanes r0 = __builtin_shufflevector(even01, even23, 0, 1, 4, 5), r1 = __builtin_shufflevector(odd01, odd23, 0, 1, 4, 5);
-  const Lanes r2 = __builtin_shufflevector(even01, even23, 2, 3, 6, 7), r3 = __builtin_shufflevector(odd01, odd23, 2, 3, 6, 7);
-  std::memcpy(to0, &r0, sizeof r0), std::memcpy(to1, &r1, sizeof r1);
-  std::memcpy(to2, &r2, sizeof r2), std::memcpy(to3, &r3, sizeof r3);
+  Lanes rows[4];
+  transpose(c, rows);
+  std::memcpy(to0, &rows[0], sizeof rows[0]), std::memcpy(to1, &rows[1], sizeof rows[1]);
+  std::memcpy(to2, &rows[2], sizeof rows[2]), std::memcpy(to3, &rows[3], sizeof rows[3]);
 }
 
 inline V3 get3(const std::vector<double>* a, std::size_t r) { return {a[0][r], a[1][r], a[2][r]}; }
@@ -225,8 +229,8 @@ void BeamBonds::add_stiffness_bounds(const Particles& p, const Rods& rods, const
   }
 }
 
-// AVX-512 (x86-64-v4) and AVX2 clones beside the baseline one, picked at load time. The four
-// bonds' Lanes are one AVX2 register each in the first two and two SSE2 halves in the
+// AVX-512 (x86-64-v4) and AVX2 clones beside the baseline one, picked at load time, of the
+// turns and of the bonds' compute. The four bonds' Lanes are one AVX2 register each in the first two and two SSE2 halves in the
 // baseline; the x86-64-v4 clone has AVX512VL, so those registers are 32 rather than 16, and the
 // loop's many live vectors spill less (compute's time against the rod kernel's 3.7 against 4.2
 // on the beam block, perf, stop 29; "avx512f" alone gives no 256-bit instruction the upper

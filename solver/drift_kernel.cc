@@ -85,11 +85,6 @@ __attribute__((target("avx2"))) void spin_avx2(const SpinRows& s, std::uint32_t 
   }
   for (; i < b; ++i) spin_one(s, i, kKickFirst);
 }
-
-bool cpu_has_avx2() {
-  static const bool has = __builtin_cpu_supports("avx2");
-  return has;
-}
 #endif
 
 }  // namespace

@@ -10,6 +10,12 @@
 
 namespace demcal::solver {
 
+// Whether this CPU runs the AVX2 kernels (asked once).
+inline bool cpu_has_avx2() {
+  static const bool has = __builtin_cpu_supports("avx2");
+  return has;
+}
+
 // The first three components of four Quads as three vectors (a 4x4 transpose, less a row).
 __attribute__((target("avx2"))) inline void load_three(const Quad* q, std::uint32_t a, std::uint32_t b,
                                                         std::uint32_t c, std::uint32_t d, __m256d& x, __m256d& y,

@@ -189,11 +189,6 @@ __attribute__((target("avx2"))) void avx2_gather(const std::uint32_t* __restrict
     fx[i] = sum[0], fy[i] = sum[1], fz[i] = sum[2];
   }
 }
-
-bool cpu_has_avx2() {
-  static const bool has = __builtin_cpu_supports("avx2");
-  return has;
-}
 #endif
 
 }  // namespace

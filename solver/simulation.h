@@ -263,8 +263,7 @@ class Simulation {
   // kick_first: the last step's second half kick was left to this drift (verlet_steps), which
   // does both in one pass over the rows, with the same operations as kick() then drift.
   void drift(int t, int slot, bool kick_first);
-  template <bool kKickFirst>
-  [[nodiscard]] double drift_rows(std::uint32_t a, std::uint32_t b);
+  [[nodiscard]] double drift_rows(std::uint32_t a, std::uint32_t b, bool kick_first);
   void update_neighbors(double moved);
   void move_bodies();
   // A force evaluation in two parts: the rods (which do not read the neighbour list, so

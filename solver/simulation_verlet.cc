@@ -64,11 +64,10 @@ void Simulation::kick(int t) {
   }
 }
 
-template <bool kKickFirst>
-double Simulation::drift_rows(std::uint32_t a, std::uint32_t b) {
+double Simulation::drift_rows(std::uint32_t a, std::uint32_t b, bool kick_first) {
   // First half kick and drift of rows [a, b), the rod pass's mirrors refreshed on the way
   // (the forces are not zeroed: the rod gather sets them, the step's first force on every
-  // row, rod_pass.h). Returns the largest squared speed. With kKickFirst, the last step's
+  // row, rod_pass.h). Returns the largest squared speed. With kick_first, the last step's
   // second half kick first, from the same forces (kick()'s operations, so the same bits as
   // the two passes), in the same pass over the rows (solver/drift_kernel.h).
   Particles& p = p_;
@@ -78,7 +77,7 @@ double Simulation::drift_rows(std::uint32_t a, std::uint32_t b) {
   d.fx = p.fx.data(), d.fy = p.fy.data(), d.fz = p.fz.data(), d.inv_mass = p.inv_mass.data();
   d.pos = position_mirror_.data(), d.vel = velocity_mirror_.data();
   d.half_dt = 0.5 * dt_, d.dt = dt_;
-  return solver::drift_rows(d, a, b, kKickFirst);
+  return solver::drift_rows(d, a, b, kick_first);
 }
 
 void Simulation::drift(int t, int slot, bool kick_first) {
@@ -88,12 +87,9 @@ void Simulation::drift(int t, int slot, bool kick_first) {
   const std::size_t ts = static_cast<std::size_t>(t);
   const std::uint32_t a = rows_[ts], late = late_gather_end_[ts], b = rows_[ts + 1];
   ReadyFlag& ready = ready_[ts];
-  const auto rows = [&](std::uint32_t lo, std::uint32_t hi) {
-    return kick_first ? drift_rows<true>(lo, hi) : drift_rows<false>(lo, hi);
-  };
-  double v2max = rows(a, late);
+  double v2max = drift_rows(a, late, kick_first);
   ready.reach_drifts.fetch_add(1, std::memory_order_release);
-  v2max = std::max(v2max, rows(late, b));
+  v2max = std::max(v2max, drift_rows(late, b, kick_first));
   scratch_[ts].step[slot].v2max = v2max;
   if (torques_possible()) {  // else the torques are zero already
     Particles& p = p_;
