@@ -329,40 +329,38 @@ template <class T>
   return l;
 }
 
-// A pristine bond (its vectors in the spheres still n0, -n0, t0, t0) from its spheres'
-// centres' difference d (i to j, periodic image taken) and orientations: its loads, and
-// whether it is quiet by its state (below its yield loads and clear of max_strain; that it is
-// intact and pristine is the caller's test). The same operations, in the same order, as the
-// full path (compute()'s bond()) on such a bond, so the same bits. T: double or Lanes; M:
-// bool or LaneMask.
+// A bond's loads from its world vectors (axis nn, length; the ends' tangents and twist
+// references ei, ej, ti, tj as they are, and n0_i, n0_j, t0_i, t0_j as they were at the
+// start: the original n0, -n0, t0, t0 turned with the spheres), and whether it is quiet by its
+// state: below its yield loads and clear of max_strain (that it is intact is the caller's
+// test). The same operations, in the same order, as the full path (compute()'s bond()) on such
+// a bond, so the same bits. T: double or Lanes; M: bool or LaneMask.
 template <class T, class M>
-[[gnu::always_inline]] inline M pristine_bond(Vec3<T> d, Vec3<T> n0, Vec3<T> t0, T wi, Vec3<T> qi, T wj,
-                                              Vec3<T> qj, T c, T kt, T my, T twist_yield, T inv_l0, T radius,
-                                              double clear_strain, BeamLoads<T>& loads) {
-  // ends()
-  const T length = lane_sqrt(dot(d, d));
-  const Vec3<T> nn = (1.0 / length) * d;
-  const Vec3<T> ei = rotate(wi, qi, n0), ej = rotate(wj, qj, -1.0 * n0);
-  const Vec3<T> ti = rotate(wi, qi, t0), tj = rotate(wj, qj, t0);
-  // bond(): no return, the failure check from the same vectors (they are n0, -n0, t0, t0)
+[[gnu::always_inline]] inline M quiet_bond(Vec3<T> nn, T length, Vec3<T> ei, Vec3<T> ej, Vec3<T> ti, Vec3<T> tj,
+                                           Vec3<T> n0_i, Vec3<T> n0_j, Vec3<T> t0_i, Vec3<T> t0_j, T c, T kt, T my,
+                                           T twist_yield, T inv_l0, T radius, double clear_strain,
+                                           BeamLoads<T>& loads) {
+  // bond(): no return, the failure check from the original vectors
   const Vec3<T> theta_i = cross(nn, ei), theta_j = cross(ej, nn);
   const T s = dot(nn, cross(ti, tj));
   const Vec3<T> gi = c * (2.0 * theta_i + theta_j), gj = c * (2.0 * theta_j + theta_i);
   // Clear of max_strain: the full path's test (eps_f + |eps_f| + gamma) / 2 < clear_strain,
   // that is max(eps_f, 0) + gamma / 2 < clear_strain (the bound on eps_1 there), with eps_f =
-  // eps_axial + a sqrt(K), a = 2 r_b / L0, K the larger |2 theta_end + theta_other|^2, decided
-  // here without the square root and with margins: room = clear_strain - gamma / 2 -
-  // eps_axial above a hundredth of clear_strain, a^2 K below 0.98 room^2 (so the bound stays
-  // a ten-thousandth of clear_strain below it, far above rounding), gamma / 2 below 0.99
-  // clear_strain. Stricter than the full path's test, so a bond quiet here is quiet there too
+  // eps_axial + a sqrt(K), a = 2 r_b / L0, K the larger |2 total_end + total_other|^2 (the
+  // rotations from the original vectors), decided here without the square root and with
+  // margins: room = clear_strain - gamma / 2 - eps_axial above a hundredth of clear_strain,
+  // a^2 K below 0.98 room^2 (so the bound stays a ten-thousandth of clear_strain below it, far
+  // above rounding), gamma / 2 below 0.99 clear_strain. Stricter than the full path's test, so
+  // a bond quiet here is quiet there too
   // (BeamBonds.BondsTurnedSideBySideEachBreakWhereTheirExtremeFibreReachesMaxStrain); the few
   // within a percent of the limit take the full path, which gives the same loads (the same
   // operations) and decides the break. The square root it saves was the batch loop's longest
   // wait (perf, paper Charpy: 11 % of the pass's samples on the instruction after it).
-  const Vec3<T> ki = 2.0 * theta_i + theta_j, kj = 2.0 * theta_j + theta_i;
+  const Vec3<T> total_i = cross(nn, n0_i), total_j = cross(n0_j, nn);
+  const Vec3<T> ki = 2.0 * total_i + total_j, kj = 2.0 * total_j + total_i;
   const T bend_squared = lane_max(dot(ki, ki), dot(kj, kj));
   const T strain = length * inv_l0 - 1.0;
-  const T half_shear = 0.5 * (lane_abs(s) * radius * inv_l0);
+  const T half_shear = 0.5 * (lane_abs(dot(nn, cross(t0_i, t0_j))) * radius * inv_l0);
   // clear_strain is -inf without max_strain: then room is too, and nothing is clear of it.
   const T room = clear_strain - half_shear - strain;
   const T reach = 2.0 * radius * inv_l0;
@@ -372,6 +370,44 @@ template <class T, class M>
   const T ts = kt * s;
   loads = beam_loads(nn, ei, ej, ti, tj, gi, gj, ts, length);
   return quiet;
+}
+
+// A pristine bond (its vectors in the spheres still n0, -n0, t0, t0, so they are not read)
+// from its spheres' centres' difference d (i to j, periodic image taken) and orientations:
+// quiet_bond() with the present vectors the original ones. Most bonds in a step.
+template <class T, class M>
+[[gnu::always_inline]] inline M pristine_bond(Vec3<T> d, Vec3<T> n0, Vec3<T> t0, T wi, Vec3<T> qi, T wj,
+                                              Vec3<T> qj, T c, T kt, T my, T twist_yield, T inv_l0, T radius,
+                                              double clear_strain, BeamLoads<T>& loads) {
+  // ends()
+  const T length = lane_sqrt(dot(d, d));
+  const Vec3<T> nn = (1.0 / length) * d;
+  const Vec3<T> ei = rotate(wi, qi, n0), ej = rotate(wj, qj, -1.0 * n0);
+  const Vec3<T> ti = rotate(wi, qi, t0), tj = rotate(wj, qj, t0);
+  return quiet_bond<T, M>(nn, length, ei, ej, ti, tj, ei, ej, ti, tj, c, kt, my, twist_yield, inv_l0, radius,
+                          clear_strain, loads);
+}
+
+// A bond that has turned plastically before (its vectors in the spheres ei_body, ej_body,
+// ti_body, tj_body no longer the original ones): both sets rotated into the world, as ends()
+// and the full path's failure check rotate them (the original ones always, where the full
+// path takes an end's present vector in their place while it still is the original: the same
+// bits). After its first return a bond unloads and reloads elastically in most steps
+// (instrumented paper Charpy point: 5 % of its bond-steps took the full path, 97 % of them
+// such bonds), and then gets its loads here, four at a time, instead of in the full path.
+template <class T, class M>
+[[gnu::always_inline]] inline M turned_bond(Vec3<T> d, Vec3<T> n0, Vec3<T> t0, Vec3<T> ei_body, Vec3<T> ej_body,
+                                            Vec3<T> ti_body, Vec3<T> tj_body, T wi, Vec3<T> qi, T wj, Vec3<T> qj,
+                                            T c, T kt, T my, T twist_yield, T inv_l0, T radius,
+                                            double clear_strain, BeamLoads<T>& loads) {
+  const T length = lane_sqrt(dot(d, d));
+  const Vec3<T> nn = (1.0 / length) * d;
+  const Vec3<T> ei = rotate(wi, qi, ei_body), ej = rotate(wj, qj, ej_body);
+  const Vec3<T> ti = rotate(wi, qi, ti_body), tj = rotate(wj, qj, tj_body);
+  const Vec3<T> n0_i = rotate(wi, qi, n0), n0_j = rotate(wj, qj, -1.0 * n0);
+  const Vec3<T> t0_i = rotate(wi, qi, t0), t0_j = rotate(wj, qj, t0);
+  return quiet_bond<T, M>(nn, length, ei, ej, ti, tj, n0_i, n0_j, t0_i, t0_j, c, kt, my, twist_yield, inv_l0,
+                          radius, clear_strain, loads);
 }
 
 }  // namespace
@@ -518,16 +554,18 @@ DEMCAL_BEAM_PASS_CLONES BeamPassSums BeamBonds::compute(const Particles& p, cons
       load_kind_[r] = kind | kLoadForce | kLoadTorques;
     }
   };
-  // Most bonds in a step neither yield nor come near max_strain, and have never turned
-  // plastically (their vectors in the spheres are still n0, -n0, t0, t0, so these are read in
-  // place of the four per-bond vectors). Their loads come from pristine_bond() on four bonds
-  // at once (Lanes): no branch, no store into the particles, no dependence between bonds, so
-  // the core overlaps their latencies (square root, division), and the loop body stays small
-  // enough for the core's decoded-instruction cache (the auto-vectorised loop it replaces took
-  // 43 KB of code and ran a paper Charpy's bonds at 26 ns each; docs/scaling.md). The same
-  // operations in the same order as in bond(), so the same bits. A bond that fails any of the
-  // tests goes through bond(), which decides as before; bonds go through bond() in bond order
-  // either way, so the sums add in the same order.
+  // Most bonds in a step neither yield nor come near max_strain, and most of them have never
+  // turned plastically (their vectors in the spheres are still n0, -n0, t0, t0, so these are
+  // read in place of the four per-bond vectors). Their loads come from pristine_bond() on four
+  // bonds at once (Lanes): no branch, no store into the particles, no dependence between
+  // bonds, so the core overlaps their latencies (square root, division), and the loop body
+  // stays small enough for the core's decoded-instruction cache (the auto-vectorised loop it
+  // replaces took 43 KB of code and ran a paper Charpy's bonds at 26 ns each;
+  // docs/scaling.md). A group of four with a bond that has turned plastically takes
+  // turned_bond() instead, which reads the bonds' vectors. The same operations in the same
+  // order as in bond(), so the same bits. A bond that fails any of the tests goes through
+  // bond(), which decides as before; bonds go through bond() in bond order either way, so the
+  // sums add in the same order.
   constexpr std::uint32_t kBatch = 64;
   std::uint32_t owner[kBatch], other[kBatch];  // i and j of the batch's bonds
   const std::uint32_t* const row_start = rods.row_start.data();
@@ -543,11 +581,15 @@ DEMCAL_BEAM_PASS_CLONES BeamPassSums BeamBonds::compute(const Particles& p, cons
   std::uint8_t* const kinds = load_kind_.data();
   const double *const n0x = n0_[0].data(), *const n0y = n0_[1].data(), *const n0z = n0_[2].data();
   const double *const t0x = t0_[0].data(), *const t0y = t0_[1].data(), *const t0z = t0_[2].data();
+  const double *const eix = ei_[0].data(), *const eiy = ei_[1].data(), *const eiz = ei_[2].data();
+  const double *const ejx = ej_[0].data(), *const ejy = ej_[1].data(), *const ejz = ej_[2].data();
+  const double *const tix = ti_[0].data(), *const tiy = ti_[1].data(), *const tiz = ti_[2].data();
+  const double *const tjx = tj_[0].data(), *const tjy = tj_[1].data(), *const tjz = tj_[2].data();
   BondLoad* const loads = loads_.data();
   const bool periodic_on = periodic.on();
   const double period = periodic.length;
   // The bonds [r, r + width) of the batch, from its k-th: T = Lanes (four) or double (one).
-  const auto pristine_group = [&](auto lanes, std::uint32_t k, std::uint32_t r) __attribute__((always_inline)) {
+  const auto bond_group = [&](auto lanes, std::uint32_t k, std::uint32_t r) __attribute__((always_inline)) {
     using T = decltype(lanes);
     using M = decltype(T{} < T{});  // bool or LaneMask
     constexpr int width = sizeof(T) / sizeof(double);
@@ -587,10 +629,28 @@ DEMCAL_BEAM_PASS_CLONES BeamPassSums BeamBonds::compute(const Particles& p, cons
     if (periodic_on) dy = dy - period * lane_nearbyint(dy / period);
     const Vec3<T> d{xj - xi, dy, zj - zi};
     BeamLoads<T> l;
-    const M state_quiet = pristine_bond<T, M>(d, {run(n0x), run(n0y), run(n0z)}, {run(t0x), run(t0y), run(t0z)}, wi,
-                                              {qix, qiy, qiz}, wj, {qjx, qjy, qjz}, run(bend), run(twist),
-                                              run(moment_yield), run(twist_yield), run(inv_rest_length), run(radius),
-                                              clear_strain, l);
+    bool all_pristine;
+    if constexpr (width == kLanes) {
+      std::uint32_t p4;
+      std::memcpy(&p4, pristine + r, 4);
+      all_pristine = p4 == 0x01010101u;
+    } else {
+      all_pristine = pristine[r] != 0;
+    }
+    M state_quiet;
+    if (all_pristine) [[likely]] {
+      state_quiet = pristine_bond<T, M>(d, {run(n0x), run(n0y), run(n0z)}, {run(t0x), run(t0y), run(t0z)}, wi,
+                                        {qix, qiy, qiz}, wj, {qjx, qjy, qjz}, run(bend), run(twist),
+                                        run(moment_yield), run(twist_yield), run(inv_rest_length), run(radius),
+                                        clear_strain, l);
+    } else {
+      state_quiet = turned_bond<T, M>(d, {run(n0x), run(n0y), run(n0z)}, {run(t0x), run(t0y), run(t0z)},
+                                      {run(eix), run(eiy), run(eiz)}, {run(ejx), run(ejy), run(ejz)},
+                                      {run(tix), run(tiy), run(tiz)}, {run(tjx), run(tjy), run(tjz)}, wi,
+                                      {qix, qiy, qiz}, wj, {qjx, qjy, qjz}, run(bend), run(twist),
+                                      run(moment_yield), run(twist_yield), run(inv_rest_length), run(radius),
+                                      clear_strain, l);
+    }
     // BondLoad's order: the force, the second end's torque, the first end's. Stored for every
     // lane: those of a bond that bond() then takes are written again as far as its kind says,
     // and the rest are not read (gather() reads what the kind says).
@@ -609,15 +669,15 @@ DEMCAL_BEAM_PASS_CLONES BeamPassSums BeamBonds::compute(const Particles& p, cons
                              l.torque_i.x, l.torque_i.y, l.torque_i.z};
       std::memcpy(loads + r, out, sizeof out);
     }
-    // Most groups: all four bonds intact, pristine and quiet, their kinds in one store (2 % of
-    // the beam block's step against the lane-by-lane test below, six alternating rounds).
+    // Most groups: all four bonds intact and quiet, their kinds in one store (2 % of the beam
+    // block's step against the lane-by-lane test below, six alternating rounds).
     if constexpr (width == kLanes) {
-      std::uint32_t a4, b4, p4;
-      std::memcpy(&a4, alive + r, 4), std::memcpy(&b4, rod_broken + r, 4), std::memcpy(&p4, pristine + r, 4);
+      std::uint32_t a4, b4;
+      std::memcpy(&a4, alive + r, 4), std::memcpy(&b4, rod_broken + r, 4);
       constexpr std::uint32_t kOnes = 0x01010101u;
       const bool all_quiet = lane_of(state_quiet, 0) && lane_of(state_quiet, 1) && lane_of(state_quiet, 2) &&
                              lane_of(state_quiet, 3);
-      if (a4 == kOnes && b4 == 0 && p4 == kOnes && all_quiet) {
+      if (a4 == kOnes && b4 == 0 && all_quiet) {
         constexpr std::uint32_t kKinds = kOnes * (kLoadForce | kLoadTorques);
         std::memcpy(kinds + r, &kKinds, 4);
         return;
@@ -627,7 +687,7 @@ DEMCAL_BEAM_PASS_CLONES BeamPassSums BeamBonds::compute(const Particles& p, cons
       const std::uint32_t q = r + static_cast<std::uint32_t>(lane);
       if (!alive[q]) {
         kinds[q] = 0;
-      } else if (lane_of(state_quiet, lane) && rod_broken[q] == 0 && pristine[q] != 0) {
+      } else if (lane_of(state_quiet, lane) && rod_broken[q] == 0) {
         kinds[q] = kLoadForce | kLoadTorques;
       } else {
         bond(ii[lane], jj[lane], q);
@@ -642,8 +702,8 @@ DEMCAL_BEAM_PASS_CLONES BeamPassSums BeamBonds::compute(const Particles& p, cons
       owner[k] = row, other[k] = second[r0 + k];
     }
     std::uint32_t k = 0;
-    for (; k + kLanes <= count; k += kLanes) pristine_group(Lanes{}, k, r0 + k);
-    for (; k < count; ++k) pristine_group(0.0, k, r0 + k);
+    for (; k + kLanes <= count; k += kLanes) bond_group(Lanes{}, k, r0 + k);
+    for (; k < count; ++k) bond_group(0.0, k, r0 + k);
   }
   return sums;
 }

@@ -47,10 +47,12 @@
 //    angular velocity over the step (the rotational drift);
 //  - compute, after every thread has drifted: the loads of the bonds of the thread's rows
 //    into a per-bond buffer (force on the first end, the two ends' torques, the heat each end
-//    gets), with the returns and breaks of those bonds. The loads of its quiet bonds (never
-//    turned plastically, below their yield loads, clear of max_strain) come four at a time
-//    from branch-free four-double vectors, in the pass's AVX-512 and AVX2 clones; any other
-//    bond goes through the full path (returns, failure, loads), from the same templates;
+//    gets), with the returns and breaks of those bonds. The loads of its quiet bonds (below
+//    their yield loads, clear of max_strain) come four at a time from branch-free four-double
+//    vectors, in the pass's AVX-512 and AVX2 clones: those never turned plastically without
+//    reading their vectors (still n0, -n0, t0, t0), those turned before from their vectors and
+//    the original ones turned with the spheres; any other bond goes through the full path
+//    (returns, failure, loads), from the same templates;
 //  - gather, after every thread has computed: each particle of the thread's rows adds the
 //    loads of its incoming bonds (those whose second end it is, in bond order), then of its
 //    own row's, exactly the order in which a serial pass over the bonds reaches it.

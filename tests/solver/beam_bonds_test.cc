@@ -399,6 +399,70 @@ TEST(BeamBonds, BondsTurnedSideBySideEachBreakWhereTheirExtremeFibreReachesMaxSt
   }
 }
 
+// The lanes' quiet test for bonds that have turned plastically: five pairs (a group of four
+// and a tail of one), each tip spun about y past the yield moment (its bond end turns in the
+// sphere), turned back a little (the bond unloads and is elastic, so quiet by its loads), and
+// then pulled along the axis. The fibre strain counts the end's total turn phi_t from its
+// original tangent, plastic part included: theta_j = sin(phi_t), the element's end curvature
+// 4 sin(phi_t) / L0, so eps_f = eps_axial + 2 sin(phi_t) (r_b = L0 / 2), and each bond breaks
+// at eps_axial = max_strain - 2 sin(phi_t). A quiet test that read the present tangents (the
+// elastic part, about a third of the turn here) would let the bonds through late.
+TEST(BeamBonds, BondsTurnedPlasticallyThenPulledBreakWhereTheirTotalTurnAndStretchReachMaxStrain) {
+  SimulationOptions o = elastic_options(BondModel::kBeam);
+  // The end moment reaches M_y at sin(turn) = 8 eps_y / (3 pi) = 0.00255.
+  o.rods.yield_strain = 0.003, o.rods.max_strain = 0.02;
+  constexpr int kPairs = 5;
+  Particles p;
+  for (int k = 0; k < kPairs; ++k) {  // 10 radii apart: no pair touches another
+    p.add(0, 10 * kR * k, 0, kR, 1, 0, 0);
+    p.add(2 * kR, 10 * kR * k, 0, kR, 1, 0, 0);
+  }
+  auto created = Simulation::create(std::move(p), o);
+  ASSERT_TRUE(created.ok()) << created.error().message();
+  auto sim = std::move(created).value();
+  ASSERT_EQ(sim->rods().size(), static_cast<std::size_t>(kPairs));
+  ParticleGroup roots, tips;
+  double spin[kPairs];
+  for (int k = 0; k < kPairs; ++k) {
+    roots.push_back(static_cast<std::uint32_t>(2 * k)), tips.push_back(static_cast<std::uint32_t>(2 * k + 1));
+    spin[k] = 100.0 * (1.0 + 0.1 * k);  // rad/s, held
+  }
+  sim->fix(roots);
+  sim->prescribe_velocity(tips, {0, 0, 0});
+  const auto set_spins = [&](double sign) {
+    for (int k = 0; k < kPairs; ++k) sim->mutable_particles().wy[2 * k + 1] = sign * spin[k];
+  };
+  const double dt = sim->time_step();
+  // Out to sin(turn) 0.005-0.007, then back by 0.0010-0.0014 rad (a turn of one step is spin dt).
+  const auto forward = static_cast<std::uint64_t>(std::llround(std::asin(0.005) / 100.0 / dt));
+  const auto back = static_cast<std::uint64_t>(std::llround(0.001 / 100.0 / dt));
+  set_spins(1.0);
+  sim->advance(forward);
+  set_spins(-1.0);
+  sim->advance(back);
+  set_spins(0.0);
+  ASSERT_EQ(sim->broken_rods(), 0u);
+  ASSERT_GT(sim->energy().plastic, 0.0) << "the bonds must have turned plastically";
+  const double pull = 0.1;  // m/s
+  sim->prescribe_velocity(tips, {pull, 0, 0});
+  const double pulled_from = sim->time();
+  double broke_at[kPairs] = {};
+  while (sim->broken_rods() < static_cast<std::size_t>(kPairs) && sim->time() - pulled_from < 1e-3) {
+    sim->step();
+    for (int k = 0; k < kPairs; ++k) {
+      if (broke_at[k] == 0 && sim->rods().broken[static_cast<std::size_t>(k)] != 0) broke_at[k] = sim->time();
+    }
+  }
+  ASSERT_EQ(sim->broken_rods(), static_cast<std::size_t>(kPairs));
+  const double rest_length = 2 * kR;
+  for (int k = 0; k < kPairs; ++k) {
+    const double turn = spin[k] * dt * static_cast<double>(forward) - spin[k] * dt * static_cast<double>(back);
+    const double expected = (o.rods.max_strain - 2.0 * std::sin(turn)) * rest_length / pull;  // after the pull began [s]
+    EXPECT_NEAR((broke_at[k] - pulled_from) / expected, 1.0, 0.01)
+        << "pair " << k << " (total turn " << turn << " rad) broke " << broke_at[k] - pulled_from << " s into the pull";
+  }
+}
+
 // The pass runs on every thread over its own rows (beam_bonds.h): a particle's loads come from
 // bonds that other threads computed, so the split must not change a bit. A block of bonds in
 // every state (quiet, yielding in bending and twist, breaking, turned plastically before)
