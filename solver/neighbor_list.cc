@@ -56,6 +56,59 @@ void NeighborList::build(const Particles& p, const Rods& rods, double skin, cons
   z_built_.assign(p.z.begin(), p.z.end());
 }
 
+std::size_t NeighborList::list_broken_pairs(const Particles& p, const Rods& rods, const PeriodicY& periodic) {
+  const std::uint32_t n = static_cast<std::uint32_t>(p.size());
+  if (row_start.size() != std::size_t{n} + 1 || x_built_.size() != n) return 0;
+  pending_row_.clear(), pending_second_.clear();
+  for (std::uint32_t i = 0; i < n; ++i) {
+    for (std::uint32_t r = rods.row_start[i]; r < rods.row_start[i + 1]; ++r) {
+      if (rods.broken[r] == 0) continue;
+      const std::uint32_t j = rods.second[r];  // j > i, ascending within the row
+      const auto first = second.begin() + row_start[i], last = second.begin() + row_start[i + 1];
+      if (std::binary_search(first, last, j)) continue;  // listed already
+      // build()'s test, on the positions it would have read.
+      const double dx = x_built_[j] - x_built_[i], dy = periodic.image(y_built_[j] - y_built_[i]);
+      const double dz = z_built_[j] - z_built_[i];
+      const double cut = p.radius[i] + p.radius[j] + skin_;
+      if (dx * dx + dy * dy + dz * dz >= cut * cut) continue;
+      pending_row_.push_back(i), pending_second_.push_back(j);
+    }
+  }
+  const std::size_t added = pending_row_.size();
+  if (added == 0) return 0;
+  ++listings_;
+  // Merge into the list: the present one becomes the old, and each row is copied with its
+  // new pairs in their places.
+  old_row_start_.swap(row_start), old_second_.swap(second);
+  old_sx_.swap(sx), old_sy_.swap(sy), old_sz_.swap(sz);
+  old_rx_.swap(rx), old_ry_.swap(ry), old_rz_.swap(rz);
+  const std::size_t total = old_second_.size() + added;
+  row_start.resize(std::size_t{n} + 1);
+  for (auto* v : {&sx, &sy, &sz, &rx, &ry, &rz}) v->resize(total);
+  second.resize(total);
+  std::size_t out = 0, next = 0;
+  row_start[0] = 0;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    std::uint32_t o = old_row_start_[i];
+    const std::uint32_t o_end = old_row_start_[i + 1];
+    while (o < o_end || (next < added && pending_row_[next] == i)) {
+      const bool take_new = next < added && pending_row_[next] == i && (o == o_end || pending_second_[next] < old_second_[o]);
+      if (take_new) {
+        second[out] = pending_second_[next++];
+        sx[out] = sy[out] = sz[out] = rx[out] = ry[out] = rz[out] = 0;
+      } else {
+        second[out] = old_second_[o];
+        sx[out] = old_sx_[o], sy[out] = old_sy_[o], sz[out] = old_sz_[o];
+        rx[out] = old_rx_[o], ry[out] = old_ry_[o], rz[out] = old_rz_[o];
+        ++o;
+      }
+      ++out;
+    }
+    row_start[i + 1] = static_cast<std::uint32_t>(out);
+  }
+  return added;
+}
+
 void NeighborList::save(std::ostream& out) const {
   using checkpoint::put;
   put(out, skin_), put(out, builds_);

@@ -334,7 +334,7 @@ class Simulation {
   double time_ = 0;
   std::uint64_t step_ = 0;
   bool started_ = false;
-  bool rebuild_requested_ = false;
+  bool rebuild_requested_ = false;  // rods broke: their pairs must enter the contact list (update_neighbors)
   double displacement_bound_ = 0;  // upper bound of the largest move since the last build [m]
 
   std::vector<double> inv_inertia_;

@@ -253,9 +253,9 @@ bool Simulation::newmark_step() {
     const double s = w.dof[i] >= 0 ? 0.5 * h * h : 0.0;
     p.x[i] += h * p.vx[i] + s * w.ax0[i], p.y[i] += h * p.vy[i] + s * w.ay0[i], p.z[i] += h * p.vz[i] + s * w.az0[i];
   }
-  if (w.analysed_for_build != nl_.builds()) {
+  if (w.analysed_for_build != nl_.revision()) {
     w.building = true;  // the pair lists changed: the next stream makes a new pattern
-    w.analysed_for_build = nl_.builds();
+    w.analysed_for_build = nl_.revision();
   }
 
   const double tol = options_.newmark.tolerance;
