@@ -77,36 +77,117 @@ std::size_t NeighborList::list_broken_pairs(const Particles& p, const Rods& rods
   const std::size_t added = pending_row_.size();
   if (added == 0) return 0;
   ++listings_;
-  // Merge into the list: the present one becomes the old, and each row is copied with its
-  // new pairs in their places.
+  merge_pending(n, false);
+  return added;
+}
+
+bool NeighborList::relist_movers(const Particles& p, const Rods& rods, std::size_t max_movers,
+                                 const PeriodicY& periodic) {
+  const std::uint32_t n = static_cast<std::uint32_t>(p.size());
+  if (row_start.size() != std::size_t{n} + 1 || x_built_.size() != n) return false;
+  movers_.clear();
+  for (std::uint32_t i = 0; i < n; ++i) {  // max_displacement's test, particle by particle
+    const double dx = p.x[i] - x_built_[i], dy = p.y[i] - y_built_[i], dz = p.z[i] - z_built_[i];
+    if (std::sqrt(dx * dx + dy * dy + dz * dz) > 0.5 * skin_) {
+      if (movers_.size() == max_movers) return false;
+      movers_.push_back(i);
+    }
+  }
+  if (movers_.empty()) return true;
+  moving_.resize(n, 0);
+  for (std::uint32_t m : movers_) {
+    moving_[m] = 1;
+    x_built_[m] = p.x[m], y_built_[m] = p.y[m], z_built_[m] = p.z[m];
+  }
+  // Every pair with a mover, as build() finds it at the listed positions; a pair of two
+  // movers once, from the lower one. The particles are first sifted by a cut no smaller
+  // than any pair's (the largest radius), in a loop without branches to mispredict.
+  double r_max = 0;
+  for (double r : p.radius) r_max = std::max(r_max, r);
+  pending_row_.clear(), pending_second_.clear();
+  const double* const xb = x_built_.data();
+  const double* const yb = y_built_.data();
+  const double* const zb = z_built_.data();
+  for (std::uint32_t m : movers_) {
+    const double xm = xb[m], ym = yb[m], zm = zb[m];
+    const double sift = p.radius[m] + r_max + skin_, sift2 = sift * sift;
+    sifted_.clear();
+    for (std::uint32_t j = 0; j < n; ++j) {
+      const double dx = xb[j] - xm, dy = periodic.image(yb[j] - ym), dz = zb[j] - zm;
+      if (dx * dx + dy * dy + dz * dz < sift2) [[unlikely]] sifted_.push_back(j);
+    }
+    for (std::uint32_t j : sifted_) {
+      if (j == m || (moving_[j] != 0 && j < m)) continue;
+      const std::uint32_t a = std::min(m, j), b = std::max(m, j);
+      const double dx = x_built_[b] - x_built_[a], dy = periodic.image(y_built_[b] - y_built_[a]);
+      const double dz = z_built_[b] - z_built_[a];
+      const double cut = p.radius[a] + p.radius[b] + skin_;
+      if (dx * dx + dy * dy + dz * dz >= cut * cut) continue;
+      const std::size_t r = rods.find(a, b);
+      if (r < rods.size() && rods.broken[r] == 0) continue;  // bonded: the rod acts instead
+      pending_row_.push_back(a), pending_second_.push_back(b);
+    }
+  }
+  // In row order, ascending j within a row (the order build() leaves the rows in).
+  order_.resize(pending_row_.size());
+  for (std::uint32_t k = 0; k < order_.size(); ++k) order_[k] = k;
+  std::sort(order_.begin(), order_.end(), [&](std::uint32_t u, std::uint32_t v) {
+    return pending_row_[u] != pending_row_[v] ? pending_row_[u] < pending_row_[v] : pending_second_[u] < pending_second_[v];
+  });
+  sorted_row_.resize(order_.size()), sorted_second_.resize(order_.size());
+  for (std::size_t k = 0; k < order_.size(); ++k) sorted_row_[k] = pending_row_[order_[k]], sorted_second_[k] = pending_second_[order_[k]];
+  pending_row_.swap(sorted_row_), pending_second_.swap(sorted_second_);
+  ++listings_;
+  merge_pending(n, true);
+  for (std::uint32_t m : movers_) moving_[m] = 0;
+  return true;
+}
+
+void NeighborList::merge_pending(std::size_t particles, bool drop_marked) {
+  // The present list becomes the old, and each row is copied with the pending pairs in
+  // their places.
+  const std::uint32_t n = static_cast<std::uint32_t>(particles);
+  const std::size_t added = pending_row_.size();
   old_row_start_.swap(row_start), old_second_.swap(second);
   old_sx_.swap(sx), old_sy_.swap(sy), old_sz_.swap(sz);
   old_rx_.swap(rx), old_ry_.swap(ry), old_rz_.swap(rz);
-  const std::size_t total = old_second_.size() + added;
+  const std::size_t most = old_second_.size() + added;
   row_start.resize(std::size_t{n} + 1);
-  for (auto* v : {&sx, &sy, &sz, &rx, &ry, &rz}) v->resize(total);
-  second.resize(total);
+  for (auto* v : {&sx, &sy, &sz, &rx, &ry, &rz}) v->resize(most);
+  second.resize(most);
   std::size_t out = 0, next = 0;
   row_start[0] = 0;
+  const auto copy_old = [&](std::uint32_t o) {
+    sx[out] = old_sx_[o], sy[out] = old_sy_[o], sz[out] = old_sz_[o];
+    rx[out] = old_rx_[o], ry[out] = old_ry_[o], rz[out] = old_rz_[o];
+  };
   for (std::uint32_t i = 0; i < n; ++i) {
     std::uint32_t o = old_row_start_[i];
     const std::uint32_t o_end = old_row_start_[i + 1];
     while (o < o_end || (next < added && pending_row_[next] == i)) {
-      const bool take_new = next < added && pending_row_[next] == i && (o == o_end || pending_second_[next] < old_second_[o]);
-      if (take_new) {
-        second[out] = pending_second_[next++];
-        sx[out] = sy[out] = sz[out] = rx[out] = ry[out] = rz[out] = 0;
+      const bool pending_here = next < added && pending_row_[next] == i;
+      if (pending_here && (o == o_end || pending_second_[next] <= old_second_[o])) {
+        const std::uint32_t j = pending_second_[next++];
+        second[out] = j;
+        if (o < o_end && old_second_[o] == j) {
+          copy_old(o++);  // listed before: its history goes on
+        } else {
+          sx[out] = sy[out] = sz[out] = rx[out] = ry[out] = rz[out] = 0;
+        }
+        ++out;
       } else {
-        second[out] = old_second_[o];
-        sx[out] = old_sx_[o], sy[out] = old_sy_[o], sz[out] = old_sz_[o];
-        rx[out] = old_rx_[o], ry[out] = old_ry_[o], rz[out] = old_rz_[o];
+        if (!(drop_marked && (moving_[i] != 0 || moving_[old_second_[o]] != 0))) {
+          second[out] = old_second_[o];
+          copy_old(o);
+          ++out;
+        }
         ++o;
       }
-      ++out;
     }
     row_start[i + 1] = static_cast<std::uint32_t>(out);
   }
-  return added;
+  second.resize(out);
+  for (auto* v : {&sx, &sy, &sz, &rx, &ry, &rz}) v->resize(out);
 }
 
 void NeighborList::save(std::ostream& out) const {

@@ -8,6 +8,10 @@
 // Rods that break between builds put their pairs on the list without a build
 // (list_broken_pairs): the list is then the one a build at the last build's positions gives
 // with those rods broken, so the Verlet argument of that build holds for every pair.
+// A few particles that moved more than half the skin are listed again on their own
+// (relist_movers): each particle keeps the position it was last listed at, and a pair is
+// listed when those positions are closer than the cut, so a pair left off cannot touch while
+// neither of its particles has moved half the skin from its own.
 #include <cstddef>
 #include <cstdint>
 #include <istream>
@@ -35,9 +39,20 @@ class NeighborList {
   // these (2026-12-25). Gives the number of pairs listed.
   std::size_t list_broken_pairs(const Particles& p, const Rods& rods, const PeriodicY& periodic = {});
 
-  // True when some particle moved more than skin / 2 since the last build.
+  // The particles that moved more than skin / 2 from the positions they were last listed
+  // at, if there are at most max_movers of them: their pairs found again at their present
+  // positions (against every other particle's listed position, one by one: far cheaper than a
+  // build for a few), their listed positions moved there, the pairs of the others kept. The
+  // list is then the one a build at the listed positions gives; the history of the pairs that
+  // stay listed is carried, as a build carries it. A paper Charpy point built its list 720
+  // times in 0.31 ms for one sphere squeezed out at 139 m/s. Gives false, changing nothing,
+  // where more moved: a build is due.
+  bool relist_movers(const Particles& p, const Rods& rods, std::size_t max_movers, const PeriodicY& periodic = {});
+
+  // True when some particle moved more than skin / 2 since it was last listed.
   [[nodiscard]] bool needs_rebuild(const Particles& p) const { return max_displacement(p) > 0.5 * skin_; }
-  // Largest distance a particle has moved since the last build [m].
+  // Largest distance a particle has moved since it was last listed (a build, or
+  // relist_movers) [m].
   [[nodiscard]] double max_displacement(const Particles& p) const;
 
   [[nodiscard]] double skin() const noexcept { return skin_; }
@@ -59,13 +74,20 @@ class NeighborList {
   CellGrid grid_;
   double skin_ = 0;
   std::uint64_t builds_ = 0;
-  std::uint64_t listings_ = 0;  // list_broken_pairs calls that listed a pair (not saved: revision() only has to change)
-  std::vector<double> x_built_, y_built_, z_built_;
+  std::uint64_t listings_ = 0;  // list_broken_pairs and relist_movers calls that changed the list (not saved: revision() only has to change)
+  std::vector<double> x_built_, y_built_, z_built_;  // where each particle was last listed
   // the previous list, kept to carry the contact history over
   std::vector<std::uint32_t> old_row_start_, old_second_;
   std::vector<double> old_sx_, old_sy_, old_sz_, old_rx_, old_ry_, old_rz_;
   // list_broken_pairs' pairs to list, (row, j) in row order and ascending j within a row
   std::vector<std::uint32_t> pending_row_, pending_second_;
+  // relist_movers' particles and their marks (1 for a mover, else 0; sized on first use)
+  std::vector<std::uint32_t> movers_, sifted_, order_, sorted_row_, sorted_second_;
+  std::vector<std::uint8_t> moving_;
+  // Merges pending_row_ / pending_second_ (sorted by row, then j) into the list, leaving out
+  // the listed pairs with a marked particle (moving_, when drop_marked); a pair both listed
+  // and pending keeps its history, a new one starts at zero.
+  void merge_pending(std::size_t particles, bool drop_marked);
 };
 
 }  // namespace demcal::solver

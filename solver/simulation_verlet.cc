@@ -129,24 +129,34 @@ void Simulation::update_neighbors(double moved) {
   // moved: an upper bound of how far any particle went in this step [m].
   displacement_bound_ += moved;
   const double half_skin = 0.5 * nl_.skin();
-  bool rebuild = false;
-  if (displacement_bound_ > half_skin) {
-    rebuild = nl_.needs_rebuild(p_);
-    // Less than half the skin so far: the bound restarts from the measured largest move.
-    if (!rebuild) displacement_bound_ = nl_.max_displacement(p_);
+  // At most this many particles past half the skin are listed again on their own
+  // (NeighborList::relist_movers): each costs a pass over the particles, a build about 60.
+  constexpr std::size_t kMostMovers = 16;
+  bool rebuild = false, relisted = false;
+  if (displacement_bound_ > half_skin && nl_.needs_rebuild(p_)) {
+    relisted = nl_.relist_movers(p_, rods_, kMostMovers, periodic_y());
+    rebuild = !relisted;
   }
+  // Less than half the skin so far (or again, after the movers): the bound restarts from the
+  // measured largest move.
+  if (!rebuild && displacement_bound_ > half_skin) displacement_bound_ = nl_.max_displacement(p_);
   if (rebuild) {
     flush_heat_halos();  // before the rows move
     nl_.build(p_, rods_, nl_.skin(), periodic_y());
     partition_rows();
     displacement_bound_ = 0;
-  } else if (rebuild_requested_ && nl_.list_broken_pairs(p_, rods_, periodic_y()) > 0) {
-    // Rods broke, and their pairs are on the list now (neighbor_list.h): the listed contacts
-    // are those a build gives, as the forces are, so the rows (dealt by rods and listed pairs)
-    // are dealt again as after a build. Until stop 34 every such step took a build (the
-    // builds were 5 % of a paper Charpy point's time; 420 of its 1,141 came from breaks).
-    flush_heat_halos();
-    partition_rows();
+  } else if ((rebuild_requested_ && nl_.list_broken_pairs(p_, rods_, periodic_y()) > 0) || relisted) {
+    // Rods broke, and their pairs are on the list now, or a few movers were listed again
+    // (neighbor_list.h): the listed contacts are those a build gives, as the forces are, so
+    // the rows (dealt by rods and listed pairs) are dealt again as after a build. Until stop
+    // 34 every such step took a build (the builds were 5 % of a paper Charpy point's time;
+    // 420 of its 1,141 came from breaks, 695 of the rest from one sphere at 139 m/s). One
+    // thread has nothing to deal: its rows are all, its halo empty (1.7 % of a paper Charpy
+    // point, perf, when it dealt them anyway).
+    if (threads_ > 1) {
+      flush_heat_halos();
+      partition_rows();
+    }
   }
   rebuild_requested_ = false;
 }

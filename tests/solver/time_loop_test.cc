@@ -79,11 +79,12 @@ TEST_P(TimeLoopBatching, ManyStepsInOneCallAreBitIdenticalToOneStepAtATime) {
   c.check_interval = 97;  // batches that do not divide the run, and a last short one
   const RunReport rep = checked->run(c);
   ASSERT_TRUE(rep.ok()) << rep.message;
-  // The run reaches every path of the loop: breakage, contacts with friction, neighbour
-  // rebuilds, heat steps, the prescribed face's work and, with the plate, the mesh pass.
+  // The run reaches every path of the loop: breakage, contacts with friction, changes of the
+  // neighbour list (builds, or broken pairs and movers listed without one), heat steps, the
+  // prescribed face's work and, with the plate, the mesh pass.
   EXPECT_GT(single->broken_rods(), 0u);
   EXPECT_GT(single->energy().friction, 0.0);
-  EXPECT_GT(single->neighbors().builds(), 2u);
+  EXPECT_GT(single->neighbors().revision(), 2u);
   EXPECT_NE(single->energy().external_work, 0.0);
   EXPECT_GT(single->energy().heat, 0.0);
   if (plate) {
