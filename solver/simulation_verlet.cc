@@ -131,10 +131,14 @@ void Simulation::update_neighbors(double moved) {
   const double half_skin = 0.5 * nl_.skin();
   // At most this many particles past half the skin are listed again on their own
   // (NeighborList::relist_movers): each costs a pass over the particles, a build about 60.
+  // On one thread only: the movers restart from their own positions, so relistings come
+  // about eight times as often as the builds they replace (a paper Charpy point: 5,516
+  // against 720), and with two threads each one deals the rows again at two barriers; the
+  // quick cutting preset on two threads took 2.17 s that way against 1.50 s with builds.
   constexpr std::size_t kMostMovers = 16;
   bool rebuild = false, relisted = false;
   if (displacement_bound_ > half_skin && nl_.needs_rebuild(p_)) {
-    relisted = nl_.relist_movers(p_, rods_, kMostMovers, periodic_y());
+    relisted = threads_ == 1 && nl_.relist_movers(p_, rods_, kMostMovers, periodic_y());
     rebuild = !relisted;
   }
   // Less than half the skin so far (or again, after the movers): the bound restarts from the
@@ -152,7 +156,7 @@ void Simulation::update_neighbors(double moved) {
     // 34 every such step took a build (the builds were 5 % of a paper Charpy point's time;
     // 420 of its 1,141 came from breaks, 695 of the rest from one sphere at 139 m/s). One
     // thread has nothing to deal: its rows are all, its halo empty (1.7 % of a paper Charpy
-    // point, perf, when it dealt them anyway).
+    // point, perf, when it dealt them anyway after its relistings).
     if (threads_ > 1) {
       flush_heat_halos();
       partition_rows();
