@@ -81,19 +81,25 @@ std::size_t NeighborList::list_broken_pairs(const Particles& p, const Rods& rods
   return added;
 }
 
-bool NeighborList::relist_movers(const Particles& p, const Rods& rods, std::size_t max_movers,
-                                 const PeriodicY& periodic) {
+std::optional<double> NeighborList::relist_movers(const Particles& p, const Rods& rods, std::size_t max_movers,
+                                                  const PeriodicY& periodic) {
   const std::uint32_t n = static_cast<std::uint32_t>(p.size());
-  if (row_start.size() != std::size_t{n} + 1 || x_built_.size() != n) return false;
+  if (row_start.size() != std::size_t{n} + 1 || x_built_.size() != n) return std::nullopt;
+  // max_displacement's test, particle by particle, and its largest move of the others (a
+  // mover's is zero once relisted).
   movers_.clear();
-  for (std::uint32_t i = 0; i < n; ++i) {  // max_displacement's test, particle by particle
+  double worst = 0;
+  for (std::uint32_t i = 0; i < n; ++i) {
     const double dx = p.x[i] - x_built_[i], dy = p.y[i] - y_built_[i], dz = p.z[i] - z_built_[i];
-    if (std::sqrt(dx * dx + dy * dy + dz * dz) > 0.5 * skin_) {
-      if (movers_.size() == max_movers) return false;
+    const double moved2 = dx * dx + dy * dy + dz * dz;
+    if (std::sqrt(moved2) > 0.5 * skin_) {
+      if (movers_.size() == max_movers) return std::nullopt;
       movers_.push_back(i);
+    } else {
+      worst = std::max(worst, moved2);
     }
   }
-  if (movers_.empty()) return true;
+  if (movers_.empty()) return std::sqrt(worst);
   moving_.resize(n, 0);
   for (std::uint32_t m : movers_) {
     moving_[m] = 1;
@@ -104,7 +110,7 @@ bool NeighborList::relist_movers(const Particles& p, const Rods& rods, std::size
   // than any pair's (the largest radius), in a loop without branches to mispredict.
   double r_max = 0;
   for (double r : p.radius) r_max = std::max(r_max, r);
-  pending_row_.clear(), pending_second_.clear();
+  pairs_.clear();
   const double* const xb = x_built_.data();
   const double* const yb = y_built_.data();
   const double* const zb = z_built_.data();
@@ -125,22 +131,20 @@ bool NeighborList::relist_movers(const Particles& p, const Rods& rods, std::size
       if (dx * dx + dy * dy + dz * dz >= cut * cut) continue;
       const std::size_t r = rods.find(a, b);
       if (r < rods.size() && rods.broken[r] == 0) continue;  // bonded: the rod acts instead
-      pending_row_.push_back(a), pending_second_.push_back(b);
+      pairs_.push_back(std::uint64_t{a} << 32 | b);
     }
   }
   // In row order, ascending j within a row (the order build() leaves the rows in).
-  order_.resize(pending_row_.size());
-  for (std::uint32_t k = 0; k < order_.size(); ++k) order_[k] = k;
-  std::sort(order_.begin(), order_.end(), [&](std::uint32_t u, std::uint32_t v) {
-    return pending_row_[u] != pending_row_[v] ? pending_row_[u] < pending_row_[v] : pending_second_[u] < pending_second_[v];
-  });
-  sorted_row_.resize(order_.size()), sorted_second_.resize(order_.size());
-  for (std::size_t k = 0; k < order_.size(); ++k) sorted_row_[k] = pending_row_[order_[k]], sorted_second_[k] = pending_second_[order_[k]];
-  pending_row_.swap(sorted_row_), pending_second_.swap(sorted_second_);
+  std::sort(pairs_.begin(), pairs_.end());
+  pending_row_.clear(), pending_second_.clear();
+  for (const std::uint64_t pair : pairs_) {
+    pending_row_.push_back(static_cast<std::uint32_t>(pair >> 32));
+    pending_second_.push_back(static_cast<std::uint32_t>(pair));
+  }
   ++listings_;
   merge_pending(n, true);
   for (std::uint32_t m : movers_) moving_[m] = 0;
-  return true;
+  return std::sqrt(worst);
 }
 
 void NeighborList::merge_pending(std::size_t particles, bool drop_marked) {

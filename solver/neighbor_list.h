@@ -15,6 +15,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <istream>
+#include <optional>
 #include <ostream>
 #include <vector>
 
@@ -45,9 +46,11 @@ class NeighborList {
   // build for a few), their listed positions moved there, the pairs of the others kept. The
   // list is then the one a build at the listed positions gives; the history of the pairs that
   // stay listed is carried, as a build carries it. A paper Charpy point built its list 720
-  // times in 0.31 ms for one sphere squeezed out at 139 m/s. Gives false, changing nothing,
-  // where more moved: a build is due.
-  bool relist_movers(const Particles& p, const Rods& rods, std::size_t max_movers, const PeriodicY& periodic = {});
+  // times in 0.31 ms for one sphere squeezed out at 139 m/s. Gives max_displacement() as it
+  // is after the relisting (from the same pass over the particles), or nothing, changing
+  // nothing, where more moved: a build is due.
+  std::optional<double> relist_movers(const Particles& p, const Rods& rods, std::size_t max_movers,
+                                      const PeriodicY& periodic = {});
 
   // True when some particle moved more than skin / 2 since it was last listed.
   [[nodiscard]] bool needs_rebuild(const Particles& p) const { return max_displacement(p) > 0.5 * skin_; }
@@ -58,7 +61,7 @@ class NeighborList {
   [[nodiscard]] double skin() const noexcept { return skin_; }
   [[nodiscard]] std::size_t size() const noexcept { return second.size(); }
   [[nodiscard]] std::uint64_t builds() const noexcept { return builds_; }
-  // Changes whenever the list does (a build, or pairs listed by list_broken_pairs).
+  // Changes whenever the list does (a build, list_broken_pairs, relist_movers).
   [[nodiscard]] std::uint64_t revision() const noexcept { return builds_ + listings_; }
 
   std::vector<std::uint32_t> row_start;  // CSR by first particle, size particles + 1
@@ -82,7 +85,8 @@ class NeighborList {
   // list_broken_pairs' pairs to list, (row, j) in row order and ascending j within a row
   std::vector<std::uint32_t> pending_row_, pending_second_;
   // relist_movers' particles and their marks (1 for a mover, else 0; sized on first use)
-  std::vector<std::uint32_t> movers_, sifted_, order_, sorted_row_, sorted_second_;
+  std::vector<std::uint32_t> movers_, sifted_;
+  std::vector<std::uint64_t> pairs_;  // (row << 32 | j), to sort
   std::vector<std::uint8_t> moving_;
   // Merges pending_row_ / pending_second_ (sorted by row, then j) into the list, leaving out
   // the listed pairs with a marked particle (moving_, when drop_marked); a pair both listed

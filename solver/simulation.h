@@ -335,7 +335,7 @@ class Simulation {
   std::uint64_t step_ = 0;
   bool started_ = false;
   bool rebuild_requested_ = false;  // rods broke: their pairs must enter the contact list (update_neighbors)
-  double displacement_bound_ = 0;  // upper bound of the largest move since the last build [m]
+  double displacement_bound_ = 0;  // upper bound of the largest move since a particle was last listed [m]
 
   std::vector<double> inv_inertia_;
   std::vector<double> temperature0_;   // temperatures at the start, for the heat term

@@ -136,27 +136,28 @@ void Simulation::update_neighbors(double moved) {
   // against 720), and with two threads each one deals the rows again at two barriers; the
   // quick cutting preset on two threads took 2.17 s that way against 1.50 s with builds.
   constexpr std::size_t kMostMovers = 16;
-  bool rebuild = false, relisted = false;
-  if (displacement_bound_ > half_skin && nl_.needs_rebuild(p_)) {
-    relisted = threads_ == 1 && nl_.relist_movers(p_, rods_, kMostMovers, periodic_y());
-    rebuild = !relisted;
+  bool rebuild = false;
+  if (displacement_bound_ > half_skin) {
+    // Less than half the skin so far (or again, after the movers): the bound restarts from
+    // the measured largest move.
+    const std::optional<double> moved_most = threads_ == 1 ? nl_.relist_movers(p_, rods_, kMostMovers, periodic_y())
+                                                           : std::optional<double>(nl_.max_displacement(p_));
+    rebuild = !moved_most || *moved_most > half_skin;
+    if (!rebuild) displacement_bound_ = *moved_most;
   }
-  // Less than half the skin so far (or again, after the movers): the bound restarts from the
-  // measured largest move.
-  if (!rebuild && displacement_bound_ > half_skin) displacement_bound_ = nl_.max_displacement(p_);
   if (rebuild) {
     flush_heat_halos();  // before the rows move
     nl_.build(p_, rods_, nl_.skin(), periodic_y());
     partition_rows();
     displacement_bound_ = 0;
-  } else if ((rebuild_requested_ && nl_.list_broken_pairs(p_, rods_, periodic_y()) > 0) || relisted) {
-    // Rods broke, and their pairs are on the list now, or a few movers were listed again
-    // (neighbor_list.h): the listed contacts are those a build gives, as the forces are, so
-    // the rows (dealt by rods and listed pairs) are dealt again as after a build. Until stop
-    // 34 every such step took a build (the builds were 5 % of a paper Charpy point's time;
-    // 420 of its 1,141 came from breaks, 695 of the rest from one sphere at 139 m/s). One
-    // thread has nothing to deal: its rows are all, its halo empty (1.7 % of a paper Charpy
-    // point, perf, when it dealt them anyway after its relistings).
+  } else if (rebuild_requested_ && nl_.list_broken_pairs(p_, rods_, periodic_y()) > 0) {
+    // Rods broke, and their pairs are on the list now (neighbor_list.h): the listed contacts
+    // are those a build gives, as the forces are, so the rows (dealt by rods and listed
+    // pairs) are dealt again as after a build. Until stop 34 every such step took a build
+    // (the builds were 5 % of a paper Charpy point's time; 420 of its 1,141 came from breaks,
+    // 695 of the rest from one sphere at 139 m/s). One thread has nothing to deal: its rows
+    // are all, its halo empty (1.7 % of a paper Charpy point, perf, when it dealt them anyway
+    // after its relistings).
     if (threads_ > 1) {
       flush_heat_halos();
       partition_rows();

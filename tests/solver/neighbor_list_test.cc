@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <random>
 
 #include "solver/packing_fcc.h"
@@ -125,11 +126,13 @@ TEST(NeighborList, AFewParticlesPastHalfTheSkinAreListedAgainAsABuildAtTheirNewP
   // (2 r + skin), its nearest ones behind it leave it.
   now.y[b] += 2.8 * kSkin, now.z[b] -= 0.2 * kSkin;
   now.y[c] += 2.8 * kSkin, now.x[c] += 0.4 * kSkin;  // and the next particle, a mover too, with it
-  EXPECT_FALSE(list.relist_movers(now, rods, 2)) << "three movers, two allowed";
+  EXPECT_FALSE(list.relist_movers(now, rods, 2).has_value()) << "three movers, two allowed";
   EXPECT_EQ(list.second, before.second);
   EXPECT_EQ(list.revision(), revision);
 
-  ASSERT_TRUE(list.relist_movers(now, rods, 3));
+  const std::optional<double> moved_most = list.relist_movers(now, rods, 3);
+  ASSERT_TRUE(moved_most.has_value());
+  EXPECT_EQ(*moved_most, list.max_displacement(now));
   EXPECT_EQ(list.builds(), builds);
   EXPECT_NE(list.revision(), revision);
   EXPECT_LE(list.max_displacement(now), 0.5 * kSkin);
@@ -158,7 +161,7 @@ TEST(NeighborList, AFewParticlesPastHalfTheSkinAreListedAgainAsABuildAtTheirNewP
   };
   EXPECT_TRUE(listed(before, b, c) && listed(list, b, c)) << "the two movers' pair stays listed";
   // Nobody past half the skin now: nothing to do.
-  EXPECT_TRUE(list.relist_movers(now, rods, 0));
+  EXPECT_EQ(list.relist_movers(now, rods, 0), list.max_displacement(now));
   EXPECT_EQ(list.second, reference.second);
 }
 
