@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <unistd.h>
@@ -355,108 +356,109 @@ std::vector<Quad> position_mirror(const Particles& p) {
   return m;
 }
 
-// The same through the four-bond lanes: five separate pairs (their bonds one group of four and
-// a tail of one), each turned at its own rate, each break where its own extreme fibre reaches
-// max_strain. Elastic to the end (yield far above the break), so the bonds stay pristine and
-// the lanes' quiet test, a cheaper bound than the full path's, decides when the full path
-// looks at them: a bond it let through as quiet at the limit would break late or never.
+// Five separate pairs along y, 10 radii apart so that no pair touches another (their bonds one
+// group of four lanes and a tail of one): roots fixed, tips held in place, tip k turned at its
+// own rate spin[k] about y when set_spins asks.
+constexpr int kPairs = 5;
+struct SideBySidePairs {
+  std::unique_ptr<Simulation> sim;
+  ParticleGroup roots, tips;
+  double spin[kPairs];  // rad/s
+
+  explicit SideBySidePairs(const SimulationOptions& o) {
+    Particles p;
+    for (int k = 0; k < kPairs; ++k) {
+      p.add(0, 10 * kR * k, 0, kR, 1, 0, 0);
+      p.add(2 * kR, 10 * kR * k, 0, kR, 1, 0, 0);
+      roots.push_back(static_cast<std::uint32_t>(2 * k)), tips.push_back(static_cast<std::uint32_t>(2 * k + 1));
+      spin[k] = 100.0 * (1.0 + 0.1 * k);
+    }
+    auto created = Simulation::create(std::move(p), o);
+    EXPECT_TRUE(created.ok()) << created.error().message();
+    if (!created) return;
+    sim = std::move(created).value();
+    sim->fix(roots);
+    sim->prescribe_velocity(tips, {0, 0, 0});
+  }
+  // Every tip held at sign times its own spin.
+  void set_spins(double sign) {
+    for (int k = 0; k < kPairs; ++k) sim->mutable_particles().wy[2 * k + 1] = sign * spin[k];
+  }
+  // Steps until every bond broke or `limit` s passed from now; each bond's breaking time (0
+  // where it did not break).
+  std::array<double, kPairs> step_until_all_break(double limit) {
+    std::array<double, kPairs> broke_at{};
+    const double from = sim->time();
+    while (sim->broken_rods() < static_cast<std::size_t>(kPairs) && sim->time() - from < limit) {
+      sim->step();
+      for (int k = 0; k < kPairs; ++k) {
+        if (broke_at[k] == 0 && sim->rods().broken[static_cast<std::size_t>(k)] != 0) broke_at[k] = sim->time();
+      }
+    }
+    return broke_at;
+  }
+};
+
+// The same through the four-bond lanes: five separate pairs, each turned at its own rate, each
+// break where its own extreme fibre reaches max_strain. Elastic to the end (yield far above the
+// break), so the bonds stay pristine and the lanes' quiet test, a cheaper bound than the full
+// path's, decides when the full path looks at them: a bond it let through as quiet at the
+// limit would break late or never.
 TEST(BeamBonds, BondsTurnedSideBySideEachBreakWhereTheirExtremeFibreReachesMaxStrain) {
   SimulationOptions o = elastic_options(BondModel::kBeam);
   // The end moment reaches M_y at sin(turn) = 8 eps_y / (3 pi) = 0.0127, after the break at
   // sin(turn) = max_strain / 2 = 0.01.
   o.rods.yield_strain = 0.015, o.rods.max_strain = 0.02;
-  constexpr int kPairs = 5;
-  Particles p;
-  for (int k = 0; k < kPairs; ++k) {  // 10 radii apart: no pair touches another
-    p.add(0, 10 * kR * k, 0, kR, 1, 0, 0);
-    p.add(2 * kR, 10 * kR * k, 0, kR, 1, 0, 0);
-  }
-  auto created = Simulation::create(std::move(p), o);
-  ASSERT_TRUE(created.ok()) << created.error().message();
-  auto sim = std::move(created).value();
-  ASSERT_EQ(sim->rods().size(), static_cast<std::size_t>(kPairs));
-  ParticleGroup roots, tips;
-  double spin[kPairs];
+  SideBySidePairs pairs(o);
+  ASSERT_NE(pairs.sim, nullptr);
+  Simulation& sim = *pairs.sim;
+  ASSERT_EQ(sim.rods().size(), static_cast<std::size_t>(kPairs));
+  pairs.set_spins(1.0);
+  const std::array<double, kPairs> broke_at = pairs.step_until_all_break(1e-3);
+  ASSERT_EQ(sim.broken_rods(), static_cast<std::size_t>(kPairs));
+  EXPECT_EQ(sim.energy().plastic, 0.0) << "the bonds must break elastic, pristine";
   for (int k = 0; k < kPairs; ++k) {
-    roots.push_back(static_cast<std::uint32_t>(2 * k)), tips.push_back(static_cast<std::uint32_t>(2 * k + 1));
-    spin[k] = 100.0 * (1.0 + 0.1 * k);  // rad/s, held
-    sim->mutable_particles().wy[2 * k + 1] = spin[k];
-  }
-  sim->fix(roots);
-  sim->prescribe_velocity(tips, {0, 0, 0});
-  double broke_at[kPairs] = {};
-  while (sim->broken_rods() < static_cast<std::size_t>(kPairs) && sim->time() < 1e-3) {
-    sim->step();
-    for (int k = 0; k < kPairs; ++k) {
-      if (broke_at[k] == 0 && sim->rods().broken[static_cast<std::size_t>(k)] != 0) broke_at[k] = sim->time();
-    }
-  }
-  ASSERT_EQ(sim->broken_rods(), static_cast<std::size_t>(kPairs));
-  EXPECT_EQ(sim->energy().plastic, 0.0) << "the bonds must break elastic, pristine";
-  for (int k = 0; k < kPairs; ++k) {
-    const double expected = std::asin(0.5 * o.rods.max_strain) / spin[k];
+    const double expected = std::asin(0.5 * o.rods.max_strain) / pairs.spin[k];
     EXPECT_NEAR(broke_at[k] / expected, 1.0, 0.01) << "pair " << k << " broke at " << broke_at[k] << " s";
   }
 }
 
-// The lanes' quiet test for bonds that have turned plastically: five pairs (a group of four
-// and a tail of one), each tip spun about y past the yield moment (its bond end turns in the
-// sphere), turned back a little (the bond unloads and is elastic, so quiet by its loads), and
-// then pulled along the axis. The fibre strain counts the end's total turn phi_t from its
-// original tangent, plastic part included: theta_j = sin(phi_t), the element's end curvature
-// 4 sin(phi_t) / L0, so eps_f = eps_axial + 2 sin(phi_t) (r_b = L0 / 2), and each bond breaks
-// at eps_axial = max_strain - 2 sin(phi_t). A quiet test that read the present tangents (the
-// elastic part, about a third of the turn here) would let the bonds through late.
+// The lanes' quiet test for bonds that have turned plastically: five pairs, each tip spun about
+// y past the yield moment (its bond end turns in the sphere), turned back a little (the bond
+// unloads and is elastic, so quiet by its loads), and then pulled along the axis. The fibre
+// strain counts the end's total turn phi_t from its original tangent, plastic part included:
+// theta_j = sin(phi_t), the element's end curvature 4 sin(phi_t) / L0, so eps_f = eps_axial +
+// 2 sin(phi_t) (r_b = L0 / 2), and each bond breaks at eps_axial = max_strain - 2 sin(phi_t).
+// A quiet test that read the present tangents (the elastic part, about a third of the turn
+// here) would let the bonds through late.
 TEST(BeamBonds, BondsTurnedPlasticallyThenPulledBreakWhereTheirTotalTurnAndStretchReachMaxStrain) {
   SimulationOptions o = elastic_options(BondModel::kBeam);
   // The end moment reaches M_y at sin(turn) = 8 eps_y / (3 pi) = 0.00255.
   o.rods.yield_strain = 0.003, o.rods.max_strain = 0.02;
-  constexpr int kPairs = 5;
-  Particles p;
-  for (int k = 0; k < kPairs; ++k) {  // 10 radii apart: no pair touches another
-    p.add(0, 10 * kR * k, 0, kR, 1, 0, 0);
-    p.add(2 * kR, 10 * kR * k, 0, kR, 1, 0, 0);
-  }
-  auto created = Simulation::create(std::move(p), o);
-  ASSERT_TRUE(created.ok()) << created.error().message();
-  auto sim = std::move(created).value();
-  ASSERT_EQ(sim->rods().size(), static_cast<std::size_t>(kPairs));
-  ParticleGroup roots, tips;
-  double spin[kPairs];
-  for (int k = 0; k < kPairs; ++k) {
-    roots.push_back(static_cast<std::uint32_t>(2 * k)), tips.push_back(static_cast<std::uint32_t>(2 * k + 1));
-    spin[k] = 100.0 * (1.0 + 0.1 * k);  // rad/s, held
-  }
-  sim->fix(roots);
-  sim->prescribe_velocity(tips, {0, 0, 0});
-  const auto set_spins = [&](double sign) {
-    for (int k = 0; k < kPairs; ++k) sim->mutable_particles().wy[2 * k + 1] = sign * spin[k];
-  };
-  const double dt = sim->time_step();
+  SideBySidePairs pairs(o);
+  ASSERT_NE(pairs.sim, nullptr);
+  Simulation& sim = *pairs.sim;
+  ASSERT_EQ(sim.rods().size(), static_cast<std::size_t>(kPairs));
+  const double dt = sim.time_step();
   // Out to sin(turn) 0.005-0.007, then back by 0.0010-0.0014 rad (a turn of one step is spin dt).
   const auto forward = static_cast<std::uint64_t>(std::llround(std::asin(0.005) / 100.0 / dt));
   const auto back = static_cast<std::uint64_t>(std::llround(0.001 / 100.0 / dt));
-  set_spins(1.0);
-  sim->advance(forward);
-  set_spins(-1.0);
-  sim->advance(back);
-  set_spins(0.0);
-  ASSERT_EQ(sim->broken_rods(), 0u);
-  ASSERT_GT(sim->energy().plastic, 0.0) << "the bonds must have turned plastically";
+  pairs.set_spins(1.0);
+  sim.advance(forward);
+  pairs.set_spins(-1.0);
+  sim.advance(back);
+  pairs.set_spins(0.0);
+  ASSERT_EQ(sim.broken_rods(), 0u);
+  ASSERT_GT(sim.energy().plastic, 0.0) << "the bonds must have turned plastically";
   const double pull = 0.1;  // m/s
-  sim->prescribe_velocity(tips, {pull, 0, 0});
-  const double pulled_from = sim->time();
-  double broke_at[kPairs] = {};
-  while (sim->broken_rods() < static_cast<std::size_t>(kPairs) && sim->time() - pulled_from < 1e-3) {
-    sim->step();
-    for (int k = 0; k < kPairs; ++k) {
-      if (broke_at[k] == 0 && sim->rods().broken[static_cast<std::size_t>(k)] != 0) broke_at[k] = sim->time();
-    }
-  }
-  ASSERT_EQ(sim->broken_rods(), static_cast<std::size_t>(kPairs));
+  sim.prescribe_velocity(pairs.tips, {pull, 0, 0});
+  const double pulled_from = sim.time();
+  const std::array<double, kPairs> broke_at = pairs.step_until_all_break(1e-3);
+  ASSERT_EQ(sim.broken_rods(), static_cast<std::size_t>(kPairs));
   const double rest_length = 2 * kR;
   for (int k = 0; k < kPairs; ++k) {
-    const double turn = spin[k] * dt * static_cast<double>(forward) - spin[k] * dt * static_cast<double>(back);
+    const double spin = pairs.spin[k];
+    const double turn = spin * dt * static_cast<double>(forward) - spin * dt * static_cast<double>(back);
     const double expected = (o.rods.max_strain - 2.0 * std::sin(turn)) * rest_length / pull;  // after the pull began [s]
     EXPECT_NEAR((broke_at[k] - pulled_from) / expected, 1.0, 0.01)
         << "pair " << k << " (total turn " << turn << " rad) broke " << broke_at[k] - pulled_from << " s into the pull";
