@@ -708,37 +708,62 @@ DEMCAL_BEAM_PASS_CLONES BeamPassSums BeamBonds::compute(const Particles& p, cons
   return sums;
 }
 
-void BeamBonds::gather(Particles& p, const Rods& rods, const std::uint32_t* incoming_start,
-                       const std::uint32_t* incoming_rod, double* pending_heat, std::uint32_t a,
-                       std::uint32_t b) const {
+DEMCAL_BEAM_PASS_CLONES void BeamBonds::gather(Particles& p, const Rods& rods, const std::uint32_t* incoming_start,
+                                               const std::uint32_t* incoming_rod, double* pending_heat, std::uint32_t a,
+                                               std::uint32_t b) const {
   // A serial pass over the bonds in bond order would reach particle i first through the
   // bonds whose second end it is (their first ends are lower, so their rows come first),
-  // then through its own row: the same additions in the same order here.
+  // then through its own row: the same additions in the same order here. The force and the
+  // torque are each one four-double vector (the fourth lane unused): a record's force, second
+  // end's torque and first end's torque each start a run of four doubles (BondLoad), so a bond
+  // end adds with two loads and two additions where the three components took six of each
+  // (the gather was 15 % of the beam block's step, perf, stop 35). Lane by lane the same
+  // additions, so the same bits; the unused lanes collect the next field's values, which are
+  // not read. A row's own records are the first to be read of the pass's (its incoming ones
+  // were read as own rows a little earlier, and are in cache): they are fetched 48 records
+  // (about eight rows) ahead: without that, the additions of a row's own records held 44 % of
+  // the gather's samples, and with it the gather's share of the beam block's step fell from
+  // 11.9 % to 9.9 % (perf, stop 35).
+  static_assert(offsetof(BondLoad, torque_j) == 3 * sizeof(double) && offsetof(BondLoad, torque_i) == 6 * sizeof(double) &&
+                offsetof(BondLoad, heat) == 9 * sizeof(double));
   const BondLoad* const loads = loads_.data();
   const std::uint8_t* const kinds = load_kind_.data();
+  const auto run = [](const double* from) __attribute__((always_inline)) {
+    Lanes v;
+    std::memcpy(&v, from, sizeof v);
+    return v;
+  };
+  constexpr std::uint8_t kForceAndTorques = kLoadForce | kLoadTorques;
+  constexpr std::uint32_t kAhead = 48;
   for (std::uint32_t i = a; i < b; ++i) {
-    double fx = p.fx[i], fy = p.fy[i], fz = p.fz[i];
-    double tx = p.tx[i], ty = p.ty[i], tz = p.tz[i];
+    Lanes f{p.fx[i], p.fy[i], p.fz[i], 0.0}, t{p.tx[i], p.ty[i], p.tz[i], 0.0};
     double q = pending_heat[i];
     for (std::uint32_t k = incoming_start[i]; k < incoming_start[i + 1]; ++k) {
       const std::uint32_t r = incoming_rod[k];
       const std::uint8_t kind = kinds[r];
-      if (kind == 0) continue;
       const BondLoad& l = loads[r];
-      if (kind & kLoadForce) fx -= l.f[0], fy -= l.f[1], fz -= l.f[2];
-      if (kind & kLoadTorques) tx += l.torque_j[0], ty += l.torque_j[1], tz += l.torque_j[2];
+      if (kind == kForceAndTorques) [[likely]] {
+        f -= run(l.f), t += run(l.torque_j);
+        continue;
+      }
+      if (kind & kLoadForce) f -= run(l.f);
+      if (kind & kLoadTorques) t += run(l.torque_j);
       if (kind & kLoadHeat) q += l.heat;
     }
     for (std::uint32_t r = rods.row_start[i]; r < rods.row_start[i + 1]; ++r) {
       const std::uint8_t kind = kinds[r];
-      if (kind == 0) continue;
       const BondLoad& l = loads[r];
-      if (kind & kLoadForce) fx += l.f[0], fy += l.f[1], fz += l.f[2];
-      if (kind & kLoadTorques) tx += l.torque_i[0], ty += l.torque_i[1], tz += l.torque_i[2];
+      __builtin_prefetch(loads + r + kAhead);
+      if (kind == kForceAndTorques) [[likely]] {
+        f += run(l.f), t += run(l.torque_i);
+        continue;
+      }
+      if (kind & kLoadForce) f += run(l.f);
+      if (kind & kLoadTorques) t += run(l.torque_i);
       if (kind & kLoadHeat) q += l.heat;
     }
-    p.fx[i] = fx, p.fy[i] = fy, p.fz[i] = fz;
-    p.tx[i] = tx, p.ty[i] = ty, p.tz[i] = tz;
+    p.fx[i] = f[0], p.fy[i] = f[1], p.fz[i] = f[2];
+    p.tx[i] = t[0], p.ty[i] = t[1], p.tz[i] = t[2];
     pending_heat[i] = q;
   }
 }
