@@ -115,6 +115,8 @@ class MeshContacts {
     }
   };
   [[nodiscard]] Reach reach(const Particles& p, const RigidBody& body);
+  // The largest particle radius, as the last reach() found it [m].
+  [[nodiscard]] double largest_radius() const noexcept { return r_max_; }
 
   // The particles that touched a body in the last accumulate(), ascending, each once.
   [[nodiscard]] const std::vector<std::uint32_t>& touched() const noexcept { return touched_; }

@@ -235,6 +235,14 @@ class Simulation {
     double waited = 0;
     double window_wall = 0, window_cpu = 0, window_waited = 0;
     double busy = 0;
+    // The thread's mesh candidate lists (mesh_candidates_) as find_mesh_candidates last found
+    // them: over rows [mesh_rows_a, mesh_rows_b), in each body's reach grown by the margin
+    // (mesh_list_reach), with mesh_moved the bound on any particle's move since. Valid within
+    // one region only (particles may be placed between regions).
+    std::vector<MeshContacts::Reach> mesh_list_reach;
+    std::uint32_t mesh_rows_a = 0, mesh_rows_b = 0;
+    double mesh_moved = 0;
+    bool mesh_lists_valid = false;
   };
 
   std::optional<ParameterError> set_up();
@@ -309,7 +317,8 @@ class Simulation {
   // only the particles the threads found in each body's reach (find_mesh_candidates), else
   // every particle (the first evaluation, before any step has listed them).
   void mesh_pass(bool listed = false);
-  void find_mesh_candidates(int t);
+  // moved: the bound on any particle's move in this step's drift (the neighbour decision's).
+  void find_mesh_candidates(int t, double moved);
   [[nodiscard]] int mesh_pass_thread() const;
   [[nodiscard]] bool has_mesh_candidates(int t) const;  // thread t's rows, this step
   // The beam bonds' shear, bending and twist (bond_model = beam) in two parts, each on every

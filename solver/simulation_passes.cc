@@ -19,21 +19,49 @@ double seconds_since(Clock::time_point t0) { return std::chrono::duration<double
 
 }  // namespace
 
-void Simulation::find_mesh_candidates(int t) {
+void Simulation::find_mesh_candidates(int t, double moved) {
   // The thread's rows that can touch each body (after the bodies moved for this step), for
   // the mesh pass on mesh_pass_thread(): it then reads only the particles near a body, not
-  // every row.
+  // every row. Found in the reach grown by a margin, the lists serve the next steps too, as
+  // long as every particle outside the grown reach then cannot have come into the present one:
+  // the present reach, grown by the particles' largest move since, lies inside the grown one.
+  // They then hold every particle of the thread's rows in the reach, in row order, and some
+  // outside it, which the pass tests against the reach and passes over (mesh_contact.cc): the
+  // same contacts in the same order, so the same bits. The scan of every row for every body
+  // each step was 2.4 % of the paper cutting slice on one thread and 1.5 % of a paper Charpy
+  // point (perf, stop 35). A thread whose superset list is not empty waits for the mesh pass
+  // (has_mesh_candidates) when the pass might not touch its rows: a wait more, never one less.
   const std::size_t ts = static_cast<std::size_t>(t), bodies = bodies_.size();
+  ThreadScratch& own = scratch_[ts];
   const std::uint32_t a = rows_[ts], b = rows_[ts + 1];
+  own.mesh_moved += moved;
+  bool valid = own.mesh_lists_valid && own.mesh_rows_a == a && own.mesh_rows_b == b &&
+               own.mesh_list_reach.size() == bodies;
+  for (std::size_t k = 0; valid && k < bodies; ++k) {
+    const MeshContacts::Reach& grown = own.mesh_list_reach[k];
+    const MeshContacts::Reach& now = mesh_reach_[k];
+    for (int c = 0; c < 3; ++c) {
+      valid = valid && grown.lo[c] <= now.lo[c] - own.mesh_moved && grown.hi[c] >= now.hi[c] + own.mesh_moved;
+    }
+  }
+  if (valid) return;
+  own.mesh_list_reach.resize(bodies);
+  // Half a radius: a few more particles a list, which the pass tests against the reach, for
+  // lists that last many steps (the scans' share of the paper cutting slice fell from 2.4 % to
+  // 0.08 %, perf, one thread).
+  const double margin = 0.5 * mesh_contacts_.largest_radius();
   const double *const x = p_.x.data(), *const y = p_.y.data(), *const z = p_.z.data();
   for (std::size_t k = 0; k < bodies; ++k) {
     std::vector<std::uint32_t>& list = mesh_candidates_[ts * bodies + k];
     list.clear();
-    const MeshContacts::Reach box = mesh_reach_[k];
+    MeshContacts::Reach box = mesh_reach_[k];
+    for (int c = 0; c < 3; ++c) box.lo[c] -= margin, box.hi[c] += margin;
+    own.mesh_list_reach[k] = box;
     for (std::uint32_t i = a; i < b; ++i) {
       if (box.contains(x[i], y[i], z[i])) list.push_back(i);
     }
   }
+  own.mesh_rows_a = a, own.mesh_rows_b = b, own.mesh_moved = 0, own.mesh_lists_valid = true;
 }
 
 int Simulation::mesh_pass_thread() const {

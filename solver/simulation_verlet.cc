@@ -236,6 +236,7 @@ std::uint64_t Simulation::verlet_steps(std::uint64_t n, const StepWatch& watch) 
     mesh_candidates_.resize(static_cast<std::size_t>(threads_) * bodies_.size());
     mesh_reach_.resize(bodies_.size());
     mesh_flag_.next_thread.store(mesh_pass_thread(), std::memory_order_relaxed);
+    for (ThreadScratch& s : scratch_) s.mesh_lists_valid = false;
   }
   const std::uint64_t mesh_passes0 = mesh_flag_.passes.load(std::memory_order_relaxed);
   const std::uint64_t observed0 = observer_flag_.calls.load(std::memory_order_relaxed);
@@ -342,7 +343,7 @@ std::uint64_t Simulation::verlet_steps(std::uint64_t n, const StepWatch& watch) 
           if (t > 0) {
             wait_for_count(ready_[0].bodies_moved, ready_[ts].mesh_ready.load(std::memory_order_relaxed) + 1, tally);
           }
-          find_mesh_candidates(t);
+          find_mesh_candidates(t, moved);
         }
       }
       if (beams) {  // every thread's rows, between the barriers that the bonds' two ends need

@@ -188,5 +188,52 @@ TEST(SimulationMesh, AFreelySpinningSphereStopsSlidingInAnObliqueImpactAndKeepsM
   // leaves the book unbooked (docs/validation.md, known defects).
 }
 
+// Within one call of advance(), each thread keeps the particles it found near a body for the
+// next steps, found in the body's reach grown by half a radius, and looks again once the
+// particles may have moved that far (find_mesh_candidates). Three spheres falling fast onto a
+// plane from heights inside and outside that margin: the one call must give the bits of a
+// call per step, which looks every step. Fails if the lists outlive the particles' moves (the
+// two higher spheres then fall through the plane) or leave out a sphere they should hold.
+TEST(SimulationMesh, SpheresFallingIntoAPlanesReachMeetItInOneCallAsInACallPerStep) {
+  const auto falling = [] {
+    Particles p;
+    const double heights[] = {1.05 * kR, 2.2 * kR, 4.0 * kR};
+    for (int k = 0; k < 3; ++k) {
+      p.add(-3 * kR + 3 * kR * k, 0, heights[k], kR, 1, 0, 0);
+      p.vz[static_cast<std::size_t>(k)] = -50.0;  // 0.5 um a step: a margin lasts 1,000 steps
+    }
+    SimulationOptions o;
+    o.material.density = kRho;
+    o.packing_fraction = 1;
+    o.contact.contact_modulus = kE;
+    o.contact.poisson_ratio = kNu;
+    o.contact.restitution = 1.0;
+    o.heat.enabled = false;
+    o.time_step = 1e-8;
+    auto created = Simulation::create(std::move(p), o);
+    EXPECT_TRUE(created.ok()) << created.error().message();
+    auto sim = created ? std::move(created).value() : nullptr;
+    const auto added = sim->add_body(RigidBody::kinematic(make_rectangle(12 * kR, 4 * kR), Eigen::Vector3d::Zero(),
+                                                          Eigen::Matrix3d::Identity(), KinematicMotion{}));
+    EXPECT_TRUE(added.ok()) << added.error().message();
+    return sim;
+  };
+  constexpr std::uint64_t kSteps = 7000;  // the highest sphere lands after about 6,000
+  auto per_step = falling(), one_call = falling();
+  ASSERT_NE(per_step, nullptr);
+  ASSERT_NE(one_call, nullptr);
+  for (std::uint64_t k = 0; k < kSteps; ++k) per_step->step();
+  one_call->advance(kSteps);
+  const Particles &p = per_step->particles(), &q = one_call->particles();
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_GT(p.vz[i], 0.99 * 50.0) << "sphere " << i << " bounced back up (restitution 1)";
+    EXPECT_GT(p.z[i], kR) << "sphere " << i << " is above the plane";
+  }
+  EXPECT_EQ(q.z, p.z);
+  EXPECT_EQ(q.vz, p.vz);
+  EXPECT_EQ(q.vx, p.vx);
+  EXPECT_EQ(one_call->bodies()[0].load_work(), per_step->bodies()[0].load_work());
+}
+
 }  // namespace
 }  // namespace demcal::solver
