@@ -192,8 +192,8 @@ TEST(SimulationMesh, AFreelySpinningSphereStopsSlidingInAnObliqueImpactAndKeepsM
 // next steps, found in the body's reach grown by half a radius, and looks again once the
 // particles may have moved that far (find_mesh_candidates). Three spheres falling fast onto a
 // plane from heights inside and outside that margin: the one call must give the bits of a
-// call per step, which looks every step. Fails if the lists outlive the particles' moves (the
-// two higher spheres then fall through the plane) or leave out a sphere they should hold.
+// call per step, which looks every step. Fails if the lists outlive the particles' moves or
+// leave out a sphere they should hold.
 TEST(SimulationMesh, SpheresFallingIntoAPlanesReachMeetItInOneCallAsInACallPerStep) {
   const auto falling = [] {
     Particles p;
