@@ -53,7 +53,7 @@
 //    reading their vectors (still n0, -n0, t0, t0), those turned before from their vectors and
 //    the original ones turned with the spheres; any other bond goes through the full path
 //    (returns, failure, loads), from the same templates;
-//  - gather, after every thread has computed: each particle of the thread's rows adds the
+//  - gather, after the lower threads have computed: each particle of the thread's rows adds the
 //    loads of its incoming bonds (those whose second end it is, in bond order), then of its
 //    own row's, exactly the order in which a serial pass over the bonds reaches it.
 // The rod pass, the solver's hot AVX2 loop, stays as it is.

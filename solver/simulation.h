@@ -396,6 +396,7 @@ class Simulation {
     // then add this thread's halo), and rows ready for the mesh pass (halo added, beam loads
     // gathered, candidate lists found).
     std::atomic<std::uint64_t> contacts{0};
+    std::atomic<std::uint64_t> beam_passes{0};  // beam passes whose bonds' loads are all in the buffer
     std::atomic<std::uint64_t> mesh_ready{0};
     std::atomic<std::uint64_t> bodies_moved{0};  // thread 0's only: the bodies moved, reaches found
   };

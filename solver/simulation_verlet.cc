@@ -212,8 +212,9 @@ std::uint64_t Simulation::verlet_steps(std::uint64_t n, const StepWatch& watch) 
   //    a thread waits after its contacts for the lower threads' (their halos into its rows,
   //    and their reading of its velocities, before its kick overwrites them); no thread
   //    waits for a higher one there. Beam bonds add their two halves, each thread over its
-  //    rows behind a barrier each (the bonds read both ends' drift, the gather every thread's
-  //    bonds). Meshes add a serial pass on one thread once every thread has announced its
+  //    rows: the pass once every thread has drifted (the neighbour decision's wait), the
+  //    gather once the lower threads' passes are done (a flag each: their bonds reach its
+  //    rows). Meshes add a serial pass on one thread once every thread has announced its
   //    rows ready for it (flags, not a barrier); only the threads whose rows it touches wait
   //    for it before their kick;
   //  - the kick is left to the next step's drift, which does both in one pass over the rows
@@ -346,11 +347,16 @@ std::uint64_t Simulation::verlet_steps(std::uint64_t n, const StepWatch& watch) 
           find_mesh_candidates(t, moved);
         }
       }
-      if (beams) {  // every thread's rows, between the barriers that the bonds' two ends need
+      if (beams) {
+        // The bonds read both ends' drift and turn, which every thread finished before the
+        // neighbour decision (wait_for_drifts). A thread gathers, and then kicks, once the lower
+        // threads' passes are done: its late rows add their bonds' loads, and those passes read
+        // its rows' positions, velocities and orientations. No thread waits for a higher one
+        // (the two barriers this took before cost every thread the other's delays each step).
         const auto t_beams = Clock::now();
-        thread_barrier(parallel, tally);
         beam_pass(t, slot, dt_);
-        thread_barrier(parallel, tally);
+        const std::uint64_t passes = ready_[ts].beam_passes.fetch_add(1, std::memory_order_release) + 1;
+        for (int u = 0; u < t; ++u) wait_for_count(ready_[static_cast<std::size_t>(u)].beam_passes, passes, tally);
         gather_beam_loads(t);
         if (t == 0) serial += seconds_since(t_beams);
       }

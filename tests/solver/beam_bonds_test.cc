@@ -275,8 +275,11 @@ Sweep sweep_bar(int threads) {
   return out;
 }
 
-TEST(BeamBonds, BarSweptUntilItsBondsYieldAndBreakClosesItsEnergyBookOnOneAndTwoThreads) {
-  const Sweep one = sweep_bar(1), two = sweep_bar(2);
+// Three threads as well: a thread's gather waits for every lower thread's pass (flags, not a
+// barrier), and the middle one's rows are both read by the lower one's bonds and reached by
+// the higher one's.
+TEST(BeamBonds, BarSweptUntilItsBondsYieldAndBreakClosesItsEnergyBookOnOneTwoAndThreeThreads) {
+  const Sweep one = sweep_bar(1), two = sweep_bar(2), three = sweep_bar(3);
   ASSERT_GT(one.broken, 0u) << "the sweep must break bonds for this test to mean anything";
   EXPECT_GT(one.book.plastic, 0.0);
   EXPECT_LT(std::abs(one.book.balance_error()), 1e-3);
@@ -285,6 +288,10 @@ TEST(BeamBonds, BarSweptUntilItsBondsYieldAndBreakClosesItsEnergyBookOnOneAndTwo
   EXPECT_EQ(one.broken, two.broken);
   EXPECT_NEAR(one.book.plastic, two.book.plastic, 1e-9 * one.book.plastic);
   EXPECT_NEAR(one.tip_force, two.tip_force, 1e-6 * std::abs(one.tip_force) + 1e-9);
+  EXPECT_LT(std::abs(three.book.balance_error()), 1e-3);
+  EXPECT_EQ(one.broken, three.broken);
+  EXPECT_NEAR(one.book.plastic, three.book.plastic, 1e-9 * one.book.plastic);
+  EXPECT_NEAR(one.tip_force, three.tip_force, 1e-6 * std::abs(one.tip_force) + 1e-9);
 }
 
 // The sweep's bar, stopped half-way into a checkpoint and resumed: the orientations and the
