@@ -52,8 +52,6 @@ class NeighborList {
   std::optional<double> relist_movers(const Particles& p, const Rods& rods, std::size_t max_movers,
                                       const PeriodicY& periodic = {});
 
-  // True when some particle moved more than skin / 2 since it was last listed.
-  [[nodiscard]] bool needs_rebuild(const Particles& p) const { return max_displacement(p) > 0.5 * skin_; }
   // Largest distance a particle has moved since it was last listed (a build, or
   // relist_movers) [m].
   [[nodiscard]] double max_displacement(const Particles& p) const;

@@ -401,6 +401,9 @@ class Simulation {
     std::atomic<std::uint64_t> bodies_moved{0};  // thread 0's only: the bodies moved, reaches found
   };
   std::unique_ptr<ReadyFlag[]> ready_;
+  // Thread t raises its own counter (release) and waits until every lower thread has raised
+  // its counter as often (the contacts' and the beam passes' flags).
+  void announce_and_wait_for_lower(int t, std::atomic<std::uint64_t> ReadyFlag::*counter, double* tally);
   // The mesh passes done, by whichever thread ran them, and the thread that runs the next one
   // (chosen by the last pass from its lists; read by every thread after the step's
   // wait_for_drifts, which orders it after that pass).

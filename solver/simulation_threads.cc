@@ -135,6 +135,11 @@ void Simulation::flush_heat_halos() {
   }
 }
 
+void Simulation::announce_and_wait_for_lower(int t, std::atomic<std::uint64_t> ReadyFlag::*counter, double* tally) {
+  const std::uint64_t mine = (ready_[static_cast<std::size_t>(t)].*counter).fetch_add(1, std::memory_order_release) + 1;
+  for (int u = 0; u < t; ++u) wait_for_count(ready_[static_cast<std::size_t>(u)].*counter, mine, tally);
+}
+
 void Simulation::wait_for_drifts(int t) {
   const std::uint64_t drifts = ready_[static_cast<std::size_t>(t)].drifts.load(std::memory_order_relaxed);
   for (int u = 0; u < threads_; ++u) {

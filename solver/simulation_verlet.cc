@@ -133,8 +133,9 @@ void Simulation::update_neighbors(double moved) {
   // (NeighborList::relist_movers): each costs a pass over the particles, a build about 60.
   // On one thread only: the movers restart from their own positions, so relistings come
   // about eight times as often as the builds they replace (a paper Charpy point: 5,516
-  // against 720), and with two threads each one deals the rows again at two barriers; the
-  // quick cutting preset on two threads took 2.17 s that way against 1.50 s with builds.
+  // against 720), and with two threads each one costs two barriers and the movers' serial
+  // search on thread 0: the quick cutting preset on two threads took 2.17 s that way against
+  // 1.50 s with builds (stop 34), and 1.93 s even with the rows left where they were (stop 35).
   constexpr std::size_t kMostMovers = 16;
   bool rebuild = false;
   if (displacement_bound_ > half_skin) {
@@ -336,9 +337,7 @@ std::uint64_t Simulation::verlet_steps(std::uint64_t n, const StepWatch& watch) 
       if (meshes || crossing_pairs_ > 0) {
         // The lower threads' contacts are done: their halos are complete, and they have read
         // this thread's velocities, which its kick overwrites. No thread waits for a higher one.
-        ReadyFlag& ready = ready_[ts];
-        const std::uint64_t contacts_done = ready.contacts.fetch_add(1, std::memory_order_release) + 1;
-        for (int u = 0; u < t; ++u) wait_for_count(ready_[static_cast<std::size_t>(u)].contacts, contacts_done, tally);
+        announce_and_wait_for_lower(t, &ReadyFlag::contacts, tally);
         reduce_halo(t);
         if (meshes) {  // the bodies moved (thread 0, before its contacts)
           if (t > 0) {
@@ -355,8 +354,7 @@ std::uint64_t Simulation::verlet_steps(std::uint64_t n, const StepWatch& watch) 
         // (the two barriers this took before cost every thread the other's delays each step).
         const auto t_beams = Clock::now();
         beam_pass(t, slot, dt_);
-        const std::uint64_t passes = ready_[ts].beam_passes.fetch_add(1, std::memory_order_release) + 1;
-        for (int u = 0; u < t; ++u) wait_for_count(ready_[static_cast<std::size_t>(u)].beam_passes, passes, tally);
+        announce_and_wait_for_lower(t, &ReadyFlag::beam_passes, tally);
         gather_beam_loads(t);
         if (t == 0) serial += seconds_since(t_beams);
       }

@@ -17,13 +17,8 @@ namespace {
 
 constexpr double kR = 1e-3, kE = 210e9, kNu = 0.3, kRho = 7850;
 
-std::unique_ptr<Simulation> sphere_above_plane(double speed, double restitution, double dt,
-                                               const std::function<void(SimulationOptions&)>& adjust = {},
-                                               double tangential_speed = 0) {
-  Particles p;
-  p.add(0, 0, 1.01 * kR, kR, 1, 0, 0);
-  p.vz[0] = -speed;
-  p.vx[0] = tangential_speed;
+// Steel spheres against a rigid body, without heat.
+SimulationOptions steel_spheres(double restitution, double dt) {
   SimulationOptions o;
   o.material.density = kRho;
   o.packing_fraction = 1;
@@ -32,6 +27,17 @@ std::unique_ptr<Simulation> sphere_above_plane(double speed, double restitution,
   o.contact.restitution = restitution;
   o.heat.enabled = false;
   o.time_step = dt;
+  return o;
+}
+
+std::unique_ptr<Simulation> sphere_above_plane(double speed, double restitution, double dt,
+                                               const std::function<void(SimulationOptions&)>& adjust = {},
+                                               double tangential_speed = 0) {
+  Particles p;
+  p.add(0, 0, 1.01 * kR, kR, 1, 0, 0);
+  p.vz[0] = -speed;
+  p.vx[0] = tangential_speed;
+  SimulationOptions o = steel_spheres(restitution, dt);
   if (adjust) adjust(o);
   auto created = Simulation::create(std::move(p), o);
   EXPECT_TRUE(created.ok()) << created.error().message();
@@ -202,15 +208,7 @@ TEST(SimulationMesh, SpheresFallingIntoAPlanesReachMeetItInOneCallAsInACallPerSt
       p.add(-3 * kR + 3 * kR * k, 0, heights[k], kR, 1, 0, 0);
       p.vz[static_cast<std::size_t>(k)] = -50.0;  // 0.5 um a step: a margin lasts 1,000 steps
     }
-    SimulationOptions o;
-    o.material.density = kRho;
-    o.packing_fraction = 1;
-    o.contact.contact_modulus = kE;
-    o.contact.poisson_ratio = kNu;
-    o.contact.restitution = 1.0;
-    o.heat.enabled = false;
-    o.time_step = 1e-8;
-    auto created = Simulation::create(std::move(p), o);
+    auto created = Simulation::create(std::move(p), steel_spheres(1.0, 1e-8));
     EXPECT_TRUE(created.ok()) << created.error().message();
     auto sim = created ? std::move(created).value() : nullptr;
     const auto added = sim->add_body(RigidBody::kinematic(make_rectangle(12 * kR, 4 * kR), Eigen::Vector3d::Zero(),
